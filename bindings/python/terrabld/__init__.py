@@ -1,0 +1,239 @@
+"""Python bindings (ctypes) of libterrabld: meshes, their validity report, mesh files.
+
+    import terrabld
+    m = terrabld.read_mesh("scene.ply")
+    report = m.check()          # dict, the same as tbld-check's JSON
+    m.write("scene.obj")
+"""
+import ctypes
+import json
+import threading
+
+from ._lib import CheckReport, ReadOptions, WriteOptions, lib
+
+__version__ = "0.1.0"
+__all__ = ["Error", "InvalidArgument", "OutOfMemory", "FileError", "FormatError", "Canceled", "Unsupported",
+           "InternalError", "Mesh", "read_mesh", "version", "LABELS"]
+
+LABELS = {0: "unknown", 1: "terrain", 2: "wall", 3: "roof", 4: "base"}
+
+
+class Error(Exception):
+    """A libterrabld call failed; .code is the TBLD_E* value, str() the library's message."""
+
+    def __init__(self, code, message):
+        super().__init__(message)
+        self.code = code
+
+
+class InvalidArgument(Error, ValueError): pass
+class OutOfMemory(Error, MemoryError): pass
+class FileError(Error, OSError): pass
+class FormatError(Error, ValueError): pass
+class Canceled(Error): pass
+class Unsupported(Error): pass
+class InternalError(Error): pass
+
+
+_CLASSES = {-1: InvalidArgument, -2: OutOfMemory, -3: FileError, -4: FormatError, -8: Canceled,
+            -9: Unsupported, -10: InternalError}
+
+
+def version():
+    """The loaded library's version string."""
+    return lib.tbld_version_string().decode()
+
+
+class _Ctx(threading.local):
+    """One context per thread, as the C API asks."""
+
+    def __init__(self):
+        p = ctypes.c_void_p()
+        if lib.tbld_context_new(ctypes.byref(p)) != 0:
+            raise MemoryError("tbld_context_new failed")
+        self.ptr = p
+        self._final = _finalizer(self, lib.tbld_context_free, p)
+
+
+def _finalizer(obj, free, ptr):
+    import weakref
+    return weakref.finalize(obj, free, ptr)
+
+
+_tls = _Ctx()
+
+
+def _ctx():
+    return _tls.ptr
+
+
+def _call(rc):
+    if rc != 0:
+        msg = lib.tbld_context_errmsg(_ctx()).decode(errors="replace") or lib.tbld_strerror(rc).decode()
+        raise _CLASSES.get(rc, Error)(rc, msg)
+
+
+def _flat(seq, ctype, width):
+    """A contiguous C array from numpy arrays or nested sequences, and its row count."""
+    try:
+        import numpy as np
+        if isinstance(seq, np.ndarray):
+            np_type = {ctypes.c_double: np.float64, ctypes.c_uint32: np.uint32, ctypes.c_uint8: np.uint8,
+                       ctypes.c_int32: np.int32}[ctype]
+            a = np.ascontiguousarray(seq, dtype=np_type).reshape(-1)
+            return (ctype * a.size).from_buffer_copy(a.tobytes()), a.size // width
+    except ImportError:
+        pass
+    flat = [x for row in seq for x in row] if width > 1 else list(seq)
+    return (ctype * len(flat))(*flat), len(flat) // width
+
+
+class _Handle:
+    """Owns one C object; freed when the last holder (a Mesh or an array view of it) goes away."""
+
+    def __init__(self, ptr, free):
+        self.ptr = ptr
+        self._final = _finalizer(self, free, ptr)
+
+
+class Mesh:
+    """An immutable triangle mesh with a label and an object id per face (wraps tbld_mesh)."""
+
+    def __init__(self, _ptr):
+        self._h = _Handle(_ptr, lib.tbld_mesh_free)
+
+    @property
+    def _ptr(self):
+        if self._h is None:
+            raise ValueError("the mesh is closed")
+        return self._h.ptr
+
+    @classmethod
+    def from_arrays(cls, vertices, triangles, labels=None, objects=None):
+        """vertices: (n, 3) floats; triangles: (m, 3) indices; labels/objects: m values or None."""
+        v, nv = _flat(vertices, ctypes.c_double, 3)
+        t, nt = _flat(triangles, ctypes.c_uint32, 3)
+        lab = _flat(labels, ctypes.c_uint8, 1)[0] if labels is not None else None
+        obj = _flat(objects, ctypes.c_int32, 1)[0] if objects is not None else None
+        out = ctypes.c_void_p()
+        _call(lib.tbld_mesh_new(_ctx(), v, nv, t, nt, lab, obj, ctypes.byref(out)))
+        return cls(out)
+
+    def close(self):
+        """Releases the mesh; its memory goes once no array view of it is left."""
+        self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    @property
+    def num_vertices(self):
+        return lib.tbld_mesh_num_vertices(_ctx(), self._ptr)
+
+    @property
+    def num_triangles(self):
+        return lib.tbld_mesh_num_triangles(_ctx(), self._ptr)
+
+    def _view(self, fn, ctype, n, width):
+        addr = fn(_ctx(), self._ptr)
+        if not addr or n == 0:
+            return []
+        buf = (ctype * (n * width)).from_address(addr)
+        buf._owner = self._h  # the view keeps the C mesh alive, even past close()
+        try:
+            import numpy as np
+            a = np.ctypeslib.as_array(buf)
+            a.flags.writeable = False
+            return a.reshape(n, width) if width > 1 else a
+        except ImportError:
+            vals = list(buf)
+            return [tuple(vals[i:i + width]) for i in range(0, len(vals), width)] if width > 1 else vals
+
+    @property
+    def vertices(self):
+        """(n, 3) float64, read-only (a list of tuples without numpy)."""
+        return self._view(lib.tbld_mesh_vertices, ctypes.c_double, self.num_vertices, 3)
+
+    @property
+    def triangles(self):
+        return self._view(lib.tbld_mesh_triangles, ctypes.c_uint32, self.num_triangles, 3)
+
+    @property
+    def labels(self):
+        return self._view(lib.tbld_mesh_labels, ctypes.c_uint8, self.num_triangles, 1)
+
+    @property
+    def objects(self):
+        return self._view(lib.tbld_mesh_objects, ctypes.c_int32, self.num_triangles, 1)
+
+    @property
+    def area(self):
+        a = ctypes.c_double()
+        _call(lib.tbld_mesh_area(_ctx(), self._ptr, ctypes.byref(a)))
+        return a.value
+
+    @property
+    def bbox(self):
+        b = (ctypes.c_double * 6)()
+        _call(lib.tbld_mesh_bbox(_ctx(), self._ptr, b))
+        return tuple(b)
+
+    def _lists(self, fn):
+        out = ctypes.c_void_p()
+        _call(fn(_ctx(), self._ptr, ctypes.byref(out)))
+        try:
+            res = []
+            for i in range(lib.tbld_lists_count(_ctx(), out)):
+                n = lib.tbld_lists_size(_ctx(), out, i)
+                res.append(list((ctypes.c_uint32 * n).from_address(lib.tbld_lists_items(_ctx(), out, i))))
+            return res
+        finally:
+            lib.tbld_lists_free(out)
+
+    def boundary_loops(self):
+        """Ordered vertex lists, one per boundary loop."""
+        return self._lists(lib.tbld_mesh_boundary_loops)
+
+    def components(self):
+        """Face index lists, one per connected component."""
+        return self._lists(lib.tbld_mesh_components)
+
+    def welded(self):
+        """A copy with exactly coincident vertices merged."""
+        out = ctypes.c_void_p()
+        _call(lib.tbld_mesh_append(_ctx(), self._ptr, None, 1, ctypes.byref(out)))
+        return Mesh(out)
+
+    def translated(self, dx, dy, dz):
+        out = ctypes.c_void_p()
+        _call(lib.tbld_mesh_translate(_ctx(), self._ptr, dx, dy, dz, ctypes.byref(out)))
+        return Mesh(out)
+
+    def check(self):
+        """The validity report as a dict (the same keys as tbld-check's JSON)."""
+        rep = CheckReport(version=1)
+        _call(lib.tbld_mesh_check(_ctx(), self._ptr, None, ctypes.byref(rep)))
+        s = ctypes.c_void_p()
+        _call(lib.tbld_check_report_json(_ctx(), ctypes.byref(rep), ctypes.byref(s)))
+        try:
+            return json.loads(ctypes.string_at(s).decode())
+        finally:
+            lib.tbld_free(s)
+
+    def write(self, path, float32=False, origin=None):
+        """Writes PLY/OBJ/STL/OFF/VRML by extension; origin (x, y, z) is subtracted and recorded."""
+        o = WriteOptions(version=1, format=0, float32=int(bool(float32)), use_origin=int(origin is not None))
+        if origin is not None:
+            o.origin[:] = [float(x) for x in origin]
+        _call(lib.tbld_mesh_write(_ctx(), self._ptr, str(path).encode(), ctypes.byref(o)))
+
+
+def read_mesh(path, weld=False, apply_origin=True):
+    """Reads PLY, OBJ, OFF or STL; raises FormatError naming the file and the problem."""
+    o = ReadOptions(version=1, format=0, weld=int(bool(weld)), apply_origin=int(bool(apply_origin)))
+    out = ctypes.c_void_p()
+    _call(lib.tbld_mesh_read(_ctx(), str(path).encode(), ctypes.byref(o), ctypes.byref(out)))
+    return Mesh(out)

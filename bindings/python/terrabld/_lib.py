@@ -1,0 +1,111 @@
+"""Loading libterrabld and the table of C prototypes (every function's argtypes and restype)."""
+import ctypes
+import ctypes.util
+import os
+
+EXPECTED_MAJOR_MINOR = (0, 1)
+
+
+class CheckReport(ctypes.Structure):
+    """struct tbld_check_report, version 1 (include/terrabld/check.h)."""
+
+    _fields_ = [("version", ctypes.c_uint)] + [(n, ctypes.c_uint64) for n in (
+        "vertices", "triangles", "edges", "unreferenced_vertices", "boundary_edges", "boundary_loops",
+        "nonmanifold_edges", "nonmanifold_vertices", "inconsistent_edges", "degenerate_faces",
+        "duplicate_faces", "self_intersections")] + [("self_intersections_checked", ctypes.c_int)] + [
+        (n, ctypes.c_uint64) for n in ("tjunctions", "components")] + [
+        (n, ctypes.c_double) for n in ("min_angle_deg", "median_angle_deg", "area", "signed_volume")] + [
+        ("bbox", ctypes.c_double * 6), ("valid", ctypes.c_int), ("closed", ctypes.c_int),
+        ("single_border", ctypes.c_int), ("ex_nonmanifold_edge", ctypes.c_uint32 * 2),
+        ("ex_nonmanifold_vertex", ctypes.c_uint32), ("ex_inconsistent_edge", ctypes.c_uint32 * 2),
+        ("ex_degenerate_face", ctypes.c_uint32), ("ex_duplicate_face", ctypes.c_uint32 * 2),
+        ("ex_intersection", ctypes.c_uint32 * 2), ("ex_tjunction", ctypes.c_uint32 * 3)]
+
+
+class WriteOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("format", ctypes.c_int), ("float32", ctypes.c_int),
+                ("use_origin", ctypes.c_int), ("origin", ctypes.c_double * 3)]
+
+
+class ReadOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("format", ctypes.c_int), ("weld", ctypes.c_int),
+                ("apply_origin", ctypes.c_int)]
+
+
+P = ctypes.c_void_p
+PP = ctypes.POINTER(ctypes.c_void_p)
+I, SZ, D = ctypes.c_int, ctypes.c_size_t, ctypes.c_double
+CHARP = ctypes.c_char_p
+
+# name: (argtypes, restype). restype is always set.
+PROTOTYPES = {
+    "tbld_version_number": ([], ctypes.c_uint),
+    "tbld_version_string": ([], CHARP),
+    "tbld_strerror": ([I], CHARP),
+    "tbld_context_new": ([PP], I),
+    "tbld_context_free": ([P], None),
+    "tbld_context_errcode": ([P], I),
+    "tbld_context_errmsg": ([P], CHARP),
+    "tbld_context_set_threads": ([P, I], I),
+    "tbld_free": ([P], None),
+    "tbld_mesh_new": ([P, P, SZ, P, SZ, P, P, PP], I),
+    "tbld_mesh_free": ([P], None),
+    "tbld_mesh_num_vertices": ([P, P], SZ),
+    "tbld_mesh_num_triangles": ([P, P], SZ),
+    "tbld_mesh_vertices": ([P, P], P),
+    "tbld_mesh_triangles": ([P, P], P),
+    "tbld_mesh_labels": ([P, P], P),
+    "tbld_mesh_objects": ([P, P], P),
+    "tbld_mesh_append": ([P, P, P, ctypes.c_uint, PP], I),
+    "tbld_mesh_translate": ([P, P, D, D, D, PP], I),
+    "tbld_mesh_bbox": ([P, P, ctypes.POINTER(D)], I),
+    "tbld_mesh_area": ([P, P, ctypes.POINTER(D)], I),
+    "tbld_mesh_boundary_loops": ([P, P, PP], I),
+    "tbld_mesh_components": ([P, P, PP], I),
+    "tbld_lists_free": ([P], None),
+    "tbld_lists_count": ([P, P], SZ),
+    "tbld_lists_size": ([P, P, SZ], SZ),
+    "tbld_lists_items": ([P, P, SZ], P),
+    "tbld_mesh_check": ([P, P, P, ctypes.POINTER(CheckReport)], I),
+    "tbld_check_report_json": ([P, ctypes.POINTER(CheckReport), PP], I),
+    "tbld_mesh_write": ([P, P, CHARP, ctypes.POINTER(WriteOptions)], I),
+    "tbld_mesh_read": ([P, CHARP, ctypes.POINTER(ReadOptions), PP], I),
+}
+
+
+def _candidates():
+    env = os.environ.get("TERRABLD_LIBRARY")
+    if env:
+        yield env
+    here = os.path.dirname(os.path.abspath(__file__))
+    for rel in ("libterrabld.so.0", os.path.join("..", "..", "..", "lib", "libterrabld.so.0")):
+        p = os.path.join(here, rel)
+        if os.path.exists(p):
+            yield p
+    found = ctypes.util.find_library("terrabld")
+    yield found or "libterrabld.so.0"
+
+
+def load():
+    errors = []
+    for path in _candidates():
+        try:
+            lib = ctypes.CDLL(path)
+            break
+        except OSError as e:
+            errors.append("%s: %s" % (path, e))
+    else:
+        raise ImportError("libterrabld not found (set TERRABLD_LIBRARY): " + "; ".join(errors))
+    for name, (args, res) in PROTOTYPES.items():
+        fn = getattr(lib, name)
+        fn.argtypes = args
+        fn.restype = res
+    v = lib.tbld_version_number()
+    major, minor = v // 10000, v // 100 % 100
+    if major != EXPECTED_MAJOR_MINOR[0] or minor < EXPECTED_MAJOR_MINOR[1]:
+        raise ImportError("libterrabld %s is loaded but this package needs %d.%d or a later 0.x" % (
+            lib.tbld_version_string().decode(), *EXPECTED_MAJOR_MINOR))
+    return lib
+
+
+lib = load()

@@ -1,0 +1,91 @@
+"""Tests of the ctypes bindings: loading, arrays in and out, the report, files, errors, lifetimes."""
+import gc
+import os
+import tempfile
+import unittest
+
+import terrabld
+
+try:
+    import numpy as np
+except ImportError:  # the bindings work on plain lists too
+    np = None
+
+CUBE_V = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+CUBE_T = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4), (1, 2, 6), (1, 6, 5), (2, 3, 7),
+          (2, 7, 6), (3, 0, 4), (3, 4, 7)]
+TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
+
+
+class Bindings(unittest.TestCase):
+    def cube(self):
+        return terrabld.Mesh.from_arrays(CUBE_V, CUBE_T, labels=[4, 4, 3, 3] + [2] * 8, objects=[5] * 12)
+
+    def test_version(self):
+        self.assertEqual(terrabld.version(), terrabld.__version__)
+
+    def test_arrays_and_report(self):
+        m = self.cube()
+        self.assertEqual((m.num_vertices, m.num_triangles), (8, 12))
+        self.assertAlmostEqual(m.area, 6.0)
+        self.assertEqual(m.bbox, (0, 0, 0, 1, 1, 1))
+        r = m.check()
+        self.assertTrue(r["valid"] and r["closed"])
+        self.assertAlmostEqual(r["signed_volume"], 1.0)
+        self.assertEqual(list(m.labels)[:3], [4, 4, 3])
+        self.assertEqual(list(m.objects), [5] * 12)
+        self.assertEqual(len(m.components()), 1)
+
+    def test_open_mesh_loop(self):
+        m = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:2] + CUBE_T[4:])
+        loops = m.boundary_loops()
+        self.assertEqual(len(loops), 1)
+        self.assertEqual(sorted(loops[0]), [4, 5, 6, 7])
+        r = m.check()
+        self.assertTrue(r["valid"])
+        self.assertFalse(r["closed"])
+
+    @unittest.skipIf(np is None, "numpy not installed")
+    def test_numpy_in_and_readonly_views_out(self):
+        v = np.array(CUBE_V, dtype=np.float32)  # converted to double
+        t = np.array(CUBE_T, dtype=np.int64)
+        m = terrabld.Mesh.from_arrays(v, t)
+        verts = m.vertices
+        self.assertEqual(verts.shape, (8, 3))
+        self.assertEqual(verts.dtype, np.float64)
+        with self.assertRaises(ValueError):
+            verts[0, 0] = 5
+        # the view outlives the Mesh object and its close()
+        m.close()
+        del m
+        gc.collect()
+        self.assertEqual(float(verts[6, 2]), 1.0)
+
+    def test_files_and_errors(self):
+        m = self.cube().translated(500000.25, 6000000.5, 0)
+        path = os.path.join(TMP, "py_cube.ply")
+        m.write(path, float32=True, origin=(500000, 6000000, 0))
+        back = terrabld.read_mesh(path)
+        self.assertEqual(list(back.labels), list(m.labels))
+        self.assertAlmostEqual(back.bbox[0], 500000.25, places=5)
+        bad = os.path.join(TMP, "py_bad.off")
+        with open(bad, "w") as f:
+            f.write("OFF\n3 1 0\n0 0 0\n")
+        with self.assertRaises(terrabld.FormatError) as cm:
+            terrabld.read_mesh(bad)
+        self.assertIn("py_bad.off", str(cm.exception))
+        self.assertEqual(cm.exception.code, -4)
+        with self.assertRaises(terrabld.FileError):
+            terrabld.read_mesh("/nonexistent/x.ply")
+        with self.assertRaises(terrabld.InvalidArgument) as cm:
+            terrabld.Mesh.from_arrays([(0, 0, 0)], [(0, 0, 3)])
+        self.assertIn("triangle 0 uses vertex 3", str(cm.exception))
+        with self.assertRaises(terrabld.Unsupported):
+            m.write(os.path.join(TMP, "x.unknownext"))
+        m.close()
+        with self.assertRaises(ValueError):
+            m.check()
+
+
+if __name__ == "__main__":
+    unittest.main()

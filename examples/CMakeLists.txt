@@ -1,0 +1,15 @@
+# The command-line drivers (build/bin/tbld-*) and the minimal API example.
+add_library(tbld_cli STATIC cli.c)
+target_link_libraries(tbld_cli PUBLIC terrabld::terrabld)
+target_compile_options(tbld_cli PRIVATE ${TBLD_WARN_FLAGS})
+
+foreach(prog check convert)
+  add_executable(tbld-${prog} tbld-${prog}.c)
+  target_link_libraries(tbld-${prog} PRIVATE tbld_cli)
+  target_compile_options(tbld-${prog} PRIVATE ${TBLD_WARN_FLAGS})
+  install(TARGETS tbld-${prog} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+
+add_executable(tbld-minimal minimal.c)
+target_link_libraries(tbld-minimal PRIVATE terrabld::terrabld)
+target_compile_options(tbld-minimal PRIVATE ${TBLD_WARN_FLAGS})

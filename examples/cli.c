@@ -1,0 +1,85 @@
+/* Shared helpers of the command-line drivers: exit codes, messages, progress bar, reading meshes. */
+#include "cli.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static int progress_bar(void *user, double fraction, const char *stage) {
+  (void)user;
+  int width = 30, filled = (int)(fraction * width + 0.5);
+  fprintf(stderr, "\r%-28.28s [", stage);
+  for (int i = 0; i < width; i++) fputc(i < filled ? '#' : '.', stderr);
+  fprintf(stderr, "] %3d%%", (int)(fraction * 100 + 0.5));
+  if (fraction >= 1.0) fprintf(stderr, "\r%*s\r", 70, "");
+  fflush(stderr);
+  return 0;
+}
+
+int cli_init(cli *c, const char *prog, int quiet) {
+  c->prog = prog;
+  c->quiet = quiet;
+  c->ctx = NULL;
+  if (tbld_context_new(&c->ctx) != TBLD_OK) {
+    fprintf(stderr, "%s: out of memory\n", prog);
+    return CLI_BAD_INPUT;
+  }
+  if (!quiet && isatty(2)) tbld_context_set_progress(c->ctx, progress_bar, NULL);
+  return CLI_OK;
+}
+
+void cli_done(cli *c) {
+  tbld_context_free(c->ctx);
+  c->ctx = NULL;
+}
+
+int cli_fail(const cli *c, const char *fmt, ...) {
+  va_list ap;
+  fprintf(stderr, "%s: ", c->prog);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+  return CLI_BAD_INPUT;
+}
+
+int cli_fail_ctx(const cli *c) {
+  return cli_fail(c, "%s (%s)", tbld_context_errmsg(c->ctx), tbld_strerror(tbld_context_errcode(c->ctx)));
+}
+
+void cli_info(const cli *c, const char *fmt, ...) {
+  if (c->quiet) return;
+  va_list ap;
+  fprintf(stderr, "%s: ", c->prog);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+}
+
+int cli_parse_xyz(const char *s, double v[3]) {
+  char tail;
+  return sscanf(s, "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) == 3;
+}
+
+char *cli_json_string(const char *s) {
+  size_t n = strlen(s);
+  char *o = malloc(6 * n + 3), *p = o;
+  if (!o) return NULL;
+  *p++ = '"';
+  for (const unsigned char *q = (const unsigned char *)s; *q; q++) {
+    if (*q == '"' || *q == '\\') {
+      *p++ = '\\';
+      *p++ = (char)*q;
+    } else if (*q < 0x20) {
+      p += sprintf(p, "\\u%04x", *q);
+    } else {
+      *p++ = (char)*q;
+    }
+  }
+  *p++ = '"';
+  *p = '\0';
+  return o;
+}

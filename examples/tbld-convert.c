@@ -1,0 +1,88 @@
+/* tbld-convert IN -o OUT: mesh format conversion keeping labels and object ids where the format can. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char usage[] =
+    "usage: tbld-convert IN -o OUT [options]\n"
+    "Converts a mesh; formats follow the extensions: .ply (binary, double, label/object), .obj, .stl,\n"
+    ".off, .wrl (VRML 2.0, output only). Input: PLY (ASCII/binary), OBJ, OFF, STL (ASCII/binary).\n"
+    "  -o OUT             output file (written whole or not at all)\n"
+    "  --weld             merge exactly coincident vertices of the input\n"
+    "  --float32          PLY: store vertex coordinates as float32\n"
+    "  --origin X,Y,Z     subtract this local origin and record it in the file\n"
+    "  --origin auto      the same with the rounded minimum corner of the bounding box\n"
+    "  -q, --quiet        only errors on stderr\n"
+    "  -h, --help         this text\n"
+    "Exit status: 0 done, 2 bad usage or input.\n";
+
+int main(int argc, char **argv) {
+  const char *in = NULL, *outp = NULL, *origin = NULL;
+  int weld = 0, f32 = 0, quiet = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+      fputs(usage, stdout);
+      return CLI_OK;
+    } else if (!strcmp(a, "-o") || !strcmp(a, "--origin")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "tbld-convert: %s needs a value\n", a);
+        return CLI_BAD_INPUT;
+      }
+      if (a[1] == 'o') outp = argv[++i];
+      else origin = argv[++i];
+    } else if (!strcmp(a, "--weld")) weld = 1;
+    else if (!strcmp(a, "--float32")) f32 = 1;
+    else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
+    else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "tbld-convert: unknown option '%s' (see --help)\n", a);
+      return CLI_BAD_INPUT;
+    } else if (in) {
+      fprintf(stderr, "tbld-convert: one input at a time ('%s' and '%s')\n", in, a);
+      return CLI_BAD_INPUT;
+    } else in = a;
+  }
+  if (!in || !outp) {
+    fputs(usage, stderr);
+    return CLI_BAD_INPUT;
+  }
+  cli c;
+  if (cli_init(&c, "tbld-convert", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
+  wo.float32 = f32;
+  if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO) {
+    cli_fail(&c, "%s: unknown output format (use .ply, .obj, .stl, .off or .wrl)", outp);
+    cli_done(&c);
+    return CLI_BAD_INPUT;
+  }
+  tbld_read_options ro = TBLD_READ_OPTIONS_INIT;
+  ro.weld = weld;
+  tbld_mesh *m = NULL;
+  int rc = tbld_mesh_read(c.ctx, in, &ro, &m);
+  if (rc == TBLD_OK && origin) {
+    wo.use_origin = 1;
+    if (!strcmp(origin, "auto")) {
+      double b[6];
+      rc = tbld_mesh_bbox(c.ctx, m, b);
+      for (int k = 0; k < 3; k++) wo.origin[k] = (double)(long long)(b[k] / 1000.0) * 1000.0;
+    } else if (!cli_parse_xyz(origin, wo.origin)) {
+      tbld_mesh_free(m);
+      cli_fail(&c, "--origin wants X,Y,Z or auto, got '%s'", origin);
+      cli_done(&c);
+      return CLI_BAD_INPUT;
+    }
+  }
+  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, m, outp, &wo);
+  if (rc != TBLD_OK) {
+    int e = cli_fail_ctx(&c);
+    tbld_mesh_free(m);
+    cli_done(&c);
+    return e;
+  }
+  cli_info(&c, "%s: %zu vertices, %zu triangles -> %s", in, tbld_mesh_num_vertices(c.ctx, m),
+           tbld_mesh_num_triangles(c.ctx, m), outp);
+  tbld_mesh_free(m);
+  cli_done(&c);
+  return CLI_OK;
+}

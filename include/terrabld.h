@@ -1,0 +1,13 @@
+/* libterrabld umbrella header: include this one. See docs/guide.md and docs/api.md. */
+#ifndef TERRABLD_H
+#define TERRABLD_H
+
+#include "terrabld/common.h"
+#include "terrabld/version.h"
+#include "terrabld/errors.h"
+#include "terrabld/context.h"
+#include "terrabld/mesh.h"
+#include "terrabld/check.h"
+#include "terrabld/io.h"
+
+#endif /* TERRABLD_H */

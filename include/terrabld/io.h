@@ -1,0 +1,63 @@
+/* libterrabld: reading and writing meshes (PLY, OBJ, STL, OFF, VRML 2.0). */
+#ifndef TERRABLD_IO_H
+#define TERRABLD_IO_H
+
+#include "common.h"
+#include "context.h"
+#include "mesh.h"
+
+TBLD_BEGIN_DECLS
+
+/** Mesh file formats (values fixed forever). \since 0.1 */
+enum {
+  TBLD_FORMAT_AUTO = 0, /**< from the file name's extension */
+  TBLD_FORMAT_PLY = 1,  /**< .ply: binary little-endian on output; ASCII and both binaries on input */
+  TBLD_FORMAT_OBJ = 2,  /**< .obj: Wavefront, a group per label and object */
+  TBLD_FORMAT_STL = 3,  /**< .stl: binary on output; ASCII and binary on input (vertices welded) */
+  TBLD_FORMAT_OFF = 4,  /**< .off: Geomview OFF */
+  TBLD_FORMAT_VRML = 5  /**< .wrl: VRML 2.0 IndexedFaceSet, colour per label (output only) */
+};
+
+/** The format a path's extension names (case-insensitive), or TBLD_FORMAT_AUTO if none. \since 0.1 */
+TBLD_API int tbld_format_from_path(const char *path);
+
+/** Options of tbld_mesh_write(). \since 0.1 */
+typedef struct tbld_write_options {
+  unsigned int version; /**< TBLD_WRITE_OPTIONS_VERSION */
+  int format;           /**< TBLD_FORMAT_*, AUTO (default) from the extension */
+  int float32;          /**< PLY: 1 stores vertex coordinates as float32 (default 0: double) */
+  int use_origin;       /**< 1: subtract origin from every vertex and record it in the file (default 0) */
+  double origin[3];     /**< the local origin used when use_origin is 1 */
+} tbld_write_options;
+#define TBLD_WRITE_OPTIONS_VERSION 1
+#define TBLD_WRITE_OPTIONS_INIT {TBLD_WRITE_OPTIONS_VERSION, TBLD_FORMAT_AUTO, 0, 0, {0.0, 0.0, 0.0}}
+/** Fills opts with the defaults of the given version; TBLD_EINVAL for an unknown version. \since 0.1 */
+TBLD_API int tbld_write_options_init(tbld_write_options *opts, unsigned int version);
+
+/** Writes a mesh. The file is written to a temporary beside path and renamed into place, so on any error
+ *  path is left as it was. opts may be NULL. \since 0.1 */
+TBLD_API int tbld_mesh_write(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
+                             const tbld_write_options *opts);
+
+/** Options of tbld_mesh_read(). \since 0.1 */
+typedef struct tbld_read_options {
+  unsigned int version; /**< TBLD_READ_OPTIONS_VERSION */
+  int format;           /**< TBLD_FORMAT_*, AUTO (default) from the extension */
+  int weld;             /**< 1: merge exactly coincident vertices (always done for STL); default 0 */
+  int apply_origin;     /**< 1 (default): add back a local origin recorded by tbld_mesh_write() */
+} tbld_read_options;
+#define TBLD_READ_OPTIONS_VERSION 1
+#define TBLD_READ_OPTIONS_INIT {TBLD_READ_OPTIONS_VERSION, TBLD_FORMAT_AUTO, 0, 1}
+/** Fills opts with the defaults of the given version; TBLD_EINVAL for an unknown version. \since 0.1 */
+TBLD_API int tbld_read_options_init(tbld_read_options *opts, unsigned int version);
+
+/** Reads a mesh from PLY, OBJ, OFF or STL. Polygons are split into triangle fans. Labels and object ids
+ *  written by tbld_mesh_write() come back (PLY face properties "label" and "object"; OBJ groups).
+ *  A malformed file gives TBLD_EFORMAT with the file, the line or element and the reason; an unreadable
+ *  one TBLD_EIO. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options *opts,
+                            tbld_mesh **out);
+
+TBLD_END_DECLS
+
+#endif /* TERRABLD_IO_H */

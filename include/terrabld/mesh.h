@@ -1,0 +1,115 @@
+/* libterrabld: the triangle mesh with per-face labels and object ids, and the queries on it. */
+#ifndef TERRABLD_MESH_H
+#define TERRABLD_MESH_H
+
+#include "common.h"
+#include "context.h"
+
+TBLD_BEGIN_DECLS
+
+/** An immutable triangle mesh: double vertices, counter-clockwise triangles seen from the side the normal
+ *  points to, a label and an object id per face. Safe to read from several threads. \since 0.1 */
+typedef struct tbld_mesh tbld_mesh;
+
+/** Face labels (stored as uint8_t; values fixed forever). \since 0.1 */
+enum {
+  TBLD_LABEL_UNKNOWN = 0,
+  TBLD_LABEL_TERRAIN = 1,
+  TBLD_LABEL_WALL = 2,
+  TBLD_LABEL_ROOF = 3,
+  TBLD_LABEL_BASE = 4
+};
+/** Number of defined labels (one more than the largest). \since 0.1 */
+#define TBLD_LABEL_COUNT 5
+
+/** Lower-case name of a label ("terrain", "wall", ...; "unknown" for undefined values). Static. \since 0.1 */
+TBLD_API const char *tbld_label_name(int label);
+
+/** Creates a mesh from arrays, all copied: xyz has 3*nverts doubles, tris 3*ntris indices, labels and
+ *  objects ntris entries each or NULL (then TBLD_LABEL_UNKNOWN and -1). Fails with TBLD_EINVAL, naming the
+ *  element, on an index out of range or a non-finite coordinate. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_mesh_new(tbld_context *ctx, const double *xyz, size_t nverts, const uint32_t *tris,
+                           size_t ntris, const uint8_t *labels, const int32_t *objects, tbld_mesh **out);
+/** Frees a mesh; NULL is ignored. \since 0.1 */
+TBLD_API void tbld_mesh_free(tbld_mesh *mesh);
+
+/** Number of vertices. \since 0.1 */
+TBLD_API size_t tbld_mesh_num_vertices(tbld_context *ctx, const tbld_mesh *mesh);
+/** Number of triangles. \since 0.1 */
+TBLD_API size_t tbld_mesh_num_triangles(tbld_context *ctx, const tbld_mesh *mesh);
+/** Borrowed view of the 3*nverts coordinates, valid until the mesh is freed (NULL when empty). \since 0.1 */
+TBLD_API const double *tbld_mesh_vertices(tbld_context *ctx, const tbld_mesh *mesh);
+/** Borrowed view of the 3*ntris vertex indices. \since 0.1 */
+TBLD_API const uint32_t *tbld_mesh_triangles(tbld_context *ctx, const tbld_mesh *mesh);
+/** Borrowed view of the ntris labels. \since 0.1 */
+TBLD_API const uint8_t *tbld_mesh_labels(tbld_context *ctx, const tbld_mesh *mesh);
+/** Borrowed view of the ntris object ids (-1: none, e.g. terrain). \since 0.1 */
+TBLD_API const int32_t *tbld_mesh_objects(tbld_context *ctx, const tbld_mesh *mesh);
+
+/** Flags of tbld_mesh_append(). \since 0.1 */
+enum {
+  TBLD_APPEND_WELD = 1 /**< merge vertices with exactly equal coordinates in the result */
+};
+/** A new mesh holding a's faces then b's (b's indices shifted); with TBLD_APPEND_WELD exactly coincident
+ *  vertices are merged (first occurrence kept, faces that collapse are kept, as the checker must see them).
+ *  b may be NULL (then only a, e.g. to weld it). The caller frees *out. \since 0.1 */
+TBLD_API int tbld_mesh_append(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, unsigned int flags,
+                              tbld_mesh **out);
+/** A new mesh with every vertex moved by (dx, dy, dz), e.g. to subtract a local origin. \since 0.1 */
+TBLD_API int tbld_mesh_translate(tbld_context *ctx, const tbld_mesh *mesh, double dx, double dy, double dz,
+                                 tbld_mesh **out);
+
+/** Axis-aligned bounds {xmin, ymin, zmin, xmax, ymax, zmax} into out; TBLD_EINVAL for an empty mesh.
+ *  \since 0.1 */
+TBLD_API int tbld_mesh_bbox(tbld_context *ctx, const tbld_mesh *mesh, double out[6]);
+/** Total surface area into *out. \since 0.1 */
+TBLD_API int tbld_mesh_area(tbld_context *ctx, const tbld_mesh *mesh, double *out);
+/** Area of each face into out (n >= ntris, else TBLD_EBUFS). \since 0.1 */
+TBLD_API int tbld_mesh_face_areas(tbld_context *ctx, const tbld_mesh *mesh, double *out, size_t n);
+/** Unit normal of each face into out (3 per face; n >= 3*ntris). Degenerate faces get (0,0,0). \since 0.1 */
+TBLD_API int tbld_mesh_face_normals(tbld_context *ctx, const tbld_mesh *mesh, double *out, size_t n);
+/** Angle-weighted unit normal of each vertex into out (3 per vertex; n >= 3*nverts); (0,0,0) for
+ *  vertices in no face. \since 0.1 */
+TBLD_API int tbld_mesh_vertex_normals(tbld_context *ctx, const tbld_mesh *mesh, double *out, size_t n);
+
+/** Face adjacency values for an edge with no neighbour / with more than one. \since 0.1 */
+#define TBLD_ADJ_BORDER (-1)
+#define TBLD_ADJ_NONMANIFOLD (-2)
+/** For each face f and edge i (from corner i to corner i+1), the face across it into out[3*f+i]
+ *  (n >= 3*ntris), or TBLD_ADJ_BORDER / TBLD_ADJ_NONMANIFOLD. \since 0.1 */
+TBLD_API int tbld_mesh_face_adjacency(tbld_context *ctx, const tbld_mesh *mesh, int64_t *out, size_t n);
+
+/** A list of index lists (compressed rows), returned by the queries below. Immutable. \since 0.1 */
+typedef struct tbld_lists tbld_lists;
+/** Frees a list set; NULL is ignored. \since 0.1 */
+TBLD_API void tbld_lists_free(tbld_lists *lists);
+/** Number of lists. \since 0.1 */
+TBLD_API size_t tbld_lists_count(tbld_context *ctx, const tbld_lists *lists);
+/** Length of list i (0 if i is out of range). \since 0.1 */
+TBLD_API size_t tbld_lists_size(tbld_context *ctx, const tbld_lists *lists, size_t i);
+/** Borrowed view of list i's items (NULL if i is out of range), valid until the set is freed. \since 0.1 */
+TBLD_API const uint32_t *tbld_lists_items(tbld_context *ctx, const tbld_lists *lists, size_t i);
+
+/** The ordered boundary loops: each list is the vertex sequence of one loop, following the faces'
+ *  orientation (for a terrain seen from above: counter-clockwise outer border, clockwise holes). On a
+ *  non-manifold boundary a walk may end where it cannot go on; such lists are open chains. \since 0.1 */
+TBLD_API int tbld_mesh_boundary_loops(tbld_context *ctx, const tbld_mesh *mesh, tbld_lists **out);
+/** The connected components through shared edges: each list holds the faces of one component, in
+ *  increasing order; components are ordered by their smallest face. \since 0.1 */
+TBLD_API int tbld_mesh_components(tbld_context *ctx, const tbld_mesh *mesh, tbld_lists **out);
+
+/** A spatial index over a mesh's faces for nearest-face queries (a bounding volume hierarchy). It
+ *  borrows the mesh, which must outlive it. Immutable; safe to query from several threads. \since 0.1 */
+typedef struct tbld_locator tbld_locator;
+/** Builds a locator over a mesh with at least one face. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_locator_new(tbld_context *ctx, const tbld_mesh *mesh, tbld_locator **out);
+/** Frees a locator; NULL is ignored. \since 0.1 */
+TBLD_API void tbld_locator_free(tbld_locator *loc);
+/** The face nearest to p (Euclidean), the closest point on it and the distance; any of the out pointers
+ *  may be NULL. Ties go to the lowest face index. \since 0.1 */
+TBLD_API int tbld_locator_nearest(tbld_context *ctx, const tbld_locator *loc, const double p[3],
+                                  uint32_t *out_face, double out_point[3], double *out_dist);
+
+TBLD_END_DECLS
+
+#endif /* TERRABLD_MESH_H */

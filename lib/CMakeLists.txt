@@ -1,0 +1,50 @@
+# The library: C sources per stage (core, io) and the C++17 shim over CGAL, into libterrabld.so.0.
+find_package(CGAL 5.5 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(TBLD_C_SOURCES
+  core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
+  io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c
+  io/lex.c io/locale_c.c)
+# One shim file per feature, so editing one recompiles one CGAL translation unit.
+set(TBLD_SHIM_SOURCES shim/selfintersect.cpp)
+
+add_library(terrabld_objects OBJECT ${TBLD_C_SOURCES} ${TBLD_SHIM_SOURCES})
+set_target_properties(terrabld_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(terrabld_objects PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(terrabld_objects PRIVATE TBLD_BUILDING $<$<COMPILE_LANGUAGE:C>:_POSIX_C_SOURCE=200809L>)
+target_compile_options(terrabld_objects PRIVATE ${TBLD_WARN_FLAGS})
+# CGAL's interval filters need IEEE rounding-mode control.
+target_compile_options(terrabld_objects PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-frounding-math>)
+target_link_libraries(terrabld_objects PRIVATE CGAL::CGAL)
+
+add_library(terrabld SHARED $<TARGET_OBJECTS:terrabld_objects>)
+add_library(terrabld::terrabld ALIAS terrabld)
+target_include_directories(terrabld PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(terrabld PRIVATE CGAL::CGAL Threads::Threads m)
+set_target_properties(terrabld PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${TBLD_SOVERSION} LINKER_LANGUAGE CXX
+  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/terrabld.map)
+# Only tbld_* is exported; libstdc++ and CGAL stay inside.
+target_link_options(terrabld PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/terrabld.map
+  -Wl,--no-undefined -Wl,--exclude-libs,ALL)
+
+if(TBLD_BUILD_STATIC)
+  add_library(terrabld_static STATIC $<TARGET_OBJECTS:terrabld_objects>)
+  set_target_properties(terrabld_static PROPERTIES OUTPUT_NAME terrabld)
+  target_include_directories(terrabld_static PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_definitions(terrabld_static INTERFACE TBLD_STATIC)
+  target_link_libraries(terrabld_static PRIVATE CGAL::CGAL Threads::Threads m)
+  install(TARGETS terrabld_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
+
+install(TARGETS terrabld EXPORT terrabldTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} NAMELINK_COMPONENT dev
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

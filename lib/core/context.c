@@ -1,0 +1,113 @@
+/* The context: last error, log and progress callbacks, thread count; error strings; version. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+unsigned int tbld_version_number(void) { return TBLD_VERSION_NUMBER; }
+const char *tbld_version_string(void) { return TBLD_VERSION_STRING; }
+
+const char *tbld_strerror(int code) {
+  switch (code) {
+    case TBLD_OK: return "success";
+    case TBLD_EINVAL: return "invalid argument";
+    case TBLD_ENOMEM: return "out of memory";
+    case TBLD_EIO: return "input/output error";
+    case TBLD_EFORMAT: return "malformed data";
+    case TBLD_EBUFS: return "buffer too small";
+    case TBLD_EDEGENERATE: return "degenerate geometry";
+    case TBLD_ENONMANIFOLD: return "non-manifold mesh";
+    case TBLD_ECANCELED: return "canceled";
+    case TBLD_EUNSUPPORTED: return "unsupported";
+    case TBLD_EINTERNAL: return "internal error";
+    case TBLD_ESELFINTERSECT: return "self-intersection";
+    default: return "unknown error code";
+  }
+}
+
+int tbld_context_new(tbld_context **out) {
+  if (!out) return TBLD_EINVAL;
+  *out = calloc(1, sizeof(tbld_context));
+  if (!*out) return TBLD_ENOMEM;
+  (*out)->log_level = TBLD_LOG_WARNING;
+  return TBLD_OK;
+}
+
+void tbld_context_free(tbld_context *ctx) { free(ctx); }
+
+int tbld_context_errcode(const tbld_context *ctx) { return ctx ? ctx->code : TBLD_EINVAL; }
+const char *tbld_context_errmsg(const tbld_context *ctx) { return ctx ? ctx->msg : ""; }
+
+void tbld_context_clear_error(tbld_context *ctx) {
+  if (!ctx) return;
+  ctx->code = TBLD_OK;
+  ctx->msg[0] = '\0';
+}
+
+void tbld_context_set_log(tbld_context *ctx, tbld_log_fn fn, void *user, int max_level) {
+  if (!ctx) return;
+  ctx->log_fn = fn;
+  ctx->log_user = user;
+  ctx->log_level = max_level;
+}
+
+void tbld_context_set_progress(tbld_context *ctx, tbld_progress_fn fn, void *user) {
+  if (!ctx) return;
+  ctx->progress_fn = fn;
+  ctx->progress_user = user;
+}
+
+int tbld_context_set_threads(tbld_context *ctx, int threads) {
+  if (!ctx) return TBLD_EINVAL;
+  if (threads < 0) return tbld__error(ctx, TBLD_EINVAL, "tbld_context_set_threads: %d is negative", threads);
+  ctx->threads = threads;
+  return tbld__ok(ctx);
+}
+
+int tbld_context_threads(const tbld_context *ctx) { return ctx ? ctx->threads : 0; }
+
+void tbld_free(void *ptr) { free(ptr); }
+
+int tbld__ok(tbld_context *ctx) {
+  tbld_context_clear_error(ctx);
+  return TBLD_OK;
+}
+
+int tbld__error(tbld_context *ctx, int code, const char *fmt, ...) {
+  if (!ctx) return code;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(ctx->msg, sizeof ctx->msg, fmt, ap);
+  va_end(ap);
+  ctx->code = code;
+  if (ctx->log_fn && ctx->log_level >= TBLD_LOG_ERROR) ctx->log_fn(ctx->log_user, TBLD_LOG_ERROR, ctx->msg);
+  return code;
+}
+
+void tbld__log(tbld_context *ctx, int level, const char *fmt, ...) {
+  if (!ctx || !ctx->log_fn || level > ctx->log_level) return;
+  char buf[TBLD_ERRMSG_MAX];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  ctx->log_fn(ctx->log_user, level, buf);
+}
+
+int tbld__progress(tbld_context *ctx, double fraction, const char *stage) {
+  if (!ctx || !ctx->progress_fn) return TBLD_OK;
+  if (fraction < 0) fraction = 0;
+  if (fraction > 1) fraction = 1;
+  if (ctx->progress_fn(ctx->progress_user, fraction, stage))
+    return tbld__error(ctx, TBLD_ECANCELED, "%s: canceled by the progress callback", stage);
+  return TBLD_OK;
+}
+
+void *tbld__malloc(size_t n, size_t size) {
+  if (size && n > SIZE_MAX / size) return NULL;
+  return malloc(n && size ? n * size : 1);
+}
+
+void *tbld__calloc(size_t n, size_t size) { return calloc(n ? n : 1, size ? size : 1); }

@@ -1,0 +1,72 @@
+/* Internal definitions shared by the library's C modules: the structs behind the handles and helpers. */
+#ifndef TBLD_CORE_INTERNAL_H
+#define TBLD_CORE_INTERNAL_H
+
+#include "terrabld.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TBLD_ERRMSG_MAX 2048
+
+struct tbld_context {
+  int code;
+  char msg[TBLD_ERRMSG_MAX];
+  tbld_log_fn log_fn;
+  void *log_user;
+  int log_level;
+  tbld_progress_fn progress_fn;
+  void *progress_user;
+  int threads;
+};
+
+struct tbld_mesh {
+  size_t nv, nt;
+  double *xyz;      /* 3*nv */
+  uint32_t *tri;    /* 3*nt */
+  uint8_t *label;   /* nt */
+  int32_t *object;  /* nt */
+};
+
+struct tbld_lists {
+  size_t count;
+  size_t *off;      /* count+1 offsets into items */
+  uint32_t *items;
+};
+
+#if defined(__GNUC__)
+#  define TBLD_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#  define TBLD_PRINTF(a, b)
+#endif
+
+/* Records an error on ctx (code and formatted message, also logged) and returns code. */
+int tbld__error(tbld_context *ctx, int code, const char *fmt, ...) TBLD_PRINTF(3, 4);
+/* Clears the last error and returns TBLD_OK. */
+int tbld__ok(tbld_context *ctx);
+/* Sends a formatted line to the log callback if level is enabled. */
+void tbld__log(tbld_context *ctx, int level, const char *fmt, ...) TBLD_PRINTF(3, 4);
+/* Reports progress; returns TBLD_ECANCELED (recorded) when the callback asks to stop. */
+int tbld__progress(tbld_context *ctx, double fraction, const char *stage);
+
+/* Allocates a mesh with room for nv vertices and nt faces (labels UNKNOWN, objects -1); NULL on OOM. */
+tbld_mesh *tbld__mesh_alloc(size_t nv, size_t nt);
+/* Allocates a list set with count lists and total items; offsets zeroed; NULL on OOM. */
+tbld_lists *tbld__lists_alloc(size_t count, size_t total);
+
+/* malloc of n*size with overflow check; NULL for n == 0 is not an error for callers that check n. */
+void *tbld__calloc(size_t n, size_t size);
+void *tbld__malloc(size_t n, size_t size);
+
+/* Argument guard used by public entry points. */
+#define TBLD_CHECK_ARG(ctx, cond, what)                                                 \
+  do {                                                                                   \
+    if (!(cond)) return tbld__error((ctx), TBLD_EINVAL, "%s: %s", __func__, (what));    \
+  } while (0)
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TBLD_CORE_INTERNAL_H */

@@ -1,0 +1,57 @@
+/* A growable string for building JSON and text output. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "strbuf.h"
+
+static int grow(tbld__strbuf *b, size_t need) {
+  if (b->oom) return 0;
+  if (b->len + need + 1 <= b->cap) return 1;
+  size_t cap = b->cap ? b->cap : 256;
+  while (cap < b->len + need + 1) cap *= 2;
+  char *s = realloc(b->s, cap);
+  if (!s) {
+    b->oom = 1;
+    return 0;
+  }
+  b->s = s;
+  b->cap = cap;
+  return 1;
+}
+
+void tbld__sb_printf(tbld__strbuf *b, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(NULL, 0, fmt, ap);
+  va_end(ap);
+  if (n < 0 || !grow(b, (size_t)n)) return;
+  va_start(ap, fmt);
+  vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
+  va_end(ap);
+  b->len += (size_t)n;
+}
+
+void tbld__sb_json_string(tbld__strbuf *b, const char *s) {
+  tbld__sb_printf(b, "\"");
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    if (*p == '"' || *p == '\\') tbld__sb_printf(b, "\\%c", *p);
+    else if (*p < 0x20) tbld__sb_printf(b, "\\u%04x", *p);
+    else tbld__sb_printf(b, "%c", *p);
+  }
+  tbld__sb_printf(b, "\"");
+}
+
+void tbld__sb_json_double(tbld__strbuf *b, double x) {
+  if (!isfinite(x)) {
+    tbld__sb_printf(b, "null");
+    return;
+  }
+  char buf[40];
+  for (int prec = 15; prec <= 17; prec++) { /* shortest of these that reads back exactly */
+    snprintf(buf, sizeof buf, "%.*g", prec, x);
+    if (strtod(buf, NULL) == x) break;
+  }
+  tbld__sb_printf(b, "%s", buf);
+}

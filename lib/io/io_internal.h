@@ -1,0 +1,98 @@
+/* Internal interface of the mesh readers and writers: atomic output files, C-locale numbers, text lexer. */
+#ifndef TBLD_IO_INTERNAL_H
+#define TBLD_IO_INTERNAL_H
+
+#include <stdio.h>
+
+#include "../core/internal.h"
+
+/* ---- output ---- */
+
+/* A file written to a temporary beside its final path and renamed into place on commit. */
+typedef struct {
+  FILE *f;
+  char *path;     /* final path */
+  char *tmppath;  /* temporary */
+} tbld__afile;
+
+int tbld__afile_open(tbld_context *ctx, tbld__afile *af, const char *path);
+/* Flushes, closes and renames; on any failure removes the temporary and records the error. */
+int tbld__afile_commit(tbld_context *ctx, tbld__afile *af);
+/* Closes and removes the temporary (after an error). */
+void tbld__afile_abort(tbld__afile *af);
+
+/* What every writer gets: the stream, the mesh, the origin to subtract (0,0,0 when unused). */
+typedef struct {
+  FILE *f;
+  const tbld_mesh *mesh;
+  int use_origin;
+  double origin[3];
+  int float32;
+} tbld__wjob;
+
+/* Shortest "%.Ng" (N = 15..17) that reads back exactly; buf has >= 32 bytes. C locale assumed. */
+const char *tbld__fmt_double(char *buf, size_t n, double x);
+
+int tbld__write_ply(tbld_context *ctx, const tbld__wjob *w);
+int tbld__write_obj(tbld_context *ctx, const tbld__wjob *w);
+int tbld__write_stl(tbld_context *ctx, const tbld__wjob *w);
+int tbld__write_off(tbld_context *ctx, const tbld__wjob *w);
+int tbld__write_vrml(tbld_context *ctx, const tbld__wjob *w);
+
+/* ---- input ---- */
+
+/* Growable arrays a reader fills; the dispatcher turns them into a mesh. */
+typedef struct {
+  double *xyz;
+  size_t nv, vcap;
+  uint32_t *tri;
+  uint8_t *label;
+  int32_t *object;
+  size_t nt, tcap;
+  int has_origin;
+  double origin[3];
+  const char *path;  /* for messages */
+} tbld__soup;
+
+int tbld__soup_vertex(tbld__soup *s, double x, double y, double z);
+/* Adds polygon idx[0..n) as a fan of triangles with the given label and object. */
+int tbld__soup_polygon(tbld__soup *s, const uint32_t *idx, size_t n, uint8_t label, int32_t object);
+void tbld__soup_free(tbld__soup *s);
+
+/* The whole file in memory, NUL-terminated. */
+typedef struct {
+  char *data;
+  size_t size;
+} tbld__blob;
+
+/* A line-counting cursor over text. */
+typedef struct {
+  const char *p, *end;
+  size_t line;
+} tbld__lex;
+
+/* Skips blanks (not newlines) and '#' comments when hash_comments is set. */
+void tbld__lex_blank(tbld__lex *L, int hash_comments);
+/* Skips to just after the next newline. */
+void tbld__lex_skip_line(tbld__lex *L);
+/* Skips blanks, '#' comments and newlines. */
+void tbld__lex_skip_empty(tbld__lex *L);
+/* At end of line (or file) after blanks? */
+int tbld__lex_eol(tbld__lex *L);
+/* Next whitespace-delimited token (any line) into [*s, *s+*n); 0 at end of file. Skips '#' comments if set. */
+int tbld__lex_token(tbld__lex *L, int hash_comments, const char **s, size_t *n);
+/* Parses a double / a signed integer from the current position (after blanks); 0 on failure. */
+int tbld__lex_double(tbld__lex *L, double *out);
+int tbld__lex_int(tbld__lex *L, long long *out);
+/* Token equals word? */
+int tbld__tok_is(const char *s, size_t n, const char *word);
+
+int tbld__read_ply(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
+int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
+int tbld__read_off(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
+int tbld__read_stl(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
+
+/* Parses "tbld_origin X Y Z" at p (a comment's text); 1 if it matched. */
+int tbld__parse_origin(const char *p, const char *end, double origin[3]);
+
+#endif /* TBLD_IO_INTERNAL_H */

@@ -1,0 +1,150 @@
+/* tbld_mesh_read: options, loading the file, choosing the reader, checking and welding the result. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "../core/geom.h"
+#include "io_internal.h"
+#include "locale_c.h"
+
+int tbld_read_options_init(tbld_read_options *opts, unsigned int version) {
+  if (!opts || version != TBLD_READ_OPTIONS_VERSION) return TBLD_EINVAL;
+  tbld_read_options d = TBLD_READ_OPTIONS_INIT;
+  *opts = d;
+  return TBLD_OK;
+}
+
+static int load(tbld_context *ctx, const char *path, tbld__blob *b) {
+  memset(b, 0, sizeof *b);
+  struct stat st;
+  if (stat(path, &st) != 0) return tbld__error(ctx, TBLD_EIO, "%s: cannot open: %s", path, strerror(errno));
+  if (S_ISDIR(st.st_mode)) return tbld__error(ctx, TBLD_EIO, "%s: is a directory, not a mesh file", path);
+  FILE *f = fopen(path, "rb");
+  if (!f) return tbld__error(ctx, TBLD_EIO, "%s: cannot open: %s", path, strerror(errno));
+  size_t cap = S_ISREG(st.st_mode) ? (size_t)st.st_size : 0, n = 0;
+  char *data = malloc(cap + 1);
+  int oom = !data;
+  while (!oom) {
+    if (n == cap) { /* a pipe, or a file that grew: read on */
+      size_t nc = cap ? 2 * cap : 65536;
+      char *d = realloc(data, nc + 1);
+      if (!d) {
+        oom = 1;
+        break;
+      }
+      data = d;
+      cap = nc;
+    }
+    size_t got = fread(data + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  int err = ferror(f);
+  fclose(f);
+  if (oom) {
+    free(data);
+    return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory reading the file", path);
+  }
+  if (err) {
+    free(data);
+    return tbld__error(ctx, TBLD_EIO, "%s: read error", path);
+  }
+  data[n] = '\0';
+  b->data = data;
+  b->size = n;
+  return TBLD_OK;
+}
+
+/* Guesses a format from the first bytes when the extension says nothing. */
+static int sniff(const tbld__blob *b) {
+  if (b->size >= 4 && !memcmp(b->data, "ply", 3) && (b->data[3] == '\n' || b->data[3] == '\r')) return TBLD_FORMAT_PLY;
+  const char *t = b->data + strspn(b->data, " \t\r\n");
+  size_t tl = strcspn(t, " \t\r\n");
+  if (tl >= 3 && tl <= 6 && !memcmp(t + tl - 3, "OFF", 3)) return TBLD_FORMAT_OFF;
+  if (b->size >= 84) {
+    uint32_t n = (uint32_t)(unsigned char)b->data[80] | (uint32_t)(unsigned char)b->data[81] << 8 |
+                 (uint32_t)(unsigned char)b->data[82] << 16 | (uint32_t)(unsigned char)b->data[83] << 24;
+    if (84 + 50 * (uint64_t)n == b->size) return TBLD_FORMAT_STL;
+  }
+  if (tl == 5 && !memcmp(t, "solid", 5)) return TBLD_FORMAT_STL;
+  return TBLD_FORMAT_AUTO;
+}
+
+int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options *opts, tbld_mesh **out) {
+  TBLD_CHECK_ARG(ctx, path && out, "path or out is NULL");
+  *out = NULL;
+  tbld_read_options o = TBLD_READ_OPTIONS_INIT;
+  if (opts) {
+    if (opts->version != TBLD_READ_OPTIONS_VERSION)
+      return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_read: options version %u is not %u", opts->version,
+                         TBLD_READ_OPTIONS_VERSION);
+    o = *opts;
+  }
+  int fmt = o.format != TBLD_FORMAT_AUTO ? o.format : tbld_format_from_path(path);
+  if (fmt == TBLD_FORMAT_VRML)
+    return tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: VRML is an output format only; read PLY, OBJ, OFF or STL", path);
+  tbld__blob b;
+  int rc = load(ctx, path, &b);
+  if (rc != TBLD_OK) return rc;
+  if (fmt == TBLD_FORMAT_AUTO) fmt = sniff(&b);
+  int (*reader)(tbld_context *, const tbld__blob *, tbld__soup *) = NULL;
+  switch (fmt) {
+    case TBLD_FORMAT_PLY: reader = tbld__read_ply; break;
+    case TBLD_FORMAT_OBJ: reader = tbld__read_obj; break;
+    case TBLD_FORMAT_OFF: reader = tbld__read_off; break;
+    case TBLD_FORMAT_STL: reader = tbld__read_stl; break;
+    default:
+      free(b.data);
+      if (fmt == TBLD_FORMAT_AUTO)
+        return tbld__error(ctx, TBLD_EFORMAT, "%s: unknown mesh format (not PLY, OFF or STL by content; "
+                                              "name it .ply, .obj, .off or .stl)", path);
+      return tbld__error(ctx, TBLD_EINVAL, "%s: format %d is not a readable format", path, fmt);
+  }
+  tbld__soup s;
+  memset(&s, 0, sizeof s);
+  s.path = path;
+  locale_t old = tbld__use_c_locale();
+  rc = reader(ctx, &b, &s);
+  tbld__restore_locale(old);
+  free(b.data);
+  if (rc == TBLD_OK) {
+    for (size_t i = 0; i < 3 * s.nv; i++)
+      if (!isfinite(s.xyz[i])) {
+        rc = tbld__error(ctx, TBLD_EFORMAT, "%s: vertex %zu has a non-finite coordinate", path, i / 3);
+        break;
+      }
+  }
+  if (rc == TBLD_OK && s.nv > UINT32_MAX)
+    rc = tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: %zu vertices exceed the 32-bit index range", path, s.nv);
+  tbld_mesh *m = NULL;
+  if (rc == TBLD_OK) {
+    m = tbld__mesh_alloc(s.nv, s.nt);
+    if (!m) rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory for %zu vertices", path, s.nv);
+  }
+  if (rc == TBLD_OK) {
+    if (s.nv) memcpy(m->xyz, s.xyz, 3 * s.nv * sizeof(double));
+    if (s.nt) {
+      memcpy(m->tri, s.tri, 3 * s.nt * sizeof(uint32_t));
+      memcpy(m->label, s.label, s.nt);
+      memcpy(m->object, s.object, s.nt * sizeof(int32_t));
+    }
+    if (s.has_origin && o.apply_origin)
+      for (size_t i = 0; i < s.nv; i++)
+        for (int k = 0; k < 3; k++) m->xyz[3 * i + k] += s.origin[k];
+    if (o.weld || fmt == TBLD_FORMAT_STL) {
+      tbld_mesh *w = NULL;
+      if (tbld__mesh_weld(m, &w) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory welding", path);
+      tbld_mesh_free(m);
+      m = w;
+    }
+  }
+  tbld__soup_free(&s);
+  if (rc != TBLD_OK) {
+    tbld_mesh_free(m);
+    return rc;
+  }
+  *out = m;
+  return tbld__ok(ctx);
+}

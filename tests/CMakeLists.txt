@@ -1,0 +1,40 @@
+# Tests: cmocka unit tests (one per module), header and ABI checks, the installed tree, the CLI drivers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+find_program(TBLD_VALGRIND valgrind)
+find_program(TBLD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT TBLD_PYTHON)
+  find_program(TBLD_PYTHON python3 REQUIRED)
+endif()
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
+
+foreach(module version context mesh check io)
+  tbld_add_unit_test(${module})
+endforeach()
+
+# The public headers alone, as C99 -pedantic and as C++, warnings as errors.
+add_executable(test_header_c header/header_c.c)
+set_source_files_properties(header/header_c.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic;-Wall;-Wextra;-Werror")
+target_link_libraries(test_header_c PRIVATE terrabld::terrabld)
+add_executable(test_header_cpp header/header_cpp.cpp)
+set_source_files_properties(header/header_cpp.cpp PROPERTIES COMPILE_OPTIONS "-std=c++11;-pedantic;-Wall;-Wextra;-Werror")
+target_link_libraries(test_header_cpp PRIVATE terrabld::terrabld)
+add_test(NAME header_c COMMAND test_header_c)
+add_test(NAME header_cpp COMMAND test_header_cpp)
+
+add_test(NAME abi_symbols COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/abi/check_symbols.sh $<TARGET_FILE:terrabld>
+         ${CMAKE_CURRENT_SOURCE_DIR}/abi/symbols.txt)
+
+# Build examples/minimal.c against the installed tree, with find_package and with pkg-config.
+set(_tbld_san "")
+if(TBLD_SANITIZE)
+  set(_tbld_san "-fsanitize=address,undefined")
+endif()
+add_test(NAME install_tree COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR}
+         ${PROJECT_SOURCE_DIR} "${_tbld_san}")
+set_tests_properties(install_tree PROPERTIES TIMEOUT 600)
+
+# The command-line drivers, and agreement with the independent checker in ../shared/tools/meshcheck.
+add_test(NAME cli COMMAND ${TBLD_PYTHON} -m unittest -v test_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")

@@ -1,0 +1,185 @@
+"""The command-line drivers tbld-check and tbld-convert, and agreement with ../shared/tools/meshcheck."""
+import glob
+import json
+import os
+import re
+import subprocess
+import tempfile
+import unittest
+
+BIN = os.environ.get("TBLD_BIN", "build/bin")
+DATA = os.environ.get("TBLD_DATA", "tests/data")
+SHARED = os.environ.get("TBLD_SHARED", "../shared")
+TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
+
+
+def run(*args):
+    p = subprocess.run([os.path.join(BIN, args[0])] + list(args[1:]), capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+def data(name):
+    return os.path.join(DATA, name)
+
+
+EXPECTED_DEFECT = {
+    "defect_flipped.off": "inconsistent_orientation",
+    "defect_duplicate.off": "duplicate_face",
+    "defect_tjunction.off": "tjunction",
+    "defect_fold.off": "self_intersection",
+    "defect_bowtie.off": "nonmanifold_vertex",
+    "defect_crossing.off": "self_intersection",
+    "defect_nonmanifold_edge.off": "nonmanifold_edge",
+    "defect_degenerate.off": "degenerate_face",
+}
+
+
+class TbldCheck(unittest.TestCase):
+    def report(self, path, *flags, want_rc=None):
+        rc, out, err = run("tbld-check", "-q", *flags, path)
+        if want_rc is not None:
+            self.assertEqual(rc, want_rc, err)
+        return rc, json.loads(out)
+
+    def test_closed_cube_valid_and_closed(self):
+        _, r = self.report(data("cube_closed.off"), want_rc=0)
+        self.assertTrue(r["valid"])
+        self.assertTrue(r["closed"])
+        self.assertEqual(r["file"], data("cube_closed.off"))
+
+    def test_open_cube_valid_not_closed(self):
+        _, r = self.report(data("cube_open.off"), want_rc=0)
+        self.assertTrue(r["valid"])
+        self.assertFalse(r["closed"])
+        self.assertEqual(r["boundary_loops"], 1)
+        rc, _ = self.report(data("cube_open.off"), "--closed")
+        self.assertEqual(rc, 1)
+
+    def test_each_defect_exits_1_and_is_named(self):
+        for name, kind in EXPECTED_DEFECT.items():
+            with self.subTest(name=name):
+                _, r = self.report(data(name), want_rc=1)
+                self.assertFalse(r["valid"])
+                self.assertIn(kind, [d["kind"] for d in r["defects"]])
+
+    def test_usage_and_bad_input(self):
+        rc, out, _ = run("tbld-check", "--help")
+        self.assertEqual(rc, 0)
+        self.assertIn("usage", out)
+        rc, _, err = run("tbld-check", "--bogus")
+        self.assertEqual(rc, 2)
+        self.assertIn("--bogus", err)
+        rc, _, err = run("tbld-check", "/nonexistent.ply")
+        self.assertEqual(rc, 2)
+        self.assertIn("/nonexistent.ply", err)
+        self.assertEqual(len(err.strip().splitlines()), 1)
+        bad = os.path.join(TMP, "cli_bad.off")
+        with open(bad, "w") as f:
+            f.write("OFF\n3 1 0\n0 0 0\n1 0 0\n")
+        rc, out, err = run("tbld-check", bad)
+        self.assertEqual(rc, 2)
+        self.assertEqual(out, "")
+        self.assertRegex(err, r"cli_bad\.off: the file ends after 2 of 3 vertices")
+
+    def test_weld_default_and_no_weld(self):
+        # an STL is welded on read; an OBJ with duplicated corners is welded by tbld-check by default
+        path = os.path.join(TMP, "cli_crack.obj")
+        with open(path, "w") as f:
+            f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 4 5 6\n")
+        _, r = self.report(path, want_rc=0)
+        self.assertEqual(r["merged_vertices"], 2)
+        self.assertTrue(r["single_border"])
+        _, r = self.report(path, "--no-weld", want_rc=1)
+        self.assertEqual(r["merged_vertices"], 0)
+
+
+class TbldConvert(unittest.TestCase):
+    def test_formats_round_trip(self):
+        src = data("cube_closed.off")
+        outs = {}
+        for ext in ("ply", "obj", "stl", "off", "wrl"):
+            out = os.path.join(TMP, "cli_cube." + ext)
+            rc, _, err = run("tbld-convert", "-q", src, "-o", out)
+            self.assertEqual(rc, 0, err)
+            self.assertTrue(os.path.getsize(out) > 0)
+            outs[ext] = out
+        for ext in ("ply", "obj", "stl", "off"):
+            rc, out, _ = run("tbld-check", "-q", outs[ext])
+            self.assertEqual(rc, 0)
+            r = json.loads(out)
+            self.assertTrue(r["closed"], ext)
+            self.assertEqual(r["triangles"], 12)
+            self.assertAlmostEqual(r["signed_volume"], 1.0, places=12)
+        with open(outs["wrl"]) as f:
+            self.assertTrue(f.read().startswith("#VRML V2.0 utf8"))
+        # stable through a second round: ply -> obj -> ply -> obj is byte-identical at the end
+        o1, p2, o2 = (os.path.join(TMP, n) for n in ("cli_r1.obj", "cli_r2.ply", "cli_r2.obj"))
+        for a, b in ((outs["ply"], o1), (o1, p2), (p2, o2)):
+            self.assertEqual(run("tbld-convert", "-q", a, "-o", b)[0], 0)
+        with open(o1) as f1, open(o2) as f2:
+            self.assertEqual(f1.read(), f2.read())
+
+    def test_origin_is_recorded(self):
+        out = os.path.join(TMP, "cli_origin.obj")
+        rc, _, err = run("tbld-convert", "-q", data("cube_closed.off"), "-o", out, "--origin", "100,200,0")
+        self.assertEqual(rc, 0, err)
+        with open(out) as f:
+            text = f.read()
+        self.assertIn("# tbld_origin 100 200 0", text)
+        self.assertIn("v -100 -200 0", text)
+
+    def test_bad_input_leaves_no_output(self):
+        out = os.path.join(TMP, "cli_never.ply")
+        if os.path.exists(out):
+            os.remove(out)
+        bad = os.path.join(TMP, "cli_bad2.obj")
+        with open(bad, "w") as f:
+            f.write("v 0 0 0\nf 1 2 3\n")
+        rc, _, err = run("tbld-convert", bad, "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("cli_bad2.obj: line 2", err)
+        self.assertFalse(os.path.exists(out))
+        rc, _, err = run("tbld-convert", data("cube_closed.off"), "-o", os.path.join(TMP, "x.unknown"))
+        self.assertEqual(rc, 2)
+        self.assertIn("unknown output format", err)
+        self.assertFalse(any(".tmp." in n for n in os.listdir(TMP)))
+
+
+def meshcheck_path():
+    script = os.path.join(SHARED, "tools", "meshcheck", "build.sh")
+    if not os.path.exists(script):
+        return None
+    p = subprocess.run(["sh", script], capture_output=True, text=True)
+    return p.stdout.strip() if p.returncode == 0 else None
+
+
+class AgreesWithMeshcheck(unittest.TestCase):
+    """tbld-check and the independent CGAL-based checker give the same verdicts on every test mesh."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.meshcheck = meshcheck_path()
+
+    def test_verdicts_agree(self):
+        if not self.meshcheck:
+            self.skipTest("../shared/tools/meshcheck not available")
+        files = sorted(glob.glob(os.path.join(DATA, "*.off")))
+        self.assertGreaterEqual(len(files), 10)
+        # and real third-party building meshes, broken in many ways (bundled sample of Sionna's Munich)
+        files += sorted(glob.glob(os.path.join(DATA, "..", "..", "data", "sample", "munich", "*.ply")))
+        for path in files:
+            with self.subTest(path=os.path.basename(path)):
+                p = subprocess.run([self.meshcheck, path], capture_output=True, text=True)
+                theirs = json.loads(re.sub(r"\b(-?inf|nan)\b", "null", p.stdout))
+                _, out, _ = run("tbld-check", "-q", path)
+                ours = json.loads(out)
+                for key in ("valid", "closed", "vertices", "components", "boundary_loops", "boundary_edges",
+                            "self_intersections", "nonmanifold_vertices"):
+                    self.assertEqual(ours[key], theirs[key], key)
+                self.assertAlmostEqual(ours["area"], theirs["area"], places=5)
+                for key in ("degenerate_faces", "duplicate_faces", "inconsistent_edges", "nonmanifold_edges"):
+                    self.assertEqual(ours[key] > 0, theirs[key] > 0, key)
+
+
+if __name__ == "__main__":
+    unittest.main()
