@@ -1,4 +1,4 @@
-/* Shared helpers of the command-line drivers: exit codes, messages, progress bar, reading meshes. */
+/* Shared helpers of the command-line drivers: exit codes, messages, progress bar, JSON strings. */
 #include "cli.h"
 
 #include <stdarg.h>
@@ -35,13 +35,17 @@ void cli_done(cli *c) {
   c->ctx = NULL;
 }
 
+static void vmessage(const cli *c, const char *fmt, va_list ap) {
+  fprintf(stderr, "%s: ", c->prog);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+}
+
 int cli_fail(const cli *c, const char *fmt, ...) {
   va_list ap;
-  fprintf(stderr, "%s: ", c->prog);
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  vmessage(c, fmt, ap);
   va_end(ap);
-  fputc('\n', stderr);
   return CLI_BAD_INPUT;
 }
 
@@ -52,11 +56,9 @@ int cli_fail_ctx(const cli *c) {
 void cli_info(const cli *c, const char *fmt, ...) {
   if (c->quiet) return;
   va_list ap;
-  fprintf(stderr, "%s: ", c->prog);
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  vmessage(c, fmt, ap);
   va_end(ap);
-  fputc('\n', stderr);
 }
 
 int cli_parse_xyz(const char *s, double v[3]) {

@@ -1,4 +1,4 @@
-/* Shared helpers of the command-line drivers: exit codes, messages, progress bar, reading meshes. */
+/* Shared helpers of the command-line drivers: exit codes, messages, progress bar, JSON strings. */
 #ifndef TBLD_CLI_H
 #define TBLD_CLI_H
 

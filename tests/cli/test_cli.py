@@ -166,7 +166,7 @@ class AgreesWithMeshcheck(unittest.TestCase):
         files = sorted(glob.glob(os.path.join(DATA, "*.off")))
         self.assertGreaterEqual(len(files), 10)
         # and real third-party building meshes, broken in many ways (bundled sample of Sionna's Munich)
-        files += sorted(glob.glob(os.path.join(DATA, "..", "..", "data", "sample", "munich", "*.ply")))
+        files += sorted(glob.glob(os.path.join(DATA, "..", "..", "examples", "data", "munich", "*.ply")))
         for path in files:
             with self.subTest(path=os.path.basename(path)):
                 p = subprocess.run([self.meshcheck, path], capture_output=True, text=True)
