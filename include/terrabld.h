@@ -9,5 +9,6 @@
 #include "terrabld/mesh.h"
 #include "terrabld/check.h"
 #include "terrabld/io.h"
+#include "terrabld/grid.h"
 
 #endif /* TERRABLD_H */

@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 set(TBLD_C_SOURCES
   core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
   io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c
-  io/lex.c io/locale_c.c)
+  io/lex.c io/locale_c.c io/read_asc.c terrain/grid.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp)
 

@@ -65,6 +65,9 @@ typedef struct {
   size_t size;
 } tbld__blob;
 
+/* Loads a whole file (TBLD_EIO naming it when it cannot be read); free b->data. */
+int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b);
+
 /* A line-counting cursor over text. */
 typedef struct {
   const char *p, *end;

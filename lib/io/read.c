@@ -16,7 +16,7 @@ int tbld_read_options_init(tbld_read_options *opts, unsigned int version) {
   return TBLD_OK;
 }
 
-static int load(tbld_context *ctx, const char *path, tbld__blob *b) {
+int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   memset(b, 0, sizeof *b);
   struct stat st;
   if (stat(path, &st) != 0) return tbld__error(ctx, TBLD_EIO, "%s: cannot open: %s", path, strerror(errno));
@@ -86,7 +86,7 @@ int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options 
   if (fmt == TBLD_FORMAT_VRML)
     return tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: VRML is an output format only; read PLY, OBJ, OFF or STL", path);
   tbld__blob b;
-  int rc = load(ctx, path, &b);
+  int rc = tbld__load_file(ctx, path, &b);
   if (rc != TBLD_OK) return rc;
   if (fmt == TBLD_FORMAT_AUTO) fmt = sniff(&b);
   int (*reader)(tbld_context *, const tbld__blob *, tbld__soup *) = NULL;

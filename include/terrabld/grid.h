@@ -1,0 +1,55 @@
+/* libterrabld: elevation grids (rasters of heights with voids) and the ESRI ASCII grid reader. */
+#ifndef TERRABLD_GRID_H
+#define TERRABLD_GRID_H
+
+#include "common.h"
+#include "context.h"
+
+TBLD_BEGIN_DECLS
+
+/** An immutable elevation raster: nx * ny samples, NaN where there is no data (a void). \since 0.1 */
+typedef struct tbld_grid tbld_grid;
+
+/** Where the samples are: sample (i, j) sits at (x0 + i*dx, y0 + j*dy), j counted from the south. For a
+ *  GeoTIFF or an `xllcorner` ASCII grid the samples are the cell centres. \since 0.1 */
+typedef struct tbld_grid_geometry {
+  unsigned int version; /**< TBLD_GRID_GEOMETRY_VERSION */
+  size_t nx;            /**< samples per row (columns) */
+  size_t ny;            /**< rows */
+  double x0, y0;        /**< position of the south-west sample */
+  double dx, dy;        /**< spacing, > 0 */
+} tbld_grid_geometry;
+#define TBLD_GRID_GEOMETRY_VERSION 1
+#define TBLD_GRID_GEOMETRY_INIT {TBLD_GRID_GEOMETRY_VERSION, 0, 0, 0.0, 0.0, 1.0, 1.0}
+
+/** Row order of the arrays given to tbld_grid_new(). \since 0.1 */
+enum { TBLD_ROWS_NORTH_FIRST = 0, TBLD_ROWS_SOUTH_FIRST = 1 };
+
+/** Creates a grid from values (copied): row r starts at values + r*row_stride (row_stride >= nx), rows
+ *  in the given order. Values equal to *nodata (if nodata is not NULL) and NaN become voids; an infinite
+ *  value is refused with TBLD_EINVAL naming the cell. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_grid_new(tbld_context *ctx, const tbld_grid_geometry *geom, const double *values,
+                           size_t row_stride, int row_order, const double *nodata, tbld_grid **out);
+/** The same for float32 values. \since 0.1 */
+TBLD_API int tbld_grid_new_f32(tbld_context *ctx, const tbld_grid_geometry *geom, const float *values,
+                               size_t row_stride, int row_order, const float *nodata, tbld_grid **out);
+/** Frees a grid; NULL is ignored. \since 0.1 */
+TBLD_API void tbld_grid_free(tbld_grid *grid);
+
+/** Copies the grid's geometry into *out (whose version must be set). \since 0.1 */
+TBLD_API int tbld_grid_get_geometry(tbld_context *ctx, const tbld_grid *grid, tbld_grid_geometry *out);
+/** Borrowed view of the nx*ny heights, row-major with the southern row first, NaN for voids; valid until
+ *  the grid is freed. \since 0.1 */
+TBLD_API const double *tbld_grid_values(tbld_context *ctx, const tbld_grid *grid);
+/** Number of void samples. \since 0.1 */
+TBLD_API size_t tbld_grid_num_voids(tbld_context *ctx, const tbld_grid *grid);
+
+/** Reads an ESRI ASCII grid (.asc): header keys in any case and order (ncols, nrows, xllcorner or
+ *  xllcenter, yllcorner or yllcenter, cellsize, optional NODATA_value), CRLF or LF, any whitespace. A
+ *  malformed file gives TBLD_EFORMAT naming the file, the line and the row/column. Fewer than 2 x 2
+ *  samples is TBLD_EFORMAT too. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_grid_read_asc(tbld_context *ctx, const char *path, tbld_grid **out);
+
+TBLD_END_DECLS
+
+#endif /* TERRABLD_GRID_H */
