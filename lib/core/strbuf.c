@@ -43,15 +43,19 @@ void tbld__sb_json_string(tbld__strbuf *b, const char *s) {
   tbld__sb_printf(b, "\"");
 }
 
+const char *tbld__fmt_double(char *buf, size_t n, double x) {
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, n, "%.*g", prec, x);
+    if (strtod(buf, NULL) == x) break;
+  }
+  return buf;
+}
+
 void tbld__sb_json_double(tbld__strbuf *b, double x) {
   if (!isfinite(x)) {
     tbld__sb_printf(b, "null");
     return;
   }
   char buf[40];
-  for (int prec = 15; prec <= 17; prec++) { /* shortest of these that reads back exactly */
-    snprintf(buf, sizeof buf, "%.*g", prec, x);
-    if (strtod(buf, NULL) == x) break;
-  }
-  tbld__sb_printf(b, "%s", buf);
+  tbld__sb_printf(b, "%s", tbld__fmt_double(buf, sizeof buf, x));
 }

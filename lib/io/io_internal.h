@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "../core/internal.h"
+#include "../core/strbuf.h"
 
 /* ---- output ---- */
 
@@ -30,8 +31,6 @@ typedef struct {
   int float32;
 } tbld__wjob;
 
-/* Shortest "%.Ng" (N = 15..17) that reads back exactly; buf has >= 32 bytes. C locale assumed. */
-const char *tbld__fmt_double(char *buf, size_t n, double x);
 
 int tbld__write_ply(tbld_context *ctx, const tbld__wjob *w);
 int tbld__write_obj(tbld_context *ctx, const tbld__wjob *w);

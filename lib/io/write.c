@@ -32,14 +32,6 @@ int tbld_format_from_path(const char *path) {
   return TBLD_FORMAT_AUTO;
 }
 
-const char *tbld__fmt_double(char *buf, size_t n, double x) {
-  for (int prec = 15; prec <= 17; prec++) {
-    snprintf(buf, n, "%.*g", prec, x);
-    if (strtod(buf, NULL) == x) break;
-  }
-  return buf;
-}
-
 int tbld_mesh_write(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_write_options *opts) {
   TBLD_CHECK_ARG(ctx, mesh && path, "mesh or path is NULL");
   tbld_write_options o = TBLD_WRITE_OPTIONS_INIT;

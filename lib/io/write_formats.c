@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/geom.h"
 #include "io_internal.h"
 
 /* Little-endian stores, independent of the host's byte order. */
@@ -27,20 +28,24 @@ static void vertex(const tbld__wjob *w, size_t i, double *p) {
   for (int k = 0; k < 3; k++) p[k] = w->mesh->xyz[3 * i + k] - w->origin[k];
 }
 
-/* Prints prefix, vertex i (origin subtracted) as three exact decimals, and suffix. */
+/* Prints prefix, p as three exact decimals, and suffix. */
+static void put_xyz(FILE *f, const char *prefix, const double *p, const char *suffix) {
+  char a[40], b[40], c[40];
+  fprintf(f, "%s%s %s %s%s", prefix, tbld__fmt_double(a, sizeof a, p[0]), tbld__fmt_double(b, sizeof b, p[1]),
+          tbld__fmt_double(c, sizeof c, p[2]), suffix);
+}
+
+/* Prints prefix, vertex i with the origin subtracted, and suffix. */
 static void put_vertex(const tbld__wjob *w, const char *prefix, size_t i, const char *suffix) {
   double p[3];
-  char a[40], b[40], c[40];
   vertex(w, i, p);
-  fprintf(w->f, "%s%s %s %s%s", prefix, tbld__fmt_double(a, sizeof a, p[0]), tbld__fmt_double(b, sizeof b, p[1]),
-          tbld__fmt_double(c, sizeof c, p[2]), suffix);
+  put_xyz(w->f, prefix, p, suffix);
 }
 
 static void origin_comment(const tbld__wjob *w, const char *prefix) {
   if (!w->use_origin) return;
-  char a[40], b[40], c[40];
-  fprintf(w->f, "%stbld_origin %s %s %s\n", prefix, tbld__fmt_double(a, sizeof a, w->origin[0]),
-          tbld__fmt_double(b, sizeof b, w->origin[1]), tbld__fmt_double(c, sizeof c, w->origin[2]));
+  fputs(prefix, w->f);
+  put_xyz(w->f, "tbld_origin ", w->origin, "\n");
 }
 
 int tbld__write_ply(tbld_context *ctx, const tbld__wjob *w) {
@@ -85,8 +90,7 @@ int tbld__write_obj(tbld_context *ctx, const tbld__wjob *w) {
   for (size_t i = 0; i < m->nv; i++) put_vertex(w, "v ", i, "\n");
   int lastl = -1;
   int64_t lasto = INT64_MIN;
-  for (size_t i = 0; i < m->nt; i++) {
-    size_t f = i;
+  for (size_t f = 0; f < m->nt; f++) {
     if (m->object[f] != lasto) {
       if (m->object[f] < 0) fprintf(w->f, "o terrain\n");
       else fprintf(w->f, "o object_%d\n", (int)m->object[f]);
@@ -123,18 +127,8 @@ int tbld__write_stl(tbld_context *ctx, const tbld__wjob *w) {
   fwrite(buf, 1, 4, w->f);
   for (size_t f = 0; f < m->nt; f++) {
     double nrm[3], p[3];
-    double u[3], v[3];
-    const double *a = m->xyz + 3 * (size_t)m->tri[3 * f], *b = m->xyz + 3 * (size_t)m->tri[3 * f + 1],
-                 *c = m->xyz + 3 * (size_t)m->tri[3 * f + 2];
-    for (int k = 0; k < 3; k++) {
-      u[k] = b[k] - a[k];
-      v[k] = c[k] - a[k];
-    }
-    nrm[0] = u[1] * v[2] - u[2] * v[1];
-    nrm[1] = u[2] * v[0] - u[0] * v[2];
-    nrm[2] = u[0] * v[1] - u[1] * v[0];
-    double len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-    for (int k = 0; k < 3; k++) put_f32(buf + 4 * k, len > 0 ? (float)(nrm[k] / len) : 0.0f);
+    tbld__tri_normal(m, f, nrm); /* (0,0,0) for a degenerate face */
+    for (int k = 0; k < 3; k++) put_f32(buf + 4 * k, (float)nrm[k]);
     for (int c3 = 0; c3 < 3; c3++) {
       vertex(w, m->tri[3 * f + c3], p);
       for (int k = 0; k < 3; k++) put_f32(buf + 12 + 12 * c3 + 4 * k, (float)p[k]);
