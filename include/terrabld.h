@@ -10,5 +10,6 @@
 #include "terrabld/check.h"
 #include "terrabld/io.h"
 #include "terrabld/grid.h"
+#include "terrabld/terrain.h"
 
 #endif /* TERRABLD_H */

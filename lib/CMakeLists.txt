@@ -1,11 +1,15 @@
 # The library: C sources per stage (core, io) and the C++17 shim over CGAL, into libterrabld.so.0.
 find_package(CGAL 5.5 REQUIRED)
 find_package(Threads REQUIRED)
+if(TBLD_WITH_GDAL)
+  find_package(GDAL 3.0 REQUIRED)
+endif()
 
 set(TBLD_C_SOURCES
   core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
   io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c
-  io/lex.c io/locale_c.c io/read_asc.c terrain/grid.c)
+  io/lex.c io/locale_c.c io/read_asc.c io/crs.c io/read_gdal.c io/read_grid.c
+  terrain/grid.c terrain/terrain.c terrain/fill.c terrain/tin_greedy.c terrain/deviation.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp)
 
@@ -20,12 +24,19 @@ target_compile_options(terrabld_objects PRIVATE ${TBLD_WARN_FLAGS})
 # CGAL's interval filters need IEEE rounding-mode control.
 target_compile_options(terrabld_objects PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-frounding-math>)
 target_link_libraries(terrabld_objects PRIVATE CGAL::CGAL)
+if(TBLD_WITH_GDAL)
+  target_compile_definitions(terrabld_objects PRIVATE TBLD_HAVE_GDAL)
+  target_link_libraries(terrabld_objects PRIVATE GDAL::GDAL)
+endif()
 
 add_library(terrabld SHARED $<TARGET_OBJECTS:terrabld_objects>)
 add_library(terrabld::terrabld ALIAS terrabld)
 target_include_directories(terrabld PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(terrabld PRIVATE CGAL::CGAL Threads::Threads m)
+if(TBLD_WITH_GDAL)
+  target_link_libraries(terrabld PRIVATE GDAL::GDAL)
+endif()
 set_target_properties(terrabld PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${TBLD_SOVERSION} LINKER_LANGUAGE CXX
   LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/terrabld.map)
@@ -40,6 +51,9 @@ if(TBLD_BUILD_STATIC)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_definitions(terrabld_static INTERFACE TBLD_STATIC)
   target_link_libraries(terrabld_static PRIVATE CGAL::CGAL Threads::Threads m)
+  if(TBLD_WITH_GDAL)
+    target_link_libraries(terrabld_static PRIVATE GDAL::GDAL)
+  endif()
   install(TARGETS terrabld_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
 

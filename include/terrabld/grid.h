@@ -44,11 +44,45 @@ TBLD_API const double *tbld_grid_values(tbld_context *ctx, const tbld_grid *grid
 /** Number of void samples. \since 0.1 */
 TBLD_API size_t tbld_grid_num_voids(tbld_context *ctx, const tbld_grid *grid);
 
+/** The grid's coordinate reference system as WKT, or "" when unknown; borrowed, valid until the grid is
+ *  freed or its CRS set again. \since 0.1 */
+TBLD_API const char *tbld_grid_crs(tbld_context *ctx, const tbld_grid *grid);
+/** Sets the grid's CRS from "EPSG:N", WKT or (with GDAL) anything OSRSetFromUserInput() accepts; it is
+ *  stored as WKT. NULL or "" clears it. An unknown CRS is TBLD_EINVAL. \since 0.1 */
+TBLD_API int tbld_grid_set_crs(tbld_context *ctx, tbld_grid *grid, const char *crs);
+
 /** Reads an ESRI ASCII grid (.asc): header keys in any case and order (ncols, nrows, xllcorner or
  *  xllcenter, yllcorner or yllcenter, cellsize, optional NODATA_value), CRLF or LF, any whitespace. A
  *  malformed file gives TBLD_EFORMAT naming the file, the line and the row/column. Fewer than 2 x 2
  *  samples is TBLD_EFORMAT too. The caller frees *out. \since 0.1 */
 TBLD_API int tbld_grid_read_asc(tbld_context *ctx, const char *path, tbld_grid **out);
+
+/** Options of tbld_grid_read(). \since 0.1 */
+typedef struct tbld_grid_read_options {
+  unsigned int version;   /**< TBLD_GRID_READ_OPTIONS_VERSION */
+  int band;               /**< raster band, from 1 */
+  int terrain_rgb;        /**< 1: decode Mapbox Terrain-RGB from bands 1-3: (R*65536 + G*256 + B)/10 - 10000 */
+  const char *assume_crs; /**< CRS of a file that has none (NULL: none; degree-like extents then assume EPSG:4326) */
+  const char *target_crs; /**< reproject to this CRS (NULL: geographic grids go to the UTM zone of their centre) */
+  int keep_geographic;    /**< 1: leave a geographic grid in degrees */
+} tbld_grid_read_options;
+#define TBLD_GRID_READ_OPTIONS_VERSION 1
+#define TBLD_GRID_READ_OPTIONS_INIT {TBLD_GRID_READ_OPTIONS_VERSION, 1, 0, NULL, NULL, 0}
+/** Sets *opts to the defaults of the given version. \since 0.1 */
+TBLD_API int tbld_grid_read_options_init(tbld_grid_read_options *opts, unsigned int version);
+
+/** Reads an elevation raster: `.asc` with the built-in reader (plus a `.prj` next to it), anything else
+ *  through GDAL (GeoTIFF, DTED, SRTM HGT, PNG, ...). The CRS is kept. A grid without a CRS whose extent and
+ *  cell size look like degrees is taken as EPSG:4326, with a warning in the log. Geographic grids are then
+ *  reprojected (bilinear) to target_crs or to the UTM zone of their centre, unless keep_geographic. opts
+ *  may be NULL. An unreadable file is TBLD_EIO, a malformed one TBLD_EFORMAT. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_grid_read(tbld_context *ctx, const char *path, const tbld_grid_read_options *opts,
+                            tbld_grid **out);
+
+/** Reprojects a grid (which must have a CRS) to target_crs (EPSG:N, WKT, ...) or, when NULL, from degrees
+ *  to the UTM zone of its centre, by bilinear resampling at a similar resolution with square cells;
+ *  samples outside the source become voids. Needs GDAL (else TBLD_EUNSUPPORTED). \since 0.1 */
+TBLD_API int tbld_grid_reproject(tbld_context *ctx, const tbld_grid *grid, const char *target_crs, tbld_grid **out);
 
 TBLD_END_DECLS
 

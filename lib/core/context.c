@@ -111,3 +111,10 @@ void *tbld__malloc(size_t n, size_t size) {
 }
 
 void *tbld__calloc(size_t n, size_t size) { return calloc(n ? n : 1, size ? size : 1); }
+
+char *tbld__strdup(const char *s) {
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}

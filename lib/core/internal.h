@@ -58,6 +58,13 @@ tbld_lists *tbld__lists_alloc(size_t count, size_t total);
 /* malloc of n*size with overflow check; NULL for n == 0 is not an error for callers that check n. */
 void *tbld__calloc(size_t n, size_t size);
 void *tbld__malloc(size_t n, size_t size);
+/* strdup with malloc; NULL on OOM. */
+char *tbld__strdup(const char *s);
+
+/* CRS from user input (EPSG:N, WKT, PROJ) to a malloc'd WKT; records errors on ctx (lib/io/crs.c). */
+int tbld__crs_to_wkt(tbld_context *ctx, const char *input, char **wkt);
+/* True if the WKT describes a geographic (degree) CRS. */
+int tbld__crs_is_geographic(const char *wkt);
 
 /* Argument guard used by public entry points. */
 #define TBLD_CHECK_ARG(ctx, cond, what)                                                 \

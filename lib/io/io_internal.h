@@ -95,6 +95,9 @@ int tbld__read_off(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
 int tbld__read_stl(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
 
 /* Parses "tbld_origin X Y Z" at p (a comment's text); 1 if it matched. */
+/* Reads band (1-based) of a raster through GDAL, or decodes Terrain-RGB from bands 1-3 (lib/io/read_gdal.c). */
+int tbld__read_gdal_grid(tbld_context *ctx, const char *path, int band, int terrain_rgb, tbld_grid **out);
+
 int tbld__parse_origin(const char *p, const char *end, double origin[3]);
 
 #endif /* TBLD_IO_INTERNAL_H */

@@ -8,6 +8,7 @@
 void tbld_grid_free(tbld_grid *g) {
   if (!g) return;
   free(g->z);
+  free(g->crs);
   free(g);
 }
 
@@ -107,3 +108,22 @@ size_t tbld_grid_num_voids(tbld_context *ctx, const tbld_grid *g) {
   (void)ctx;
   return g ? g->nvoid : 0;
 }
+
+const char *tbld_grid_crs(tbld_context *ctx, const tbld_grid *g) {
+  (void)ctx;
+  return g && g->crs ? g->crs : "";
+}
+
+int tbld_grid_set_crs(tbld_context *ctx, tbld_grid *g, const char *crs) {
+  TBLD_CHECK_ARG(ctx, g, "grid is NULL");
+  char *wkt = NULL;
+  if (crs && *crs) {
+    int rc = tbld__crs_to_wkt(ctx, crs, &wkt);
+    if (rc != TBLD_OK) return rc;
+  }
+  free(g->crs);
+  g->crs = wkt;
+  return tbld__ok(ctx);
+}
+
+int tbld__grid_is_geographic(const tbld_grid *g) { return g->crs && tbld__crs_is_geographic(g->crs); }

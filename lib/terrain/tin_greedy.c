@@ -1,0 +1,467 @@
+/* Adaptive grid TIN: greedy insertion of the worst sample into a Delaunay triangulation (a true bound). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "terrain_internal.h"
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+typedef struct gpoint {
+  int32_t x, y;
+  double z;
+} gpoint;
+
+/* A heap entry; stale when the slot's version moved on since it was pushed (lazy deletion). */
+typedef struct hentry {
+  double err;
+  int32_t t;
+  uint32_t ver;
+} hentry;
+
+/* Triangles live in slots; halfedge 3t+k runs from V[3t+k] to V[3t+(k+1)%3]; H is its twin or -1. */
+typedef struct greedy {
+  size_t nx, ny;
+  const double *zf; /* heights used for the planes (finite everywhere) */
+  double *ze;       /* heights the error is measured against: NaN = not measured, +INF = must be inserted */
+  double thr;       /* a triangle whose worst sample is above this is refined */
+  int wide;         /* coordinates too large for the 64-bit in-circle test */
+  /* points: lattice position and plane height together, one cache line per lookup */
+  gpoint *P;
+  uint32_t *ps;
+  size_t np, cap_p;
+  /* triangle slots */
+  uint32_t *V;
+  int32_t *H;
+  uint32_t *cand;
+  uint32_t *ver; /* bumped whenever the slot changes */
+  size_t nslot, cap_t; /* slots are never freed: an insertion only adds triangles */
+  /* max-heap by error, with stale entries skipped when popped */
+  hentry *heap;
+  size_t nheap, cap_h;
+  /* slots to rasterise after an insertion (no repeats), and the flip stack */
+  int32_t *pend, *stk;
+  size_t npend, nstk;
+} greedy;
+
+static int grow(void **p, size_t elem, size_t cap) {
+  void *q = realloc(*p, cap * elem);
+  if (!q) return 0;
+  *p = q;
+  return 1;
+}
+
+static int grow_tris(greedy *g, size_t need) {
+  if (need <= g->cap_t) return 1;
+  size_t cap = g->cap_t ? g->cap_t : 1024;
+  while (cap < need) cap *= 2;
+  if (!grow((void **)&g->V, 3 * sizeof(uint32_t), cap) || !grow((void **)&g->H, 3 * sizeof(int32_t), cap) ||
+      !grow((void **)&g->cand, sizeof(uint32_t), cap) || !grow((void **)&g->ver, sizeof(uint32_t), cap) ||
+      !grow((void **)&g->pend, sizeof(int32_t), cap) || !grow((void **)&g->stk, sizeof(int32_t), 3 * cap))
+    return 0;
+  g->cap_t = cap;
+  return 1;
+}
+
+static int grow_points(greedy *g) {
+  if (g->np < g->cap_p) return 1;
+  size_t cap = g->cap_p ? 2 * g->cap_p : 1024;
+  if (!grow((void **)&g->P, sizeof(gpoint), cap) || !grow((void **)&g->ps, sizeof(uint32_t), cap))
+    return 0;
+  g->cap_p = cap;
+  return 1;
+}
+
+/* ---- heap ---- */
+
+static int heap_push(greedy *g, int32_t t, double e) {
+  if (g->nheap == g->cap_h) {
+    size_t cap = g->cap_h ? 2 * g->cap_h : 4096;
+    if (!grow((void **)&g->heap, sizeof(hentry), cap)) return 0;
+    g->cap_h = cap;
+  }
+  hentry h = {e, t, g->ver[t]};
+  size_t i = g->nheap++;
+  while (i > 0) {
+    size_t p = (i - 1) / 2;
+    if (g->heap[p].err >= e) break;
+    g->heap[i] = g->heap[p];
+    i = p;
+  }
+  g->heap[i] = h;
+  return 1;
+}
+
+static void heap_pop(greedy *g) {
+  hentry h = g->heap[--g->nheap];
+  size_t i = 0, n = g->nheap;
+  for (;;) {
+    size_t c = 2 * i + 1;
+    if (c >= n) break;
+    if (c + 1 < n && g->heap[c + 1].err > g->heap[c].err) c++;
+    if (g->heap[c].err <= h.err) break;
+    g->heap[i] = g->heap[c];
+    i = c;
+  }
+  if (n) g->heap[i] = h;
+}
+
+/* Drops stale entries from the top; returns 0 when the heap is empty. */
+static int heap_top(greedy *g) {
+  while (g->nheap && g->heap[0].ver != g->ver[g->heap[0].t]) heap_pop(g);
+  return g->nheap != 0;
+}
+
+/* ---- geometry ---- */
+
+static inline int64_t floordiv(int64_t a, int64_t b) { /* b > 0 */
+  int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+/* True if d lies strictly inside the circle through the CCW triangle a, b, c (exact). */
+static int incircle(const greedy *g, uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+  const gpoint *A = g->P + a, *B = g->P + b, *C = g->P + c, *D = g->P + d;
+  int64_t adx = A->x - D->x, ady = A->y - D->y;
+  int64_t bdx = B->x - D->x, bdy = B->y - D->y;
+  int64_t cdx = C->x - D->x, cdy = C->y - D->y;
+  int64_t ad2 = adx * adx + ady * ady, bd2 = bdx * bdx + bdy * bdy, cd2 = cdx * cdx + cdy * cdy;
+  if (!g->wide) return adx * (bdy * cd2 - cdy * bd2) - ady * (bdx * cd2 - cdx * bd2) + ad2 * (bdx * cdy - bdy * cdx) > 0;
+  __extension__ typedef __int128 i128;
+  i128 det = (i128)adx * ((i128)bdy * cd2 - (i128)cdy * bd2) - (i128)ady * ((i128)bdx * cd2 - (i128)cdx * bd2) +
+             (i128)ad2 * ((i128)bdx * cdy - (i128)bdy * cdx);
+  return det > 0;
+}
+
+/* Scans every sample in the closed triangle t and records its worst one; queues t if above the threshold.
+ * Returns 0 when out of memory. */
+static int rasterise(greedy *g, int32_t t) {
+  const uint32_t *v = g->V + 3 * (size_t)t;
+  int64_t X[3], Y[3];
+  double Z[3];
+  for (int k = 0; k < 3; k++) {
+    const gpoint *q = g->P + v[k];
+    X[k] = q->x;
+    Y[k] = q->y;
+    Z[k] = q->z;
+  }
+  int64_t ux = X[1] - X[0], uy = Y[1] - Y[0], wx = X[2] - X[0], wy = Y[2] - Y[0];
+  double det = (double)(ux * wy - uy * wx);
+  double A = ((Z[1] - Z[0]) * (double)wy - (Z[2] - Z[0]) * (double)uy) / det;
+  double B = ((Z[2] - Z[0]) * (double)ux - (Z[1] - Z[0]) * (double)wx) / det;
+  int64_t ymin = Y[0], ymax = Y[0], xmin = X[0], xmax = X[0];
+  for (int k = 1; k < 3; k++) {
+    if (Y[k] < ymin) ymin = Y[k];
+    if (Y[k] > ymax) ymax = Y[k];
+    if (X[k] < xmin) xmin = X[k];
+    if (X[k] > xmax) xmax = X[k];
+  }
+  /* Each sloped edge bounds x on every row: x <= X + F(y) (ey > 0) or x >= X - F(y) (ey < 0), with
+   * F(y) = floor(ex * (y - Y) / |ey|) stepped exactly from row to row (no division per row). Horizontal
+   * edges never cut a row of the triangle's own span. */
+  int64_t F[3], rem[3], q[3], r0[3], E[3];
+  int side[3];
+  for (int k = 0; k < 3; k++) {
+    int k2 = k == 2 ? 0 : k + 1;
+    int64_t ex = X[k2] - X[k], ey = Y[k2] - Y[k];
+    side[k] = ey > 0 ? 1 : ey < 0 ? -1 : 0;
+    if (!side[k]) continue;
+    E[k] = ey > 0 ? ey : -ey;
+    int64_t num = ex * (ymin - Y[k]);
+    F[k] = floordiv(num, E[k]);
+    rem[k] = num - F[k] * E[k];
+    q[k] = floordiv(ex, E[k]);
+    r0[k] = ex - q[k] * E[k];
+  }
+  double best = 0.0;
+  uint32_t bi = 0;
+  const size_t nx = g->nx;
+  for (int64_t y = ymin; y <= ymax; y++) {
+    int64_t lo = xmin, hi = xmax;
+    for (int k = 0; k < 3; k++) {
+      if (!side[k]) continue;
+      if (side[k] > 0) {
+        if (X[k] + F[k] < hi) hi = X[k] + F[k];
+      } else if (X[k] - F[k] > lo) {
+        lo = X[k] - F[k];
+      }
+      F[k] += q[k];
+      rem[k] += r0[k];
+      if (rem[k] >= E[k]) rem[k] -= E[k], F[k]++;
+    }
+    if (lo > hi) continue;
+    const double *row = g->ze + (size_t)y * nx + lo;
+    double base = Z[0] + B * (double)(y - Y[0]) + A * (double)(lo - X[0]);
+    int64_t n = hi - lo + 1, k = 0;
+#ifdef __SSE2__
+    /* Two samples at a time; the exact scalar pass runs only where a lane beats the best so far. */
+    const __m128d sign = _mm_set1_pd(-0.0), va = _mm_set1_pd(A), vbase = _mm_set1_pd(base), two = _mm_set1_pd(2.0);
+    __m128d vk = _mm_set_pd(1.0, 0.0), vbest = _mm_set1_pd(best);
+    for (; k + 2 <= n; k += 2, vk = _mm_add_pd(vk, two)) {
+      __m128d e = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(row + k), _mm_add_pd(vbase, _mm_mul_pd(va, vk))));
+      if (!_mm_movemask_pd(_mm_cmpgt_pd(e, vbest))) continue;
+      for (int64_t m = k; m < k + 2; m++) {
+        double em = fabs(row[m] - (base + A * (double)m));
+        if (em > best) best = em, bi = (uint32_t)((size_t)y * nx + (size_t)(lo + m));
+      }
+      vbest = _mm_set1_pd(best);
+    }
+#endif
+    for (; k < n; k++) {
+      double e = fabs(row[k] - (base + A * (double)k));
+      if (e > best) best = e, bi = (uint32_t)((size_t)y * nx + (size_t)(lo + k));
+    }
+  }
+  g->cand[t] = bi;
+  return best > g->thr ? heap_push(g, t, best) : 1;
+}
+
+/* Marks slot t as changed in this insertion: out of the heap, to be rasterised again. */
+static void touch(greedy *g, int32_t t) {
+  g->ver[t]++;
+  for (size_t i = 0; i < g->npend; i++) /* a handful per insertion */
+    if (g->pend[i] == t) return;
+  g->pend[g->npend++] = t;
+}
+
+static int32_t new_slot(greedy *g) {
+  int32_t t = (int32_t)g->nslot++;
+  g->ver[t] = 0;
+  return t;
+}
+
+static inline void link(greedy *g, int32_t e, int32_t twin) {
+  g->H[e] = twin;
+  if (twin >= 0) g->H[twin] = e;
+}
+
+static void set_tri(greedy *g, int32_t t, uint32_t a, uint32_t b, uint32_t c) {
+  g->V[3 * t] = a;
+  g->V[3 * t + 1] = b;
+  g->V[3 * t + 2] = c;
+  touch(g, t);
+}
+
+static inline int32_t nxt(int32_t e) { return e % 3 == 2 ? e - 2 : e + 1; }
+static inline int32_t prv(int32_t e) { return e % 3 == 0 ? e + 2 : e - 1; }
+
+/* Restores the Delaunay property around the new point: each stacked halfedge has it as opposite vertex. */
+static void legalise(greedy *g) {
+  while (g->nstk) {
+    int32_t a = g->stk[--g->nstk];
+    int32_t b = g->H[a];
+    if (b < 0) continue;
+    int32_t al = nxt(a), ar = prv(a), bl = prv(b), br = nxt(b);
+    uint32_t p0 = g->V[ar], pr = g->V[a], pl = g->V[al], p1 = g->V[bl];
+    if (!incircle(g, p0, pr, pl, p1)) continue;
+    int32_t hal = g->H[al], har = g->H[ar], hbl = g->H[bl], hbr = g->H[br];
+    int32_t ta = a / 3, tb = b / 3, a0 = 3 * ta, b0 = 3 * tb;
+    set_tri(g, ta, p0, p1, pl);
+    set_tri(g, tb, p1, p0, pr);
+    link(g, a0, b0);
+    link(g, a0 + 1, hbl);
+    link(g, a0 + 2, hal);
+    link(g, b0 + 1, har);
+    link(g, b0 + 2, hbr);
+    g->stk[g->nstk++] = a0 + 1;
+    g->stk[g->nstk++] = b0 + 2;
+  }
+}
+
+static inline int on_line(const greedy *g, uint32_t a, uint32_t b, int64_t x, int64_t y) {
+  const gpoint *A = g->P + a, *B = g->P + b;
+  return ((int64_t)B->x - A->x) * (y - A->y) == ((int64_t)B->y - A->y) * (x - A->x);
+}
+
+static uint32_t add_point(greedy *g, uint32_t s) {
+  uint32_t p = (uint32_t)g->np++;
+  g->P[p].x = (int32_t)(s % g->nx);
+  g->P[p].y = (int32_t)(s / g->nx);
+  g->P[p].z = g->zf[s];
+  g->ps[p] = s;
+  g->ze[s] = NAN; /* a vertex has no error and is never a candidate again */
+  return p;
+}
+
+/* Inserts the candidate of slot t (inside it or on one of its edges). */
+static int insert(greedy *g, int32_t t) {
+  uint32_t p = add_point(g, g->cand[t]);
+  int64_t x = g->P[p].x, y = g->P[p].y;
+  int32_t e = -1;
+  for (int k = 0; k < 3; k++)
+    if (on_line(g, g->V[3 * t + k], g->V[3 * t + (k + 1) % 3], x, y)) e = 3 * t + k;
+  g->npend = 0;
+  if (e < 0) { /* split into three */
+    uint32_t A = g->V[3 * t], B = g->V[3 * t + 1], C = g->V[3 * t + 2];
+    int32_t h0 = g->H[3 * t], h1 = g->H[3 * t + 1], h2 = g->H[3 * t + 2];
+    int32_t t1 = new_slot(g), t2 = new_slot(g);
+    set_tri(g, t, A, B, p);
+    set_tri(g, t1, B, C, p);
+    set_tri(g, t2, C, A, p);
+    link(g, 3 * t, h0);
+    link(g, 3 * t1, h1);
+    link(g, 3 * t2, h2);
+    link(g, 3 * t + 1, 3 * t1 + 2);
+    link(g, 3 * t1 + 1, 3 * t2 + 2);
+    link(g, 3 * t2 + 1, 3 * t + 2);
+    g->stk[g->nstk++] = 3 * t;
+    g->stk[g->nstk++] = 3 * t1;
+    g->stk[g->nstk++] = 3 * t2;
+  } else { /* on edge e = pr->pl, opposite p0; its twin b (if any) has opposite p1 */
+    int32_t al = nxt(e), ar = prv(e), b = g->H[e];
+    uint32_t p0 = g->V[ar], pr = g->V[e], pl = g->V[al];
+    int32_t hal = g->H[al], har = g->H[ar];
+    if (b < 0) {
+      int32_t u = new_slot(g);
+      set_tri(g, t, p0, pr, p);
+      set_tri(g, u, pl, p0, p);
+      link(g, 3 * t, har);
+      link(g, 3 * u, hal);
+      g->H[3 * t + 1] = -1;
+      g->H[3 * u + 2] = -1;
+      link(g, 3 * t + 2, 3 * u + 1);
+      g->stk[g->nstk++] = 3 * t;
+      g->stk[g->nstk++] = 3 * u;
+    } else {
+      int32_t s = b / 3, bl = prv(b), br = nxt(b);
+      uint32_t p1 = g->V[bl];
+      int32_t hbl = g->H[bl], hbr = g->H[br];
+      int32_t u = new_slot(g), w = new_slot(g);
+      set_tri(g, t, p0, pr, p);
+      set_tri(g, s, pr, p1, p);
+      set_tri(g, u, p1, pl, p);
+      set_tri(g, w, pl, p0, p);
+      link(g, 3 * t, har);
+      link(g, 3 * s, hbr);
+      link(g, 3 * u, hbl);
+      link(g, 3 * w, hal);
+      link(g, 3 * t + 1, 3 * s + 2);
+      link(g, 3 * s + 1, 3 * u + 2);
+      link(g, 3 * u + 1, 3 * w + 2);
+      link(g, 3 * w + 1, 3 * t + 2);
+      g->stk[g->nstk++] = 3 * t;
+      g->stk[g->nstk++] = 3 * s;
+      g->stk[g->nstk++] = 3 * u;
+      g->stk[g->nstk++] = 3 * w;
+    }
+  }
+  legalise(g);
+  for (size_t i = 0; i < g->npend; i++)
+    if (!rasterise(g, g->pend[i])) return 0;
+  return 1;
+}
+
+static void greedy_free(greedy *g) {
+  free(g->P), free(g->ps);
+  free(g->V), free(g->H), free(g->cand), free(g->ver);
+  free(g->heap), free(g->pend), free(g->stk);
+}
+
+/* Sample roles: NaN outside the valid cells, +INF on the border between valid and void cells. */
+static int prepare_errors(const tbld__lattice *L, double *ze, size_t *nforced) {
+  size_t nx = L->nx, ny = L->ny;
+  memcpy(ze, L->z, nx * ny * sizeof(double));
+  *nforced = 0;
+  if (!L->cell_ok) return TBLD_OK;
+  for (size_t j = 0; j < ny; j++)
+    for (size_t i = 0; i < nx; i++) {
+      int ok = 0, bad = 0;
+      for (int dj = -1; dj <= 0; dj++)
+        for (int di = -1; di <= 0; di++) {
+          if ((i == 0 && di < 0) || (j == 0 && dj < 0) || i + (size_t)di >= nx - 1 || j + (size_t)dj >= ny - 1)
+            continue;
+          if (L->cell_ok[(j + (size_t)dj) * (nx - 1) + i + (size_t)di]) ok = 1;
+          else bad = 1;
+        }
+      double *e = ze + j * nx + i;
+      if (!ok) *e = NAN;
+      else if (bad) *e = INFINITY, (*nforced)++;
+    }
+  return TBLD_OK;
+}
+
+int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error, size_t max_triangles,
+                     tbld__lattice_tin *out) {
+  memset(out, 0, sizeof *out);
+  size_t nx = L->nx, ny = L->ny, n = nx * ny;
+  greedy g;
+  memset(&g, 0, sizeof g);
+  g.nx = nx;
+  g.ny = ny;
+  g.wide = nx > 29000 || ny > 29000;
+  double *zf = tbld__malloc(n, sizeof(double)), *ze = tbld__malloc(n, sizeof(double));
+  int rc = TBLD_ENOMEM;
+  if (!zf || !ze) goto done;
+  memcpy(zf, L->z, n * sizeof(double));
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (size_t i = 0; i < n; i++) { /* NaN compares false */
+    if (zf[i] < zlo) zlo = zf[i];
+    if (zf[i] > zhi) zhi = zf[i];
+  }
+  if (L->nvoid && (rc = tbld__fill_voids(ctx, zf, nx, ny)) != TBLD_OK) goto done;
+  size_t nforced;
+  prepare_errors(L, ze, &nforced);
+  g.zf = zf;
+  g.ze = ze;
+  /* A sample exactly at max_error is within the bound; the floor keeps rounding noise from being refined. */
+  double floor_err = 1e-9 * (zhi - zlo > 1.0 ? zhi - zlo : 1.0);
+  g.thr = fmax(max_error, floor_err);
+  if (!grow_tris(&g, 1024)) goto nomem;
+  uint32_t corner[4] = {0, (uint32_t)(nx - 1), (uint32_t)((ny - 1) * nx), (uint32_t)(ny * nx - 1)};
+  uint32_t q[4];
+  for (int k = 0; k < 4; k++) {
+    if (!grow_points(&g)) goto nomem;
+    q[k] = add_point(&g, corner[k]);
+  }
+  int32_t t0 = new_slot(&g), t1 = new_slot(&g);
+  set_tri(&g, t0, q[0], q[1], q[2]); /* the NW-SE diagonal first */
+  set_tri(&g, t1, q[1], q[3], q[2]);
+  g.H[0] = g.H[2] = g.H[3] = g.H[4] = -1;
+  link(&g, 1, 5);
+  for (size_t i = 0; i < g.npend; i++)
+    if (!rasterise(&g, g.pend[i])) goto nomem;
+  size_t steps = 0;
+  while (heap_top(&g)) {
+    int32_t t = g.heap[0].t;
+    if (max_triangles && g.nslot >= max_triangles && !isinf(g.heap[0].err)) break;
+    heap_pop(&g);
+    if (!grow_points(&g) || !grow_tris(&g, g.nslot + 4) || !insert(&g, t)) goto nomem;
+    if ((++steps & 8191) == 0) {
+      double top = heap_top(&g) ? g.heap[0].err : g.thr;
+      if ((rc = tbld__progress(ctx, isinf(top) ? 0.0 : fmin(1.0, g.thr / top), "adaptive terrain")) != TBLD_OK)
+        goto done;
+    }
+  }
+  /* Keep the triangles inside valid cells (each lies entirely on one side of the void borders). */
+  out->tri = tbld__malloc(3 * g.nslot, sizeof(uint32_t));
+  out->pt = tbld__malloc(g.np, sizeof(uint32_t));
+  if (!out->tri || !out->pt) goto nomem;
+  memcpy(out->pt, g.ps, g.np * sizeof(uint32_t));
+  out->npt = g.np;
+  for (size_t t = 0; t < g.nslot; t++) {
+    const uint32_t *v = g.V + 3 * t;
+    if (L->cell_ok) {
+      size_t cx = (size_t)(g.P[v[0]].x + g.P[v[1]].x + g.P[v[2]].x) / 3;
+      size_t cy = (size_t)(g.P[v[0]].y + g.P[v[1]].y + g.P[v[2]].y) / 3;
+      if (!L->cell_ok[cy * (nx - 1) + cx]) continue;
+    }
+    memcpy(out->tri + 3 * out->ntri++, v, 3 * sizeof(uint32_t));
+  }
+  tbld__log(ctx, TBLD_LOG_DEBUG, "adaptive terrain: %zu points (%zu on void borders), %zu triangles kept of %zu",
+            g.np, nforced, out->ntri, g.nslot);
+  rc = TBLD_OK;
+  goto done;
+nomem:
+  rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory in the adaptive triangulation of a %zu x %zu grid", nx, ny);
+done:
+  if (rc != TBLD_OK) {
+    free(out->tri), free(out->pt);
+    memset(out, 0, sizeof *out);
+  }
+  greedy_free(&g);
+  free(zf);
+  free(ze);
+  return rc;
+}

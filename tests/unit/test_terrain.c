@@ -1,0 +1,244 @@
+/* Unit tests of grid -> terrain: full resolution, diagonals, voids (holes, pinches, fill), window,
+ * adaptive bound and budget, the deviation measure, and refused options. */
+#include <math.h>
+
+#include "tbld_test.h"
+
+static tbld_grid *grid_of(tbld_context *ctx, size_t nx, size_t ny, const double *v) {
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  G.nx = nx, G.ny = ny, G.x0 = 1000.0, G.y0 = 2000.0, G.dx = 2.0, G.dy = 3.0;
+  tbld_grid *g = NULL;
+  assert_int_equal(tbld_grid_new(ctx, &G, v, nx, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
+  return g;
+}
+
+static double wave(double x, double y) { return 30.0 * sin(0.21 * x) * cos(0.17 * y) + 0.05 * x * y; }
+
+static tbld_grid *wave_grid(tbld_context *ctx, size_t n) {
+  double *v = malloc(n * n * sizeof *v);
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++) v[j * n + i] = wave((double)i, (double)j);
+  tbld_grid *g = grid_of(ctx, n, n, v);
+  free(v);
+  return g;
+}
+
+static tbld_check_report check(tbld_context *ctx, const tbld_mesh *m) {
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
+  return r;
+}
+
+static void assert_terrain_faces(tbld_context *ctx, const tbld_mesh *m) {
+  size_t nt = tbld_mesh_num_triangles(ctx, m);
+  double *n = malloc(3 * nt * sizeof *n);
+  assert_int_equal(tbld_mesh_face_normals(ctx, m, n, 3 * nt), TBLD_OK);
+  for (size_t f = 0; f < nt; f++) {
+    assert_true(n[3 * f + 2] > 0.0); /* normals up */
+    assert_int_equal(tbld_mesh_labels(ctx, m)[f], TBLD_LABEL_TERRAIN);
+    assert_int_equal(tbld_mesh_objects(ctx, m)[f], -1);
+  }
+  free(n);
+}
+
+static void full_resolution(void **state) {
+  tbld_context *ctx = *state;
+  tbld_grid *g = wave_grid(ctx, 17);
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &m), TBLD_OK);
+  assert_int_equal(tbld_mesh_num_vertices(ctx, m), 17 * 17);
+  assert_int_equal(tbld_mesh_num_triangles(ctx, m), 2 * 16 * 16);
+  assert_terrain_faces(ctx, m);
+  tbld_check_report r = check(ctx, m);
+  assert_true(r.valid && r.single_border);
+  const double *p = tbld_mesh_vertices(ctx, m);
+  assert_true(p[0] == 1000.0 && p[1] == 2000.0 && p[2] == wave(0, 0));
+  assert_true(p[3 * 17 + 1] == 2003.0); /* the second row is one dy north */
+  tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
+  assert_int_equal(tbld_grid_deviation_measure(ctx, g, m, &d), TBLD_OK);
+  assert_true(d.max_error < 1e-9);
+  assert_int_equal(d.uncovered, 0);
+  assert_int_equal(d.covered, 17 * 17);
+  tbld_mesh_free(m);
+  tbld_grid_free(g);
+}
+
+static int has_edge(tbld_context *ctx, const tbld_mesh *m, uint32_t a, uint32_t b) {
+  const uint32_t *t = tbld_mesh_triangles(ctx, m);
+  for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++)
+    for (int k = 0; k < 3; k++)
+      if ((t[3 * f + k] == a && t[3 * f + (k + 1) % 3] == b) || (t[3 * f + k] == b && t[3 * f + (k + 1) % 3] == a))
+        return 1;
+  return 0;
+}
+
+static void diagonal_rule(void **state) {
+  tbld_context *ctx = *state;
+  /* SW=0, SE=1, NW=2, NE=3: the diagonal joins the pair whose heights differ least. */
+  const double ridge[4] = {0, 5, 4, 0.5}, valley[4] = {5, 0, 0.2, 4};
+  tbld_grid *g = grid_of(ctx, 2, 2, ridge);
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &m), TBLD_OK);
+  assert_true(has_edge(ctx, m, 0, 3) && !has_edge(ctx, m, 1, 2));
+  tbld_mesh_free(m);
+  tbld_grid_free(g);
+  g = grid_of(ctx, 2, 2, valley);
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &m), TBLD_OK);
+  assert_true(has_edge(ctx, m, 1, 2) && !has_edge(ctx, m, 0, 3));
+  assert_terrain_faces(ctx, m);
+  tbld_mesh_free(m);
+  tbld_grid_free(g);
+}
+
+/* 9 x 9 samples; a void in the middle and a void touching the west border. */
+static tbld_grid *holey_grid(tbld_context *ctx, int pinch) {
+  double v[81];
+  for (int j = 0; j < 9; j++)
+    for (int i = 0; i < 9; i++) v[j * 9 + i] = wave(i, j);
+  v[4 * 9 + 4] = NAN;  /* kills the 4 cells around (4,4) */
+  v[6 * 9 + 0] = NAN;  /* a notch on the west border */
+  if (pinch) v[6 * 9 + 6] = NAN; /* its 4 dead cells touch those of (4,4) at the corner (5,5) only */
+  return grid_of(ctx, 9, 9, v);
+}
+
+static void voids_are_holes(void **state) {
+  tbld_context *ctx = *state;
+  tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
+  for (int adaptive = 0; adaptive < 2; adaptive++)
+    for (int pinch = 0; pinch < 2; pinch++) {
+      tbld_grid *g = holey_grid(ctx, pinch);
+      o.max_error = adaptive ? 0.5 : 0.0;
+      tbld_mesh *m = NULL;
+      assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_OK);
+      tbld_check_report r = check(ctx, m);
+      assert_true(r.valid);
+      assert_int_equal(r.nonmanifold_vertices, 0);
+      /* the outer border (with the notch) and the middle hole; the second void touches it at a corner,
+       * where one more cell is left out, so they make one hole */
+      assert_int_equal(r.boundary_loops, 2);
+      if (!adaptive) {
+        size_t cells = 64 - 4 - 2 - (pinch ? 4 + 1 : 0);
+        assert_int_equal(tbld_mesh_num_triangles(ctx, m), 2 * cells);
+      }
+      tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
+      assert_int_equal(tbld_grid_deviation_measure(ctx, g, m, &d), TBLD_OK);
+      assert_true(d.max_error <= (adaptive ? 0.5 : 1e-9));
+      assert_terrain_faces(ctx, m);
+      tbld_mesh_free(m);
+      tbld_grid_free(g);
+    }
+}
+
+static void voids_filled(void **state) {
+  tbld_context *ctx = *state;
+  tbld_grid *g = holey_grid(ctx, 1);
+  tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
+  o.voids = TBLD_VOIDS_FILL;
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_OK);
+  assert_int_equal(tbld_mesh_num_triangles(ctx, m), 2 * 64);
+  tbld_check_report r = check(ctx, m);
+  assert_true(r.valid && r.single_border);
+  /* the filled sample lies within the range of its four neighbours */
+  const double *p = tbld_mesh_vertices(ctx, m);
+  double z = p[3 * (4 * 9 + 4) + 2], lo = INFINITY, hi = -INFINITY;
+  const int nb[4] = {3 * 9 + 4, 5 * 9 + 4, 4 * 9 + 3, 4 * 9 + 5};
+  for (int k = 0; k < 4; k++) lo = fmin(lo, p[3 * nb[k] + 2]), hi = fmax(hi, p[3 * nb[k] + 2]);
+  assert_true(z >= lo && z <= hi);
+  tbld_mesh_free(m);
+  tbld_grid_free(g);
+  /* fill with nothing to fill from */
+  double none[4] = {NAN, NAN, NAN, NAN};
+  g = grid_of(ctx, 2, 2, none);
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  assert_null(m);
+  o.voids = TBLD_VOIDS_HOLES;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "nodata"));
+  tbld_grid_free(g);
+}
+
+static void window_crop(void **state) {
+  tbld_context *ctx = *state;
+  tbld_grid *g = wave_grid(ctx, 17); /* x 1000..1032 step 2, y 2000..2048 step 3 */
+  tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
+  o.use_window = 1;
+  o.window[0] = 1003.0, o.window[1] = 2006.0, o.window[2] = 1011.0, o.window[3] = 2015.0;
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_OK);
+  /* columns 2..5 (x 1004..1010), rows 2..5 (y 2006..2015): 4 x 4 samples */
+  assert_int_equal(tbld_mesh_num_vertices(ctx, m), 16);
+  double bb[6];
+  assert_int_equal(tbld_mesh_bbox(ctx, m, bb), TBLD_OK);
+  assert_true(bb[0] == 1004.0 && bb[3] == 1010.0 && bb[1] == 2006.0 && bb[4] == 2015.0);
+  tbld_mesh_free(m);
+  o.window[2] = 1004.5; /* one column only */
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  assert_null(m);
+  tbld_grid_free(g);
+}
+
+static void adaptive_bound_and_budget(void **state) {
+  tbld_context *ctx = *state;
+  tbld_grid *g = wave_grid(ctx, 65);
+  tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
+  size_t last = 0;
+  const double errs[3] = {2.0, 0.5, 0.1};
+  for (int k = 0; k < 3; k++) {
+    o.max_error = errs[k];
+    tbld_mesh *m = NULL;
+    assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_OK);
+    size_t nt = tbld_mesh_num_triangles(ctx, m);
+    assert_true(nt > last && nt < 2 * 64 * 64);
+    last = nt;
+    tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
+    assert_int_equal(tbld_grid_deviation_measure(ctx, g, m, &d), TBLD_OK);
+    assert_int_equal(d.uncovered, 0);
+    assert_true(d.max_error <= errs[k]);
+    assert_true(d.max_error > 0.5 * errs[k]); /* not refined far past the bound */
+    tbld_check_report r = check(ctx, m);
+    assert_true(r.valid && r.single_border);
+    assert_terrain_faces(ctx, m);
+    tbld_mesh_free(m);
+  }
+  o.max_error = 0.0;
+  o.max_triangles = 200;
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_OK);
+  assert_true(tbld_mesh_num_triangles(ctx, m) >= 200 && tbld_mesh_num_triangles(ctx, m) <= 203);
+  tbld_mesh_free(m);
+  tbld_grid_free(g);
+}
+
+static void bad_options(void **state) {
+  tbld_context *ctx = *state;
+  tbld_grid *g = wave_grid(ctx, 5);
+  tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
+  tbld_mesh *m = NULL;
+  o.max_error = -1;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  o.max_error = NAN;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  o.max_error = 0;
+  o.voids = 7;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  o.voids = TBLD_VOIDS_HOLES;
+  o.version = 99;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  assert_int_equal(tbld_terrain_options_init(&o, 99), TBLD_EINVAL);
+  assert_int_equal(tbld_terrain_options_init(&o, TBLD_TERRAIN_OPTIONS_VERSION), TBLD_OK);
+  assert_int_equal(tbld_grid_set_crs(ctx, g, "EPSG:4326"), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "geographic"));
+  assert_null(m);
+  assert_int_equal(tbld_grid_set_crs(ctx, g, "EPSG:32633"), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m), TBLD_OK);
+  tbld_mesh_free(m);
+  tbld_grid_free(g);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {TT(full_resolution), TT(diagonal_rule), TT(voids_are_holes), TT(voids_filled),
+                                     TT(window_crop), TT(adaptive_bound_and_budget), TT(bad_options)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
