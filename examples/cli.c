@@ -18,6 +18,13 @@ static int progress_bar(void *user, double fraction, const char *stage) {
   return 0;
 }
 
+/* Warnings and notes of the library on stderr (errors come back through the context instead). */
+static void log_line(void *user, int level, const char *msg) {
+  const cli *c = user;
+  if (level == TBLD_LOG_ERROR) return;
+  fprintf(stderr, "%s: %s%s\n", c->prog, level == TBLD_LOG_WARNING ? "warning: " : "", msg);
+}
+
 int cli_init(cli *c, const char *prog, int quiet) {
   c->prog = prog;
   c->quiet = quiet;
@@ -27,6 +34,7 @@ int cli_init(cli *c, const char *prog, int quiet) {
     return CLI_BAD_INPUT;
   }
   if (!quiet && isatty(2)) tbld_context_set_progress(c->ctx, progress_bar, NULL);
+  if (!quiet) tbld_context_set_log(c->ctx, log_line, c, TBLD_LOG_INFO);
   return CLI_OK;
 }
 
@@ -84,4 +92,43 @@ char *cli_json_string(const char *s) {
   *p++ = '"';
   *p = '\0';
   return o;
+}
+
+int cli_grid_option(int argc, char **argv, int *i, cli_grid_args *g, const char *prog) {
+  const char *a = argv[*i];
+  static const char *const with_value[] = {"--grid", "--grid-crs", "--crs", "--band"};
+  for (size_t k = 0; k < sizeof with_value / sizeof *with_value; k++) {
+    if (strcmp(a, with_value[k])) continue;
+    if (*i + 1 >= argc) {
+      fprintf(stderr, "%s: %s needs a value\n", prog, a);
+      return -1;
+    }
+    const char *v = argv[++*i];
+    if (k == 0) g->path = v;
+    else if (k == 1) g->opts.assume_crs = v;
+    else if (k == 2) g->opts.target_crs = v;
+    else {
+      char *end;
+      long b = strtol(v, &end, 10);
+      if (*end || b < 1 || b > 65535) {
+        fprintf(stderr, "%s: --band wants a band number from 1, got '%s'\n", prog, v);
+        return -1;
+      }
+      g->opts.band = (int)b;
+    }
+    return 1;
+  }
+  if (!strcmp(a, "--terrain-rgb")) {
+    g->opts.terrain_rgb = 1;
+    return 1;
+  }
+  return 0;
+}
+
+int cli_parse_double(const char *s, double *out) {
+  char *end;
+  double v = strtod(s, &end);
+  if (end == s || *end || !(v == v)) return 0;
+  *out = v;
+  return 1;
 }

@@ -35,4 +35,22 @@ int cli_parse_xyz(const char *s, double v[3]);
 /* A JSON string literal of s (static buffer is not used: the caller frees the result). */
 char *cli_json_string(const char *s);
 
+/* The grid input flags shared by the drivers: --grid FILE, --grid-crs CRS (for files without one),
+ * --crs CRS (reproject to), --band N, --terrain-rgb. */
+typedef struct {
+  const char *path;
+  tbld_grid_read_options opts;
+} cli_grid_args;
+#define CLI_GRID_ARGS_INIT {NULL, TBLD_GRID_READ_OPTIONS_INIT}
+#define CLI_GRID_HELP                                                                                   \
+  "  --grid FILE        elevation raster: .asc, or any raster GDAL reads (GeoTIFF, DTED, HGT, PNG)\n"    \
+  "  --terrain-rgb      decode a Mapbox Terrain-RGB PNG: (R*65536 + G*256 + B)/10 - 10000\n"            \
+  "  --band N           raster band to read (default 1)\n"                                              \
+  "  --grid-crs CRS     CRS of a grid file that has none (EPSG:N, WKT)\n"                                \
+  "  --crs CRS          reproject the grid to this CRS; grids in degrees go to their UTM zone anyway\n"
+/* Consumes argv[*i] (and its value) if it is a grid flag: 1 consumed, 0 not a grid flag, -1 bad value. */
+int cli_grid_option(int argc, char **argv, int *i, cli_grid_args *g, const char *prog);
+/* Parses a whole string as a finite or infinite number; returns 1 on success. */
+int cli_parse_double(const char *s, double *out);
+
 #endif

@@ -11,5 +11,6 @@
 #include "terrabld/io.h"
 #include "terrabld/grid.h"
 #include "terrabld/terrain.h"
+#include "terrabld/contours.h"
 
 #endif /* TERRABLD_H */

@@ -38,3 +38,9 @@ set_tests_properties(install_tree PROPERTIES TIMEOUT 600)
 add_test(NAME cli COMMAND ${TBLD_PYTHON} -m unittest -v test_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
+# The grid drivers on Fuji and every real DEM of ../shared/data/real, and their bad input.
+add_test(NAME cli_terrain COMMAND ${TBLD_PYTHON} -m unittest -v test_terrain_cli
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_terrain PROPERTIES TIMEOUT 1800 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")

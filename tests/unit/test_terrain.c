@@ -237,8 +237,71 @@ static void bad_options(void **state) {
   tbld_grid_free(g);
 }
 
+static double cone(double x, double y) { return 10.0 - 0.8 * sqrt((x - 10) * (x - 10) + (y - 9) * (y - 9)); }
+
+static void slicing(void **state) {
+  tbld_context *ctx = *state;
+  double v[21 * 19];
+  for (int j = 0; j < 19; j++)
+    for (int i = 0; i < 21; i++) v[j * 21 + i] = cone(i, j);
+  tbld_grid *g = grid_of(ctx, 21, 19, v);
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &m), TBLD_OK);
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_mesh_slice(ctx, m, 0.5, 2.0, &c), TBLD_OK);
+  tbld_locator *loc = NULL;
+  assert_int_equal(tbld_locator_new(ctx, m, &loc), TBLD_OK);
+  size_t closed = 0, open = 0;
+  for (size_t i = 0; i < tbld_contours_count(ctx, c); i++) {
+    size_t n;
+    const double *p = tbld_contours_points(ctx, c, i, &n);
+    double z = tbld_contours_elevation(ctx, c, i), area = 0.0;
+    assert_true(fmod(z - 0.5, 2.0) == 0.0 && n >= 3);
+    for (size_t k = 0; k < n; k++) {
+      assert_true(p[3 * k + 2] == z);
+      uint32_t f;
+      double q[3], d;
+      assert_int_equal(tbld_locator_nearest(ctx, loc, p + 3 * k, &f, q, &d), TBLD_OK);
+      assert_true(d < 1e-9); /* on the mesh */
+      const double *a = p + 3 * k, *b = p + 3 * ((k + 1) % n);
+      area += a[0] * b[1] - b[0] * a[1];
+    }
+    if (tbld_contours_is_closed(ctx, c, i)) {
+      closed++;
+      assert_true(area > 0); /* higher ground (the peak) on the left: counter-clockwise */
+    } else {
+      open++; /* the lowest rings leave the grid: both ends on its border */
+      const double *e[2] = {p, p + 3 * (n - 1)};
+      for (int k = 0; k < 2; k++)
+        assert_true(e[k][0] == 1000.0 || e[k][0] == 1040.0 || e[k][1] == 2000.0 || e[k][1] == 2054.0);
+    }
+  }
+  assert_true(closed >= 3 && open >= 1);
+  assert_true(tbld_contours_points(ctx, c, 999, NULL) == NULL && isnan(tbld_contours_elevation(ctx, c, 999)));
+  char *txt = tt_tmp(".txt"), *dxf = tt_tmp(".dxf"), *bad = tt_tmp(".shp");
+  assert_int_equal(tbld_contours_write(ctx, c, txt, TBLD_CONTOURS_AUTO, NULL), TBLD_OK);
+  assert_int_equal(tbld_contours_write(ctx, c, dxf, TBLD_CONTOURS_AUTO, NULL), TBLD_OK);
+  assert_int_equal(tbld_contours_write(ctx, c, bad, TBLD_CONTOURS_AUTO, NULL), TBLD_EUNSUPPORTED);
+  assert_false(tt_exists(bad));
+  FILE *f = fopen(txt, "r");
+  char line[128];
+  assert_non_null(fgets(line, sizeof line, f));
+  assert_string_equal(line, "# libterrabld contours 1\n");
+  fclose(f);
+  unlink(txt), unlink(dxf);
+  free(txt), free(dxf), free(bad);
+  tbld_contours_free(c);
+  assert_int_equal(tbld_mesh_slice(ctx, m, 0.0, 0.0, &c), TBLD_EINVAL);
+  assert_int_equal(tbld_mesh_slice(ctx, m, 0.0, 1e-12, &c), TBLD_EINVAL); /* absurd level count */
+  assert_null(c);
+  tbld_locator_free(loc);
+  tbld_mesh_free(m);
+  tbld_grid_free(g);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(full_resolution), TT(diagonal_rule), TT(voids_are_holes), TT(voids_filled),
-                                     TT(window_crop), TT(adaptive_bound_and_budget), TT(bad_options)};
+                                     TT(window_crop), TT(adaptive_bound_and_budget), TT(bad_options),
+                                     TT(slicing)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

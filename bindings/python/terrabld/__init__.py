@@ -237,3 +237,6 @@ def read_mesh(path, weld=False, apply_origin=True):
     out = ctypes.c_void_p()
     _call(lib.tbld_mesh_read(_ctx(), str(path).encode(), ctypes.byref(o), ctypes.byref(out)))
     return Mesh(out)
+
+
+from ._terrain import Grid, read_grid, terrain_from_grid, Contours, slice_mesh  # noqa: E402,F401

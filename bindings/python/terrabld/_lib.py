@@ -32,6 +32,26 @@ class ReadOptions(ctypes.Structure):
                 ("apply_origin", ctypes.c_int)]
 
 
+class GridGeometry(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("nx", ctypes.c_size_t), ("ny", ctypes.c_size_t),
+                ("x0", ctypes.c_double), ("y0", ctypes.c_double), ("dx", ctypes.c_double), ("dy", ctypes.c_double)]
+
+
+class GridReadOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("band", ctypes.c_int), ("terrain_rgb", ctypes.c_int),
+                ("assume_crs", ctypes.c_char_p), ("target_crs", ctypes.c_char_p), ("keep_geographic", ctypes.c_int)]
+
+
+class TerrainOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("max_error", ctypes.c_double), ("max_triangles", ctypes.c_size_t),
+                ("voids", ctypes.c_int), ("use_window", ctypes.c_int), ("window", ctypes.c_double * 4)]
+
+
+class GridDeviation(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("max_error", ctypes.c_double), ("rms_error", ctypes.c_double),
+                ("worst_sample", ctypes.c_size_t), ("covered", ctypes.c_size_t), ("uncovered", ctypes.c_size_t)]
+
+
 P = ctypes.c_void_p
 PP = ctypes.POINTER(ctypes.c_void_p)
 I, SZ, D = ctypes.c_int, ctypes.c_size_t, ctypes.c_double
@@ -70,6 +90,24 @@ PROTOTYPES = {
     "tbld_check_report_json": ([P, ctypes.POINTER(CheckReport), PP], I),
     "tbld_mesh_write": ([P, P, CHARP, ctypes.POINTER(WriteOptions)], I),
     "tbld_mesh_read": ([P, CHARP, ctypes.POINTER(ReadOptions), PP], I),
+    "tbld_grid_new": ([P, ctypes.POINTER(GridGeometry), P, SZ, I, ctypes.POINTER(D), PP], I),
+    "tbld_grid_free": ([P], None),
+    "tbld_grid_get_geometry": ([P, P, ctypes.POINTER(GridGeometry)], I),
+    "tbld_grid_values": ([P, P], P),
+    "tbld_grid_num_voids": ([P, P], SZ),
+    "tbld_grid_crs": ([P, P], CHARP),
+    "tbld_grid_set_crs": ([P, P, CHARP], I),
+    "tbld_grid_read": ([P, CHARP, ctypes.POINTER(GridReadOptions), PP], I),
+    "tbld_grid_reproject": ([P, P, CHARP, PP], I),
+    "tbld_terrain_from_grid": ([P, P, ctypes.POINTER(TerrainOptions), PP], I),
+    "tbld_grid_deviation_measure": ([P, P, P, ctypes.POINTER(GridDeviation)], I),
+    "tbld_mesh_slice": ([P, P, D, D, PP], I),
+    "tbld_contours_free": ([P], None),
+    "tbld_contours_count": ([P, P], SZ),
+    "tbld_contours_points": ([P, P, SZ, ctypes.POINTER(SZ)], P),
+    "tbld_contours_elevation": ([P, P, SZ], D),
+    "tbld_contours_is_closed": ([P, P, SZ], I),
+    "tbld_contours_write": ([P, P, CHARP, I, CHARP], I),
 }
 
 

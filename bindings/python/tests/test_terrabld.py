@@ -87,5 +87,46 @@ class Bindings(unittest.TestCase):
             m.check()
 
 
+class TestTerrain(unittest.TestCase):
+    def grid(self):
+        import numpy as np
+        y, x = np.mgrid[0:33, 0:41]
+        z = 20 * np.sin(0.2 * x) * np.cos(0.15 * y) + 0.1 * x
+        return terrabld.Grid.from_array(z, x0=500000.0, y0=4000000.0, dx=5.0, dy=5.0, north_first=False,
+                                        crs="EPSG:32633")
+
+    def test_grid_terrain_and_bound(self):
+        g = self.grid()
+        self.assertEqual(g.geometry[:2], (41, 33))
+        self.assertIn("UTM zone 33N", g.crs)
+        self.assertFalse(g.values.flags.writeable)
+        full = terrabld.terrain_from_grid(g)
+        self.assertEqual(full.num_triangles, 2 * 40 * 32)
+        ad = terrabld.terrain_from_grid(g, max_error=0.5)
+        self.assertLess(ad.num_triangles, full.num_triangles)
+        mx, rms, uncovered = g.deviation(ad)
+        self.assertLessEqual(mx, 0.5)
+        self.assertEqual(uncovered, 0)
+        self.assertTrue(ad.check()["single_border"])
+
+    def test_contours_and_errors(self):
+        g = self.grid()
+        c = terrabld.slice_mesh(terrabld.terrain_from_grid(g), 5.0)
+        self.assertGreater(len(c), 0)
+        z, closed, pts = c[0]
+        self.assertEqual(pts.shape[1], 3)
+        self.assertTrue((pts[:, 2] == z).all())
+        path = os.path.join(TMP, "py_contours.txt")
+        c.write(path)
+        with open(path) as f:
+            self.assertEqual(f.readline(), "# libterrabld contours 1\n")
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.terrain_from_grid(g, max_error=-1)
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.terrain_from_grid(terrabld.Grid.from_array([[1, 2], [3, 4]], crs="EPSG:4326"))
+        with self.assertRaises(terrabld.FileError):
+            terrabld.read_grid("/nonexistent/dem.tif")
+
+
 if __name__ == "__main__":
     unittest.main()
