@@ -8,7 +8,7 @@
 
 #include <terrabld.h>
 
-enum { REPEAT = 5 };
+enum { REPEAT = 7 };
 
 static double now(void) {
   struct timespec t;

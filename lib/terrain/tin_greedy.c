@@ -135,6 +135,61 @@ static int incircle(const greedy *g, uint32_t a, uint32_t b, uint32_t c, uint32_
   return det > 0;
 }
 
+/* One edge's bound on the rows of a triangle, stepped exactly: F = floor(ex * (y - Y) / E). */
+typedef struct edge {
+  int64_t X, F, rem, q, r0, E;
+} edge;
+
+static inline void step(edge *e) {
+  e->F += e->q;
+  e->rem += e->r0;
+  int64_t carry = e->rem >= e->E;
+  e->F += carry;
+  e->rem -= carry * e->E;
+}
+
+/* |z[k] - (base + A*k)| for k < n, computed the same way by span_max and span_find (vector lanes, also
+ * for the last odd sample) so the maximum is found again bit for bit; NaN samples never count. */
+static inline double span_max(const double *z, int64_t n, double base, double A) {
+#ifdef __SSE2__
+  const __m128d sign = _mm_set1_pd(-0.0), va = _mm_set1_pd(A), vb = _mm_set1_pd(base), two = _mm_set1_pd(2.0);
+  __m128d vk = _mm_set_pd(1.0, 0.0), acc = _mm_setzero_pd();
+  int64_t k = 0;
+  for (; k + 2 <= n; k += 2, vk = _mm_add_pd(vk, two))
+    acc = _mm_max_pd(_mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(z + k), _mm_add_pd(vb, _mm_mul_pd(va, vk)))), acc);
+  if (k < n) /* the last odd sample, with a NaN in the other lane */
+    acc = _mm_max_pd(_mm_andnot_pd(sign, _mm_sub_pd(_mm_set_pd(NAN, z[k]), _mm_add_pd(vb, _mm_mul_pd(va, vk)))), acc);
+  acc = _mm_max_pd(acc, _mm_unpackhi_pd(acc, acc));
+  return _mm_cvtsd_f64(acc);
+#else
+  double m = 0.0;
+  for (int64_t k = 0; k < n; k++) {
+    double e = fabs(z[k] - (base + A * (double)k));
+    if (e > m) m = e;
+  }
+  return m;
+#endif
+}
+
+static inline int64_t span_find(const double *z, int64_t n, double base, double A, double m) {
+#ifdef __SSE2__
+  const __m128d sign = _mm_set1_pd(-0.0), va = _mm_set1_pd(A), vb = _mm_set1_pd(base), two = _mm_set1_pd(2.0);
+  const __m128d vm = _mm_set1_pd(m);
+  __m128d vk = _mm_set_pd(1.0, 0.0);
+  int64_t k = 0;
+  for (; k + 2 <= n; k += 2, vk = _mm_add_pd(vk, two)) {
+    __m128d e = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(z + k), _mm_add_pd(vb, _mm_mul_pd(va, vk))));
+    int hit = _mm_movemask_pd(_mm_cmpeq_pd(e, vm));
+    if (hit) return k + (hit & 1 ? 0 : 1);
+  }
+  return k;
+#else
+  for (int64_t k = 0; k < n; k++)
+    if (fabs(z[k] - (base + A * (double)k)) == m) return k;
+  return n - 1;
+#endif
+}
+
 /* Scans every sample in the closed triangle t and records its worst one; queues t if above the threshold.
  * Returns 0 when out of memory. */
 static int rasterise(greedy *g, int32_t t) {
@@ -160,59 +215,46 @@ static int rasterise(greedy *g, int32_t t) {
   }
   /* Each sloped edge bounds x on every row: x <= X + F(y) (ey > 0) or x >= X - F(y) (ey < 0), with
    * F(y) = floor(ex * (y - Y) / |ey|) stepped exactly from row to row (no division per row). Horizontal
-   * edges never cut a row of the triangle's own span. */
-  int64_t F[3], rem[3], q[3], r0[3], E[3];
-  int side[3];
+   * edges never cut a row of the triangle's own span. A triangle has one or two edges of each kind; a
+   * single one is used twice, so the row loop has no branches on the kind. */
+  edge lower[2], upper[2];
+  int nl = 0, nu = 0;
   for (int k = 0; k < 3; k++) {
     int k2 = k == 2 ? 0 : k + 1;
     int64_t ex = X[k2] - X[k], ey = Y[k2] - Y[k];
-    side[k] = ey > 0 ? 1 : ey < 0 ? -1 : 0;
-    if (!side[k]) continue;
-    E[k] = ey > 0 ? ey : -ey;
+    if (!ey) continue;
+    edge e;
+    e.X = X[k];
+    e.E = ey > 0 ? ey : -ey;
     int64_t num = ex * (ymin - Y[k]);
-    F[k] = floordiv(num, E[k]);
-    rem[k] = num - F[k] * E[k];
-    q[k] = floordiv(ex, E[k]);
-    r0[k] = ex - q[k] * E[k];
+    e.F = floordiv(num, e.E);
+    e.rem = num - e.F * e.E;
+    e.q = floordiv(ex, e.E);
+    e.r0 = ex - e.q * e.E;
+    if (ey > 0) upper[nu++] = e;
+    else lower[nl++] = e;
   }
-  double best = 0.0;
-  uint32_t bi = 0;
+  if (nl == 1) lower[1] = lower[0];
+  if (nu == 1) upper[1] = upper[0];
   const size_t nx = g->nx;
+  double best = 0.0;
+  int64_t by = -1, blo = 0, bhi = -1;
   for (int64_t y = ymin; y <= ymax; y++) {
-    int64_t lo = xmin, hi = xmax;
-    for (int k = 0; k < 3; k++) {
-      if (!side[k]) continue;
-      if (side[k] > 0) {
-        if (X[k] + F[k] < hi) hi = X[k] + F[k];
-      } else if (X[k] - F[k] > lo) {
-        lo = X[k] - F[k];
-      }
-      F[k] += q[k];
-      rem[k] += r0[k];
-      if (rem[k] >= E[k]) rem[k] -= E[k], F[k]++;
-    }
+    int64_t lo = xmin, hi = xmax, l0 = lower[0].X - lower[0].F, l1 = lower[1].X - lower[1].F;
+    int64_t h0 = upper[0].X + upper[0].F, h1 = upper[1].X + upper[1].F;
+    lo = l0 > lo ? l0 : lo, lo = l1 > lo ? l1 : lo;
+    hi = h0 < hi ? h0 : hi, hi = h1 < hi ? h1 : hi;
+    step(lower), step(lower + 1), step(upper), step(upper + 1);
     if (lo > hi) continue;
-    const double *row = g->ze + (size_t)y * nx + lo;
     double base = Z[0] + B * (double)(y - Y[0]) + A * (double)(lo - X[0]);
-    int64_t n = hi - lo + 1, k = 0;
-#ifdef __SSE2__
-    /* Two samples at a time; the exact scalar pass runs only where a lane beats the best so far. */
-    const __m128d sign = _mm_set1_pd(-0.0), va = _mm_set1_pd(A), vbase = _mm_set1_pd(base), two = _mm_set1_pd(2.0);
-    __m128d vk = _mm_set_pd(1.0, 0.0), vbest = _mm_set1_pd(best);
-    for (; k + 2 <= n; k += 2, vk = _mm_add_pd(vk, two)) {
-      __m128d e = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(row + k), _mm_add_pd(vbase, _mm_mul_pd(va, vk))));
-      if (!_mm_movemask_pd(_mm_cmpgt_pd(e, vbest))) continue;
-      for (int64_t m = k; m < k + 2; m++) {
-        double em = fabs(row[m] - (base + A * (double)m));
-        if (em > best) best = em, bi = (uint32_t)((size_t)y * nx + (size_t)(lo + m));
-      }
-      vbest = _mm_set1_pd(best);
-    }
-#endif
-    for (; k < n; k++) {
-      double e = fabs(row[k] - (base + A * (double)k));
-      if (e > best) best = e, bi = (uint32_t)((size_t)y * nx + (size_t)(lo + k));
-    }
+    double m = span_max(g->ze + (size_t)y * nx + lo, hi - lo + 1, base, A);
+    if (m > best) best = m, by = y, blo = lo, bhi = hi;
+  }
+  uint32_t bi = 0;
+  if (by >= 0) { /* the worst sample: in the row that holds it, the one reproducing the same maximum */
+    double base = Z[0] + B * (double)(by - Y[0]) + A * (double)(blo - X[0]);
+    bi = (uint32_t)((size_t)by * nx + (size_t)(blo + span_find(g->ze + (size_t)by * nx + blo, bhi - blo + 1, base, A,
+                                                                     best)));
   }
   g->cand[t] = bi;
   return best > g->thr ? heap_push(g, t, best) : 1;
