@@ -12,5 +12,6 @@
 #include "terrabld/grid.h"
 #include "terrabld/terrain.h"
 #include "terrabld/contours.h"
+#include "terrabld/buildings.h"
 
 #endif /* TERRABLD_H */

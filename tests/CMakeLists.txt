@@ -8,7 +8,7 @@ if(NOT TBLD_PYTHON)
 endif()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
 
-foreach(module version context mesh check io grid terrain)
+foreach(module version context mesh check io grid terrain buildings)
   tbld_add_unit_test(${module})
 endforeach()
 
@@ -43,4 +43,10 @@ set_tests_properties(cli PROPERTIES TIMEOUT 900 ENVIRONMENT
 add_test(NAME cli_terrain COMMAND ${TBLD_PYTHON} -m unittest -v test_terrain_cli
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_terrain PROPERTIES TIMEOUT 1800 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
+# tbld-buildings on the real footprints (and meshcheck's verdict), and its bad input.
+add_test(NAME cli_buildings COMMAND ${TBLD_PYTHON} -m unittest -v test_buildings_cli
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_buildings PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")

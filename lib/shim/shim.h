@@ -29,6 +29,42 @@ int tbld_shim_self_intersections(tbld_context *ctx, const double *xyz, const uin
 int tbld_shim_tjunctions(tbld_context *ctx, const double *xyz, const uint32_t *bverts, size_t nbv,
                          const uint32_t *bedges, size_t nbe, uint64_t *count, uint32_t example[3]);
 
+/* The first pair of footprint ring segments that cross, overlap or touch (other than consecutive segments
+ * at their shared corner): rings and segment indices within them, and a point where they meet. */
+typedef struct {
+  int found;
+  size_t ring[2], seg[2];
+  double where[2];
+} tbld_shim_crossing;
+int tbld_shim_rings_cross(tbld_context *ctx, const double *xy, const size_t *sizes, size_t nrings,
+                          tbld_shim_crossing *out);
+
+/* Constrained Delaunay triangulation of a polygon with holes (rings as in tbld_footprints_add, already
+ * valid): *tris gets CCW triangles over the ring points (numbered across the rings), malloc'd. */
+int tbld_shim_polygon_cdt(tbld_context *ctx, const double *xy, const size_t *sizes, size_t nrings, uint32_t **tris,
+                          size_t *ntris);
+
+/* The overlay of footprints: vertices, bounded faces (the footprint giving each covered face its roof, -1
+ * when uncovered; its block), the rings of covered faces (outer CCW, then holes CW, as vertex ids), and the
+ * edges with a covered side (u, v; the face on the left of u->v and on the right, -1 when not covered). */
+typedef struct {
+  size_t nv, nf, ne, nblocks;
+  double *xy;
+  int32_t *face_fp, *face_block;
+  size_t *face_rings; /* nf+1 offsets into the rings */
+  size_t *ring_off;   /* ring r: ring_v[ring_off[r] .. ring_off[r+1]) */
+  uint32_t *ring_v;
+  uint32_t *edge_uv;
+  int32_t *edge_lr;
+  size_t *face_tris;  /* nf+1 offsets into tri: the exact CDT of each covered face, in triangles */
+  uint32_t *tri;      /* 3 vertex ids per triangle, counter-clockwise */
+} tbld_shim_overlay;
+/* Footprint f has nrings[f] rings of sizes[f][r] points in xy[f]; roof[f] ranks overlapping footprints.
+ * On failure the partial result is freed by tbld_shim_overlay_free too. */
+int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const double *const *xy, const size_t *const *sizes,
+                            const size_t *nrings, const double *roof, tbld_shim_overlay *out);
+void tbld_shim_overlay_free(tbld_shim_overlay *o);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,130 @@
+/* libterrabld: building footprints (validated polygons with heights), their files, and extrusion to solids. */
+#ifndef TERRABLD_BUILDINGS_H
+#define TERRABLD_BUILDINGS_H
+
+#include "common.h"
+#include "context.h"
+#include "grid.h"
+#include "mesh.h"
+
+TBLD_BEGIN_DECLS
+
+/** A set of footprints: polygons with holes, each with an id, a height rule and heights. \since 0.1 */
+typedef struct tbld_footprints tbld_footprints;
+
+/** Where a footprint's height came from. \since 0.1 */
+enum {
+  TBLD_HEIGHT_UNKNOWN = 0,  /**< no height (extrusion refuses it) */
+  TBLD_HEIGHT_ATTRIBUTE = 1,/**< the height attribute */
+  TBLD_HEIGHT_LEVELS = 2,   /**< levels x floor height */
+  TBLD_HEIGHT_DEFAULT = 3,  /**< the default height */
+  TBLD_HEIGHT_GIVEN = 4,    /**< given by the caller (tbld_footprints_add) */
+  TBLD_HEIGHT_SURFACE = 5   /**< a percentile of DSM - DEM inside the footprint */
+};
+
+/** A new, empty set in the given CRS (EPSG:N, WKT; NULL for unknown). The caller frees *out. \since 0.1 */
+TBLD_API int tbld_footprints_new(tbld_context *ctx, const char *crs, tbld_footprints **out);
+/** Frees a set; NULL is ignored. \since 0.1 */
+TBLD_API void tbld_footprints_free(tbld_footprints *fp);
+
+/** Adds one footprint, validated and repaired: rings[0] is the outer ring, the others holes; ring r has
+ *  ring_sizes[r] points (x, y) taken in order from xy. A ring may repeat its first point at its end;
+ *  repeated and collinear points are dropped; the outer ring is made counter-clockwise and holes
+ *  clockwise. A ring with fewer than 3 distinct points or no area, a non-finite coordinate, a ring that
+ *  crosses itself or another ring of the footprint, a hole outside the outer ring, or a height that is
+ *  negative or above 1000 m gives TBLD_EINVAL naming id and the place. height is above the ground (NaN:
+ *  unknown), min_height the bottom of a raised part above the ground (0 for a normal building). \since 0.1 */
+TBLD_API int tbld_footprints_add(tbld_context *ctx, tbld_footprints *fp, const char *id, const double *xy,
+                                 const size_t *ring_sizes, size_t nrings, double height, double min_height);
+
+/** Number of footprints. \since 0.1 */
+TBLD_API size_t tbld_footprints_count(tbld_context *ctx, const tbld_footprints *fp);
+/** Id of footprint i (borrowed; "" if out of range). \since 0.1 */
+TBLD_API const char *tbld_footprints_id(tbld_context *ctx, const tbld_footprints *fp, size_t i);
+/** Height above the ground of footprint i (NaN if unknown or out of range). \since 0.1 */
+TBLD_API double tbld_footprints_height(tbld_context *ctx, const tbld_footprints *fp, size_t i);
+/** Rule that gave footprint i its height (TBLD_HEIGHT_*). \since 0.1 */
+TBLD_API int tbld_footprints_height_rule(tbld_context *ctx, const tbld_footprints *fp, size_t i);
+/** Number of rings (outer + holes) of footprint i. \since 0.1 */
+TBLD_API size_t tbld_footprints_num_rings(tbld_context *ctx, const tbld_footprints *fp, size_t i);
+/** Borrowed view of ring r of footprint i after repair: *npoints points (x, y), not closed (the first
+ *  point is not repeated), outer ring CCW, holes CW. NULL if out of range. \since 0.1 */
+TBLD_API const double *tbld_footprints_ring(tbld_context *ctx, const tbld_footprints *fp, size_t i, size_t r,
+                                            size_t *npoints);
+/** The set's CRS as WKT ("" when unknown). \since 0.1 */
+TBLD_API const char *tbld_footprints_crs(tbld_context *ctx, const tbld_footprints *fp);
+
+/** Options of tbld_footprints_read(). \since 0.1 */
+typedef struct tbld_footprints_read_options {
+  unsigned int version;        /**< TBLD_FOOTPRINTS_READ_OPTIONS_VERSION */
+  const char *height_attr;     /**< height above ground (NULL: "height", then "building_height") */
+  const char *levels_attr;     /**< number of levels (NULL: "building:levels", then "levels") */
+  double floor_height;         /**< metres per level (3) */
+  const char *min_height_attr; /**< bottom of a raised part (NULL: "min_height") */
+  double default_height;       /**< used when no attribute gives a height (< 0: none, the footprint is refused) */
+  const char *crs;             /**< CRS of the file, overriding what it says (NULL: the file's) */
+  const char *target_crs;      /**< reproject to this CRS (NULL: keep) */
+  int skip_invalid;            /**< 1: skip a footprint that fails validation (logged), 0: fail */
+  int keep_geographic;         /**< 1: leave footprints in degrees; 0: without target_crs they go to their UTM zone */
+} tbld_footprints_read_options;
+#define TBLD_FOOTPRINTS_READ_OPTIONS_VERSION 1
+#define TBLD_FOOTPRINTS_READ_OPTIONS_INIT \
+  {TBLD_FOOTPRINTS_READ_OPTIONS_VERSION, NULL, NULL, 3.0, NULL, -1.0, NULL, NULL, 0, 0}
+/** Sets *opts to the defaults of the given version. \since 0.1 */
+TBLD_API int tbld_footprints_read_options_init(tbld_footprints_read_options *opts, unsigned int version);
+
+/** Reads footprints with GDAL/OGR. Footprints in degrees are reprojected to the UTM zone of the first
+ *  layer's centre unless target_crs or keep_geographic says otherwise; a point that is not in degrees in a
+ *  file in degrees is an invalid footprint. Formats: GeoJSON, Shapefile, GPKG, OSM, ... also inside zips: "/vsizip/a.zip"): every
+ *  Polygon and MultiPolygon (parts keep the feature's id: "id", "osm_id", "@id" or the feature number).
+ *  Heights: the height attribute, else levels x floor height, else the default; values like "12",
+ *  "12 m", "40'", "3;4" (the largest) are understood; the rule used is recorded per footprint and
+ *  summarised in the log. opts may be NULL. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_footprints_read(tbld_context *ctx, const char *path, const tbld_footprints_read_options *opts,
+                                  tbld_footprints **out);
+
+/** Sets the height of every footprint of unknown height (or all, if all_of_them) to a percentile (0-100)
+ *  of DSM - DEM at the samples inside it (both grids in the footprints' CRS, same geometry). \since 0.1 */
+TBLD_API int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid *dsm,
+                                                  const tbld_grid *dem, double percentile, int all_of_them);
+
+/** Gives every footprint of unknown height the height h (rule TBLD_HEIGHT_DEFAULT). \since 0.1 */
+TBLD_API int tbld_footprints_default_heights(tbld_context *ctx, tbld_footprints *fp, double h);
+
+/** Ground reference of a building. \since 0.1 */
+enum {
+  TBLD_GROUND_MIN = 0,        /**< lowest terrain under the footprint */
+  TBLD_GROUND_MEAN = 1,       /**< mean */
+  TBLD_GROUND_MAX = 2,        /**< highest */
+  TBLD_GROUND_MEDIAN = 3,     /**< median */
+  TBLD_GROUND_PERCENTILE = 4, /**< the given percentile */
+  TBLD_GROUND_ABSOLUTE = 5    /**< heights are absolute: roof at height, base at min_height */
+};
+
+/** Options of tbld_buildings_extrude(). \since 0.1 */
+typedef struct tbld_extrude_options {
+  unsigned int version; /**< TBLD_EXTRUDE_OPTIONS_VERSION */
+  int ground;           /**< TBLD_GROUND_* (default MEAN) */
+  double percentile;    /**< for TBLD_GROUND_PERCENTILE, 0-100 */
+  double base_margin;   /**< the base is this far (> 0) below the lowest terrain under the footprint (1 m) */
+  int skip_outside;     /**< 1: skip (and log) footprints not wholly over the terrain; 0: TBLD_EINVAL */
+  double flat_ground;   /**< the ground height when no terrain is given (a flat terrain) */
+} tbld_extrude_options;
+#define TBLD_EXTRUDE_OPTIONS_VERSION 1
+#define TBLD_EXTRUDE_OPTIONS_INIT {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0}
+/** Sets *opts to the defaults of the given version. \since 0.1 */
+TBLD_API int tbld_extrude_options_init(tbld_extrude_options *opts, unsigned int version);
+
+/** Extrudes footprints to closed, outward-oriented solids standing on a terrain given as a grid or as a
+ *  mesh (at most one of them non-NULL, in the footprints' CRS; neither: flat ground at flat_ground): walls WALL, roof ROOF (a constrained
+ *  Delaunay triangulation of the footprint with its holes), base BASE; object id = footprint index. The
+ *  roof is at the ground reference (sampled at the footprint's vertices and the terrain points inside it)
+ *  plus the height; the base base_margin below the lowest terrain point under the footprint, so every solid
+ *  cuts the terrain. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const tbld_grid *terrain_grid,
+                                    const tbld_mesh *terrain_mesh, const tbld_extrude_options *opts,
+                                    tbld_mesh **out);
+
+TBLD_END_DECLS
+
+#endif /* TERRABLD_BUILDINGS_H */

@@ -1,0 +1,31 @@
+/* Internal layout of the footprint set, shared by the buildings modules (files, heights, extrusion). */
+#ifndef TBLD_BUILDINGS_INTERNAL_H
+#define TBLD_BUILDINGS_INTERNAL_H
+
+#include "../core/internal.h"
+
+typedef struct tbld__footprint {
+  char *id;
+  double *xy;     /* the rings one after another, (x, y) per point, not closed */
+  size_t *sizes;  /* points per ring; ring 0 outer (CCW), then holes (CW) */
+  size_t nrings;
+  double height;  /* above the ground, NaN if unknown */
+  double min_height;
+  int rule;       /* TBLD_HEIGHT_* */
+} tbld__footprint;
+
+struct tbld_footprints {
+  size_t n, cap;
+  tbld__footprint *items;
+  char *crs;      /* WKT or NULL */
+};
+
+/* Signed area of a ring (CCW positive). */
+double tbld__ring_area(const double *p, size_t n);
+/* Even-odd point-in-ring test. */
+int tbld__point_in_ring(const double *p, size_t n, double x, double y);
+
+/* min, mean, max, median or a percentile (TBLD_GROUND_*) of n heights; sorts z when it needs ranks. */
+double tbld__ground_ref(double *z, size_t n, int ground, double percentile);
+
+#endif

@@ -1,0 +1,198 @@
+/* Extrusion of footprints to closed solids on the terrain: ground reference, base below it, walls, CDT roof. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../shim/shim.h"
+#include "ground.h"
+#include "solids.h"
+
+int tbld_extrude_options_init(tbld_extrude_options *opts, unsigned int version) {
+  if (!opts || version != TBLD_EXTRUDE_OPTIONS_VERSION) return TBLD_EINVAL;
+  tbld_extrude_options d = TBLD_EXTRUDE_OPTIONS_INIT;
+  *opts = d;
+  return TBLD_OK;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The ground reference of a sample set (sorted in place when a rank is needed). */
+double tbld__ground_ref(double *z, size_t n, int ground, double percentile) {
+  if (ground == TBLD_GROUND_MEAN) {
+    double s = 0;
+    for (size_t i = 0; i < n; i++) s += z[i];
+    return s / (double)n;
+  }
+  qsort(z, n, sizeof *z, cmp_double);
+  double p = ground == TBLD_GROUND_MIN ? 0 : ground == TBLD_GROUND_MAX ? 100 : ground == TBLD_GROUND_MEDIAN ? 50 : percentile;
+  double r = p / 100.0 * (double)(n - 1);
+  size_t i = (size_t)floor(r);
+  if (i + 1 >= n) return z[n - 1];
+  return z[i] + (r - (double)i) * (z[i + 1] - z[i]);
+}
+
+int tbld__builder_reserve(tbld__builder *b, size_t nv, size_t nt) {
+  if (b->nv + nv > b->capv) {
+    size_t cap = 2 * (b->nv + nv);
+    double *p = realloc(b->xyz, 3 * cap * sizeof(double));
+    if (!p) return 0;
+    b->xyz = p, b->capv = cap;
+  }
+  if (b->nt + nt > b->capt) {
+    size_t cap = 2 * (b->nt + nt);
+    uint32_t *t = realloc(b->tri, 3 * cap * sizeof(uint32_t));
+    if (t) b->tri = t;
+    uint8_t *l = realloc(b->lab, cap);
+    if (l) b->lab = l;
+    int32_t *o = realloc(b->obj, cap * sizeof(int32_t));
+    if (o) b->obj = o;
+    if (!t || !l || !o) return 0;
+    b->capt = cap;
+  }
+  return 1;
+}
+
+void tbld__builder_face(tbld__builder *b, uint32_t u, uint32_t v, uint32_t w, uint8_t label, int32_t object) {
+  uint32_t *t = b->tri + 3 * b->nt;
+  t[0] = u, t[1] = v, t[2] = w;
+  b->lab[b->nt] = label;
+  b->obj[b->nt++] = object;
+}
+
+/* One closed solid: base copies of the ring points at zb, roof copies at zr, CDT roof and base, walls. */
+static int solid(tbld_context *ctx, tbld__builder *b, const tbld__footprint *f, double zb, double zr, int32_t object) {
+  size_t n = 0;
+  for (size_t r = 0; r < f->nrings; r++) n += f->sizes[r];
+  uint32_t *ct = NULL;
+  size_t nct = 0;
+  int rc = tbld_shim_polygon_cdt(ctx, f->xy, f->sizes, f->nrings, &ct, &nct);
+  if (rc != TBLD_OK) return rc;
+  if (b->nv + 2 * n > UINT32_MAX || !tbld__builder_reserve(b, 2 * n, 2 * nct + 2 * n)) {
+    free(ct);
+    return tbld__error(ctx, TBLD_ENOMEM, "footprint '%s': out of memory", f->id);
+  }
+  uint32_t v0 = (uint32_t)b->nv;
+  for (size_t k = 0; k < n; k++) {
+    double *p = b->xyz + 3 * (b->nv + k), *q = b->xyz + 3 * (b->nv + n + k);
+    p[0] = q[0] = f->xy[2 * k], p[1] = q[1] = f->xy[2 * k + 1];
+    p[2] = zb, q[2] = zr;
+  }
+  b->nv += 2 * n;
+  uint32_t top = v0 + (uint32_t)n;
+  for (size_t t = 0; t < nct; t++) {
+    const uint32_t *c = ct + 3 * t;
+    tbld__builder_face(b, top + c[0], top + c[1], top + c[2], TBLD_LABEL_ROOF, object); /* CCW from above: up */
+    tbld__builder_face(b, v0 + c[0], v0 + c[2], v0 + c[1], TBLD_LABEL_BASE, object);    /* reversed: down */
+  }
+  free(ct);
+  size_t off = 0;
+  for (size_t r = 0; r < f->nrings; off += f->sizes[r], r++) /* outer CCW, holes CW: outward is on the right */
+    for (size_t k = 0; k < f->sizes[r]; k++) {
+      uint32_t p = v0 + (uint32_t)(off + k), q = v0 + (uint32_t)(off + (k + 1) % f->sizes[r]);
+      tbld__builder_face(b, p, q, q + (uint32_t)n, TBLD_LABEL_WALL, object);
+      tbld__builder_face(b, p, q + (uint32_t)n, p + (uint32_t)n, TBLD_LABEL_WALL, object);
+    }
+  return TBLD_OK;
+}
+
+static int check_options(tbld_context *ctx, const tbld_extrude_options *o) {
+  if (o->version != TBLD_EXTRUDE_OPTIONS_VERSION)
+    return tbld__error(ctx, TBLD_EINVAL, "extrude options version %u is not %u", o->version, TBLD_EXTRUDE_OPTIONS_VERSION);
+  if (o->ground < TBLD_GROUND_MIN || o->ground > TBLD_GROUND_ABSOLUTE)
+    return tbld__error(ctx, TBLD_EINVAL, "unknown ground reference %d", o->ground);
+  if (o->ground == TBLD_GROUND_PERCENTILE && !(o->percentile >= 0 && o->percentile <= 100))
+    return tbld__error(ctx, TBLD_EINVAL, "ground percentile %g is not in 0-100", o->percentile);
+  if (!isfinite(o->flat_ground)) return tbld__error(ctx, TBLD_EINVAL, "flat ground height is not finite");
+  if (!(o->base_margin > 0) || !isfinite(o->base_margin))
+    return tbld__error(ctx, TBLD_EINVAL, "base margin %g must be positive: a base on the terrain would be coplanar "
+                                         "with it", o->base_margin);
+  return TBLD_OK;
+}
+
+int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const tbld_grid *grid, const tbld_mesh *mesh,
+                           const tbld_extrude_options *opts, tbld_mesh **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, fp, "footprints is NULL");
+  TBLD_CHECK_ARG(ctx, !(grid && mesh), "give the terrain as a grid or as a mesh, not both");
+  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+  if (opts) o = *opts;
+  int rc = check_options(ctx, &o);
+  if (rc != TBLD_OK) return rc;
+  tbld__sampler s;
+  if (!tbld__sampler_init(&s, grid, mesh)) return tbld__error(ctx, TBLD_ENOMEM, "out of memory indexing the terrain");
+  tbld__builder b;
+  memset(&b, 0, sizeof b);
+  size_t skipped = 0, nmerge = 0;
+  double *roof = tbld__malloc(fp->n + 1, sizeof(double)), *zlow = tbld__malloc(fp->n + 1, sizeof(double));
+  size_t *merge = tbld__malloc(fp->n + 1, sizeof(size_t));
+  if (!roof || !zlow || !merge) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu footprints", fp->n);
+  for (size_t i = 0; i < fp->n && rc == TBLD_OK; i++) {
+    const tbld__footprint *f = fp->items + i;
+    double low = o.flat_ground;
+    int st = TBLD_OK;
+    if (grid || mesh) st = tbld__sampler_polygon(&s, f, &low);
+    else s.nz = 0;
+    if (st == TBLD__NOMEM) {
+      rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory sampling the terrain");
+      break;
+    }
+    if (st == TBLD__OUTSIDE) {
+      if (o.skip_outside) {
+        skipped++;
+        tbld__log(ctx, TBLD_LOG_INFO, "footprint '%s' is not wholly over the terrain: skipped", f->id);
+        continue;
+      }
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s' (near %.3f, %.3f) is not wholly over the terrain (skip such "
+                                         "footprints with skip_outside / --skip-outside)", f->id, f->xy[0], f->xy[1]);
+      break;
+    }
+    if (f->rule == TBLD_HEIGHT_UNKNOWN) {
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s' has no height (give a height attribute or a default height)",
+                       f->id);
+      break;
+    }
+    double ground = s.nz ? tbld__ground_ref(s.zs, s.nz, o.ground, o.percentile) : o.flat_ground;
+    double zr = o.ground == TBLD_GROUND_ABSOLUTE ? f->height : ground + f->height, zb = low - o.base_margin;
+    if (f->min_height > 0) zb = (o.ground == TBLD_GROUND_ABSOLUTE ? 0.0 : ground) + f->min_height;
+    if (!(zr > zb)) {
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s': roof at %.3f is not above the base at %.3f", f->id, zr, zb);
+      break;
+    }
+    roof[i] = zr, zlow[i] = low;
+    if (f->min_height > 0) { /* a raised part stands alone: it does not reach the ground */
+      rc = solid(ctx, &b, f, zb, zr, (int32_t)i);
+      if (rc != TBLD_OK) {
+        char why[512];
+        snprintf(why, sizeof why, "%s", tbld_context_errmsg(ctx));
+        tbld__error(ctx, rc, "footprint '%s': %s", f->id, why);
+      }
+    } else {
+      merge[nmerge++] = i;
+    }
+  }
+  if (rc == TBLD_OK) rc = tbld__extrude_blocks(ctx, fp, merge, nmerge, roof, zlow, o.base_margin, &b);
+  free(roof), free(zlow), free(merge);
+  tbld__sampler_free(&s);
+  if (rc == TBLD_OK) {
+    tbld_mesh *m = tbld__mesh_alloc(b.nv, b.nt);
+    if (!m) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu building faces", b.nt);
+    else {
+      if (b.nv) memcpy(m->xyz, b.xyz, 3 * b.nv * sizeof(double));
+      if (b.nt) {
+        memcpy(m->tri, b.tri, 3 * b.nt * sizeof(uint32_t));
+        memcpy(m->label, b.lab, b.nt);
+        memcpy(m->object, b.obj, b.nt * sizeof(int32_t));
+      }
+      *out = m;
+    }
+  }
+  free(b.xyz), free(b.tri), free(b.lab), free(b.obj);
+  if (rc == TBLD_OK && skipped)
+    tbld__log(ctx, TBLD_LOG_WARNING, "%zu of %zu footprints skipped: not wholly over the terrain", skipped, fp->n);
+  return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}

@@ -1,0 +1,213 @@
+/* Footprints: the set, and adding a polygon with its validation and unambiguous repairs. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../shim/shim.h"
+#include "buildings_internal.h"
+
+int tbld_footprints_new(tbld_context *ctx, const char *crs, tbld_footprints **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  tbld_footprints *fp = calloc(1, sizeof *fp);
+  if (!fp) return tbld__error(ctx, TBLD_ENOMEM, "out of memory for a footprint set");
+  if (crs && *crs) {
+    int rc = tbld__crs_to_wkt(ctx, crs, &fp->crs);
+    if (rc != TBLD_OK) {
+      free(fp);
+      return rc;
+    }
+  }
+  *out = fp;
+  return tbld__ok(ctx);
+}
+
+void tbld_footprints_free(tbld_footprints *fp) {
+  if (!fp) return;
+  for (size_t i = 0; i < fp->n; i++) free(fp->items[i].id), free(fp->items[i].xy), free(fp->items[i].sizes);
+  free(fp->items);
+  free(fp->crs);
+  free(fp);
+}
+
+static const tbld__footprint *item(const tbld_footprints *fp, size_t i) {
+  return fp && i < fp->n ? fp->items + i : NULL;
+}
+
+size_t tbld_footprints_count(tbld_context *ctx, const tbld_footprints *fp) {
+  (void)ctx;
+  return fp ? fp->n : 0;
+}
+const char *tbld_footprints_id(tbld_context *ctx, const tbld_footprints *fp, size_t i) {
+  (void)ctx;
+  return item(fp, i) ? item(fp, i)->id : "";
+}
+double tbld_footprints_height(tbld_context *ctx, const tbld_footprints *fp, size_t i) {
+  (void)ctx;
+  return item(fp, i) ? item(fp, i)->height : NAN;
+}
+int tbld_footprints_height_rule(tbld_context *ctx, const tbld_footprints *fp, size_t i) {
+  (void)ctx;
+  return item(fp, i) ? item(fp, i)->rule : TBLD_HEIGHT_UNKNOWN;
+}
+size_t tbld_footprints_num_rings(tbld_context *ctx, const tbld_footprints *fp, size_t i) {
+  (void)ctx;
+  return item(fp, i) ? item(fp, i)->nrings : 0;
+}
+const double *tbld_footprints_ring(tbld_context *ctx, const tbld_footprints *fp, size_t i, size_t r, size_t *npoints) {
+  (void)ctx;
+  const tbld__footprint *f = item(fp, i);
+  if (npoints) *npoints = 0;
+  if (!f || r >= f->nrings) return NULL;
+  size_t off = 0;
+  for (size_t k = 0; k < r; k++) off += f->sizes[k];
+  if (npoints) *npoints = f->sizes[r];
+  return f->xy + 2 * off;
+}
+const char *tbld_footprints_crs(tbld_context *ctx, const tbld_footprints *fp) {
+  (void)ctx;
+  return fp && fp->crs ? fp->crs : "";
+}
+
+double tbld__ring_area(const double *p, size_t n) {
+  double a = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    const double *u = p + 2 * i, *v = p + 2 * ((i + 1) % n);
+    a += (u[0] - p[0]) * (v[1] - p[1]) - (v[0] - p[0]) * (u[1] - p[1]);
+  }
+  return 0.5 * a;
+}
+
+/* Drops repeated points and points on the line through their neighbours (straight or folding back),
+ * within 1e-12 of the segment length; returns the number of points left. */
+static size_t clean_ring(double *p, size_t n) {
+  for (int changed = 1; changed && n >= 3;) {
+    changed = 0;
+    for (size_t i = 0; i < n && n >= 3;) {
+      double *a = p + 2 * ((i + n - 1) % n), *b = p + 2 * i, *c = p + 2 * ((i + 1) % n);
+      double ux = b[0] - a[0], uy = b[1] - a[1], wx = c[0] - a[0], wy = c[1] - a[1];
+      double cross = ux * wy - uy * wx, scale = (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy));
+      int same = b[0] == a[0] && b[1] == a[1];
+      if (same || fabs(cross) <= 1e-12 * scale * scale) {
+        memmove(b, b + 2, 2 * (n - i - 1) * sizeof(double));
+        n--;
+        changed = 1;
+      } else {
+        i++;
+      }
+    }
+  }
+  return n;
+}
+
+static void reverse_ring(double *p, size_t n) {
+  for (size_t i = 0, j = n - 1; i < j; i++, j--) {
+    double x = p[2 * i], y = p[2 * i + 1];
+    p[2 * i] = p[2 * j], p[2 * i + 1] = p[2 * j + 1];
+    p[2 * j] = x, p[2 * j + 1] = y;
+  }
+}
+
+/* Point strictly inside a ring (even-odd); the rings do not touch, so boundary cases do not arise. */
+int tbld__point_in_ring(const double *p, size_t n, double x, double y) {
+  int in = 0;
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double *a = p + 2 * i, *b = p + 2 * j;
+    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
+  }
+  return in;
+}
+
+static int grow_items(tbld_footprints *fp) {
+  if (fp->n < fp->cap) return 1;
+  size_t cap = fp->cap ? 2 * fp->cap : 64;
+  tbld__footprint *it = realloc(fp->items, cap * sizeof *it);
+  if (!it) return 0;
+  fp->items = it;
+  fp->cap = cap;
+  return 1;
+}
+
+int tbld_footprints_add(tbld_context *ctx, tbld_footprints *fp, const char *id, const double *xy,
+                        const size_t *ring_sizes, size_t nrings, double height, double min_height) {
+  TBLD_CHECK_ARG(ctx, fp && xy && ring_sizes && nrings > 0, "footprints, xy or ring_sizes is NULL, or no ring");
+  char idbuf[32];
+  if (!id || !*id) snprintf(idbuf, sizeof idbuf, "#%zu", fp->n), id = idbuf;
+  size_t total = 0;
+  for (size_t r = 0; r < nrings; r++) total += ring_sizes[r];
+  for (size_t k = 0; k < 2 * total; k++)
+    if (!isfinite(xy[k]))
+      return tbld__error(ctx, TBLD_EINVAL, "footprint '%s': point %zu has a non-finite coordinate", id, k / 2);
+  if (!isnan(height) && !(height > 0 && height <= 1000))
+    return tbld__error(ctx, TBLD_EINVAL, "footprint '%s': height %g m is not positive or is absurd (> 1000 m)", id, height);
+  if (!(min_height >= 0) || (!isnan(height) && min_height >= height))
+    return tbld__error(ctx, TBLD_EINVAL, "footprint '%s': min_height %g must be >= 0 and below the height %g", id,
+                       min_height, height);
+  tbld__footprint f = {NULL, NULL, NULL, 0, height, min_height, isnan(height) ? TBLD_HEIGHT_UNKNOWN : TBLD_HEIGHT_GIVEN};
+  f.xy = tbld__malloc(2 * total, sizeof(double));
+  f.sizes = tbld__malloc(nrings, sizeof(size_t));
+  f.id = tbld__strdup(id);
+  int rc = TBLD_OK;
+  if (!f.xy || !f.sizes || !f.id || !grow_items(fp)) {
+    rc = tbld__error(ctx, TBLD_ENOMEM, "footprint '%s': out of memory", id);
+    goto fail;
+  }
+  size_t in = 0, outp = 0;
+  for (size_t r = 0; r < nrings; r++) {
+    size_t n = ring_sizes[r];
+    double *p = f.xy + 2 * outp;
+    memcpy(p, xy + 2 * in, 2 * n * sizeof(double));
+    in += n;
+    if (n > 1 && p[0] == p[2 * n - 2] && p[1] == p[2 * n - 1]) n--; /* closed by repeating the first point */
+    n = clean_ring(p, n);
+    if (n < 3) {
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s': %s %zu has fewer than 3 distinct points", id,
+                       r ? "hole" : "outer ring", r);
+      goto fail;
+    }
+    f.sizes[f.nrings++] = n;
+    outp += n;
+  }
+  tbld_shim_crossing x;
+  if ((rc = tbld_shim_rings_cross(ctx, f.xy, f.sizes, f.nrings, &x)) != TBLD_OK) goto fail;
+  if (x.found) {
+    if (x.ring[0] == x.ring[1])
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s': ring %zu crosses or touches itself near (%.3f, %.3f) "
+                                         "(segments %zu and %zu)", id, x.ring[0], x.where[0], x.where[1], x.seg[0], x.seg[1]);
+    else
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s': rings %zu and %zu cross or touch near (%.3f, %.3f)", id,
+                       x.ring[0] < x.ring[1] ? x.ring[0] : x.ring[1], x.ring[0] < x.ring[1] ? x.ring[1] : x.ring[0],
+                       x.where[0], x.where[1]);
+    goto fail;
+  }
+  outp = 0;
+  for (size_t r = 0; r < f.nrings; outp += f.sizes[r], r++) { /* simple rings now: orient them */
+    double *p = f.xy + 2 * outp, area = tbld__ring_area(p, f.sizes[r]);
+    if (area == 0.0) {
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s': %s %zu has no area", id, r ? "hole" : "outer ring", r);
+      goto fail;
+    }
+    if ((r == 0) != (area > 0)) reverse_ring(p, f.sizes[r]); /* outer CCW, holes CW */
+  }
+  size_t off = f.sizes[0];
+  for (size_t r = 1; r < f.nrings; off += f.sizes[r], r++) {
+    const double *h = f.xy + 2 * off;
+    if (!tbld__point_in_ring(f.xy, f.sizes[0], h[0], h[1])) {
+      rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s': hole %zu near (%.3f, %.3f) is outside the outer ring", id, r,
+                       h[0], h[1]);
+      goto fail;
+    }
+    size_t o2 = f.sizes[0];
+    for (size_t s = 1; s < f.nrings; o2 += f.sizes[s], s++)
+      if (s != r && tbld__point_in_ring(f.xy + 2 * o2, f.sizes[s], h[0], h[1])) {
+        rc = tbld__error(ctx, TBLD_EINVAL, "footprint '%s': hole %zu lies inside hole %zu", id, r, s);
+        goto fail;
+      }
+  }
+  fp->items[fp->n++] = f;
+  return tbld__ok(ctx);
+fail:
+  free(f.xy), free(f.sizes), free(f.id);
+  return rc;
+}

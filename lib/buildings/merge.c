@@ -1,0 +1,165 @@
+/* Blocks of touching buildings: the footprint overlay turned into one closed shell per block, with roofs
+ * per cell, one base, outer walls, and inner walls only between cells of different heights. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../shim/shim.h"
+#include "solids.h"
+
+/* The copies of overlay vertex v, one per (block, height): a small list per vertex. */
+typedef struct {
+  int32_t block;
+  double z;
+  uint32_t index;
+  int32_t next;
+} vcopy;
+
+typedef struct {
+  const tbld_shim_overlay *o;
+  tbld__builder *b;
+  int32_t *head;
+  vcopy *c;
+  size_t nc, capc;
+  double *zs;  /* scratch for a vertical chain */
+} blocks;
+
+/* Index of the copy of v at (block, z), made on first use; UINT32_MAX on out of memory. */
+static uint32_t copy_of(blocks *B, uint32_t v, int32_t block, double z) {
+  for (int32_t k = B->head[v]; k >= 0; k = B->c[k].next)
+    if (B->c[k].block == block && B->c[k].z == z) return B->c[k].index;
+  if (B->nc == B->capc) {
+    size_t cap = B->capc ? 2 * B->capc : 1024;
+    vcopy *p = realloc(B->c, cap * sizeof *p);
+    if (!p) return UINT32_MAX;
+    B->c = p, B->capc = cap;
+  }
+  if (!tbld__builder_reserve(B->b, 1, 0)) return UINT32_MAX;
+  vcopy *e = B->c + B->nc;
+  e->block = block, e->z = z, e->index = (uint32_t)B->b->nv, e->next = B->head[v];
+  B->head[v] = (int32_t)B->nc++;
+  double *p = B->b->xyz + 3 * B->b->nv++;
+  p[0] = B->o->xy[2 * v], p[1] = B->o->xy[2 * v + 1], p[2] = z;
+  return e->index;
+}
+
+static int cmp_z(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The heights of block's copies of v within [z0, z1], ascending, into out; returns how many. */
+static size_t chain(blocks *B, uint32_t v, int32_t block, double z0, double z1, double *out) {
+  size_t n = 0;
+  for (int32_t k = B->head[v]; k >= 0; k = B->c[k].next)
+    if (B->c[k].block == block && B->c[k].z >= z0 && B->c[k].z <= z1) out[n++] = B->c[k].z;
+  qsort(out, n, sizeof *out, cmp_z);
+  return n;
+}
+
+/* A vertical wall on a->b (the solid on its left) from z0 to z1, split at every height of the block at
+ * either end so it shares its vertical edges exactly; outward is on the right of a->b. */
+static int wall(blocks *B, uint32_t a, uint32_t b, int32_t block, double z0, double z1, int32_t object, size_t maxc) {
+  double *A = B->zs, *C = B->zs + maxc;
+  size_t p = chain(B, a, block, z0, z1, A), q = chain(B, b, block, z0, z1, C);
+  if (p < 2 || q < 2) return TBLD_EINTERNAL;
+  if (!tbld__builder_reserve(B->b, 0, p + q)) return TBLD_ENOMEM;
+  size_t i = 0, j = 0;
+  while (i + 1 < p || j + 1 < q) {
+    uint32_t ai = copy_of(B, a, block, A[i]), bj = copy_of(B, b, block, C[j]);
+    if (j + 1 < q && (i + 1 == p || C[j + 1] <= A[i + 1])) {
+      tbld__builder_face(B->b, ai, bj, copy_of(B, b, block, C[j + 1]), TBLD_LABEL_WALL, object);
+      j++;
+    } else {
+      tbld__builder_face(B->b, ai, bj, copy_of(B, a, block, A[i + 1]), TBLD_LABEL_WALL, object);
+      i++;
+    }
+  }
+  return TBLD_OK;
+}
+
+int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const size_t *which, size_t n,
+                         const double *roof, const double *zlow, double margin, tbld__builder *b) {
+  if (!n) return TBLD_OK;
+  const double **xy = tbld__malloc(n, sizeof *xy);
+  const size_t **sizes = tbld__malloc(n, sizeof *sizes);
+  size_t *nrings = tbld__malloc(n, sizeof *nrings);
+  double *rz = tbld__malloc(n, sizeof *rz);
+  tbld_shim_overlay o;
+  memset(&o, 0, sizeof o);
+  blocks B;
+  memset(&B, 0, sizeof B);
+  double *base = NULL;
+  int rc = TBLD_ENOMEM;
+  if (!xy || !sizes || !nrings || !rz) goto done;
+  for (size_t i = 0; i < n; i++) {
+    const tbld__footprint *f = fp->items + which[i];
+    xy[i] = f->xy, sizes[i] = f->sizes, nrings[i] = f->nrings, rz[i] = roof[which[i]];
+  }
+  if ((rc = tbld_shim_overlay_build(ctx, n, xy, sizes, nrings, rz, &o)) != TBLD_OK) goto done;
+  rc = TBLD_ENOMEM;
+  B.o = &o, B.b = b;
+  B.head = tbld__malloc(o.nv + 1, sizeof(int32_t));
+  base = tbld__malloc(o.nblocks + 1, sizeof(double));
+  if (!B.head || !base) goto done;
+  for (size_t v = 0; v < o.nv; v++) B.head[v] = -1;
+  for (size_t k = 0; k < o.nblocks; k++) base[k] = INFINITY;
+  for (size_t f = 0; f < o.nf; f++)
+    if (o.face_fp[f] >= 0) base[o.face_block[f]] = fmin(base[o.face_block[f]], zlow[which[o.face_fp[f]]] - margin);
+  /* Copies at the base and at each roof around every vertex, then the roofs and bases of the cells. */
+  size_t maxc = 2;
+  for (size_t f = 0; f < o.nf; f++) {
+    if (o.face_fp[f] < 0) continue;
+    int32_t blk = o.face_block[f];
+    double zr = roof[which[o.face_fp[f]]];
+    for (size_t r = o.face_rings[f]; r < o.face_rings[f + 1]; r++) {
+      for (size_t k = o.ring_off[r]; k < o.ring_off[r + 1]; k++)
+        if (copy_of(&B, o.ring_v[k], blk, base[blk]) == UINT32_MAX || copy_of(&B, o.ring_v[k], blk, zr) == UINT32_MAX)
+          goto done;
+    }
+  }
+  for (size_t v = 0; v < o.nv; v++) {
+    size_t k = 0;
+    for (int32_t e = B.head[v]; e >= 0; e = B.c[e].next) k++;
+    if (k > maxc) maxc = k;
+  }
+  B.zs = tbld__malloc(2 * maxc, sizeof(double));
+  if (!B.zs) goto done;
+  for (size_t f = 0; f < o.nf; f++) {
+    if (o.face_fp[f] < 0) continue;
+    int32_t blk = o.face_block[f], obj = (int32_t)which[o.face_fp[f]];
+    double zr = roof[which[o.face_fp[f]]];
+    size_t t0 = o.face_tris[f], nct = o.face_tris[f + 1] - t0;
+    if (!tbld__builder_reserve(b, 0, 2 * nct)) goto done;
+    for (size_t t = 0; t < nct; t++) {
+      const uint32_t *c = o.tri + 3 * (t0 + t);
+      uint32_t u = c[0], v = c[1], w = c[2];
+      tbld__builder_face(b, copy_of(&B, u, blk, zr), copy_of(&B, v, blk, zr), copy_of(&B, w, blk, zr), TBLD_LABEL_ROOF, obj);
+      tbld__builder_face(b, copy_of(&B, u, blk, base[blk]), copy_of(&B, w, blk, base[blk]), copy_of(&B, v, blk, base[blk]),
+                         TBLD_LABEL_BASE, obj);
+    }
+  }
+  /* Walls: outer ones from the base, inner ones between different roofs, facing the lower side. */
+  for (size_t e = 0; e < o.ne; e++) {
+    uint32_t u = o.edge_uv[2 * e], v = o.edge_uv[2 * e + 1];
+    int32_t L = o.edge_lr[2 * e], R = o.edge_lr[2 * e + 1];
+    double zl = L >= 0 ? roof[which[o.face_fp[L]]] : NAN, zr = R >= 0 ? roof[which[o.face_fp[R]]] : NAN;
+    int32_t blk = L >= 0 ? o.face_block[L] : o.face_block[R];
+    if (L >= 0 && R < 0) rc = wall(&B, u, v, blk, base[blk], zl, (int32_t)which[o.face_fp[L]], maxc);
+    else if (R >= 0 && L < 0) rc = wall(&B, v, u, blk, base[blk], zr, (int32_t)which[o.face_fp[R]], maxc);
+    else if (zl < zr) rc = wall(&B, v, u, blk, zl, zr, (int32_t)which[o.face_fp[R]], maxc);
+    else if (zr < zl) rc = wall(&B, u, v, blk, zr, zl, (int32_t)which[o.face_fp[L]], maxc);
+    else rc = TBLD_OK;
+    if (rc == TBLD_EINTERNAL) rc = tbld__error(ctx, rc, "overlay wall without its heights (a bug)");
+    if (rc != TBLD_OK) goto done;
+  }
+  tbld__log(ctx, TBLD_LOG_INFO, "%zu footprints overlaid into %zu cells and %zu blocks", n, o.nf, o.nblocks);
+  rc = TBLD_OK;
+done:
+  if (rc == TBLD_ENOMEM) tbld__error(ctx, rc, "out of memory building the blocks of %zu footprints", n);
+  free(xy), free(sizes), free(nrings), free(rz), free(base);
+  free(B.head), free(B.c), free(B.zs);
+  tbld_shim_overlay_free(&o);
+  return rc;
+}

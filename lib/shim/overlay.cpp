@@ -1,0 +1,240 @@
+// Footprint overlay: the planar subdivision of all footprint rings (CGAL arrangement, exact), each face
+// with the footprints covering it, the one whose roof is highest, and its block (covered faces joined
+// through edges).
+#include <CGAL/Arr_consolidated_curve_data_traits_2.h>
+#include <CGAL/Arr_extended_dcel.h>
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include "firewall.hpp"
+#include "shim.h"
+
+namespace {
+
+typedef CGAL::Exact_predicates_exact_constructions_kernel K;
+typedef CGAL::Arr_segment_traits_2<K> Seg_traits;
+typedef CGAL::Arr_consolidated_curve_data_traits_2<Seg_traits, int> Traits;
+struct face_data {
+  std::vector<int> cover;  // footprints covering the face, sorted
+  int id = -1;             // index among bounded faces
+  bool seen = false;
+};
+typedef CGAL::Arr_extended_dcel<Traits, int, int, face_data> Dcel;
+typedef CGAL::Arrangement_2<Traits, Dcel> Arr;
+
+// a XOR b for sorted vectors
+std::vector<int> toggle(const std::vector<int> &a, std::vector<int> b) {
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  std::vector<int> out;
+  std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+// Exact CDT of one covered face (outer boundary and holes, as arrangement vertices): triangles appended
+// to out as arrangement vertex ids, counter-clockwise.
+typedef CGAL::Triangulation_vertex_base_with_info_2<int, K> Cvb;
+struct cface {
+  int nesting = -1;
+};
+typedef CGAL::Triangulation_face_base_with_info_2<cface, K> Cfbi;
+typedef CGAL::Constrained_triangulation_face_base_2<K, Cfbi> Cfb;
+typedef CGAL::Triangulation_data_structure_2<Cvb, Cfb> Ctds;
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, Ctds, CGAL::No_constraint_intersection_tag> CDT;
+
+void triangulate_face(Arr::Face_const_handle f, std::vector<uint32_t> &out) {
+  CDT cdt;
+  auto ring = [&](Arr::Ccb_halfedge_const_circulator c) {
+    Arr::Ccb_halfedge_const_circulator h = c;
+    do {
+      CDT::Vertex_handle a = cdt.insert(h->source()->point()), b = cdt.insert(h->target()->point());
+      a->info() = h->source()->data();
+      b->info() = h->target()->data();
+      cdt.insert_constraint(a, b);
+    } while (++h != c);
+  };
+  ring(f->outer_ccb());
+  for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) ring(*i);
+  // nesting by flood fill across constraints, as in cdt.cpp
+  std::vector<CDT::Face_handle> queue{cdt.infinite_face()}, next;
+  cdt.infinite_face()->info().nesting = 0;
+  for (int level = 0; !queue.empty(); ++level) {
+    for (size_t q = 0; q < queue.size(); ++q)
+      for (int i = 0; i < 3; ++i) {
+        CDT::Face_handle n = queue[q]->neighbor(i);
+        if (n->info().nesting != -1) continue;
+        if (cdt.is_constrained(CDT::Edge(queue[q], i))) next.push_back(n);
+        else n->info().nesting = level, queue.push_back(n);
+      }
+    queue.clear();
+    for (CDT::Face_handle n : next)
+      if (n->info().nesting == -1) n->info().nesting = level + 1, queue.push_back(n);
+    next.clear();
+  }
+  for (auto t = cdt.finite_faces_begin(); t != cdt.finite_faces_end(); ++t)
+    if (t->info().nesting % 2 == 1)
+      for (int k = 0; k < 3; ++k) out.push_back((uint32_t)t->vertex(k)->info());
+}
+
+int find(std::vector<int> &up, int a) {
+  while (up[a] != a) a = up[a] = up[up[a]];
+  return a;
+}
+
+}  // namespace
+
+extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const double *const *xy,
+                                       const size_t *const *sizes, const size_t *nrings, const double *roof,
+                                       tbld_shim_overlay *out) {
+  std::memset(out, 0, sizeof *out);
+  return tbld_shim::guard(ctx, "footprint overlay", [&] {
+    std::vector<Traits::Curve_2> curves;
+    for (size_t f = 0; f < nfp; ++f) {
+      size_t off = 0;
+      for (size_t r = 0; r < nrings[f]; off += sizes[f][r], ++r)
+        for (size_t k = 0; k < sizes[f][r]; ++k) {
+          size_t a = off + k, b = off + (k + 1) % sizes[f][r];
+          K::Point_2 p(xy[f][2 * a], xy[f][2 * a + 1]), q(xy[f][2 * b], xy[f][2 * b + 1]);
+          curves.push_back(Traits::Curve_2(Seg_traits::Curve_2(p, q), (int)f));
+        }
+    }
+    Arr arr;
+    CGAL::insert(arr, curves.begin(), curves.end());
+    // Coverage: walk from the unbounded face; crossing an edge toggles the footprints whose rings hold it.
+    std::vector<Arr::Face_handle> queue{arr.unbounded_face()};
+    arr.unbounded_face()->data().seen = true;
+    int nb = 0;
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+      Arr::Face_handle f = queue[qi];
+      auto visit = [&](Arr::Ccb_halfedge_circulator c) {
+        Arr::Ccb_halfedge_circulator h = c;
+        do {
+          Arr::Face_handle g = h->twin()->face();
+          if (!g->data().seen) {
+            std::vector<int> ids(h->curve().data().begin(), h->curve().data().end());
+            g->data().cover = toggle(f->data().cover, ids);
+            g->data().seen = true;
+            queue.push_back(g);
+          }
+        } while (++h != c);
+      };
+      if (!f->is_unbounded()) visit(f->outer_ccb());
+      for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) visit(*i);
+    }
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+      if (!f->is_unbounded()) f->data().id = nb++;
+    // Vertices.
+    int nv = 0;
+    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) v->set_data(nv++);
+    out->nv = (size_t)nv;
+    out->xy = (double *)tbld__malloc(2 * (size_t)nv, sizeof(double));
+    if (!out->xy) throw std::bad_alloc();
+    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
+      out->xy[2 * v->data()] = CGAL::to_double(v->point().x());
+      out->xy[2 * v->data() + 1] = CGAL::to_double(v->point().y());
+    }
+    // Faces: the footprint with the highest roof, blocks through edges between covered faces.
+    std::vector<int> fp(nb, -1), up(nb);
+    std::vector<std::vector<std::vector<uint32_t>>> rings(nb);
+    std::vector<uint32_t> tris;
+    std::vector<size_t> face_tri_count(nb, 0);
+    for (int i = 0; i < nb; ++i) up[i] = i;
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+      if (f->is_unbounded() || f->data().cover.empty()) continue;
+      int best = -1;
+      for (int c : f->data().cover)
+        if (best < 0 || roof[c] > roof[best]) best = c;
+      fp[f->data().id] = best;
+      auto ring = [&](Arr::Ccb_halfedge_circulator c) {
+        std::vector<uint32_t> r;
+        Arr::Ccb_halfedge_circulator h = c;
+        do r.push_back((uint32_t)h->source()->data());
+        while (++h != c);
+        rings[f->data().id].push_back(r);
+      };
+      ring(f->outer_ccb());
+      for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) ring(*i);
+      size_t before = tris.size();
+      triangulate_face(f, tris);
+      face_tri_count[f->data().id] = (tris.size() - before) / 3;
+    }
+    std::vector<uint32_t> edges;
+    std::vector<int32_t> sides;
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      Arr::Halfedge_handle h = e;
+      int l = h->face()->is_unbounded() ? -1 : h->face()->data().id;
+      int r = h->twin()->face()->is_unbounded() ? -1 : h->twin()->face()->data().id;
+      bool cl = l >= 0 && fp[l] >= 0, cr = r >= 0 && fp[r] >= 0;
+      if (cl && cr) {
+        int a = find(up, l), b = find(up, r);
+        if (a != b) up[a] = b;
+      }
+      if (!cl && !cr) continue;
+      edges.push_back((uint32_t)h->source()->data());
+      edges.push_back((uint32_t)h->target()->data());
+      sides.push_back(cl ? l : -1);
+      sides.push_back(cr ? r : -1);
+    }
+    // Flatten.
+    out->nf = (size_t)nb;
+    out->face_fp = (int32_t *)tbld__malloc((size_t)nb + 1, sizeof(int32_t));
+    out->face_block = (int32_t *)tbld__malloc((size_t)nb + 1, sizeof(int32_t));
+    out->face_rings = (size_t *)tbld__calloc((size_t)nb + 2, sizeof(size_t));
+    size_t nr = 0, nrv = 0;
+    for (auto &fr : rings) {
+      nr += fr.size();
+      for (auto &r : fr) nrv += r.size();
+    }
+    out->ring_off = (size_t *)tbld__calloc(nr + 2, sizeof(size_t));
+    out->ring_v = (uint32_t *)tbld__malloc(nrv + 1, sizeof(uint32_t));
+    out->ne = edges.size() / 2;
+    out->edge_uv = (uint32_t *)tbld__malloc(edges.size() + 1, sizeof(uint32_t));
+    out->edge_lr = (int32_t *)tbld__malloc(sides.size() + 1, sizeof(int32_t));
+    if (!out->face_fp || !out->face_block || !out->face_rings || !out->ring_off || !out->ring_v || !out->edge_uv ||
+        !out->edge_lr)
+      throw std::bad_alloc();
+    std::map<int, int> block_ids;
+    size_t ri = 0, vi = 0;
+    for (int i = 0; i < nb; ++i) {
+      out->face_fp[i] = fp[i];
+      out->face_block[i] = -1;
+      if (fp[i] >= 0) {
+        int root = find(up, i);
+        auto it = block_ids.find(root);
+        if (it == block_ids.end()) it = block_ids.emplace(root, (int)block_ids.size()).first;
+        out->face_block[i] = it->second;
+      }
+      for (auto &r : rings[i]) {
+        for (uint32_t v : r) out->ring_v[vi++] = v;
+        out->ring_off[++ri] = vi;
+      }
+      out->face_rings[i + 1] = ri;
+    }
+    out->nblocks = block_ids.size();
+    out->face_tris = (size_t *)tbld__calloc((size_t)nb + 2, sizeof(size_t));
+    out->tri = (uint32_t *)tbld__malloc(tris.size() + 1, sizeof(uint32_t));
+    if (!out->face_tris || !out->tri) throw std::bad_alloc();
+    for (int i = 0; i < nb; ++i) out->face_tris[i + 1] = out->face_tris[i] + face_tri_count[i];
+    std::copy(tris.begin(), tris.end(), out->tri);
+    std::copy(edges.begin(), edges.end(), out->edge_uv);
+    std::copy(sides.begin(), sides.end(), out->edge_lr);
+    return TBLD_OK;
+  });
+}
+
+extern "C" void tbld_shim_overlay_free(tbld_shim_overlay *o) {
+  std::free(o->xy), std::free(o->face_fp), std::free(o->face_block), std::free(o->face_rings);
+  std::free(o->ring_off), std::free(o->ring_v), std::free(o->edge_uv), std::free(o->edge_lr);
+  std::free(o->face_tris), std::free(o->tri);
+  std::memset(o, 0, sizeof *o);
+}

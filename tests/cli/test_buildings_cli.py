@@ -1,0 +1,156 @@
+"""tbld-buildings on Cape Town, Delft and Göteborg (valid closed solids, labels, meshcheck), and bad input."""
+import json
+import os
+import struct
+import subprocess
+import tempfile
+import unittest
+
+BIN = os.environ.get("TBLD_BIN", "build/bin")
+SHARED = os.environ.get("TBLD_SHARED", "../shared")
+TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
+REAL = os.path.join(SHARED, "data", "real")
+CT = os.path.join(REAL, "capetown-university-estate")
+DELFT = os.path.join(REAL, "delft-3dfier-testarea", "bgt_pand.geojson")
+MESHCHECK = "/tmp/meshcheck-build/meshcheck"
+
+
+def run(*args):
+    p = subprocess.run([os.path.join(BIN, args[0])] + list(args[1:]), capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+def tmp(name):
+    path = os.path.join(TMP, "tb_" + name)
+    if os.path.exists(path):
+        os.remove(path)
+    return path
+
+
+def ply_labels(path):
+    """Face labels and objects of a binary PLY written by libterrabld."""
+    with open(path, "rb") as f:
+        head = b""
+        while not head.endswith(b"end_header\n"):
+            head += f.read(1)
+        h = head.decode()
+        nv = int(h.split("element vertex ")[1].split()[0])
+        nf = int(h.split("element face ")[1].split()[0])
+        f.read(24 * nv)
+        out = []
+        for _ in range(nf):
+            n = f.read(1)[0]
+            f.read(4 * n)
+            lab = f.read(1)[0]
+            obj = struct.unpack("<i", f.read(4))[0]
+            out.append((lab, obj))
+        return out
+
+
+def meshcheck():
+    if not os.path.exists(MESHCHECK):
+        subprocess.run(["sh", os.path.join(SHARED, "tools", "meshcheck", "build.sh")], capture_output=True)
+    return MESHCHECK if os.path.exists(MESHCHECK) else None
+
+
+@unittest.skipUnless(os.path.isdir(REAL), "shared data absent: " + REAL)
+class RealFootprints(unittest.TestCase):
+    def solids(self, out, *args):
+        rc, _, err = run("tbld-buildings", *args, "-o", out)
+        self.assertEqual(rc, 0, err)
+        rc, rep, _ = run("tbld-check", "-q", out)
+        r = json.loads(rep)
+        self.assertEqual(rc, 0, rep)
+        self.assertTrue(r["valid"] and r["closed"], r["defects"])
+        labels = ply_labels(out)
+        self.assertEqual({lab for lab, _ in labels}, {2, 3, 4})  # WALL, ROOF, BASE on every face
+        self.assertTrue(all(obj >= 0 for _, obj in labels))
+        mc = meshcheck()
+        if mc:
+            m = json.loads(subprocess.run([mc, out], capture_output=True, text=True).stdout.replace("inf", "null"))
+            self.assertTrue(m["valid"] and m["closed"], m)
+            self.assertEqual(m["components"], r["components"])
+        return r, err
+
+    def test_capetown(self):
+        r, err = self.solids(tmp("capetown.ply"), "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"),
+                             "--footprints-crs", "EPSG:32734", "--terrain", os.path.join(CT, "3318CD_clip_utm34s.tif"))
+        self.assertIn("305 footprints", err)
+        self.assertLessEqual(r["components"], 305)
+
+    def test_delft_blocks(self):
+        r, err = self.solids(tmp("delft.ply"), "--footprints", DELFT, "--default-height", "9", "--flat-ground", "0")
+        self.assertIn("160 footprints", err)
+        self.assertLess(r["components"], 60)  # terraced houses merged into blocks
+
+    def test_capetown_without_crs_is_refused(self):
+        rc, _, err = run("tbld-buildings", "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"), "--terrain",
+                         os.path.join(CT, "3318CD_clip_utm34s.tif"), "-o", tmp("ct_nocrs.ply"))
+        self.assertEqual(rc, 2)
+        self.assertIn("--footprints-crs", err)
+        self.assertFalse(os.path.exists(tmp("ct_nocrs.ply")))
+
+
+BAD = {
+    "bowtie": ('{"type":"Polygon","coordinates":[[[0,0],[10,10],[10,0],[0,10],[0,0]]]}', "crosses"),
+    "two_points": ('{"type":"Polygon","coordinates":[[[0,0],[1,1],[0,0]]]}', "fewer than 3"),
+    "hole_outside": ('{"type":"Polygon","coordinates":[[[0,0],[4,0],[4,4],[0,4],[0,0]],'
+                     '[[10,10],[11,10],[11,11],[10,10]]]}', "outside the outer ring"),
+}
+
+
+class BadInput(unittest.TestCase):
+    def write(self, name, geometry, props='{"height": 10}'):
+        path = tmp(name + ".geojson")
+        with open(path, "w") as f:
+            f.write('{"type":"FeatureCollection","crs":{"type":"name","properties":{"name":"EPSG:32633"}},'
+                    '"features":[{"type":"Feature","properties":%s,"geometry":%s}]}' % (props, geometry))
+        return path
+
+    def test_invalid_footprints_named(self):
+        for name, (geom, why) in BAD.items():
+            with self.subTest(case=name):
+                src = self.write(name, geom)
+                out = tmp(name + ".ply")
+                rc, _, err = run("tbld-buildings", "--footprints", src, "--flat-ground", "0", "-o", out)
+                self.assertEqual(rc, 2, err)
+                self.assertIn(why, err)
+                self.assertIn("footprint '0'", err)
+                self.assertFalse(os.path.exists(out))
+                rc, _, err = run("tbld-buildings", "--footprints", src, "--flat-ground", "0", "--skip-invalid",
+                                 "-o", out)
+                self.assertEqual(rc, 2)  # nothing left
+                self.assertIn("no polygon footprint", err)
+
+    def test_heights_and_terrain(self):
+        square = '{"type":"Polygon","coordinates":[[[0,0],[4,0],[4,4],[0,4],[0,0]]]}'
+        for props, why in (('{}', "has no height"), ('{"height": -4}', "not positive"),
+                           ('{"height": "5000"}', "absurd")):
+            with self.subTest(props=props):
+                rc, _, err = run("tbld-buildings", "--footprints", self.write("h", square, props), "--flat-ground", "0",
+                                 "-o", tmp("h.ply"))
+                self.assertEqual(rc, 2, err)
+                self.assertIn(why, err)
+        far = '{"type":"Polygon","coordinates":[[[900,900],[904,900],[904,904],[900,900]]]}'
+        grid = tmp("flat.asc")
+        with open(grid, "w") as f:
+            f.write("ncols 3\nnrows 3\nxllcorner -5\nyllcorner -5\ncellsize 5\n" + "1 1 1\n" * 3)
+        src = self.write("far", far)
+        rc, _, err = run("tbld-buildings", "--footprints", src, "--terrain", grid, "-o", tmp("far.ply"))
+        self.assertEqual(rc, 2)
+        self.assertIn("not wholly over the terrain", err)
+        rc, _, err = run("tbld-buildings", "--footprints", "/nonexistent/f.geojson", "--flat-ground", "0", "-o",
+                         tmp("x.ply"))
+        self.assertEqual(rc, 2)
+        self.assertIn("cannot open", err)
+        for args in (["--ground", "p150"], ["--base-margin", "0"], ["--floor-height", "x"], ["--bogus", "1"]):
+            with self.subTest(args=args):
+                rc, _, _ = run("tbld-buildings", "--footprints", src, "--flat-ground", "0", "-o", tmp("y.ply"), *args)
+                self.assertEqual(rc, 2)
+        rc, out, _ = run("tbld-buildings", "--help")
+        self.assertEqual(rc, 0)
+        self.assertIn("--footprints FILE", out)
+
+
+if __name__ == "__main__":
+    unittest.main()

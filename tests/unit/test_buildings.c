@@ -1,0 +1,295 @@
+/* Unit tests of footprints (validation and repair), their files and heights, and extrusion to solids. */
+#include <math.h>
+
+#include "tbld_test.h"
+
+static const double square_cw[] = {0, 0, 0, 10, 10, 10, 10, 0, 0, 0};  /* closed, clockwise */
+static const double hole_ccw[] = {3, 3, 7, 3, 7, 7, 3, 7};             /* counter-clockwise */
+
+static tbld_footprints *empty(tbld_context *ctx) {
+  tbld_footprints *fp = NULL;
+  assert_int_equal(tbld_footprints_new(ctx, "EPSG:32633", &fp), TBLD_OK);
+  return fp;
+}
+
+static void repairs(void **state) {
+  tbld_context *ctx = *state;
+  tbld_footprints *fp = empty(ctx);
+  double xy[10 + 8 + 6];
+  memcpy(xy, square_cw, sizeof square_cw);
+  memcpy(xy + 10, hole_ccw, sizeof hole_ccw);
+  size_t sizes[2] = {5, 4};
+  assert_int_equal(tbld_footprints_add(ctx, fp, "a", xy, sizes, 2, 12.0, 0.0), TBLD_OK);
+  size_t n;
+  const double *r = tbld_footprints_ring(ctx, fp, 0, 0, &n);
+  assert_int_equal(n, 4); /* the closing point dropped */
+  double a = 0;
+  for (size_t i = 0; i < n; i++) a += r[2 * i] * r[2 * ((i + 1) % n) + 1] - r[2 * ((i + 1) % n)] * r[2 * i + 1];
+  assert_true(a > 0); /* outer made counter-clockwise */
+  r = tbld_footprints_ring(ctx, fp, 0, 1, &n);
+  a = 0;
+  for (size_t i = 0; i < n; i++) a += r[2 * i] * r[2 * ((i + 1) % n) + 1] - r[2 * ((i + 1) % n)] * r[2 * i + 1];
+  assert_true(n == 4 && a < 0); /* hole made clockwise */
+  /* repeated and collinear points go */
+  const double messy[] = {0, 0, 5, 0, 5, 0, 10, 0, 10, 10, 0, 10, 0, 5};
+  size_t s7 = 7;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "b", messy, &s7, 1, NAN, 0.0), TBLD_OK);
+  tbld_footprints_ring(ctx, fp, 1, 0, &n);
+  assert_int_equal(n, 4);
+  assert_int_equal(tbld_footprints_height_rule(ctx, fp, 1), TBLD_HEIGHT_UNKNOWN);
+  assert_int_equal(tbld_footprints_height_rule(ctx, fp, 0), TBLD_HEIGHT_GIVEN);
+  assert_string_equal(tbld_footprints_id(ctx, fp, 0), "a");
+  assert_int_equal(tbld_footprints_count(ctx, fp), 2);
+  assert_non_null(strstr(tbld_footprints_crs(ctx, fp), "UTM zone 33N"));
+  tbld_footprints_free(fp);
+}
+
+static void refusals(void **state) {
+  tbld_context *ctx = *state;
+  tbld_footprints *fp = empty(ctx);
+  const double bowtie[] = {0, 0, 10, 10, 10, 0, 0, 10};
+  const double two[] = {0, 0, 1, 1, 0, 0};
+  const double line[] = {0, 0, 1, 1, 2, 2};
+  const double nan_pt[] = {0, 0, NAN, 0, 1, 1};
+  size_t s4 = 4, s3 = 3;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "bow", bowtie, &s4, 1, 5, 0), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "'bow'"));
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "crosses"));
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "(5.000, 5.000)"));
+  assert_int_equal(tbld_footprints_add(ctx, fp, "two", two, &s3, 1, 5, 0), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "fewer than 3"));
+  assert_int_equal(tbld_footprints_add(ctx, fp, "flat", line, &s3, 1, 5, 0), TBLD_EINVAL);
+  assert_int_equal(tbld_footprints_add(ctx, fp, "nan", nan_pt, &s3, 1, 5, 0), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "non-finite"));
+  double xy[8 + 8];
+  memcpy(xy, square_cw, 8 * sizeof(double));
+  const double far_hole[] = {20, 20, 22, 20, 22, 22, 20, 22};
+  memcpy(xy + 8, far_hole, sizeof far_hole);
+  size_t sizes[2] = {4, 4};
+  assert_int_equal(tbld_footprints_add(ctx, fp, "h", xy, sizes, 2, 5, 0), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "outside the outer ring"));
+  const double cross_hole[] = {5, 5, 15, 5, 15, 7, 5, 7};
+  memcpy(xy + 8, cross_hole, sizeof cross_hole);
+  assert_int_equal(tbld_footprints_add(ctx, fp, "x", xy, sizes, 2, 5, 0), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "rings 0 and 1"));
+  assert_int_equal(tbld_footprints_add(ctx, fp, "neg", square_cw, &s4, 1, -3, 0), TBLD_EINVAL);
+  assert_int_equal(tbld_footprints_add(ctx, fp, "big", square_cw, &s4, 1, 5000, 0), TBLD_EINVAL);
+  assert_int_equal(tbld_footprints_add(ctx, fp, "min", square_cw, &s4, 1, 5, 6), TBLD_EINVAL);
+  assert_int_equal(tbld_footprints_count(ctx, fp), 0);
+  tbld_footprints_free(fp);
+}
+
+static double slope(double x, double y) { return 100 + 0.1 * x + 0.05 * y; }
+
+static tbld_grid *sloped_grid(tbld_context *ctx) {
+  double v[41 * 41];
+  for (int j = 0; j < 41; j++)
+    for (int i = 0; i < 41; i++) v[j * 41 + i] = slope(i - 10.0, j - 10.0);
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  G.nx = G.ny = 41, G.x0 = G.y0 = -10.0;
+  tbld_grid *g = NULL;
+  assert_int_equal(tbld_grid_new(ctx, &G, v, 41, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
+  return g;
+}
+
+static void extrusion(void **state) {
+  tbld_context *ctx = *state;
+  tbld_footprints *fp = empty(ctx);
+  double xy[18];
+  memcpy(xy, square_cw, sizeof square_cw);
+  memcpy(xy + 10, hole_ccw, sizeof hole_ccw);
+  size_t sizes[2] = {5, 4};
+  assert_int_equal(tbld_footprints_add(ctx, fp, "courtyard", xy, sizes, 2, 12.0, 0.0), TBLD_OK);
+  const double other[] = {15, 15, 20, 15, 20, 18, 15, 18};
+  size_t s4 = 4;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "other", other, &s4, 1, 6.0, 0.0), TBLD_OK);
+  tbld_grid *g = sloped_grid(ctx);
+  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+  o.ground = TBLD_GROUND_MIN;
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, &o, &m), TBLD_OK);
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
+  assert_true(r.valid && r.closed);
+  assert_int_equal(r.components, 2);
+  /* volume: (area) x (roof - base); roof = lowest ground (100) + 12, base = 100 - 1 */
+  double vol = (100 - 16) * (112 - 99) + 15 * (100 + 0.1 * 15 + 0.05 * 15 + 6 - (100 + 1.5 + 0.75 - 1));
+  assert_true(fabs(r.signed_volume - vol) < 1e-6);
+  size_t nt = tbld_mesh_num_triangles(ctx, m);
+  double *n = malloc(3 * nt * sizeof *n);
+  assert_int_equal(tbld_mesh_face_normals(ctx, m, n, 3 * nt), TBLD_OK);
+  const uint8_t *lab = tbld_mesh_labels(ctx, m);
+  const int32_t *obj = tbld_mesh_objects(ctx, m);
+  for (size_t f = 0; f < nt; f++) {
+    if (lab[f] == TBLD_LABEL_ROOF) assert_true(n[3 * f + 2] > 0.999);
+    else if (lab[f] == TBLD_LABEL_BASE) assert_true(n[3 * f + 2] < -0.999);
+    else assert_true(lab[f] == TBLD_LABEL_WALL && fabs(n[3 * f + 2]) < 1e-9);
+    assert_true(obj[f] == 0 || obj[f] == 1);
+  }
+  free(n);
+  tbld_mesh_free(m);
+  /* mean ground on the slope, and a terrain mesh giving the same answer as the grid */
+  o.ground = TBLD_GROUND_MEAN;
+  tbld_mesh *t = NULL, *m2 = NULL;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, &o, &m), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &t), TBLD_OK);
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, t, &o, &m2), TBLD_OK);
+  double b1[6], b2[6];
+  tbld_mesh_bbox(ctx, m, b1), tbld_mesh_bbox(ctx, m2, b2);
+  for (int k = 0; k < 6; k++) assert_true(fabs(b1[k] - b2[k]) < 1e-9);
+  tbld_mesh_free(m), tbld_mesh_free(m2), tbld_mesh_free(t);
+  tbld_footprints_free(fp);
+  tbld_grid_free(g);
+}
+
+static void extrusion_refusals(void **state) {
+  tbld_context *ctx = *state;
+  tbld_footprints *fp = empty(ctx);
+  const double far[] = {100, 100, 110, 100, 110, 110};
+  const double near[] = {0, 0, 5, 0, 5, 5};
+  size_t s3 = 3;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "far", far, &s3, 1, 5, 0), TBLD_OK);
+  assert_int_equal(tbld_footprints_add(ctx, fp, "near", near, &s3, 1, 5, 0), TBLD_OK);
+  tbld_grid *g = sloped_grid(ctx);
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, NULL, &m), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "'far'"));
+  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+  o.skip_outside = 1;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, &o, &m), TBLD_OK);
+  assert_int_equal(tbld_mesh_num_triangles(ctx, m), 1 + 1 + 6); /* roof, base, 3 walls */
+  tbld_mesh_free(m);
+  o.base_margin = 0;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, &o, &m), TBLD_EINVAL);
+  o.base_margin = 1;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "unknown", near, &s3, 1, NAN, 0), TBLD_OK);
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, &o, &m), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "'unknown' has no height"));
+  assert_null(m);
+  tbld_footprints_free(fp);
+  tbld_grid_free(g);
+}
+
+static const char geojson[] =
+    "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":\"EPSG:32633\"}},"
+    "\"features\":["
+    "{\"type\":\"Feature\",\"properties\":{\"id\":\"m\",\"height\":\"12 m\"},\"geometry\":{\"type\":\"Polygon\","
+    "\"coordinates\":[[[0,0],[4,0],[4,4],[0,4],[0,0]]]}},"
+    "{\"type\":\"Feature\",\"properties\":{\"id\":\"ft\",\"height\":\"40'\"},\"geometry\":{\"type\":\"Polygon\","
+    "\"coordinates\":[[[10,0],[14,0],[14,4],[10,0]]]}},"
+    "{\"type\":\"Feature\",\"properties\":{\"id\":\"lv\",\"building:levels\":\"3;4\"},\"geometry\":{\"type\":"
+    "\"MultiPolygon\",\"coordinates\":[[[[20,0],[24,0],[24,4],[20,0]]],[[[30,0],[34,0],[34,4],[30,0]]]]}},"
+    "{\"type\":\"Feature\",\"properties\":{\"id\":\"none\",\"height\":\"tall\"},\"geometry\":{\"type\":\"Polygon\","
+    "\"coordinates\":[[[40,0],[44,0],[44,4],[40,0]]]}}]}";
+
+static void files_and_heights(void **state) {
+  tbld_context *ctx = *state;
+  char *path = TT_WRITE_STR(".geojson", geojson);
+  tbld_footprints_read_options o = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
+  o.default_height = 7;
+  tbld_footprints *fp = NULL;
+  assert_int_equal(tbld_footprints_read(ctx, path, &o, &fp), TBLD_OK);
+  assert_int_equal(tbld_footprints_count(ctx, fp), 5); /* the MultiPolygon gives two parts */
+  const double want[5] = {12.0, 40 * 0.3048, 4 * 3.0, 4 * 3.0, 7.0};
+  const int rule[5] = {TBLD_HEIGHT_ATTRIBUTE, TBLD_HEIGHT_ATTRIBUTE, TBLD_HEIGHT_LEVELS, TBLD_HEIGHT_LEVELS,
+                       TBLD_HEIGHT_DEFAULT};
+  for (size_t i = 0; i < 5; i++) {
+    assert_true(fabs(tbld_footprints_height(ctx, fp, i) - want[i]) < 1e-9);
+    assert_int_equal(tbld_footprints_height_rule(ctx, fp, i), rule[i]);
+  }
+  assert_string_equal(tbld_footprints_id(ctx, fp, 3), "lv");
+  assert_non_null(strstr(tbld_footprints_crs(ctx, fp), "UTM zone 33N"));
+  tbld_footprints_free(fp);
+  /* reprojected on reading */
+  o.target_crs = "EPSG:4326";
+  assert_int_equal(tbld_footprints_read(ctx, path, &o, &fp), TBLD_OK);
+  size_t n;
+  const double *r = tbld_footprints_ring(ctx, fp, 0, 0, &n);
+  assert_true(r[0] > 10 && r[0] < 20 && r[1] > -1 && r[1] < 1); /* near 15 E on the equator */
+  tbld_footprints_free(fp);
+  /* a wrong "degrees" claim is caught; no default height: refused at extrusion, not at reading */
+  const char *bad = "{\"type\":\"FeatureCollection\",\"features\":[{\"type\":\"Feature\",\"properties\":{},"
+                    "\"geometry\":{\"type\":\"Polygon\",\"coordinates\":[[[264000,6241000],[264010,6241000],"
+                    "[264010,6241010],[264000,6241000]]]}}]}";
+  char *p2 = TT_WRITE_STR(".geojson", bad);
+  tbld_footprints_read_options d = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
+  assert_int_equal(tbld_footprints_read(ctx, p2, &d, &fp), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "--footprints-crs"));
+  d.crs = "EPSG:32734";
+  assert_int_equal(tbld_footprints_read(ctx, p2, &d, &fp), TBLD_OK);
+  assert_int_equal(tbld_footprints_height_rule(ctx, fp, 0), TBLD_HEIGHT_UNKNOWN);
+  tbld_footprints_free(fp);
+  assert_int_equal(tbld_footprints_read(ctx, "/nonexistent/b.geojson", &d, &fp), TBLD_EIO);
+  unlink(path), unlink(p2);
+  free(path), free(p2);
+}
+
+static void heights_from_surface(void **state) {
+  tbld_context *ctx = *state;
+  tbld_grid *dem = sloped_grid(ctx);
+  double v[41 * 41];
+  const double *z = tbld_grid_values(ctx, dem);
+  for (int j = 0; j < 41; j++)
+    for (int i = 0; i < 41; i++) {
+      double x = i - 10.0, y = j - 10.0;
+      v[j * 41 + i] = z[j * 41 + i] + (x > 0 && x < 10 && y > 0 && y < 10 ? 9.0 : 0.0);
+    }
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  tbld_grid_get_geometry(ctx, dem, &G);
+  tbld_grid *dsm = NULL;
+  assert_int_equal(tbld_grid_new(ctx, &G, v, 41, TBLD_ROWS_SOUTH_FIRST, NULL, &dsm), TBLD_OK);
+  tbld_footprints *fp = empty(ctx);
+  const double sq[] = {1, 1, 9, 1, 9, 9, 1, 9};
+  size_t s4 = 4;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "s", sq, &s4, 1, NAN, 0), TBLD_OK);
+  assert_int_equal(tbld_footprints_heights_from_surface(ctx, fp, dsm, dem, 90, 0), TBLD_OK);
+  assert_true(fabs(tbld_footprints_height(ctx, fp, 0) - 9.0) < 1e-9);
+  assert_int_equal(tbld_footprints_height_rule(ctx, fp, 0), TBLD_HEIGHT_SURFACE);
+  tbld_footprints_free(fp);
+  tbld_grid_free(dem), tbld_grid_free(dsm);
+}
+
+/* Two footprints side by side (sharing the edge x = 10), and a third overlapping the second. */
+static void blocks(void **state) {
+  tbld_context *ctx = *state;
+  const double a[] = {0, 0, 10, 0, 10, 10, 0, 10}, b[] = {10, 0, 20, 0, 20, 10, 10, 10};
+  const double c[] = {15, 5, 25, 5, 25, 15, 15, 15};
+  size_t s4 = 4;
+  for (int k = 0; k < 3; k++) {
+    tbld_footprints *fp = empty(ctx);
+    assert_int_equal(tbld_footprints_add(ctx, fp, "a", a, &s4, 1, 10, 0), TBLD_OK);
+    assert_int_equal(tbld_footprints_add(ctx, fp, "b", b, &s4, 1, k == 0 ? 10 : 6, 0), TBLD_OK);
+    if (k == 2) assert_int_equal(tbld_footprints_add(ctx, fp, "c", c, &s4, 1, 8, 0), TBLD_OK);
+    tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+    o.flat_ground = 50;
+    tbld_mesh *m = NULL;
+    assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_OK);
+    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
+    assert_true(r.valid && r.closed);
+    assert_int_equal(r.components, 1); /* one block */
+    /* walls on x = 10 only where the heights differ: between 56 and 60 */
+    const double *v = tbld_mesh_vertices(ctx, m);
+    const uint32_t *t = tbld_mesh_triangles(ctx, m);
+    const uint8_t *lab = tbld_mesh_labels(ctx, m);
+    double inner = 0;
+    for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++) {
+      const double *p = v + 3 * t[3 * f], *q = v + 3 * t[3 * f + 1], *w = v + 3 * t[3 * f + 2];
+      if (lab[f] == TBLD_LABEL_WALL && p[0] == 10 && q[0] == 10 && w[0] == 10)
+        inner += 0.5 * fabs((q[1] - p[1]) * (w[2] - p[2]) - (w[1] - p[1]) * (q[2] - p[2]));
+    }
+    assert_true(fabs(inner - (k == 0 ? 0.0 : 10 * 4.0)) < 1e-9);
+    /* volume: base at 49; roofs 60 / 56 / 58 over the cells */
+    double want = k == 0 ? 200 * 11 : k == 1 ? 100 * 11 + 100 * 7 : 100 * 11 + 75 * 7 + 25 * 9 + 75 * 9;
+    assert_true(fabs(r.signed_volume - want) < 1e-6);
+    tbld_mesh_free(m);
+    tbld_footprints_free(fp);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {TT(repairs), TT(refusals), TT(extrusion), TT(extrusion_refusals),
+                                     TT(files_and_heights), TT(heights_from_surface),
+                                     TT(blocks)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
