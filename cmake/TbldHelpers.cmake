@@ -7,6 +7,9 @@ macro(tbld_setup_warnings_and_sanitizers)
   endif()
   if(TBLD_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    # CGAL's arrangement iterators downcast DCEL base records by design, which the vptr check reports;
+    # everything else of UBSan stays on for the C++ shim.
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize=vptr>)
     add_link_options(-fsanitize=address,undefined)
   endif()
 endmacro()

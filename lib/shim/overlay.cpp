@@ -11,6 +11,7 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -52,14 +53,15 @@ typedef CGAL::Constrained_triangulation_face_base_2<K, Cfbi> Cfb;
 typedef CGAL::Triangulation_data_structure_2<Cvb, Cfb> Ctds;
 typedef CGAL::Constrained_Delaunay_triangulation_2<K, Ctds, CGAL::No_constraint_intersection_tag> CDT;
 
-void triangulate_face(Arr::Face_const_handle f, std::vector<uint32_t> &out) {
+template <class Id>
+void triangulate_face(Arr::Face_const_handle f, std::vector<uint32_t> &out, Id id) {
   CDT cdt;
   auto ring = [&](Arr::Ccb_halfedge_const_circulator c) {
     Arr::Ccb_halfedge_const_circulator h = c;
     do {
       CDT::Vertex_handle a = cdt.insert(h->source()->point()), b = cdt.insert(h->target()->point());
-      a->info() = h->source()->data();
-      b->info() = h->target()->data();
+      a->info() = (int)id(h->source());
+      b->info() = (int)id(h->target());
       cdt.insert_constraint(a, b);
     } while (++h != c);
   };
@@ -136,37 +138,88 @@ extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const doub
     // Vertices.
     int nv = 0;
     for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) v->set_data(nv++);
-    out->nv = (size_t)nv;
-    out->xy = (double *)tbld__malloc(2 * (size_t)nv, sizeof(double));
-    if (!out->xy) throw std::bad_alloc();
+    std::vector<double> xyv(2 * (size_t)nv);
     for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
-      out->xy[2 * v->data()] = CGAL::to_double(v->point().x());
-      out->xy[2 * v->data() + 1] = CGAL::to_double(v->point().y());
+      xyv[2 * v->data()] = CGAL::to_double(v->point().x());
+      xyv[2 * v->data() + 1] = CGAL::to_double(v->point().y());
     }
-    // Faces: the footprint with the highest roof, blocks through edges between covered faces.
+    // Faces: the footprint with the highest roof.
     std::vector<int> fp(nb, -1), up(nb);
-    std::vector<std::vector<std::vector<uint32_t>>> rings(nb);
-    std::vector<uint32_t> tris;
-    std::vector<size_t> face_tri_count(nb, 0);
-    for (int i = 0; i < nb; ++i) up[i] = i;
     for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
       if (f->is_unbounded() || f->data().cover.empty()) continue;
       int best = -1;
       for (int c : f->data().cover)
         if (best < 0 || roof[c] > roof[best]) best = c;
       fp[f->data().id] = best;
+    }
+    auto covered = [&](Arr::Face_const_handle f) { return !f->is_unbounded() && fp[f->data().id] >= 0; };
+    // Where covered cells meet around a vertex only in separate wedges (buildings touching at a corner), each
+    // wedge but the first gets its own copy of the vertex, 1 mm into the wedge, so no shell pinches or touches.
+    std::map<std::pair<int, int>, uint32_t> remap;
+    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
+      std::vector<Arr::Halfedge_handle> hs;
+      Arr::Halfedge_around_vertex_circulator c = v->incident_halfedges(), h = c;
+      do hs.push_back(h);
+      while (++h != c);
+      size_t k = hs.size(), ncov = 0, start = k;
+      for (size_t i = 0; i < k; ++i) {
+        if (covered(hs[i]->face())) ++ncov;
+        else if (start == k) start = i;
+      }
+      if (ncov < 2 || ncov == k) continue;
+      double px = xyv[2 * v->data()], py = xyv[2 * v->data() + 1], shortest = HUGE_VAL;
+      std::vector<double> ang(k);
+      for (size_t i = 0; i < k; ++i) {
+        double dx = CGAL::to_double(hs[i]->source()->point().x()) - px, dy = CGAL::to_double(hs[i]->source()->point().y()) - py;
+        ang[i] = std::atan2(dy, dx);
+        shortest = std::min(shortest, std::hypot(dx, dy));
+      }
+      int run = 0;
+      for (size_t n = 1; n <= k; ++n) { // sector i lies clockwise from edge i to edge i+1
+        size_t i = (start + n) % k;
+        if (!covered(hs[i]->face())) continue;
+        size_t j = i;
+        std::vector<int> faces;
+        while (covered(hs[j % k]->face())) faces.push_back(hs[j % k]->face()->data().id), ++j;
+        n += faces.size() - 1;
+        if (run++ == 0) continue;
+        double sweep = std::fmod(ang[i] - ang[j % k] + 4 * M_PI, 2 * M_PI);
+        if (sweep <= 0) sweep = 2 * M_PI;
+        double mid = ang[i] - 0.5 * sweep, d = std::min(1e-3, 0.01 * shortest);
+        uint32_t id = (uint32_t)(xyv.size() / 2);
+        xyv.push_back(px + d * std::cos(mid));
+        xyv.push_back(py + d * std::sin(mid));
+        for (int f : faces) remap[{v->data(), f}] = id;
+      }
+    }
+    auto vid = [&](Arr::Vertex_const_handle v, int face) {
+      auto it = remap.find({v->data(), face});
+      return it == remap.end() ? (uint32_t)v->data() : it->second;
+    };
+    out->nv = xyv.size() / 2;
+    out->xy = (double *)tbld__malloc(xyv.size() + 1, sizeof(double));
+    if (!out->xy) throw std::bad_alloc();
+    std::copy(xyv.begin(), xyv.end(), out->xy);
+    // Rings and triangles of the covered faces; blocks through edges between covered faces.
+    std::vector<std::vector<std::vector<uint32_t>>> rings(nb);
+    std::vector<uint32_t> tris;
+    std::vector<size_t> face_tri_count(nb, 0);
+    for (int i = 0; i < nb; ++i) up[i] = i;
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+      if (!covered(f)) continue;
+      int fid = f->data().id;
       auto ring = [&](Arr::Ccb_halfedge_circulator c) {
         std::vector<uint32_t> r;
         Arr::Ccb_halfedge_circulator h = c;
-        do r.push_back((uint32_t)h->source()->data());
+        do r.push_back(vid(h->source(), fid));
         while (++h != c);
-        rings[f->data().id].push_back(r);
+        rings[fid].push_back(r);
       };
       ring(f->outer_ccb());
       for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) ring(*i);
       size_t before = tris.size();
-      triangulate_face(f, tris);
-      face_tri_count[f->data().id] = (tris.size() - before) / 3;
+      triangulate_face(f, tris, [&](Arr::Vertex_const_handle v) { return vid(v, fid); });
+      face_tri_count[fid] = (tris.size() - before) / 3;
     }
     std::vector<uint32_t> edges;
     std::vector<int32_t> sides;
@@ -180,8 +233,8 @@ extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const doub
         if (a != b) up[a] = b;
       }
       if (!cl && !cr) continue;
-      edges.push_back((uint32_t)h->source()->data());
-      edges.push_back((uint32_t)h->target()->data());
+      edges.push_back(vid(h->source(), cl ? l : r));
+      edges.push_back(vid(h->target(), cl ? l : r));
       sides.push_back(cl ? l : -1);
       sides.push_back(cr ? r : -1);
     }
