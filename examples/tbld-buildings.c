@@ -24,6 +24,7 @@ static const char usage[] =
     "  --dsm-percentile P    that percentile (90)\n"
     "  --ground R            min | mean (default) | max | median | pNN | absolute\n"
     "  --base-margin M       base this far below the lowest terrain under the footprint (1)\n"
+    "  --snap M              snap neighbours' points closer than M metres (0.01; 0: off)\n"
     "  --skip-outside        skip footprints not wholly over the terrain (default: an error)\n"
     "  --skip-invalid        skip footprints that fail validation (default: an error)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
@@ -81,6 +82,12 @@ int main(int argc, char **argv) {
           return CLI_BAD_INPUT;
         }
         eo.flat_ground = d, flat = 1;
+      } else if (!strcmp(a, "--snap")) {
+        if (!num || !(d >= 0 && d < 1)) {
+          fprintf(stderr, "tbld-buildings: --snap wants metres in [0, 1), got '%s'\n", v);
+          return CLI_BAD_INPUT;
+        }
+        eo.snap = d;
       } else if (!strcmp(a, "--ground")) {
         if (!parse_ground(v, &eo)) {
           fprintf(stderr, "tbld-buildings: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);

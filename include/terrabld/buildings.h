@@ -109,9 +109,10 @@ typedef struct tbld_extrude_options {
   double base_margin;   /**< the base is this far (> 0) below the lowest terrain under the footprint (1 m) */
   int skip_outside;     /**< 1: skip (and log) footprints not wholly over the terrain; 0: TBLD_EINVAL */
   double flat_ground;   /**< the ground height when no terrain is given (a flat terrain) */
+  double snap;          /**< neighbours' points closer than this (m) are snapped together (0.01; 0: off) */
 } tbld_extrude_options;
 #define TBLD_EXTRUDE_OPTIONS_VERSION 1
-#define TBLD_EXTRUDE_OPTIONS_INIT {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0}
+#define TBLD_EXTRUDE_OPTIONS_INIT {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0, 0.01}
 /** Sets *opts to the defaults of the given version. \since 0.1 */
 TBLD_API int tbld_extrude_options_init(tbld_extrude_options *opts, unsigned int version);
 

@@ -80,22 +80,44 @@ static int wall(blocks *B, uint32_t a, uint32_t b, int32_t block, double z0, dou
 }
 
 int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const size_t *which, size_t n,
-                         const double *roof, const double *zlow, double margin, tbld__builder *b) {
+                         const double *roof, const double *zlow, double margin, double snap, tbld__builder *b) {
   if (!n) return TBLD_OK;
   const double **xy = tbld__malloc(n, sizeof *xy);
   const size_t **sizes = tbld__malloc(n, sizeof *sizes);
   size_t *nrings = tbld__malloc(n, sizeof *nrings);
   double *rz = tbld__malloc(n, sizeof *rz);
+  tbld__footprint *work = tbld__calloc(n, sizeof *work); /* snapped copies of the rings */
   tbld_shim_overlay o;
   memset(&o, 0, sizeof o);
   blocks B;
   memset(&B, 0, sizeof B);
   double *base = NULL;
   int rc = TBLD_ENOMEM;
-  if (!xy || !sizes || !nrings || !rz) goto done;
+  if (!xy || !sizes || !nrings || !rz || !work) goto done;
   for (size_t i = 0; i < n; i++) {
     const tbld__footprint *f = fp->items + which[i];
-    xy[i] = f->xy, sizes[i] = f->sizes, nrings[i] = f->nrings, rz[i] = roof[which[i]];
+    size_t m = 0;
+    for (size_t r = 0; r < f->nrings; r++) m += f->sizes[r];
+    work[i].nrings = f->nrings;
+    work[i].xy = tbld__malloc(2 * m, sizeof(double));
+    work[i].sizes = tbld__malloc(f->nrings, sizeof(size_t));
+    if (!work[i].xy || !work[i].sizes) goto done;
+    memcpy(work[i].xy, f->xy, 2 * m * sizeof(double));
+    memcpy(work[i].sizes, f->sizes, f->nrings * sizeof(size_t));
+  }
+  if (!tbld__snap_footprints(work, n, snap)) goto done;
+  for (size_t i = 0; i < n; i++) {
+    size_t keep = 0; /* rings snapped below 3 points are dropped (a hole narrower than the tolerance) */
+    for (size_t r = 0, off = 0, w = 0; r < work[i].nrings; off += work[i].sizes[r], r++)
+      if (work[i].sizes[r] >= 3) {
+        memmove(work[i].xy + 2 * w, work[i].xy + 2 * off, 2 * work[i].sizes[r] * sizeof(double));
+        w += work[i].sizes[r];
+        work[i].sizes[keep++] = work[i].sizes[r];
+      } else if (r == 0) {
+        keep = 0;
+        break;
+      }
+    xy[i] = work[i].xy, sizes[i] = work[i].sizes, nrings[i] = keep, rz[i] = roof[which[i]];
   }
   if ((rc = tbld_shim_overlay_build(ctx, n, xy, sizes, nrings, rz, &o)) != TBLD_OK) goto done;
   rc = TBLD_ENOMEM;
@@ -158,6 +180,8 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   rc = TBLD_OK;
 done:
   if (rc == TBLD_ENOMEM) tbld__error(ctx, rc, "out of memory building the blocks of %zu footprints", n);
+  for (size_t i = 0; work && i < n; i++) free(work[i].xy), free(work[i].sizes);
+  free(work);
   free(xy), free(sizes), free(nrings), free(rz), free(base);
   free(B.head), free(B.c), free(B.zs);
   tbld_shim_overlay_free(&o);

@@ -287,9 +287,41 @@ static void blocks(void **state) {
   }
 }
 
+/* Neighbours 5 mm apart share a wall after snapping (1 cm), and stand apart without it. */
+static void snapping(void **state) {
+  tbld_context *ctx = *state;
+  const double a[] = {0, 0, 10, 0, 10, 10, 0, 10}, b[] = {10.005, 2, 20, 2, 20, 8, 10.005, 8};
+  const double c[] = {10.004, 10, 15, 10, 15, 15, 10.004, 15}; /* corner near a's corner (10, 10) */
+  size_t s4 = 4;
+  for (int snap = 0; snap < 2; snap++) {
+    tbld_footprints *fp = empty(ctx);
+    assert_int_equal(tbld_footprints_add(ctx, fp, "a", a, &s4, 1, 10, 0), TBLD_OK);
+    assert_int_equal(tbld_footprints_add(ctx, fp, "b", b, &s4, 1, 6, 0), TBLD_OK);
+    assert_int_equal(tbld_footprints_add(ctx, fp, "c", c, &s4, 1, 6, 0), TBLD_OK);
+    tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+    o.snap = snap ? 0.01 : 0.0;
+    tbld_mesh *m = NULL;
+    assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_OK);
+    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
+    assert_true(r.valid && r.closed);
+    /* snapped: b's points move onto a's edge (a T-junction made exact), c's corner onto a's corner, which
+     * touches a only there: b joins a's block, c stands apart with its own copy of the corner */
+    assert_int_equal(r.components, snap ? 2 : 3);
+    tbld_mesh_free(m);
+    tbld_footprints_free(fp);
+  }
+  tbld_footprints *fp = empty(ctx);
+  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+  o.snap = 2;
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_EINVAL);
+  tbld_footprints_free(fp);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(repairs), TT(refusals), TT(extrusion), TT(extrusion_refusals),
                                      TT(files_and_heights), TT(heights_from_surface),
-                                     TT(blocks)};
+                                     TT(blocks), TT(snapping)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -52,6 +52,19 @@ class GridDeviation(ctypes.Structure):
                 ("worst_sample", ctypes.c_size_t), ("covered", ctypes.c_size_t), ("uncovered", ctypes.c_size_t)]
 
 
+class FootprintsReadOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("height_attr", ctypes.c_char_p), ("levels_attr", ctypes.c_char_p),
+                ("floor_height", ctypes.c_double), ("min_height_attr", ctypes.c_char_p),
+                ("default_height", ctypes.c_double), ("crs", ctypes.c_char_p), ("target_crs", ctypes.c_char_p),
+                ("skip_invalid", ctypes.c_int), ("keep_geographic", ctypes.c_int)]
+
+
+class ExtrudeOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("ground", ctypes.c_int), ("percentile", ctypes.c_double),
+                ("base_margin", ctypes.c_double), ("skip_outside", ctypes.c_int), ("flat_ground", ctypes.c_double),
+                ("snap", ctypes.c_double)]
+
+
 P = ctypes.c_void_p
 PP = ctypes.POINTER(ctypes.c_void_p)
 I, SZ, D = ctypes.c_int, ctypes.c_size_t, ctypes.c_double
@@ -108,6 +121,15 @@ PROTOTYPES = {
     "tbld_contours_elevation": ([P, P, SZ], D),
     "tbld_contours_is_closed": ([P, P, SZ], I),
     "tbld_contours_write": ([P, P, CHARP, I, CHARP], I),
+    "tbld_footprints_new": ([P, CHARP, PP], I),
+    "tbld_footprints_free": ([P], None),
+    "tbld_footprints_add": ([P, P, CHARP, P, P, SZ, D, D], I),
+    "tbld_footprints_count": ([P, P], SZ),
+    "tbld_footprints_id": ([P, P, SZ], CHARP),
+    "tbld_footprints_height": ([P, P, SZ], D),
+    "tbld_footprints_height_rule": ([P, P, SZ], I),
+    "tbld_footprints_read": ([P, CHARP, ctypes.POINTER(FootprintsReadOptions), PP], I),
+    "tbld_buildings_extrude": ([P, P, P, P, ctypes.POINTER(ExtrudeOptions), PP], I),
 }
 
 

@@ -128,5 +128,22 @@ class TestTerrain(unittest.TestCase):
             terrabld.read_grid("/nonexistent/dem.tif")
 
 
+class TestBuildings(unittest.TestCase):
+    def test_footprints_and_blocks(self):
+        fp = terrabld.Footprints.new("EPSG:32633")
+        fp.add([[(0, 0), (0, 10), (10, 10), (10, 0)]], height=10, id="a")  # clockwise: repaired
+        fp.add([[(10, 0), (20, 0), (20, 10), (10, 10)]], height=6, id="b")
+        self.assertEqual(len(fp), 2)
+        self.assertEqual(fp.info(0)[:2], ("a", 10.0))
+        with self.assertRaises(terrabld.InvalidArgument) as cm:
+            fp.add([[(0, 0), (5, 5), (5, 0), (0, 5)]], height=3, id="bow")
+        self.assertIn("'bow'", str(cm.exception))
+        m = terrabld.extrude_buildings(fp, flat_ground=20)
+        r = m.check()
+        self.assertTrue(r["valid"] and r["closed"])
+        self.assertEqual(r["components"], 1)
+        self.assertEqual(set(m.labels.tolist()), {2, 3, 4})
+
+
 if __name__ == "__main__":
     unittest.main()
