@@ -126,6 +126,35 @@ TBLD_API int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp
                                     const tbld_mesh *terrain_mesh, const tbld_extrude_options *opts,
                                     tbld_mesh **out);
 
+/** Options of tbld_solid_from_mesh(). \since 0.1 */
+typedef struct tbld_solid_options {
+  unsigned int version; /**< TBLD_SOLID_OPTIONS_VERSION */
+  double plane_tol;     /**< a hole is closed if its border lies within this distance of a plane (0.05 m) */
+  int extend_bottom;    /**< 1: a downward-facing hole is first extended by a vertical skirt down to bottom_z */
+  double bottom_z;      /**< where the skirt ends (below the terrain) */
+} tbld_solid_options;
+#define TBLD_SOLID_OPTIONS_VERSION 1
+#define TBLD_SOLID_OPTIONS_INIT {TBLD_SOLID_OPTIONS_VERSION, 0.05, 0, 0.0}
+
+/** What tbld_solid_from_mesh() did. \since 0.1 */
+typedef struct tbld_solid_report {
+  unsigned int version;  /**< TBLD_SOLID_REPORT_VERSION */
+  size_t holes;          /**< boundary loops found after welding */
+  size_t closed_holes;   /**< of them, closed by a planar cap */
+  size_t open_holes;     /**< left open: not planar within plane_tol, not a closed walk, or not simple */
+  int flipped;           /**< 1 if every face was reversed to make the normals point outward */
+} tbld_solid_report;
+#define TBLD_SOLID_REPORT_VERSION 1
+#define TBLD_SOLID_REPORT_INIT {TBLD_SOLID_REPORT_VERSION, 0, 0, 0, 0}
+
+/** Makes one building's third-party mesh (for example its per-material parts appended together) a
+ *  solid: coincident vertices welded, every planar hole closed by a constrained Delaunay cap (optionally a
+ *  downward hole extended to bottom_z first), normals made outward. Faces without a label become ROOF,
+ *  BASE or WALL by their normal; caps below are BASE. What could not be closed is counted in *report (may
+ *  be NULL); check the result with tbld_mesh_check(). The caller frees *out. \since 0.1 */
+TBLD_API int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_solid_options *opts,
+                                  tbld_mesh **out, tbld_solid_report *report);
+
 TBLD_END_DECLS
 
 #endif /* TERRABLD_BUILDINGS_H */

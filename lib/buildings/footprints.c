@@ -119,6 +119,53 @@ int tbld__point_in_ring(const double *p, size_t n, double x, double y) {
   return in;
 }
 
+/* The outer ring running a->b and later b->a is a zero-width cut to a hole (a way some data encode holes):
+ * the two loops it joins, of opposite turn, become the outer ring (the larger) and a hole. Repeats until no
+ * such cut is left; loops of the same turn (two parts joined by a cut) are left for the crossing test. */
+static int split_bridges(tbld__footprint *f) {
+  for (;;) {
+    size_t n = f->sizes[0], bi = 0, bj = 0;
+    const double *p = f->xy;
+    int found = 0;
+    for (size_t i = 0; i < n && !found; i++)
+      for (size_t j = i + 2; j < n && !found; j++) {
+        const double *a = p + 2 * i, *b = p + 2 * ((i + 1) % n), *c = p + 2 * j, *d = p + 2 * ((j + 1) % n);
+        if (a[0] == d[0] && a[1] == d[1] && b[0] == c[0] && b[1] == c[1]) found = 1, bi = i, bj = j;
+      }
+    if (!found) return TBLD_OK;
+    size_t ci = bj - bi - 1, co = n - bj - 1 + bi; /* inner: p[i+1 .. j-1]; outer: p[j+1 .. n-1], p[0 .. i-1] */
+    if (ci < 3 || co < 3) return TBLD_OK;
+    size_t total = 0;
+    for (size_t r = 0; r < f->nrings; r++) total += f->sizes[r];
+    double *nxy = tbld__malloc(2 * total, sizeof(double));
+    size_t *ns = tbld__malloc(f->nrings + 1, sizeof(size_t));
+    if (!nxy || !ns) {
+      free(nxy), free(ns);
+      return TBLD_ENOMEM;
+    }
+    memcpy(nxy, p + 2 * (bj + 1), 2 * (n - bj - 1) * sizeof(double));
+    memcpy(nxy + 2 * (n - bj - 1), p, 2 * bi * sizeof(double));
+    memcpy(nxy + 2 * co, p + 2 * (bi + 1), 2 * ci * sizeof(double));
+    double ao = tbld__ring_area(nxy, co), ai = tbld__ring_area(nxy + 2 * co, ci);
+    if ((ao > 0) == (ai > 0)) {
+      free(nxy), free(ns);
+      return TBLD_OK;
+    }
+    if (fabs(ai) > fabs(ao)) { /* the larger loop is the outer ring */
+      memcpy(nxy, p + 2 * (bi + 1), 2 * ci * sizeof(double));
+      memcpy(nxy + 2 * ci, p + 2 * (bj + 1), 2 * (n - bj - 1) * sizeof(double));
+      memcpy(nxy + 2 * (ci + n - bj - 1), p, 2 * bi * sizeof(double));
+      size_t t = ci;
+      ci = co, co = t;
+    }
+    memcpy(nxy + 2 * (co + ci), p + 2 * n, 2 * (total - n) * sizeof(double));
+    ns[0] = co, ns[1] = ci;
+    for (size_t r = 1; r < f->nrings; r++) ns[r + 1] = f->sizes[r];
+    free(f->xy), free(f->sizes);
+    f->xy = nxy, f->sizes = ns, f->nrings++;
+  }
+}
+
 static int grow_items(tbld_footprints *fp) {
   if (fp->n < fp->cap) return 1;
   size_t cap = fp->cap ? 2 * fp->cap : 64;
@@ -168,6 +215,10 @@ int tbld_footprints_add(tbld_context *ctx, tbld_footprints *fp, const char *id, 
     }
     f.sizes[f.nrings++] = n;
     outp += n;
+  }
+  if ((rc = split_bridges(&f)) != TBLD_OK) {
+    rc = tbld__error(ctx, rc, "footprint '%s': out of memory", id);
+    goto fail;
   }
   tbld_shim_crossing x;
   if ((rc = tbld_shim_rings_cross(ctx, f.xy, f.sizes, f.nrings, &x)) != TBLD_OK) goto fail;

@@ -17,6 +17,15 @@ int tbld_footprints_read_options_init(tbld_footprints_read_options *opts, unsign
   return TBLD_OK;
 }
 
+#ifdef TBLD_HAVE_GDAL
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <cpl_vsi.h>
+#include <gdal.h>
+#include <ogr_api.h>
+#include <ogr_srs_api.h>
+
 /* A length as OSM writes it: "12", "12.5 m", "40'", "40 ft", "12'6\"", "3;4" (the largest); 0 if none. */
 static int parse_height(const char *s, double *out) {
   int found = 0;
@@ -49,14 +58,6 @@ static int parse_height(const char *s, double *out) {
   return found;
 }
 
-#ifdef TBLD_HAVE_GDAL
-#include <cpl_conv.h>
-#include <cpl_error.h>
-#include <cpl_string.h>
-#include <cpl_vsi.h>
-#include <gdal.h>
-#include <ogr_api.h>
-#include <ogr_srs_api.h>
 
 /* The value of key in an OSM other_tags hstore string ("k"=>"v","k2"=>"v2"), copied into buf. */
 static const char *hstore_get(const char *h, const char *key, char *buf, size_t n) {
@@ -186,6 +187,17 @@ static int read_feature(reader *R, OGRFeatureH ft, OGRFeatureDefnH defn, int osm
   if (!g) return TBLD_OK;
   OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
   if (t == wkbPolygon) return add_polygon(R, g, id, h, rule, minh);
+  if (osm && t == wkbLineString && OGR_G_GetPointCount(g) >= 4) { /* a closed way GDAL left as a line */
+    int n = OGR_G_GetPointCount(g);
+    if (OGR_G_GetX(g, 0) == OGR_G_GetX(g, n - 1) && OGR_G_GetY(g, 0) == OGR_G_GetY(g, n - 1)) {
+      OGRGeometryH poly = OGR_G_CreateGeometry(wkbPolygon), ring = OGR_G_CreateGeometry(wkbLinearRing);
+      for (int i = 0; i < n; i++) OGR_G_AddPoint_2D(ring, OGR_G_GetX(g, i), OGR_G_GetY(g, i));
+      OGR_G_AddGeometryDirectly(poly, ring);
+      int rc = add_polygon(R, poly, id, h, rule, minh);
+      OGR_G_DestroyGeometry(poly);
+      return rc;
+    }
+  }
   if (t == wkbMultiPolygon || t == wkbGeometryCollection) {
     for (int k = 0, rc; k < OGR_G_GetGeometryCount(g); k++) {
       OGRGeometryH part = OGR_G_GetGeometryRef(g, k);
@@ -207,10 +219,12 @@ static int claims_degrees_wrongly(OGRLayerH layer, OGRSpatialReferenceH srs) {
   return !(fabs(e.MinX) <= 360 && fabs(e.MinY) <= 90.5) && !(fabs(e.MaxX) <= 360 && fabs(e.MaxY) <= 90.5);
 }
 
-/* The layer's extent, or, when stray points make it absurd for degrees, the first feature's that is not. */
+/* The layer's extent, or, when it is unknown or stray points make it absurd for degrees, the first
+ * feature's that is not. */
 static int centre_extent(OGRLayerH layer, OGREnvelope *e) {
-  if (OGR_L_GetExtent(layer, e, TRUE) != OGRERR_NONE) return 0;
-  if (fabs(e->MinX) <= 360 && fabs(e->MaxX) <= 360 && fabs(e->MinY) <= 90 && fabs(e->MaxY) <= 90) return 1;
+  if (OGR_L_GetExtent(layer, e, TRUE) == OGRERR_NONE && fabs(e->MinX) <= 360 && fabs(e->MaxX) <= 360 &&
+      fabs(e->MinY) <= 90 && fabs(e->MaxY) <= 90)
+    return 1;
   OGR_L_ResetReading(layer);
   OGRFeatureH ft;
   int ok = 0;
@@ -232,7 +246,8 @@ static int read_dataset(reader *R, const char *file) {
   int osm = !strcmp(GDALGetDriverShortName(GDALGetDatasetDriver(ds)), "OSM"), rc = TBLD_OK;
   for (int l = 0; l < GDALDatasetGetLayerCount(ds) && rc == TBLD_OK; l++) {
     OGRLayerH layer = GDALDatasetGetLayer(ds, l);
-    if (osm && strcmp(OGR_L_GetName(layer), "multipolygons")) continue;
+    /* OSM: buildings are multipolygons; building:part ways often stay closed lines */
+    if (osm && strcmp(OGR_L_GetName(layer), "multipolygons") && strcmp(OGR_L_GetName(layer), "lines")) continue;
     OGRSpatialReferenceH srs = NULL, owned = NULL;
     if (R->o->crs && *R->o->crs) {
       srs = owned = OSRNewSpatialReference(NULL);

@@ -229,36 +229,6 @@ int tbld__read_gdal_grid(tbld_context *ctx, const char *path, int band, int terr
 
 #else
 
-/* Shrinks the suggested output (gt, npx x nln) to the largest axis-parallel rectangle inside the image of
- * the source's outer samples, so the borders of a rotated footprint do not become ragged voids. */
-static int inscribed(void *tr, const tbld_grid *g, double gt[6], int *npx, int *nln) {
-  enum { N = 65 };
-  double nx = (double)g->geom.nx, ny = (double)g->geom.ny, r = gt[1];
-  double lim[4] = {-HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL}; /* xmin, xmax, ymin, ymax */
-  for (int side = 0; side < 4; side++) {
-    double x[N], y[N], z[N];
-    int ok[N];
-    for (int k = 0; k < N; k++) {
-      double t = 0.5 + (side < 2 ? ny - 1.0 : nx - 1.0) * k / (N - 1);
-      x[k] = side == 0 ? 0.5 : side == 1 ? nx - 0.5 : t;
-      y[k] = side < 2 ? t : side == 2 ? ny - 0.5 : 0.5;
-      z[k] = 0.0;
-    }
-    if (!GDALGenImgProjTransform(tr, FALSE, N, x, y, z, ok)) return 0;
-    for (int k = 0; k < N; k++) {
-      if (!ok[k]) return 0;
-      double v = side < 2 ? x[k] : y[k];
-      if (side % 2 == 0 ? v > lim[side] : v < lim[side]) lim[side] = v;
-    }
-  }
-  double w = lim[1] - lim[0], h = lim[3] - lim[2];
-  if (!(w > 2 * r && h > 2 * r)) return 1; /* keep the suggestion */
-  *npx = (int)floor(w / r), *nln = (int)floor(h / r);
-  gt[0] = lim[0] + 0.5 * (w - *npx * r), gt[1] = r, gt[2] = 0.0;
-  gt[3] = lim[3] - 0.5 * (h - *nln * r), gt[4] = 0.0, gt[5] = -r;
-  return 1;
-}
-
 int tbld_grid_reproject(tbld_context *ctx, const tbld_grid *g, const char *target_crs, tbld_grid **out) {
   (void)g, (void)target_crs;
   if (out) *out = NULL;

@@ -83,6 +83,14 @@ class RealFootprints(unittest.TestCase):
         self.assertIn("160 footprints", err)
         self.assertLess(r["components"], 60)  # terraced houses merged into blocks
 
+    def test_goteborg_heights_from_dsm(self):
+        g = os.path.join(REAL, "goteborg-kronenhuset")
+        r, err = self.solids(tmp("goteborg.ply"), "--footprints", os.path.join(g, "buildings.shp"), "--terrain",
+                             os.path.join(g, "DEM_KRbig.tif"), "--dsm", os.path.join(g, "DSM_KRbig.tif"),
+                             "--default-height", "10", "--skip-outside")
+        self.assertIn("137 footprints", err)  # two rings with a zero-width cut to a hole are repaired
+        self.assertIn("heights from DSM - DEM: 40 footprints", err)
+
     def test_capetown_without_crs_is_refused(self):
         rc, _, err = run("tbld-buildings", "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"), "--terrain",
                          os.path.join(CT, "3318CD_clip_utm34s.tif"), "-o", tmp("ct_nocrs.ply"))

@@ -41,6 +41,14 @@ static void repairs(void **state) {
   assert_string_equal(tbld_footprints_id(ctx, fp, 0), "a");
   assert_int_equal(tbld_footprints_count(ctx, fp), 2);
   assert_non_null(strstr(tbld_footprints_crs(ctx, fp), "UTM zone 33N"));
+  /* a hole encoded by a zero-width cut from the outer ring (0,0)-(3,3) there and back: split */
+  const double keyhole[] = {0, 0, 10, 0, 10, 10, 0, 10, 0, 0, 3, 3, 3, 7, 7, 7, 7, 3, 3, 3};
+  size_t s10 = 10;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "key", keyhole, &s10, 1, 5, 0), TBLD_OK);
+  assert_int_equal(tbld_footprints_num_rings(ctx, fp, 2), 2);
+  size_t nh;
+  tbld_footprints_ring(ctx, fp, 2, 1, &nh);
+  assert_int_equal(nh, 4);
   tbld_footprints_free(fp);
 }
 
@@ -224,6 +232,39 @@ static void files_and_heights(void **state) {
   free(path), free(p2);
 }
 
+static const char osm[] =
+    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<osm version=\"0.6\">\n"
+    "<node id=\"1\" lat=\"48.0000\" lon=\"11.0000\"/><node id=\"2\" lat=\"48.0000\" lon=\"11.0002\"/>\n"
+    "<node id=\"3\" lat=\"48.0002\" lon=\"11.0002\"/><node id=\"4\" lat=\"48.0002\" lon=\"11.0000\"/>\n"
+    "<node id=\"5\" lat=\"48.0003\" lon=\"11.0003\"/><node id=\"6\" lat=\"48.0003\" lon=\"11.0005\"/>\n"
+    "<node id=\"7\" lat=\"48.0005\" lon=\"11.0005\"/><node id=\"8\" lat=\"48.0005\" lon=\"11.0003\"/>\n"
+    "<node id=\"9\" lat=\"48.0010\" lon=\"11.0010\"/><node id=\"10\" lat=\"48.0010\" lon=\"11.0012\"/>\n"
+    "<node id=\"11\" lat=\"48.0012\" lon=\"11.0012\"/>\n"
+    "<way id=\"100\"><nd ref=\"1\"/><nd ref=\"2\"/><nd ref=\"3\"/><nd ref=\"4\"/><nd ref=\"1\"/>"
+    "<tag k=\"building\" v=\"yes\"/><tag k=\"height\" v=\"12 m\"/></way>\n"
+    "<way id=\"101\"><nd ref=\"5\"/><nd ref=\"6\"/><nd ref=\"7\"/><nd ref=\"8\"/><nd ref=\"5\"/>"
+    "<tag k=\"building:part\" v=\"yes\"/><tag k=\"building:levels\" v=\"3\"/></way>\n"
+    "<way id=\"102\"><nd ref=\"9\"/><nd ref=\"10\"/><nd ref=\"11\"/><nd ref=\"9\"/>"
+    "<tag k=\"landuse\" v=\"grass\"/></way>\n</osm>\n";
+
+/* OpenStreetMap: building=* and building:part=* ways, tags from other_tags, degrees to UTM 32N. */
+static void osm_file(void **state) {
+  tbld_context *ctx = *state;
+  char *path = TT_WRITE_STR(".osm", osm);
+  tbld_footprints *fp = NULL;
+  assert_int_equal(tbld_footprints_read(ctx, path, NULL, &fp), TBLD_OK);
+  assert_int_equal(tbld_footprints_count(ctx, fp), 2); /* the landuse way is not a building */
+  double h[2] = {tbld_footprints_height(ctx, fp, 0), tbld_footprints_height(ctx, fp, 1)};
+  assert_true((h[0] == 12.0 && h[1] == 9.0) || (h[0] == 9.0 && h[1] == 12.0));
+  assert_non_null(strstr(tbld_footprints_crs(ctx, fp), "UTM zone 32N"));
+  size_t n;
+  const double *r = tbld_footprints_ring(ctx, fp, 0, 0, &n);
+  assert_true(n == 4 && r[0] > 500000 && r[0] < 700000 && r[1] > 5e6); /* metres now */
+  tbld_footprints_free(fp);
+  unlink(path);
+  free(path);
+}
+
 static void heights_from_surface(void **state) {
   tbld_context *ctx = *state;
   tbld_grid *dem = sloped_grid(ctx);
@@ -319,9 +360,68 @@ static void snapping(void **state) {
   tbld_footprints_free(fp);
 }
 
+/* A box open at the bottom, made of two parts (walls, roof) with duplicated vertices, upside-in. */
+static void solid_from_parts(void **state) {
+  tbld_context *ctx = *state;
+  const double walls_xyz[] = {0, 0, 0, 4, 0, 0, 4, 3, 0, 0, 3, 0, 0, 0, 5, 4, 0, 5, 4, 3, 5, 0, 3, 5};
+  const uint32_t walls_tri[] = {0, 5, 1, 0, 4, 5, 1, 6, 2, 1, 5, 6, 2, 7, 3, 2, 6, 7, 3, 4, 0, 3, 7, 4}; /* inward */
+  const double roof_xyz[] = {0, 0, 5, 4, 0, 5, 4, 3, 5, 0, 3, 5};
+  const uint32_t roof_tri[] = {0, 2, 1, 0, 3, 2}; /* inward too */
+  tbld_mesh *a = NULL, *r = NULL, *parts = NULL, *m = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, walls_xyz, 8, walls_tri, 8, NULL, NULL, &a), TBLD_OK);
+  assert_int_equal(tbld_mesh_new(ctx, roof_xyz, 4, roof_tri, 2, NULL, NULL, &r), TBLD_OK);
+  assert_int_equal(tbld_mesh_append(ctx, a, r, 0, &parts), TBLD_OK);
+  tbld_solid_report rep = TBLD_SOLID_REPORT_INIT;
+  tbld_solid_options o = TBLD_SOLID_OPTIONS_INIT;
+  o.extend_bottom = 1, o.bottom_z = -2;
+  assert_int_equal(tbld_solid_from_mesh(ctx, parts, &o, &m, &rep), TBLD_OK);
+  assert_int_equal(rep.holes, 1);
+  assert_int_equal(rep.closed_holes, 1);
+  assert_int_equal(rep.open_holes, 0);
+  assert_int_equal(rep.flipped, 1);
+  tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, m, NULL, &c), TBLD_OK);
+  assert_true(c.valid && c.closed);
+  assert_true(fabs(c.signed_volume - 4 * 3 * 7) < 1e-9); /* extended from z = 0 down to -2 */
+  assert_true(fabs(c.bbox[2] + 2) < 1e-12);
+  size_t nroof = 0, nbase = 0;
+  for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++)
+    nroof += tbld_mesh_labels(ctx, m)[f] == TBLD_LABEL_ROOF, nbase += tbld_mesh_labels(ctx, m)[f] == TBLD_LABEL_BASE;
+  assert_int_equal(nroof, 2);
+  assert_int_equal(nbase, 2);
+  tbld_mesh_free(m);
+  /* walls only, one bottom corner lifted: the top is closed, the bent bottom stays open and is reported */
+  double bent[24];
+  memcpy(bent, walls_xyz, sizeof bent);
+  bent[2 * 3 + 2] = 1.0; /* lift one bottom corner by 1 m */
+  tbld_mesh *bw = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, bent, 8, walls_tri, 8, NULL, NULL, &bw), TBLD_OK);
+  assert_int_equal(tbld_solid_from_mesh(ctx, bw, NULL, &m, &rep), TBLD_OK);
+  assert_int_equal(rep.holes, 2);
+  assert_int_equal(rep.open_holes, 1);
+  assert_int_equal(rep.closed_holes, 1);
+  tbld_mesh_free(m), tbld_mesh_free(bw), tbld_mesh_free(a), tbld_mesh_free(r), tbld_mesh_free(parts);
+}
+
+static void munich_parts(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *a = NULL, *b = NULL, *parts = NULL, *m = NULL;
+  assert_int_equal(tbld_mesh_read(ctx, TBLD_TEST_DATA "/../../examples/data/munich/Frauenkirche-itu_marble.ply", NULL, &a),
+                   TBLD_OK);
+  assert_int_equal(tbld_mesh_read(ctx, TBLD_TEST_DATA "/../../examples/data/munich/Frauenkirche-itu_metal.ply", NULL, &b),
+                   TBLD_OK);
+  assert_int_equal(tbld_mesh_append(ctx, a, b, TBLD_APPEND_WELD, &parts), TBLD_OK);
+  tbld_solid_report rep = TBLD_SOLID_REPORT_INIT;
+  assert_int_equal(tbld_solid_from_mesh(ctx, parts, NULL, &m, &rep), TBLD_OK);
+  assert_true(rep.holes > 0 && rep.closed_holes + rep.open_holes == rep.holes);
+  assert_true(rep.closed_holes > 0);
+  tbld_mesh_free(m), tbld_mesh_free(a), tbld_mesh_free(b), tbld_mesh_free(parts);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(repairs), TT(refusals), TT(extrusion), TT(extrusion_refusals),
                                      TT(files_and_heights), TT(heights_from_surface),
-                                     TT(blocks), TT(snapping)};
+                                     TT(blocks), TT(snapping),
+                                     TT(solid_from_parts), TT(munich_parts), TT(osm_file)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,172 @@
+/* Third-party building meshes to solids: weld the parts, cap each planar hole, make the normals outward. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/geom.h"
+#include "../shim/shim.h"
+#include "solids.h"
+
+/* Newell normal (unnormalised) of the points ids[0..n) of xyz, in that order. */
+static void newell(const double *xyz, const uint32_t *ids, size_t n, double N[3]) {
+  N[0] = N[1] = N[2] = 0;
+  for (size_t i = 0; i < n; i++) {
+    const double *a = xyz + 3 * (size_t)ids[i], *b = xyz + 3 * (size_t)ids[(i + 1) % n];
+    N[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    N[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    N[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+}
+
+/* Caps ring (point ids in the order the cap must traverse them) with a CDT in its plane; normal n. */
+static int cap(tbld_context *ctx, tbld__builder *b, const uint32_t *ring, size_t n, const double nrm[3], uint8_t label) {
+  double u[3], v[3], len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+  double w[3] = {nrm[0] / len, nrm[1] / len, nrm[2] / len};
+  double t[3] = {fabs(w[0]) < 0.9 ? 1.0 : 0.0, fabs(w[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+  u[0] = t[1] * w[2] - t[2] * w[1], u[1] = t[2] * w[0] - t[0] * w[2], u[2] = t[0] * w[1] - t[1] * w[0];
+  double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  u[0] /= ul, u[1] /= ul, u[2] /= ul;
+  v[0] = w[1] * u[2] - w[2] * u[1], v[1] = w[2] * u[0] - w[0] * u[2], v[2] = w[0] * u[1] - w[1] * u[0];
+  double *xy = tbld__malloc(2 * n, sizeof(double));
+  if (!xy) return TBLD_ENOMEM;
+  for (size_t i = 0; i < n; i++) { /* (u, v, w) right-handed: the ring's own turn is counter-clockwise */
+    const double *p = b->xyz + 3 * (size_t)ring[i];
+    xy[2 * i] = p[0] * u[0] + p[1] * u[1] + p[2] * u[2];
+    xy[2 * i + 1] = p[0] * v[0] + p[1] * v[1] + p[2] * v[2];
+  }
+  uint32_t *ct = NULL;
+  size_t nct = 0;
+  int rc = tbld_shim_polygon_cdt(ctx, xy, &n, 1, &ct, &nct);
+  free(xy);
+  if (rc != TBLD_OK) return rc;
+  if (!nct || !tbld__builder_reserve(b, 0, nct)) {
+    free(ct);
+    return nct ? TBLD_ENOMEM : TBLD_EDEGENERATE;
+  }
+  for (size_t k = 0; k < nct; k++) tbld__builder_face(b, ring[ct[3 * k]], ring[ct[3 * k + 1]], ring[ct[3 * k + 2]], label, -1);
+  free(ct);
+  return TBLD_OK;
+}
+
+int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_solid_options *opts, tbld_mesh **out,
+                         tbld_solid_report *report) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, parts, "mesh is NULL");
+  tbld_solid_options o = TBLD_SOLID_OPTIONS_INIT;
+  if (opts) o = *opts;
+  if (o.version != TBLD_SOLID_OPTIONS_VERSION || !(o.plane_tol >= 0) || !isfinite(o.bottom_z))
+    return tbld__error(ctx, TBLD_EINVAL, "solid options: version %u (want %u), plane_tol %g, bottom_z %g", o.version,
+                       TBLD_SOLID_OPTIONS_VERSION, o.plane_tol, o.bottom_z);
+  if (report && report->version != TBLD_SOLID_REPORT_VERSION)
+    return tbld__error(ctx, TBLD_EINVAL, "solid report version %u is not %u", report->version, TBLD_SOLID_REPORT_VERSION);
+  tbld_solid_report rep = TBLD_SOLID_REPORT_INIT;
+  tbld_mesh *w = NULL;
+  if (tbld__mesh_weld(parts, &w) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "out of memory welding the parts");
+  tbld_lists *loops = NULL;
+  int rc = tbld_mesh_boundary_loops(ctx, w, &loops);
+  tbld__builder b;
+  memset(&b, 0, sizeof b);
+  if (rc == TBLD_OK && !tbld__builder_reserve(&b, w->nv, w->nt)) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  if (rc == TBLD_OK) {
+    memcpy(b.xyz, w->xyz, 3 * w->nv * sizeof(double));
+    b.nv = w->nv;
+    for (size_t f = 0; f < w->nt; f++) {
+      const uint32_t *t = w->tri + 3 * f;
+      tbld__builder_face(&b, t[0], t[1], t[2], w->label[f], w->object[f]);
+    }
+    rep.holes = loops->count;
+  }
+  double zmin = INFINITY;
+  for (size_t v = 0; v < w->nv; v++) zmin = fmin(zmin, w->xyz[3 * v + 2]);
+  for (size_t i = 0; rc == TBLD_OK && i < rep.holes; i++) {
+    size_t n = loops->off[i + 1] - loops->off[i];
+    const uint32_t *L = loops->items + loops->off[i];
+    int closed_walk = 0; /* the walk came back: some face runs L[n-1] -> L[0] */
+    for (size_t f = 0; n >= 3 && f < w->nt && !closed_walk; f++)
+      for (int k = 0; k < 3; k++)
+        if (w->tri[3 * f + k] == L[n - 1] && w->tri[3 * f + (k + 1) % 3] == L[0]) closed_walk = 1;
+    uint32_t *ring = tbld__malloc(2 * n + 1, sizeof(uint32_t));
+    if (!ring) {
+      rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+      break;
+    }
+    for (size_t k = 0; k < n; k++) ring[k] = L[n - 1 - k]; /* the cap runs against the faces' direction */
+    double N[3], c[3] = {0, 0, 0}, dev = 0;
+    newell(b.xyz, ring, n, N);
+    double len = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+    for (size_t k = 0; k < n; k++)
+      for (int j = 0; j < 3; j++) c[j] += b.xyz[3 * (size_t)ring[k] + j] / (double)n;
+    for (size_t k = 0; k < n && len > 0; k++) {
+      const double *p = b.xyz + 3 * (size_t)ring[k];
+      dev = fmax(dev, fabs((p[0] - c[0]) * N[0] + (p[1] - c[1]) * N[1] + (p[2] - c[2]) * N[2]) / len);
+    }
+    double zl = INFINITY;
+    for (size_t k = 0; k < n; k++) zl = fmin(zl, b.xyz[3 * (size_t)ring[k] + 2]);
+    int down = len > 0 && fabs(N[2]) > 0.9 * len && zl <= zmin + o.plane_tol; /* the bottom, either way up */
+    if (!closed_walk || !(len > 0) || dev > o.plane_tol) {
+      rep.open_holes++;
+      free(ring);
+      continue;
+    }
+    int st = TBLD_OK;
+    if (down && o.extend_bottom) { /* a skirt down to bottom_z, then the cap there */
+      if (o.bottom_z < zl && tbld__builder_reserve(&b, n, 2 * n)) {
+        uint32_t d0 = (uint32_t)b.nv;
+        for (size_t k = 0; k < n; k++) {
+          double *q = b.xyz + 3 * (b.nv + k);
+          memcpy(q, b.xyz + 3 * (size_t)L[k], 2 * sizeof(double));
+          q[2] = o.bottom_z;
+        }
+        b.nv += n;
+        for (size_t k = 0; k < n; k++) {
+          size_t k1 = (k + 1) % n;
+          tbld__builder_face(&b, L[k1], L[k], d0 + (uint32_t)k, TBLD_LABEL_UNKNOWN, -1);
+          tbld__builder_face(&b, L[k1], d0 + (uint32_t)k, d0 + (uint32_t)k1, TBLD_LABEL_UNKNOWN, -1);
+        }
+        for (size_t k = 0; k < n; k++) ring[k] = d0 + (uint32_t)(n - 1 - k);
+      }
+    }
+    st = cap(ctx, &b, ring, n, N, TBLD_LABEL_UNKNOWN);
+    free(ring);
+    if (st == TBLD_ENOMEM) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+    else if (st != TBLD_OK) rep.open_holes++, tbld__ok(ctx);
+    else rep.closed_holes++;
+  }
+  tbld_lists_free(loops);
+  tbld_mesh *m = NULL;
+  if (rc == TBLD_OK && !(m = tbld__mesh_alloc(b.nv, b.nt))) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  if (rc == TBLD_OK) {
+    memcpy(m->xyz, b.xyz, 3 * b.nv * sizeof(double));
+    memcpy(m->tri, b.tri, 3 * b.nt * sizeof(uint32_t));
+    memcpy(m->label, b.lab, b.nt);
+    memcpy(m->object, b.obj, b.nt * sizeof(int32_t));
+    double vol = 0;
+    for (size_t f = 0; f < m->nt; f++) {
+      const double *p = m->xyz + 3 * (size_t)m->tri[3 * f], *q = m->xyz + 3 * (size_t)m->tri[3 * f + 1],
+                   *r = m->xyz + 3 * (size_t)m->tri[3 * f + 2];
+      vol += p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
+    }
+    rep.flipped = vol < 0;
+    for (size_t f = 0; f < m->nt; f++) {
+      uint32_t *t = m->tri + 3 * f;
+      if (vol < 0) { /* inward: reverse every face */
+        uint32_t x = t[1];
+        t[1] = t[2], t[2] = x;
+      }
+      if (m->label[f] != TBLD_LABEL_UNKNOWN) continue;
+      double nn[3]; /* unlabelled faces (and the caps) by their outward normal */
+      newell(m->xyz, t, 3, nn);
+      double l = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+      m->label[f] = l > 0 && nn[2] > 0.5 * l ? TBLD_LABEL_ROOF : l > 0 && nn[2] < -0.5 * l ? TBLD_LABEL_BASE : TBLD_LABEL_WALL;
+    }
+    *out = m;
+  }
+  free(b.xyz), free(b.tri), free(b.lab), free(b.obj);
+  tbld_mesh_free(w);
+  if (report && rc == TBLD_OK) *report = rep;
+  if (rc == TBLD_OK && rep.open_holes)
+    tbld__log(ctx, TBLD_LOG_WARNING, "solid from mesh: %zu of %zu holes left open (not planar within %g m, or not "
+                                     "simple)", rep.open_holes, rep.holes, o.plane_tol);
+  return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
