@@ -28,8 +28,31 @@ static const char usage[] =
     "  --skip-outside        skip footprints not wholly over the terrain (default: an error)\n"
     "  --skip-invalid        skip footprints that fail validation (default: an error)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
+    "  --objects FILE        also write a CSV of object, id, height, rule (the faces' object is the footprint)\n"
     "  -q, --quiet           only errors on stderr\n"
     "Exit status: 0 done, 1 the solids fail their check (run tbld-check), 2 bad usage or input.\n";
+
+/* object,id,height,rule for every footprint, written to a temporary and renamed. */
+static int write_objects(const char *path, tbld_context *ctx, const tbld_footprints *fp) {
+  static const char *const rules[] = {"unknown", "attribute", "levels", "default", "given", "surface"};
+  char tmp[4096];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) return -1;
+  fputs("object,id,height,rule\n", f);
+  for (size_t i = 0; i < tbld_footprints_count(ctx, fp); i++) {
+    int r = tbld_footprints_height_rule(ctx, fp, i);
+    fprintf(f, "%zu,\"", i);
+    for (const char *s = tbld_footprints_id(ctx, fp, i); *s; s++) fputs(*s == '"' ? "\"\"" : (char[2]){*s, 0}, f);
+    fprintf(f, "\",%.3f,%s\n", tbld_footprints_height(ctx, fp, i), rules[r >= 0 && r <= 5 ? r : 0]);
+  }
+  int bad = ferror(f) | fclose(f);
+  if (bad || rename(tmp, path) != 0) {
+    remove(tmp);
+    return -1;
+  }
+  return 0;
+}
 
 static int has_mesh_ext(const char *p) {
   return tbld_format_from_path(p) != TBLD_FORMAT_AUTO;
@@ -49,7 +72,7 @@ static int parse_ground(const char *v, tbld_extrude_options *o) {
 int main(int argc, char **argv) {
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
-  const char *fpath = NULL, *terrain = NULL, *dsm = NULL, *outp = NULL;
+  const char *fpath = NULL, *terrain = NULL, *dsm = NULL, *outp = NULL, *objects = NULL;
   double dsm_p = 90;
   int quiet = 0, flat = 0;
   for (int i = 1; i < argc; i++) {
@@ -76,6 +99,7 @@ int main(int argc, char **argv) {
       else if (!strcmp(a, "--terrain")) terrain = v;
       else if (!strcmp(a, "--dsm")) dsm = v;
       else if (!strcmp(a, "-o")) outp = v;
+      else if (!strcmp(a, "--objects")) objects = v;
       else if (!strcmp(a, "--flat-ground")) {
         if (!num) {
           fprintf(stderr, "tbld-buildings: --flat-ground wants a number, got '%s'\n", v);
@@ -142,6 +166,10 @@ int main(int argc, char **argv) {
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, out, NULL, &r);
   if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, out, outp, NULL);
+  if (rc == TBLD_OK && objects && write_objects(objects, c.ctx, fp) != 0) {
+    cli_fail(&c, "%s: cannot write the object table", objects);
+    rc = TBLD_EIO;
+  }
   int status = CLI_OK;
   if (rc != TBLD_OK) status = *tbld_context_errmsg(c.ctx) ? cli_fail_ctx(&c) : CLI_BAD_INPUT;
   else {

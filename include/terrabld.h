@@ -13,5 +13,6 @@
 #include "terrabld/terrain.h"
 #include "terrabld/contours.h"
 #include "terrabld/buildings.h"
+#include "terrabld/ustar.h"
 
 #endif /* TERRABLD_H */

@@ -11,9 +11,11 @@ set(TBLD_C_SOURCES
   io/lex.c io/locale_c.c io/read_asc.c io/crs.c io/read_gdal.c io/read_grid.c
   terrain/grid.c terrain/terrain.c terrain/fill.c terrain/tin_greedy.c terrain/deviation.c
   terrain/slice.c io/write_contours.c buildings/footprints.c buildings/ground.c buildings/extrude.c
-  buildings/heights.c buildings/merge.c buildings/snap.c buildings/solid_mesh.c io/read_footprints.c)
+  buildings/heights.c buildings/merge.c buildings/snap.c buildings/solid_mesh.c io/read_footprints.c
+  ustar/ustar.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
-set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp)
+set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp
+  shim/corefine.cpp)
 
 add_library(terrabld_objects OBJECT ${TBLD_C_SOURCES} ${TBLD_SHIM_SOURCES})
 set_target_properties(terrabld_objects PROPERTIES

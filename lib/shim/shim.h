@@ -65,6 +65,19 @@ int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const double *const *
                             const size_t *nrings, const double *roof, tbld_shim_overlay *out);
 void tbld_shim_overlay_free(tbld_shim_overlay *o);
 
+/* One corefined mesh: vertices, faces with the index of the input face each came from, and the
+ * intersection edges (vertex pairs). */
+typedef struct {
+  size_t nv, nt, ncut;
+  double *xyz;
+  uint32_t *tri, *origin, *cut;
+} tbld_shim_corefined;
+/* Corefines a with b into out[0] (from a) and out[1] (from b); both must be oriented 2-manifolds without
+ * self-intersections (TBLD_ESELFINTERSECT / TBLD_ENONMANIFOLD otherwise). Free each with
+ * tbld_shim_corefined_free, also after a failure. */
+int tbld_shim_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, tbld_shim_corefined out[2]);
+void tbld_shim_corefined_free(tbld_shim_corefined *c);
+
 #ifdef __cplusplus
 }
 #endif

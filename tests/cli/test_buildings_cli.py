@@ -79,8 +79,15 @@ class RealFootprints(unittest.TestCase):
         self.assertLessEqual(r["components"], 305)
 
     def test_delft_blocks(self):
-        r, err = self.solids(tmp("delft.ply"), "--footprints", DELFT, "--default-height", "9", "--flat-ground", "0")
+        table = tmp("delft.csv")
+        r, err = self.solids(tmp("delft.ply"), "--footprints", DELFT, "--default-height", "9", "--flat-ground", "0",
+                             "--objects", table)
         self.assertIn("160 footprints", err)
+        with open(table) as f:
+            rows = f.read().splitlines()
+        self.assertEqual(rows[0], "object,id,height,rule")
+        self.assertEqual(len(rows), 161)
+        self.assertTrue(rows[1].startswith('0,"b') and rows[1].endswith(",9.000,default"), rows[1])
         self.assertLess(r["components"], 60)  # terraced houses merged into blocks
 
     def test_goteborg_heights_from_dsm(self):
@@ -90,6 +97,28 @@ class RealFootprints(unittest.TestCase):
                              "--default-height", "10", "--skip-outside")
         self.assertIn("137 footprints", err)  # two rings with a zero-width cut to a hole are repaired
         self.assertIn("heights from DSM - DEM: 40 footprints", err)
+
+    def test_capetown_joined_with_ustar(self):
+        terrain, solids, scene = tmp("ct_terrain.ply"), tmp("ct_solids.ply"), tmp("ct_scene.ply")
+        dem = os.path.join(CT, "3318CD_clip_utm34s.tif")
+        self.assertEqual(run("tbld-terrain", "--grid", dem, "-q", "-o", terrain)[0], 0)
+        self.assertEqual(run("tbld-buildings", "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"),
+                             "--footprints-crs", "EPSG:32734", "--terrain", dem, "-q", "-o", solids)[0], 0)
+        rc, _, err = run("tbld-ustar", terrain, solids, "-o", scene)
+        self.assertEqual(rc, 0, err)
+        rc, rep, _ = run("tbld-check", "-q", scene)
+        r = json.loads(rep)
+        self.assertTrue(r["valid"], r["defects"])
+        self.assertEqual((r["boundary_loops"], r["components"]), (1, 1))
+        self.assertEqual({lab for lab, _ in ply_labels(scene)}, {1, 2, 3})  # terrain, walls, roofs: no base
+        mc = meshcheck()
+        if mc:
+            m = json.loads(subprocess.run([mc, scene], capture_output=True, text=True).stdout.replace("inf", "null"))
+            self.assertTrue(m["valid"], m)
+            self.assertEqual((m["boundary_loops"], m["components"]), (1, 1))
+        for args in (["--keep-a", "up"], [terrain], ["-o", tmp("x.xyz")]):
+            with self.subTest(args=args):
+                self.assertEqual(run("tbld-ustar", terrain, solids, "-o", tmp("y.ply"), *args)[0], 2)
 
     def test_capetown_without_crs_is_refused(self):
         rc, _, err = run("tbld-buildings", "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"), "--terrain",

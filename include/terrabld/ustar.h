@@ -1,0 +1,39 @@
+/* libterrabld: U*, the orientation-selectable union of two shells (terrain + buildings as one shell). */
+#ifndef TERRABLD_USTAR_H
+#define TERRABLD_USTAR_H
+
+#include "common.h"
+#include "context.h"
+#include "mesh.h"
+
+TBLD_BEGIN_DECLS
+
+/** Sides of a shell: the one its normals point to, and the other. \since 0.1 */
+enum { TBLD_SIDE_NEG = -1, TBLD_SIDE_POS = 1 };
+
+/** What tbld_ustar() kept. \since 0.1 */
+typedef struct tbld_ustar_report {
+  unsigned int version;          /**< TBLD_USTAR_REPORT_VERSION */
+  size_t patches_a, kept_a;      /**< pieces of A between intersection curves, and those kept */
+  size_t patches_b, kept_b;      /**< the same for B */
+  size_t faces_a, faces_b;       /**< faces kept from A and from B */
+} tbld_ustar_report;
+#define TBLD_USTAR_REPORT_VERSION 1
+#define TBLD_USTAR_REPORT_INIT {TBLD_USTAR_REPORT_VERSION, 0, 0, 0, 0, 0, 0}
+
+/** U*: keeps the part of A on side keep_a of B and the part of B on side keep_b of A (TBLD_SIDE_*). A and
+ *  B are oriented 2-manifolds without self-intersections (open or closed, any number of components);
+ *  they are corefined (CGAL), cut into patches along the intersection curves, each patch classified by
+ *  one interior point against the other shell (sign against the nearest point's angle-weighted
+ *  pseudo-normal, so open shells work), and the kept patches stitched at the shared intersection
+ *  vertices. A patch of A lying on B counts as on B's positive side; one of B lying on A is never kept,
+ *  so a coplanar piece is kept once. When keep_a and keep_b differ, the piece kept on its negative side is
+ *  turned over so the result is consistently oriented. Labels and object ids come from the faces the pieces were cut
+ *  from. Terrain + buildings: A = terrain, B = solids, keep_a = keep_b = TBLD_SIDE_POS. report may be
+ *  NULL. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b,
+                        tbld_mesh **out, tbld_ustar_report *report);
+
+TBLD_END_DECLS
+
+#endif /* TERRABLD_USTAR_H */

@@ -1,0 +1,102 @@
+// Corefinement of two triangle meshes (CGAL PMP::corefine, exact predicates): both are cut along their
+// intersection curves, which become edges of both with the very same vertices; each output face keeps the
+// index of the input face it came from, and the intersection edges are listed.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "firewall.hpp"
+#include "shim.h"
+
+namespace {
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef CGAL::Surface_mesh<K::Point_3> Mesh;
+typedef boost::graph_traits<Mesh>::face_descriptor face_d;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+// Sub-faces inherit their parent's input index.
+struct origin_visitor : PMP::Corefinement::Default_visitor<Mesh> {
+  Mesh *m[2];
+  Mesh::Property_map<face_d, int> id[2];
+  int parent = -1;
+  void before_subface_creations(face_d f, Mesh &tm) { parent = id[&tm == m[1]][f]; }
+  void after_subface_created(face_d f, Mesh &tm) { id[&tm == m[1]][f] = parent; }
+};
+
+void build(Mesh &m, const tbld_mesh *in) {
+  std::vector<Mesh::Vertex_index> v(in->nv);
+  for (size_t i = 0; i < in->nv; ++i) v[i] = m.add_vertex(K::Point_3(in->xyz[3 * i], in->xyz[3 * i + 1], in->xyz[3 * i + 2]));
+  for (size_t f = 0; f < in->nt; ++f)
+    if (m.add_face(v[in->tri[3 * f]], v[in->tri[3 * f + 1]], v[in->tri[3 * f + 2]]) == Mesh::null_face())
+      throw tbld_shim::error{TBLD_ENONMANIFOLD, "a face cannot be added: the mesh is not an oriented 2-manifold"};
+}
+
+void export_mesh(const Mesh &m, Mesh::Property_map<face_d, int> id, Mesh::Property_map<Mesh::Edge_index, bool> cut,
+                 tbld_shim_corefined *out) {
+  std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
+  size_t nv = 0;
+  for (auto v : m.vertices()) index[v] = (int)nv++;
+  out->nv = nv;
+  out->nt = m.number_of_faces();
+  out->xyz = (double *)tbld__malloc(3 * nv + 1, sizeof(double));
+  out->tri = (uint32_t *)tbld__malloc(3 * out->nt + 1, sizeof(uint32_t));
+  out->origin = (uint32_t *)tbld__malloc(out->nt + 1, sizeof(uint32_t));
+  size_t ncut = 0;
+  for (auto e : m.edges()) ncut += cut[e];
+  out->ncut = ncut;
+  out->cut = (uint32_t *)tbld__malloc(2 * ncut + 1, sizeof(uint32_t));
+  if (!out->xyz || !out->tri || !out->origin || !out->cut) throw std::bad_alloc();
+  for (auto v : m.vertices()) {
+    const K::Point_3 &p = m.point(v);
+    double *q = out->xyz + 3 * index[v];
+    q[0] = p.x(), q[1] = p.y(), q[2] = p.z();
+  }
+  size_t t = 0;
+  for (auto f : m.faces()) {
+    int k = 0;
+    for (auto h : CGAL::halfedges_around_face(m.halfedge(f), m)) out->tri[3 * t + k++] = (uint32_t)index[m.target(h)];
+    out->origin[t++] = (uint32_t)id[f];
+  }
+  size_t c = 0;
+  for (auto e : m.edges())
+    if (cut[e]) out->cut[2 * c] = (uint32_t)index[m.vertex(e, 0)], out->cut[2 * c + 1] = (uint32_t)index[m.vertex(e, 1)], ++c;
+}
+
+}  // namespace
+
+extern "C" int tbld_shim_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, tbld_shim_corefined *out) {
+  std::memset(out, 0, 2 * sizeof *out);
+  return tbld_shim::guard(ctx, "corefinement", [&] {
+    Mesh m[2];
+    build(m[0], a);
+    build(m[1], b);
+    origin_visitor vis;
+    Mesh::Property_map<Mesh::Edge_index, bool> cut[2];
+    for (int k = 0; k < 2; ++k) {
+      vis.m[k] = &m[k];
+      vis.id[k] = m[k].add_property_map<face_d, int>("f:origin", -1).first;
+      int i = 0;
+      for (auto f : m[k].faces()) vis.id[k][f] = i++;
+      cut[k] = m[k].add_property_map<Mesh::Edge_index, bool>("e:cut", false).first;
+    }
+    try {
+      PMP::corefine(m[0], m[1],
+                    CGAL::parameters::visitor(vis).edge_is_constrained_map(cut[0]).throw_on_self_intersection(true),
+                    CGAL::parameters::edge_is_constrained_map(cut[1]));
+    } catch (const PMP::Corefinement::Self_intersection_exception &) {
+      throw tbld_shim::error{TBLD_ESELFINTERSECT, "an input intersects itself"};
+    }
+    for (int k = 0; k < 2; ++k) export_mesh(m[k], vis.id[k], cut[k], out + k);
+    return TBLD_OK;
+  });
+}
+
+extern "C" void tbld_shim_corefined_free(tbld_shim_corefined *c) {
+  std::free(c->xyz), std::free(c->tri), std::free(c->origin), std::free(c->cut);
+  std::memset(c, 0, sizeof *c);
+}

@@ -1,0 +1,227 @@
+/* U*: corefine two shells, classify the patches between intersection curves by side, keep and stitch. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/geom.h"
+#include "../shim/shim.h"
+
+/* The side of p against shell m: the sign of (p - q) . n with q the nearest point of m and n the
+ * angle-weighted pseudo-normal there (the face's inside a face, the two faces' on an edge, the vertex's at
+ * a vertex), so the sign is right for open and closed shells alike. 0 on the shell. */
+typedef struct {
+  const tbld_mesh *m;
+  tbld_locator *loc;
+  double *fn, *vn; /* unit face normals, angle-weighted vertex normals */
+  int64_t *adj;    /* face across each edge (k: tri[k] -> tri[k+1]), -1 on a border */
+} sider;
+
+static int sider_init(tbld_context *ctx, sider *s, const tbld_mesh *m) {
+  memset(s, 0, sizeof *s);
+  s->m = m;
+  s->fn = tbld__malloc(3 * m->nt + 1, sizeof(double));
+  s->vn = tbld__malloc(3 * m->nv + 1, sizeof(double));
+  s->adj = tbld__malloc(3 * m->nt + 1, sizeof(int64_t));
+  if (!s->fn || !s->vn || !s->adj) return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  int rc = tbld_locator_new(ctx, m, &s->loc);
+  if (rc == TBLD_OK) rc = tbld_mesh_face_normals(ctx, m, s->fn, 3 * m->nt);
+  if (rc == TBLD_OK) rc = tbld_mesh_vertex_normals(ctx, m, s->vn, 3 * m->nv);
+  if (rc == TBLD_OK) rc = tbld_mesh_face_adjacency(ctx, m, s->adj, 3 * m->nt);
+  return rc;
+}
+
+static void sider_free(sider *s) {
+  tbld_locator_free(s->loc);
+  free(s->fn), free(s->vn), free(s->adj);
+}
+
+static int side_of(tbld_context *ctx, const sider *s, const double p[3], int *side) {
+  uint32_t f;
+  double q[3], d;
+  int rc = tbld_locator_nearest(ctx, s->loc, p, &f, q, &d);
+  if (rc != TBLD_OK) return rc;
+  const uint32_t *t = s->m->tri + 3 * (size_t)f;
+  const double *a = s->m->xyz + 3 * (size_t)t[0], *b = s->m->xyz + 3 * (size_t)t[1], *c = s->m->xyz + 3 * (size_t)t[2];
+  double l[3]; /* barycentric of q */
+  double ab[3], ac[3], aq[3];
+  for (int k = 0; k < 3; k++) ab[k] = b[k] - a[k], ac[k] = c[k] - a[k], aq[k] = q[k] - a[k];
+  double d00 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2], d01 = ab[0] * ac[0] + ab[1] * ac[1] + ab[2] * ac[2];
+  double d11 = ac[0] * ac[0] + ac[1] * ac[1] + ac[2] * ac[2], d20 = aq[0] * ab[0] + aq[1] * ab[1] + aq[2] * ab[2];
+  double d21 = aq[0] * ac[0] + aq[1] * ac[1] + aq[2] * ac[2], den = d00 * d11 - d01 * d01;
+  l[1] = den > 0 ? (d11 * d20 - d01 * d21) / den : 0, l[2] = den > 0 ? (d00 * d21 - d01 * d20) / den : 0;
+  l[0] = 1 - l[1] - l[2];
+  const double eps = 1e-9;
+  double n[3] = {s->fn[3 * (size_t)f], s->fn[3 * (size_t)f + 1], s->fn[3 * (size_t)f + 2]};
+  int small = 0, at = -1;
+  for (int k = 0; k < 3; k++)
+    if (l[k] < eps) small++, at = k;
+  if (small == 2) { /* at the vertex whose weight is ~1 */
+    for (int k = 0; k < 3; k++)
+      if (l[k] >= eps) memcpy(n, s->vn + 3 * (size_t)t[k], sizeof n);
+  } else if (small == 1) { /* on the edge opposite corner `at`: tri[at+1] -> tri[at+2] */
+    int64_t g = s->adj[3 * (size_t)f + (at + 1) % 3];
+    if (g >= 0)
+      for (int k = 0; k < 3; k++) n[k] += s->fn[3 * (size_t)g + k];
+  }
+  double dot = (p[0] - q[0]) * n[0] + (p[1] - q[1]) * n[1] + (p[2] - q[2]) * n[2];
+  double scale = 1e-12 * (1 + fabs(p[0]) + fabs(p[1]) + fabs(p[2]));
+  *side = d <= scale ? 0 : dot > 0 ? 1 : dot < 0 ? -1 : 0;
+  return TBLD_OK;
+}
+
+static int cmp_u64(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+static uint64_t ekey(uint32_t a, uint32_t b) { return a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a; }
+
+static size_t find(size_t *up, size_t a) {
+  while (up[a] != a) a = up[a] = up[up[a]];
+  return a;
+}
+
+/* Marks in keep[] the faces of the corefined piece c to keep: patches between cut edges, each judged by
+ * the centroid of its largest face against the other shell. */
+static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, const sider *other, int keep, int on_counts_as,
+                        uint8_t *keepf, size_t *npatch, size_t *nkept) {
+  *npatch = *nkept = 0;
+  tbld_mesh view = {c->nv, c->nt, c->xyz, c->tri, NULL, NULL};
+  int64_t *adj = tbld__malloc(3 * c->nt + 1, sizeof(int64_t));
+  uint64_t *cut = tbld__malloc(c->ncut + 1, sizeof(uint64_t));
+  size_t *up = tbld__malloc(c->nt + 1, sizeof(size_t)), *best = tbld__malloc(c->nt + 1, sizeof(size_t));
+  double *area = tbld__malloc(c->nt + 1, sizeof(double));
+  int rc = TBLD_ENOMEM;
+  if (!adj || !cut || !up || !best || !area) goto done;
+  for (size_t i = 0; i < c->ncut; i++) cut[i] = ekey(c->cut[2 * i], c->cut[2 * i + 1]);
+  qsort(cut, c->ncut, sizeof *cut, cmp_u64);
+  uint8_t *lab = tbld__calloc(c->nt + 1, 1);
+  int32_t *obj = tbld__calloc(c->nt + 1, sizeof(int32_t));
+  view.label = lab, view.object = obj;
+  rc = lab && obj ? tbld_mesh_face_adjacency(ctx, &view, adj, 3 * c->nt) : TBLD_ENOMEM;
+  if (rc == TBLD_OK) rc = tbld_mesh_face_areas(ctx, &view, area, c->nt);
+  free(lab), free(obj);
+  if (rc != TBLD_OK) goto done;
+  for (size_t f = 0; f < c->nt; f++) up[f] = f;
+  for (size_t f = 0; f < c->nt; f++)
+    for (int k = 0; k < 3; k++) {
+      int64_t g = adj[3 * f + k];
+      if (g < 0) continue;
+      uint64_t key = ekey(c->tri[3 * f + k], c->tri[3 * f + (k + 1) % 3]);
+      if (bsearch(&key, cut, c->ncut, sizeof *cut, cmp_u64)) continue; /* an intersection curve */
+      size_t a = find(up, f), b = find(up, (size_t)g);
+      if (a != b) up[a] = b;
+    }
+  for (size_t f = 0; f < c->nt; f++) best[f] = SIZE_MAX;
+  for (size_t f = 0; f < c->nt; f++) {
+    size_t r = find(up, f);
+    if (best[r] == SIZE_MAX || area[f] > area[best[r]]) best[r] = f;
+  }
+  for (size_t r = 0; r < c->nt; r++) { /* the side of each patch, kept in keepf[root] meanwhile */
+    if (best[r] == SIZE_MAX) continue;
+    (*npatch)++;
+    const uint32_t *t = c->tri + 3 * best[r];
+    double p[3];
+    for (int k = 0; k < 3; k++)
+      p[k] = (c->xyz[3 * (size_t)t[0] + k] + c->xyz[3 * (size_t)t[1] + k] + c->xyz[3 * (size_t)t[2] + k]) / 3.0;
+    int side;
+    if ((rc = side_of(ctx, other, p, &side)) != TBLD_OK) goto done;
+    if (side == 0) side = on_counts_as;
+    keepf[r] = side == keep;
+    *nkept += keepf[r];
+  }
+  for (size_t f = 0; f < c->nt; f++) keepf[f] = keepf[find(up, f)];
+  rc = TBLD_OK;
+done:
+  if (rc == TBLD_ENOMEM) tbld__error(ctx, rc, "out of memory classifying %zu faces", c->nt);
+  free(adj), free(cut), free(up), free(best), free(area);
+  return rc;
+}
+
+int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, tbld_mesh **out,
+               tbld_ustar_report *report) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, a && b, "a or b is NULL");
+  TBLD_CHECK_ARG(ctx, (keep_a == TBLD_SIDE_POS || keep_a == TBLD_SIDE_NEG) && (keep_b == TBLD_SIDE_POS || keep_b == TBLD_SIDE_NEG),
+                 "keep_a and keep_b must be TBLD_SIDE_POS or TBLD_SIDE_NEG");
+  if (report && report->version != TBLD_USTAR_REPORT_VERSION)
+    return tbld__error(ctx, TBLD_EINVAL, "U* report version %u is not %u", report->version, TBLD_USTAR_REPORT_VERSION);
+  TBLD_CHECK_ARG(ctx, a->nt && b->nt, "a or b has no face");
+  tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
+  tbld_shim_corefined c[2];
+  sider sa, sb;
+  memset(&sa, 0, sizeof sa), memset(&sb, 0, sizeof sb);
+  uint8_t *ka = NULL, *kb = NULL;
+  int rc = tbld_shim_corefine(ctx, a, b, c);
+  if (rc == TBLD_OK) rc = sider_init(ctx, &sa, a);
+  if (rc == TBLD_OK) rc = sider_init(ctx, &sb, b);
+  if (rc == TBLD_OK) {
+    ka = tbld__calloc(c[0].nt + 1, 1), kb = tbld__calloc(c[1].nt + 1, 1);
+    if (!ka || !kb) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  }
+  /* on the other shell: A's piece counts as on B's positive side, B's never wins, so one copy is kept */
+  if (rc == TBLD_OK) rc = select_faces(ctx, &c[0], &sb, keep_a, TBLD_SIDE_POS, ka, &rep.patches_a, &rep.kept_a);
+  if (rc == TBLD_OK) rc = select_faces(ctx, &c[1], &sa, keep_b, -keep_b, kb, &rep.patches_b, &rep.kept_b);
+  tbld_mesh *joined = NULL;
+  uint32_t *vmap[2] = {NULL, NULL};
+  size_t nused = 0;
+  if (rc == TBLD_OK) { /* only the vertices of kept faces */
+    for (int k = 0; k < 2 && rc == TBLD_OK; k++) {
+      const uint8_t *keep = k ? kb : ka;
+      vmap[k] = tbld__malloc(c[k].nv + 1, sizeof(uint32_t));
+      if (!vmap[k]) {
+        rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+        break;
+      }
+      memset(vmap[k], 0xff, (c[k].nv + 1) * sizeof(uint32_t));
+      for (size_t f = 0; f < c[k].nt; f++) {
+        if (!keep[f]) continue;
+        *(k ? &rep.faces_b : &rep.faces_a) += 1;
+        for (int j = 0; j < 3; j++) {
+          uint32_t v = c[k].tri[3 * f + j];
+          if (vmap[k][v] == UINT32_MAX) vmap[k][v] = (uint32_t)nused++;
+        }
+      }
+    }
+  }
+  if (rc == TBLD_OK && !(joined = tbld__mesh_alloc(nused, rep.faces_a + rep.faces_b)))
+    rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for the joined shell");
+  if (rc == TBLD_OK) {
+    size_t t = 0;
+    for (int k = 0; k < 2; k++) {
+      const tbld_shim_corefined *p = c + k;
+      const tbld_mesh *src = k ? b : a;
+      const uint8_t *keep = k ? kb : ka;
+      for (size_t v = 0; v < p->nv; v++)
+        if (vmap[k][v] != UINT32_MAX) memcpy(joined->xyz + 3 * (size_t)vmap[k][v], p->xyz + 3 * v, 3 * sizeof(double));
+      /* With opposite sides the piece kept on its negative side turns over, so the shell is consistent:
+       * the pit in terrain outside a solid faces the air, a solid above the terrain faces outward. */
+      int flip = k ? keep_b == TBLD_SIDE_NEG && keep_a == TBLD_SIDE_POS : keep_a == TBLD_SIDE_NEG && keep_b == TBLD_SIDE_POS;
+      for (size_t f = 0; f < p->nt; f++) {
+        if (!keep[f]) continue;
+        for (int j = 0; j < 3; j++) joined->tri[3 * t + (flip && j ? 3 - j : j)] = vmap[k][p->tri[3 * f + j]];
+        joined->label[t] = src->label[p->origin[f]];
+        joined->object[t++] = src->object[p->origin[f]];
+      }
+    }
+    /* Stitch: the intersection vertices of both pieces are the very same points. */
+    tbld_mesh *w = NULL;
+    if (tbld__mesh_weld(joined, &w) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory stitching");
+    tbld_mesh_free(joined);
+    joined = w;
+  }
+  if (rc == TBLD_OK) {
+    *out = joined;
+    joined = NULL;
+    if (report) *report = rep;
+    tbld__log(ctx, TBLD_LOG_INFO, "U*: kept %zu of %zu patches of A (%zu faces), %zu of %zu of B (%zu faces)",
+              rep.kept_a, rep.patches_a, rep.faces_a, rep.kept_b, rep.patches_b, rep.faces_b);
+  }
+  tbld_mesh_free(joined);
+  free(vmap[0]), free(vmap[1]);
+  free(ka), free(kb);
+  sider_free(&sa), sider_free(&sb);
+  tbld_shim_corefined_free(&c[0]), tbld_shim_corefined_free(&c[1]);
+  return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
