@@ -120,6 +120,21 @@ class RealFootprints(unittest.TestCase):
             with self.subTest(args=args):
                 self.assertEqual(run("tbld-ustar", terrain, solids, "-o", tmp("y.ply"), *args)[0], 2)
 
+    def test_scene_demo(self):
+        out = tmp("demo.ply")
+        rc, _, err = run("tbld-scene", "--demo", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("valid", err)
+        rc, rep, _ = run("tbld-check", "-q", out)
+        r = json.loads(rep)
+        self.assertTrue(r["valid"] and r["boundary_loops"] == 1 and r["components"] == 1, r["defects"])
+        mc = meshcheck()
+        if mc:
+            m = json.loads(subprocess.run([mc, out], capture_output=True, text=True).stdout.replace("inf", "null"))
+            self.assertTrue(m["valid"] and m["boundary_loops"] == 1 and m["components"] == 1, m)
+        self.assertEqual(run("tbld-scene", "--demo", "--dem", "x.tif", "-o", out)[0], 2)
+        self.assertEqual(run("tbld-scene", "-o", out)[0], 2)
+
     def test_capetown_without_crs_is_refused(self):
         rc, _, err = run("tbld-buildings", "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"), "--terrain",
                          os.path.join(CT, "3318CD_clip_utm34s.tif"), "-o", tmp("ct_nocrs.ply"))

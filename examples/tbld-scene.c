@@ -1,0 +1,149 @@
+/* tbld-scene: the whole pipeline, DEM + footprints -> terrain, buildings, U*, check, one shell. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+
+#ifndef TBLD_DEMO_DIR
+#define TBLD_DEMO_DIR "examples/data/capetown"
+#endif
+
+static const char usage[] =
+    "usage: tbld-scene --dem FILE --footprints FILE [options] -o OUT\n"
+    "       tbld-scene --demo -o OUT\n"
+    "The whole pipeline: the terrain of the DEM, the buildings of the footprints standing on it, joined by\n"
+    "U* into one shell (terrain outside the solids, solids above the terrain), checked, written.\n"
+    "  --dem FILE            elevation grid (as tbld-terrain --grid)\n"
+    "  --max-error M         adaptive terrain within M (default full resolution)\n"
+    "  --footprints FILE     building footprints (as tbld-buildings), with --footprints-crs, --height-attr,\n"
+    "                        --levels-attr, --floor-height, --default-height, --ground, --base-margin,\n"
+    "                        --skip-outside, --skip-invalid\n"
+    "  --demo                the bundled sample: Cape Town University Estate (NGI DEM, OSM footprints)\n"
+    "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
+    "  -q, --quiet           only errors on stderr\n"
+    "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input.\n";
+
+static double now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int main(int argc, char **argv) {
+  const char *dem = NULL, *fpath = NULL, *outp = NULL;
+  tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
+  tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
+  tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
+  int quiet = 0, demo = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+      fputs(usage, stdout);
+      return CLI_OK;
+    }
+    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
+    else if (!strcmp(a, "--demo")) demo = 1;
+    else if (!strcmp(a, "--skip-outside")) eo.skip_outside = 1;
+    else if (!strcmp(a, "--skip-invalid")) fo.skip_invalid = 1;
+    else if (a[0] != '-' || i + 1 >= argc) {
+      fprintf(stderr, "tbld-scene: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
+      return CLI_BAD_INPUT;
+    } else {
+      const char *v = argv[++i];
+      double d = 0;
+      int num = cli_parse_double(v, &d) && isfinite(d);
+      if (!strcmp(a, "--dem")) dem = v;
+      else if (!strcmp(a, "--footprints")) fpath = v;
+      else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
+      else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
+      else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
+      else if (!strcmp(a, "-o")) outp = v;
+      else if (!strcmp(a, "--ground")) {
+        static const char *const g[] = {"min", "mean", "max", "median"};
+        int ok = 0;
+        for (int k = 0; k < 4; k++)
+          if (!strcmp(v, g[k])) eo.ground = k, ok = 1;
+        if (v[0] == 'p' && cli_parse_double(v + 1, &d) && d >= 0 && d <= 100)
+          eo.ground = TBLD_GROUND_PERCENTILE, eo.percentile = d, ok = 1;
+        if (!ok) {
+          fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median or pNN, got '%s'\n", v);
+          return CLI_BAD_INPUT;
+        }
+      } else if ((!strcmp(a, "--max-error") || !strcmp(a, "--floor-height") || !strcmp(a, "--default-height") ||
+                  !strcmp(a, "--base-margin")) && num && d > 0) {
+        if (a[2] == 'm') to.max_error = d;
+        else if (a[2] == 'f') fo.floor_height = d;
+        else if (a[2] == 'd') fo.default_height = d;
+        else eo.base_margin = d;
+      } else {
+        fprintf(stderr, "tbld-scene: bad option or value: %s %s (see --help)\n", a, v);
+        return CLI_BAD_INPUT;
+      }
+    }
+  }
+  if (demo) {
+    if (dem || fpath) {
+      fputs("tbld-scene: --demo takes its own inputs\n", stderr);
+      return CLI_BAD_INPUT;
+    }
+    dem = TBLD_DEMO_DIR "/3318CD_clip_utm34s.tif";
+    fpath = TBLD_DEMO_DIR "/fp_proj_z-ue.geojson";
+    fo.crs = "EPSG:32734"; /* the file's coordinates are UTM 34S, it has no crs member */
+  }
+  if (!dem || !fpath || !outp) {
+    fputs(usage, stderr);
+    return CLI_BAD_INPUT;
+  }
+  if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO) {
+    fprintf(stderr, "tbld-scene: %s: unknown output format (use .ply, .obj, .stl, .off or .wrl)\n", outp);
+    return CLI_BAD_INPUT;
+  }
+  cli c;
+  if (cli_init(&c, "tbld-scene", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  tbld_grid *g = NULL;
+  tbld_mesh *terrain = NULL, *solids = NULL, *scene = NULL;
+  tbld_footprints *fp = NULL;
+  double t[6];
+  t[0] = now();
+  int rc = tbld_grid_read(c.ctx, dem, NULL, &g);
+  if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
+  t[1] = now();
+  if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
+  if (rc == TBLD_OK) rc = tbld_footprints_read(c.ctx, fpath, &fo, &fp);
+  /* the buildings stand on the terrain mesh itself, so every base is below the surface U* cuts */
+  if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);
+  t[2] = now();
+  tbld_ustar_report ur = TBLD_USTAR_REPORT_INIT;
+  if (rc == TBLD_OK) rc = tbld_ustar(c.ctx, terrain, solids, TBLD_SIDE_POS, TBLD_SIDE_POS, &scene, &ur);
+  t[3] = now();
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
+  t[4] = now();
+  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
+  t[5] = now();
+  int status = CLI_OK;
+  if (rc != TBLD_OK) status = cli_fail_ctx(&c);
+  else {
+    size_t rules[6] = {0};
+    for (size_t i = 0; i < tbld_footprints_count(c.ctx, fp); i++) {
+      int k = tbld_footprints_height_rule(c.ctx, fp, i);
+      rules[k >= 0 && k < 6 ? k : 0]++;
+    }
+    cli_info(&c, "terrain   %s: %zu triangles (%.2f s)", dem, tbld_mesh_num_triangles(c.ctx, terrain), t[1] - t[0]);
+    cli_info(&c, "buildings %s: %zu footprints (heights: attribute %zu, levels %zu, default %zu), %zu triangles "
+             "(%.2f s)", fpath, tbld_footprints_count(c.ctx, fp), rules[TBLD_HEIGHT_ATTRIBUTE], rules[TBLD_HEIGHT_LEVELS],
+             rules[TBLD_HEIGHT_DEFAULT], tbld_mesh_num_triangles(c.ctx, solids), t[2] - t[1]);
+    cli_info(&c, "U*        %zu terrain + %zu building faces kept (%.2f s)", ur.faces_a, ur.faces_b, t[3] - t[2]);
+    cli_info(&c, "check     %zu triangles, %llu component(s), %llu border loop(s): %s (%.2f s); written to %s",
+             tbld_mesh_num_triangles(c.ctx, scene), (unsigned long long)r.components,
+             (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", t[4] - t[3], outp);
+    if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the joined shell is not valid (run tbld-check)");
+  }
+  tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);
+  cli_done(&c);
+  return status;
+}
