@@ -132,3 +132,14 @@ int cli_parse_double(const char *s, double *out) {
   *out = v;
   return 1;
 }
+
+int cli_parse_ground(const char *v, tbld_extrude_options *o) {
+  static const char *const names[] = {"min", "mean", "max", "median"};
+  for (int k = 0; k < 4; k++)
+    if (!strcmp(v, names[k])) return o->ground = k, 1;
+  if (!strcmp(v, "absolute")) return o->ground = TBLD_GROUND_ABSOLUTE, 1;
+  double p;
+  if (v[0] == 'p' && cli_parse_double(v + 1, &p) && p >= 0 && p <= 100)
+    return o->ground = TBLD_GROUND_PERCENTILE, o->percentile = p, 1;
+  return 0;
+}

@@ -53,4 +53,7 @@ int cli_grid_option(int argc, char **argv, int *i, cli_grid_args *g, const char 
 /* Parses a whole string as a finite or infinite number; returns 1 on success. */
 int cli_parse_double(const char *s, double *out);
 
+/* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
+int cli_parse_ground(const char *v, tbld_extrude_options *o);
+
 #endif

@@ -58,17 +58,6 @@ static int has_mesh_ext(const char *p) {
   return tbld_format_from_path(p) != TBLD_FORMAT_AUTO;
 }
 
-static int parse_ground(const char *v, tbld_extrude_options *o) {
-  static const char *const names[] = {"min", "mean", "max", "median"};
-  for (int k = 0; k < 4; k++)
-    if (!strcmp(v, names[k])) return o->ground = k, 1;
-  if (!strcmp(v, "absolute")) return o->ground = TBLD_GROUND_ABSOLUTE, 1;
-  double p;
-  if (v[0] == 'p' && cli_parse_double(v + 1, &p) && p >= 0 && p <= 100)
-    return o->ground = TBLD_GROUND_PERCENTILE, o->percentile = p, 1;
-  return 0;
-}
-
 int main(int argc, char **argv) {
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
@@ -113,7 +102,7 @@ int main(int argc, char **argv) {
         }
         eo.snap = d;
       } else if (!strcmp(a, "--ground")) {
-        if (!parse_ground(v, &eo)) {
+        if (!cli_parse_ground(v, &eo)) {
           fprintf(stderr, "tbld-buildings: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
           return CLI_BAD_INPUT;
         }

@@ -63,14 +63,8 @@ int main(int argc, char **argv) {
       else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
       else if (!strcmp(a, "-o")) outp = v;
       else if (!strcmp(a, "--ground")) {
-        static const char *const g[] = {"min", "mean", "max", "median"};
-        int ok = 0;
-        for (int k = 0; k < 4; k++)
-          if (!strcmp(v, g[k])) eo.ground = k, ok = 1;
-        if (v[0] == 'p' && cli_parse_double(v + 1, &d) && d >= 0 && d <= 100)
-          eo.ground = TBLD_GROUND_PERCENTILE, eo.percentile = d, ok = 1;
-        if (!ok) {
-          fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median or pNN, got '%s'\n", v);
+        if (!cli_parse_ground(v, &eo)) {
+          fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
           return CLI_BAD_INPUT;
         }
       } else if ((!strcmp(a, "--max-error") || !strcmp(a, "--floor-height") || !strcmp(a, "--default-height") ||

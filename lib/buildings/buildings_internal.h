@@ -24,6 +24,8 @@ struct tbld_footprints {
 double tbld__ring_area(const double *p, size_t n);
 /* Even-odd point-in-ring test. */
 int tbld__point_in_ring(const double *p, size_t n, double x, double y);
+/* Inside the outer ring and outside every hole of f. */
+int tbld__point_in_footprint(const tbld__footprint *f, double x, double y);
 
 /* min, mean, max, median or a percentile (TBLD_GROUND_*) of n heights; sorts z when it needs ranks. */
 double tbld__ground_ref(double *z, size_t n, int ground, double percentile);

@@ -166,6 +166,14 @@ static int split_bridges(tbld__footprint *f) {
   }
 }
 
+int tbld__point_in_footprint(const tbld__footprint *f, double x, double y) {
+  if (!tbld__point_in_ring(f->xy, f->sizes[0], x, y)) return 0;
+  size_t off = f->sizes[0];
+  for (size_t r = 1; r < f->nrings; off += f->sizes[r], r++)
+    if (tbld__point_in_ring(f->xy + 2 * off, f->sizes[r], x, y)) return 0;
+  return 1;
+}
+
 static int grow_items(tbld_footprints *fp) {
   if (fp->n < fp->cap) return 1;
   size_t cap = fp->cap ? 2 * fp->cap : 64;

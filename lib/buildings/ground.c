@@ -134,13 +134,6 @@ static int push(tbld__sampler *s, double z) {
   return 1;
 }
 
-static int inside(const tbld__footprint *f, double x, double y) {
-  if (!tbld__point_in_ring(f->xy, f->sizes[0], x, y)) return 0;
-  size_t off = f->sizes[0];
-  for (size_t r = 1; r < f->nrings; off += f->sizes[r], r++)
-    if (tbld__point_in_ring(f->xy + 2 * off, f->sizes[r], x, y)) return 0;
-  return 1;
-}
 
 int tbld__sampler_polygon(tbld__sampler *s, const tbld__footprint *f, double *zlow) {
   s->nz = 0;
@@ -164,7 +157,7 @@ int tbld__sampler_polygon(tbld__sampler *s, const tbld__footprint *f, double *zl
         double z = s->g->z[j * G->nx + i];
         if (isnan(z)) continue;
         low = fmin(low, z);
-        if (inside(f, G->x0 + (double)i * G->dx, G->y0 + (double)j * G->dy) && !push(s, z)) return TBLD__NOMEM;
+        if (tbld__point_in_footprint(f, G->x0 + (double)i * G->dx, G->y0 + (double)j * G->dy) && !push(s, z)) return TBLD__NOMEM;
       }
   } else { /* vertices of the faces in the cells of the bounding box, each once */
     if (++s->cur == 0) memset(s->stamp, 0, s->m->nv * sizeof(uint32_t)), s->cur = 1;
@@ -186,7 +179,7 @@ int tbld__sampler_polygon(tbld__sampler *s, const tbld__footprint *f, double *zl
             s->stamp[vi] = s->cur;
             const double *p = s->m->xyz + 3 * (size_t)vi;
             low = fmin(low, p[2]);
-            if (inside(f, p[0], p[1]) && !push(s, p[2])) return TBLD__NOMEM;
+            if (tbld__point_in_footprint(f, p[0], p[1]) && !push(s, p[2])) return TBLD__NOMEM;
           }
         }
       }

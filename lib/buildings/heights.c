@@ -6,13 +6,6 @@
 #include "../terrain/grid_internal.h"
 #include "buildings_internal.h"
 
-static int inside(const tbld__footprint *f, double x, double y) {
-  if (!tbld__point_in_ring(f->xy, f->sizes[0], x, y)) return 0;
-  size_t off = f->sizes[0];
-  for (size_t r = 1; r < f->nrings; off += f->sizes[r], r++)
-    if (tbld__point_in_ring(f->xy + 2 * off, f->sizes[r], x, y)) return 0;
-  return 1;
-}
 
 int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid *dsm,
                                          const tbld_grid *dem, double percentile, int all_of_them) {
@@ -39,7 +32,7 @@ int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp,
       for (double ii = i0; ii <= i1; ii++) {
         size_t s = (size_t)jj * A->nx + (size_t)ii;
         if (isnan(dsm->z[s]) || isnan(dem->z[s])) continue;
-        if (inside(f, A->x0 + ii * A->dx, A->y0 + jj * A->dy)) d[n++] = dsm->z[s] - dem->z[s];
+        if (tbld__point_in_footprint(f, A->x0 + ii * A->dx, A->y0 + jj * A->dy)) d[n++] = dsm->z[s] - dem->z[s];
       }
     for (size_t k = 0; !n && k < f->sizes[0] && k < A->nx * A->ny; k++) { /* smaller than a cell: the samples nearest its corners */
       double ii = floor((f->xy[2 * k] - A->x0) / A->dx + 0.5), jj = floor((f->xy[2 * k + 1] - A->y0) / A->dy + 0.5);
