@@ -17,11 +17,14 @@ typedef struct tbld_ustar_report {
   size_t patches_a, kept_a;      /**< pieces of A between intersection curves, and those kept */
   size_t patches_b, kept_b;      /**< the same for B */
   size_t faces_a, faces_b;       /**< faces kept from A and from B */
+  size_t b_untouched_kept;       /**< connected pieces of B meeting A nowhere, kept whole (floating) */
+  size_t b_untouched_dropped;    /**< connected pieces of B meeting A nowhere, dropped whole (buried) */
 } tbld_ustar_report;
 #define TBLD_USTAR_REPORT_VERSION 1
-#define TBLD_USTAR_REPORT_INIT {TBLD_USTAR_REPORT_VERSION, 0, 0, 0, 0, 0, 0}
+#define TBLD_USTAR_REPORT_INIT {TBLD_USTAR_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0}
 
-/** U*: keeps the part of A on side keep_a of B and the part of B on side keep_b of A (TBLD_SIDE_*). A and
+/** U*: both inputs are checked first (a self-intersecting one is TBLD_ESELFINTERSECT naming two faces and
+ *  their objects, a non-manifold or inconsistently oriented one TBLD_ENONMANIFOLD). Keeps the part of A on side keep_a of B and the part of B on side keep_b of A (TBLD_SIDE_*). A and
  *  B are oriented 2-manifolds without self-intersections (open or closed, any number of components);
  *  they are corefined (CGAL), cut into patches along the intersection curves, each patch classified by
  *  one interior point against the other shell (sign against the nearest point's angle-weighted

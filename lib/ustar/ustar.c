@@ -138,6 +138,61 @@ done:
   return rc;
 }
 
+/* Refuses an input that is not an oriented 2-manifold without self-intersections, naming the faces. */
+static int check_input(tbld_context *ctx, const tbld_mesh *m, const char *name) {
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  int rc = tbld_mesh_check(ctx, m, NULL, &r);
+  if (rc != TBLD_OK) return rc;
+  if (r.self_intersections)
+    return tbld__error(ctx, TBLD_ESELFINTERSECT, "U*: shell %s intersects itself: faces %u and %u (objects %d, %d)", name,
+                       r.ex_intersection[0], r.ex_intersection[1], m->object[r.ex_intersection[0]],
+                       m->object[r.ex_intersection[1]]);
+  if (r.nonmanifold_edges || r.nonmanifold_vertices || r.inconsistent_edges || r.degenerate_faces || r.duplicate_faces)
+    return tbld__error(ctx, TBLD_ENONMANIFOLD, "U*: shell %s is not an oriented 2-manifold (%llu non-manifold edges, "
+                       "%llu non-manifold vertices, %llu inconsistent edges, %llu degenerate, %llu duplicate faces; "
+                       "run tbld-check)", name, (unsigned long long)r.nonmanifold_edges,
+                       (unsigned long long)r.nonmanifold_vertices, (unsigned long long)r.inconsistent_edges,
+                       (unsigned long long)r.degenerate_faces, (unsigned long long)r.duplicate_faces);
+  return TBLD_OK;
+}
+
+/* Pieces of B the cut never reached (no vertex on an intersection curve): kept whole (floating above the
+ * terrain, say) or dropped whole (buried). Counted per connected piece and logged. */
+static int untouched(tbld_context *ctx, const tbld_shim_corefined *c, const uint8_t *keep, tbld_ustar_report *rep) {
+  uint8_t *oncut = tbld__calloc(c->nv + 1, 1);
+  size_t *up = tbld__malloc(c->nv + 1, sizeof(size_t));
+  if (!oncut || !up) {
+    free(oncut), free(up);
+    return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  }
+  for (size_t i = 0; i < 2 * c->ncut; i++) oncut[c->cut[i]] = 1;
+  for (size_t v = 0; v < c->nv; v++) up[v] = v;
+  for (size_t f = 0; f < c->nt; f++)
+    for (int k = 1; k < 3; k++) {
+      size_t a = find(up, c->tri[3 * f]), b = find(up, c->tri[3 * f + k]);
+      if (a != b) up[a] = b;
+    }
+  for (size_t v = 0; v < c->nv; v++)
+    if (oncut[v]) oncut[find(up, v)] = 1;
+  uint8_t *seen = tbld__calloc(c->nv + 1, 1);
+  if (!seen) {
+    free(oncut), free(up);
+    return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  }
+  for (size_t f = 0; f < c->nt; f++) {
+    size_t r = find(up, c->tri[3 * f]);
+    if (oncut[r] || seen[r]) continue;
+    seen[r] = 1;
+    if (keep[f]) rep->b_untouched_kept++;
+    else rep->b_untouched_dropped++;
+  }
+  if (rep->b_untouched_kept || rep->b_untouched_dropped)
+    tbld__log(ctx, TBLD_LOG_WARNING, "U*: %zu piece(s) of B meet A nowhere and were kept whole (floating), %zu were "
+              "dropped whole (buried)", rep->b_untouched_kept, rep->b_untouched_dropped);
+  free(oncut), free(up), free(seen);
+  return TBLD_OK;
+}
+
 int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, tbld_mesh **out,
                tbld_ustar_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
@@ -153,7 +208,10 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   sider sa, sb;
   memset(&sa, 0, sizeof sa), memset(&sb, 0, sizeof sb);
   uint8_t *ka = NULL, *kb = NULL;
-  int rc = tbld_shim_corefine(ctx, a, b, c);
+  memset(c, 0, sizeof c);
+  int rc = check_input(ctx, a, "A");
+  if (rc == TBLD_OK) rc = check_input(ctx, b, "B");
+  if (rc == TBLD_OK) rc = tbld_shim_corefine(ctx, a, b, c);
   if (rc == TBLD_OK) rc = sider_init(ctx, &sa, a);
   if (rc == TBLD_OK) rc = sider_init(ctx, &sb, b);
   if (rc == TBLD_OK) {
@@ -163,6 +221,7 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   /* on the other shell: A's piece counts as on B's positive side, B's never wins, so one copy is kept */
   if (rc == TBLD_OK) rc = select_faces(ctx, &c[0], &sb, keep_a, TBLD_SIDE_POS, ka, &rep.patches_a, &rep.kept_a);
   if (rc == TBLD_OK) rc = select_faces(ctx, &c[1], &sa, keep_b, -keep_b, kb, &rep.patches_b, &rep.kept_b);
+  if (rc == TBLD_OK) rc = untouched(ctx, &c[1], kb, &rep);
   tbld_mesh *joined = NULL;
   uint32_t *vmap[2] = {NULL, NULL};
   size_t nused = 0;

@@ -88,6 +88,66 @@ static void scene(void **state) {
   tbld_mesh_free(u), tbld_mesh_free(t), tbld_mesh_free(b);
 }
 
+static double bump(double x, double y) { return 3 * sin(0.3 * x) * cos(0.25 * y) + 0.1 * x; }
+
+/* Seeded random scenes: a bumpy terrain, boxes touching and overlapping (merged into blocks), straddling
+ * ridges, plus one floating and one buried box: the joined shell is always valid with one border. */
+static void random_scenes(void **state) {
+  tbld_context *ctx = *state;
+  double v[31 * 31];
+  for (int j = 0; j < 31; j++)
+    for (int i = 0; i < 31; i++) v[j * 31 + i] = bump(i, j);
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  G.nx = G.ny = 31;
+  tbld_grid *g = NULL;
+  assert_int_equal(tbld_grid_new(ctx, &G, v, 31, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
+  for (unsigned seed = 1; seed <= 6; seed++) {
+    srand(seed);
+    tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
+    to.max_error = seed % 2 ? 0.0 : 0.3; /* full and adaptive terrains */
+    tbld_mesh *t = NULL;
+    assert_int_equal(tbld_terrain_from_grid(ctx, g, &to, &t), TBLD_OK);
+    tbld_footprints *fp = NULL;
+    assert_int_equal(tbld_footprints_new(ctx, NULL, &fp), TBLD_OK);
+    for (int k = 0; k < 25; k++) {
+      double x = 3 + 22 * rand() / (double)RAND_MAX, y = 3 + 22 * rand() / (double)RAND_MAX;
+      double w = 1 + 3 * rand() / (double)RAND_MAX, h = 1 + 3 * rand() / (double)RAND_MAX;
+      const double sq[8] = {x, y, x + w, y, x + w, y + h, x, y + h};
+      size_t s4 = 4;
+      assert_int_equal(tbld_footprints_add(ctx, fp, NULL, sq, &s4, 1, 3 + 12 * rand() / (double)RAND_MAX, 0), TBLD_OK);
+    }
+    tbld_mesh *b = NULL, *extra = NULL, *all = NULL, *tmp = NULL;
+    assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, t, NULL, &b), TBLD_OK);
+    tbld_footprints *fx = NULL;
+    assert_int_equal(tbld_footprints_new(ctx, NULL, &fx), TBLD_OK);
+    const double up[8] = {10.2, 27.1, 12.3, 27.1, 12.3, 28.4, 10.2, 28.4};
+    size_t s4 = 4;
+    assert_int_equal(tbld_footprints_add(ctx, fx, "floating", up, &s4, 1, 2, 0), TBLD_OK);
+    tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
+    eo.flat_ground = 30; /* well above the terrain */
+    assert_int_equal(tbld_buildings_extrude(ctx, fx, NULL, NULL, &eo, &extra), TBLD_OK);
+    assert_int_equal(tbld_mesh_append(ctx, b, extra, 0, &tmp), TBLD_OK);
+    tbld_mesh_free(extra);
+    eo.flat_ground = -40; /* buried */
+    assert_int_equal(tbld_buildings_extrude(ctx, fx, NULL, NULL, &eo, &extra), TBLD_OK);
+    assert_int_equal(tbld_mesh_append(ctx, tmp, extra, 0, &all), TBLD_OK);
+    tbld_mesh *u = NULL;
+    tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
+    assert_int_equal(tbld_ustar(ctx, t, all, TBLD_SIDE_POS, TBLD_SIDE_POS, &u, &rep), TBLD_OK);
+    assert_int_equal(rep.b_untouched_kept, 1);
+    assert_int_equal(rep.b_untouched_dropped, 1);
+    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, u, NULL, &r), TBLD_OK);
+    assert_true(r.valid);
+    assert_int_equal(r.boundary_loops, 1);
+    assert_int_equal(r.components, 2); /* the joined shell and the floating box */
+    tbld_mesh_free(u), tbld_mesh_free(all), tbld_mesh_free(tmp), tbld_mesh_free(extra), tbld_mesh_free(b);
+    tbld_mesh_free(t);
+    tbld_footprints_free(fp), tbld_footprints_free(fx);
+  }
+  tbld_grid_free(g);
+}
+
 static void refusals(void **state) {
   tbld_context *ctx = *state;
   tbld_mesh *t = flat_terrain(ctx), *u = NULL;
@@ -97,12 +157,13 @@ static void refusals(void **state) {
   const uint32_t tri[] = {0, 1, 2, 3, 4, 5};
   assert_int_equal(tbld_mesh_new(ctx, xyz, 6, tri, 2, NULL, NULL, &fold), TBLD_OK);
   int rc = tbld_ustar(ctx, t, fold, TBLD_SIDE_POS, TBLD_SIDE_POS, &u, NULL);
-  assert_true(rc == TBLD_ESELFINTERSECT || rc == TBLD_OK);
-  tbld_mesh_free(u);
+  assert_int_equal(rc, TBLD_ESELFINTERSECT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "shell B intersects itself: faces"));
+  assert_null(u);
   tbld_mesh_free(fold), tbld_mesh_free(t);
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(four_combinations), TT(scene), TT(refusals)};
+  const struct CMUnitTest tests[] = {TT(four_combinations), TT(scene), TT(random_scenes), TT(refusals)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
