@@ -110,11 +110,11 @@ static void random_scenes(void **state) {
     tbld_footprints *fp = NULL;
     assert_int_equal(tbld_footprints_new(ctx, NULL, &fp), TBLD_OK);
     for (int k = 0; k < 25; k++) {
-      double x = 3 + 22 * rand() / (double)RAND_MAX, y = 3 + 22 * rand() / (double)RAND_MAX;
-      double w = 1 + 3 * rand() / (double)RAND_MAX, h = 1 + 3 * rand() / (double)RAND_MAX;
+      double x = 3 + 22 * (rand() / (double)RAND_MAX), y = 3 + 22 * (rand() / (double)RAND_MAX);
+      double w = 1 + 3 * (rand() / (double)RAND_MAX), h = 1 + 3 * (rand() / (double)RAND_MAX);
       const double sq[8] = {x, y, x + w, y, x + w, y + h, x, y + h};
       size_t s4 = 4;
-      assert_int_equal(tbld_footprints_add(ctx, fp, NULL, sq, &s4, 1, 3 + 12 * rand() / (double)RAND_MAX, 0), TBLD_OK);
+      assert_int_equal(tbld_footprints_add(ctx, fp, NULL, sq, &s4, 1, 3 + 12 * (rand() / (double)RAND_MAX), 0), TBLD_OK);
     }
     tbld_mesh *b = NULL, *extra = NULL, *all = NULL, *tmp = NULL;
     assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, t, NULL, &b), TBLD_OK);
