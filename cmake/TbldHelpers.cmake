@@ -27,7 +27,9 @@ function(tbld_add_unit_test name)
   if(TBLD_VALGRIND AND NOT TBLD_SANITIZE)
     add_test(NAME ${name}_valgrind COMMAND ${TBLD_VALGRIND} --error-exitcode=99 --leak-check=full
              --errors-for-leak-kinds=definite,indirect --quiet $<TARGET_FILE:test_${name}>)
+    # valgrind runs SSE arithmetic in the default rounding mode only, so CGAL's interval filters can go
+    # wrong under it: tests may skip what depends on near-degenerate predicates (TBLD_UNDER_VALGRIND).
     set_tests_properties(${name}_valgrind PROPERTIES LABELS "valgrind"
-                         ENVIRONMENT "TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp")
+                         ENVIRONMENT "TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_UNDER_VALGRIND=1")
   endif()
 endfunction()

@@ -94,6 +94,10 @@ static double bump(double x, double y) { return 3 * sin(0.3 * x) * cos(0.25 * y)
  * ridges, plus one floating and one buried box: the joined shell is always valid with one border. */
 static void random_scenes(void **state) {
   tbld_context *ctx = *state;
+  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
+    skip();
+    return;
+  }
   double v[31 * 31];
   for (int j = 0; j < 31; j++)
     for (int i = 0; i < 31; i++) v[j * 31 + i] = bump(i, j);
