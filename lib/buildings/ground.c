@@ -20,7 +20,7 @@ static int grid_z(const tbld_grid *g, double x, double y, double *z) {
   const double *c = g->z + j * G->nx + i;
   double a = c[0], b = c[1], cc = c[G->nx], d = c[G->nx + 1]; /* SW, SE, NW, NE */
   if (isnan(a) || isnan(b) || isnan(cc) || isnan(d)) return 0;
-  if (fabs(a - d) <= fabs(b - cc)) /* the diagonal of tbld_terrain_from_grid: SW-NE */
+  if (tbld__diagonal_sw_ne(a, b, cc, d)) /* the diagonal of tbld_terrain_from_grid */
     *z = u >= v ? a + u * (b - a) + v * (d - b) : a + u * (d - cc) + v * (cc - a);
   else /* SE-NW */
     *z = u + v <= 1 ? a + u * (b - a) + v * (cc - a) : d + (1 - u) * (cc - d) + (1 - v) * (b - d);

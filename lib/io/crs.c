@@ -1,10 +1,18 @@
 /* Coordinate reference systems: user input to WKT and the geographic test, through GDAL's OSR if built. */
 #include <ctype.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "../core/internal.h"
 #include "io_internal.h"
+
+int tbld__utm_epsg(double lon, double lat) {
+  int zone = (int)floor((lon + 180.0) / 6.0) + 1;
+  if (zone < 1) zone = 1;
+  if (zone > 60) zone = 60;
+  return (lat >= 0 ? 32600 : 32700) + zone;
+}
 
 #ifdef TBLD_HAVE_GDAL
 #include <cpl_conv.h>

@@ -269,8 +269,7 @@ static int read_dataset(reader *R, const char *file) {
     if (rc == TBLD_OK && !target && !R->ct && !R->o->keep_geographic && srs && OSRIsGeographic(srs) &&
         centre_extent(layer, &env)) { /* degrees: to the UTM zone of the centre */
       double lon = 0.5 * (env.MinX + env.MaxX), lat = 0.5 * (env.MinY + env.MaxY);
-      int zone = (int)floor((lon + 180.0) / 6.0) + 1;
-      snprintf(utm, sizeof utm, "EPSG:%d", (lat >= 0 ? 32600 : 32700) + (zone < 1 ? 1 : zone > 60 ? 60 : zone));
+      snprintf(utm, sizeof utm, "EPSG:%d", tbld__utm_epsg(lon, lat));
       target = utm;
       tbld__log(ctx, TBLD_LOG_INFO, "%s: footprints in degrees, reprojected to %s (UTM zone of their centre)", file, utm);
     }

@@ -97,14 +97,6 @@ static int grid_from_dataset(tbld_context *ctx, const char *path, GDALDatasetH d
   return TBLD_OK;
 }
 
-/* EPSG code of the WGS 84 UTM zone holding (lon, lat). */
-static int utm_epsg(double lon, double lat) {
-  int zone = (int)floor((lon + 180.0) / 6.0) + 1;
-  if (zone < 1) zone = 1;
-  if (zone > 60) zone = 60;
-  return (lat >= 0 ? 32600 : 32700) + zone;
-}
-
 /* Copies a grid into a GDAL in-memory dataset (NaN as nodata, north row first). */
 static GDALDatasetH to_mem(const tbld_grid *g) {
   const tbld_grid_geometry *G = &g->geom;
@@ -170,7 +162,7 @@ int tbld_grid_reproject(tbld_context *ctx, const tbld_grid *g, const char *targe
     const tbld_grid_geometry *G = &g->geom;
     double lon = G->x0 + 0.5 * (double)(G->nx - 1) * G->dx, lat = G->y0 + 0.5 * (double)(G->ny - 1) * G->dy;
     char code[32];
-    snprintf(code, sizeof code, "EPSG:%d", utm_epsg(lon, lat));
+    snprintf(code, sizeof code, "EPSG:%d", tbld__utm_epsg(lon, lat));
     if ((rc = tbld__crs_to_wkt(ctx, code, &dst)) != TBLD_OK) return rc;
     tbld__log(ctx, TBLD_LOG_INFO, "reprojecting the geographic grid to %s (UTM zone of its centre)", code);
   }

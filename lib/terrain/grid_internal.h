@@ -2,6 +2,8 @@
 #ifndef TBLD_TERRAIN_GRID_INTERNAL_H
 #define TBLD_TERRAIN_GRID_INTERNAL_H
 
+#include <math.h>
+
 #include "../core/internal.h"
 
 struct tbld_grid {
@@ -10,6 +12,12 @@ struct tbld_grid {
   size_t nvoid;
   char *crs;     /* WKT, or NULL when unknown */
 };
+
+/* The full-resolution diagonal rule: a cell with corners SW, SE, NW, NE is split SW-NE when those
+ * ends' heights differ no more than the other pair's (so the ground under buildings matches the TIN). */
+static inline int tbld__diagonal_sw_ne(double sw, double se, double nw, double ne) {
+  return fabs(sw - ne) <= fabs(se - nw);
+}
 
 /* True if the grid's CRS is geographic (degrees). */
 int tbld__grid_is_geographic(const tbld_grid *g);

@@ -80,7 +80,7 @@ static int mark_cells(tbld_context *ctx, tbld__lattice *L) {
 static inline void cell_tris(uint32_t *t, uint32_t a, uint32_t b, uint32_t c, uint32_t d, const double *z,
                              size_t ia, size_t ib, size_t ic, size_t id) {
   /* a = SW, b = SE, c = NW, d = NE */
-  if (fabs(z[ia] - z[id]) <= fabs(z[ib] - z[ic])) {
+  if (tbld__diagonal_sw_ne(z[ia], z[ib], z[ic], z[id])) {
     t[0] = a, t[1] = b, t[2] = d, t[3] = a, t[4] = d, t[5] = c;
   } else {
     t[0] = a, t[1] = b, t[2] = c, t[3] = b, t[4] = d, t[5] = c;
