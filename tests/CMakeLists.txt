@@ -45,6 +45,11 @@ add_test(NAME cli_terrain COMMAND ${TBLD_PYTHON} -m unittest -v test_terrain_cli
 set_tests_properties(cli_terrain PROPERTIES TIMEOUT 1800 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
 
+# tbld-ustar on seeded random scenes: every output valid, tbld-check and meshcheck agree.
+add_test(NAME cli_ustar COMMAND ${TBLD_PYTHON} -m unittest -v test_ustar_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_ustar PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
 # tbld-buildings on the real footprints (and meshcheck's verdict), and its bad input.
 add_test(NAME cli_buildings COMMAND ${TBLD_PYTHON} -m unittest -v test_buildings_cli
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)

@@ -29,8 +29,12 @@ typedef struct tbld_ustar_report {
  *  they are corefined (CGAL), cut into patches along the intersection curves, each patch classified by
  *  one interior point against the other shell (sign against the nearest point's angle-weighted
  *  pseudo-normal, so open shells work), and the kept patches stitched at the shared intersection
- *  vertices. A patch of A lying on B counts as on B's positive side; one of B lying on A is never kept,
- *  so a coplanar piece is kept once. When keep_a and keep_b differ, the piece kept on its negative side is
+ *  vertices. Where the shells coincide (coplanar faces) one copy at most is kept, A's: for a union or an
+ *  intersection (keep_a == keep_b) where the two are oriented alike, for a difference where they are
+ *  opposite; B's never. So a building standing exactly on flat ground leaves no terrain under it. Where B
+ *  reaches past the border of an open A (a building over the DEM's edge), a vertical skirt along that
+ *  border cuts B, and B's pieces beyond it are dropped: the joined terrain keeps its borders, which then
+ *  run over the cut buildings. When keep_a and keep_b differ, the piece kept on its negative side is
  *  turned over so the result is consistently oriented. Labels and object ids come from the faces the pieces were cut
  *  from. Terrain + buildings: A = terrain, B = solids, keep_a = keep_b = TBLD_SIDE_POS. report may be
  *  NULL. The caller frees *out. \since 0.1 */

@@ -5,69 +5,7 @@
 
 #include "../core/geom.h"
 #include "../shim/shim.h"
-
-/* The side of p against shell m: the sign of (p - q) . n with q the nearest point of m and n the
- * angle-weighted pseudo-normal there (the face's inside a face, the two faces' on an edge, the vertex's at
- * a vertex), so the sign is right for open and closed shells alike. 0 on the shell. */
-typedef struct {
-  const tbld_mesh *m;
-  tbld_locator *loc;
-  double *fn, *vn; /* unit face normals, angle-weighted vertex normals */
-  int64_t *adj;    /* face across each edge (k: tri[k] -> tri[k+1]), -1 on a border */
-} sider;
-
-static int sider_init(tbld_context *ctx, sider *s, const tbld_mesh *m) {
-  memset(s, 0, sizeof *s);
-  s->m = m;
-  s->fn = tbld__malloc(3 * m->nt + 1, sizeof(double));
-  s->vn = tbld__malloc(3 * m->nv + 1, sizeof(double));
-  s->adj = tbld__malloc(3 * m->nt + 1, sizeof(int64_t));
-  if (!s->fn || !s->vn || !s->adj) return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
-  int rc = tbld_locator_new(ctx, m, &s->loc);
-  if (rc == TBLD_OK) rc = tbld_mesh_face_normals(ctx, m, s->fn, 3 * m->nt);
-  if (rc == TBLD_OK) rc = tbld_mesh_vertex_normals(ctx, m, s->vn, 3 * m->nv);
-  if (rc == TBLD_OK) rc = tbld_mesh_face_adjacency(ctx, m, s->adj, 3 * m->nt);
-  return rc;
-}
-
-static void sider_free(sider *s) {
-  tbld_locator_free(s->loc);
-  free(s->fn), free(s->vn), free(s->adj);
-}
-
-static int side_of(tbld_context *ctx, const sider *s, const double p[3], int *side) {
-  uint32_t f;
-  double q[3], d;
-  int rc = tbld_locator_nearest(ctx, s->loc, p, &f, q, &d);
-  if (rc != TBLD_OK) return rc;
-  const uint32_t *t = s->m->tri + 3 * (size_t)f;
-  const double *a = s->m->xyz + 3 * (size_t)t[0], *b = s->m->xyz + 3 * (size_t)t[1], *c = s->m->xyz + 3 * (size_t)t[2];
-  double l[3]; /* barycentric of q */
-  double ab[3], ac[3], aq[3];
-  for (int k = 0; k < 3; k++) ab[k] = b[k] - a[k], ac[k] = c[k] - a[k], aq[k] = q[k] - a[k];
-  double d00 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2], d01 = ab[0] * ac[0] + ab[1] * ac[1] + ab[2] * ac[2];
-  double d11 = ac[0] * ac[0] + ac[1] * ac[1] + ac[2] * ac[2], d20 = aq[0] * ab[0] + aq[1] * ab[1] + aq[2] * ab[2];
-  double d21 = aq[0] * ac[0] + aq[1] * ac[1] + aq[2] * ac[2], den = d00 * d11 - d01 * d01;
-  l[1] = den > 0 ? (d11 * d20 - d01 * d21) / den : 0, l[2] = den > 0 ? (d00 * d21 - d01 * d20) / den : 0;
-  l[0] = 1 - l[1] - l[2];
-  const double eps = 1e-9;
-  double n[3] = {s->fn[3 * (size_t)f], s->fn[3 * (size_t)f + 1], s->fn[3 * (size_t)f + 2]};
-  int small = 0, at = -1;
-  for (int k = 0; k < 3; k++)
-    if (l[k] < eps) small++, at = k;
-  if (small == 2) { /* at the vertex whose weight is ~1 */
-    for (int k = 0; k < 3; k++)
-      if (l[k] >= eps) memcpy(n, s->vn + 3 * (size_t)t[k], sizeof n);
-  } else if (small == 1) { /* on the edge opposite corner `at`: tri[at+1] -> tri[at+2] */
-    int64_t g = s->adj[3 * (size_t)f + (at + 1) % 3];
-    if (g >= 0)
-      for (int k = 0; k < 3; k++) n[k] += s->fn[3 * (size_t)g + k];
-  }
-  double dot = (p[0] - q[0]) * n[0] + (p[1] - q[1]) * n[1] + (p[2] - q[2]) * n[2];
-  double scale = 1e-12 * (1 + fabs(p[0]) + fabs(p[1]) + fabs(p[2]));
-  *side = d <= scale ? 0 : dot > 0 ? 1 : dot < 0 ? -1 : 0;
-  return TBLD_OK;
-}
+#include "ustar_internal.h"
 
 static int cmp_u64(const void *a, const void *b) {
   uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
@@ -82,9 +20,11 @@ static size_t find(size_t *up, size_t a) {
 }
 
 /* Marks in keep[] the faces of the corefined piece c to keep: patches between cut edges, each judged by
- * the centroid of its largest face against the other shell. */
-static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, const sider *other, int keep, int on_counts_as,
-                        uint8_t *keepf, size_t *npatch, size_t *nkept) {
+ * the centroid of its largest face against the other shell. A patch lying on the other shell is kept when
+ * its normal agrees with the other's (same) or not (opposite) as on_same / on_opp say. Faces cut from input
+ * faces >= nreal (the skirt) are never kept and form patches of their own. */
+static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, size_t nreal, const tbld__sider *other, int keep,
+                        int on_same, int on_opp, uint8_t *keepf, size_t *npatch, size_t *nkept) {
   *npatch = *nkept = 0;
   tbld_mesh view = {c->nv, c->nt, c->xyz, c->tri, NULL, NULL};
   int64_t *adj = tbld__malloc(3 * c->nt + 1, sizeof(int64_t));
@@ -109,13 +49,14 @@ static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, const s
       if (g < 0) continue;
       uint64_t key = ekey(c->tri[3 * f + k], c->tri[3 * f + (k + 1) % 3]);
       if (bsearch(&key, cut, c->ncut, sizeof *cut, cmp_u64)) continue; /* an intersection curve */
+      if ((c->origin[f] >= nreal) != (c->origin[g] >= nreal)) continue; /* where the skirt meets A */
       size_t a = find(up, f), b = find(up, (size_t)g);
       if (a != b) up[a] = b;
     }
   for (size_t f = 0; f < c->nt; f++) best[f] = SIZE_MAX;
   for (size_t f = 0; f < c->nt; f++) {
     size_t r = find(up, f);
-    if (best[r] == SIZE_MAX || area[f] > area[best[r]]) best[r] = f;
+    if (c->origin[f] < nreal && (best[r] == SIZE_MAX || area[f] > area[best[r]])) best[r] = f;
   }
   for (size_t r = 0; r < c->nt; r++) { /* the side of each patch, kept in keepf[root] meanwhile */
     if (best[r] == SIZE_MAX) continue;
@@ -125,9 +66,15 @@ static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, const s
     for (int k = 0; k < 3; k++)
       p[k] = (c->xyz[3 * (size_t)t[0] + k] + c->xyz[3 * (size_t)t[1] + k] + c->xyz[3 * (size_t)t[2] + k]) / 3.0;
     int side;
-    if ((rc = side_of(ctx, other, p, &side)) != TBLD_OK) goto done;
-    if (side == 0) side = on_counts_as;
-    keepf[r] = side == keep;
+    double n[3];
+    if ((rc = tbld__side_of(ctx, other, p, &side, n)) != TBLD_OK) goto done;
+    if (side) keepf[r] = side == keep;
+    else { /* on the other shell: the normals decide */
+      const double *x = c->xyz + 3 * (size_t)t[0], *y = c->xyz + 3 * (size_t)t[1], *z = c->xyz + 3 * (size_t)t[2];
+      double u[3], v[3], w[3];
+      tbld__sub(y, x, u), tbld__sub(z, x, v), tbld__cross(u, v, w);
+      keepf[r] = (uint8_t)(tbld__dot(w, n) > 0 ? on_same : on_opp);
+    }
     *nkept += keepf[r];
   }
   for (size_t f = 0; f < c->nt; f++) keepf[f] = keepf[find(up, f)];
@@ -188,7 +135,7 @@ static int untouched(tbld_context *ctx, const tbld_shim_corefined *c, const uint
   }
   if (rep->b_untouched_kept || rep->b_untouched_dropped)
     tbld__log(ctx, TBLD_LOG_WARNING, "U*: %zu piece(s) of B meet A nowhere and were kept whole (floating), %zu were "
-              "dropped whole (buried)", rep->b_untouched_kept, rep->b_untouched_dropped);
+              "dropped whole (buried, or beyond A's border)", rep->b_untouched_kept, rep->b_untouched_dropped);
   free(oncut), free(up), free(seen);
   return TBLD_OK;
 }
@@ -205,22 +152,29 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   TBLD_CHECK_ARG(ctx, a->nt && b->nt, "a or b has no face");
   tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
   tbld_shim_corefined c[2];
-  sider sa, sb;
+  tbld__sider sa, sb;
+  tbld_mesh *skirted = NULL; /* A with its skirt, when B reaches A's border */
   memset(&sa, 0, sizeof sa), memset(&sb, 0, sizeof sb);
   uint8_t *ka = NULL, *kb = NULL;
   memset(c, 0, sizeof c);
   int rc = check_input(ctx, a, "A");
   if (rc == TBLD_OK) rc = check_input(ctx, b, "B");
-  if (rc == TBLD_OK) rc = tbld_shim_corefine(ctx, a, b, c);
-  if (rc == TBLD_OK) rc = sider_init(ctx, &sa, a);
-  if (rc == TBLD_OK) rc = sider_init(ctx, &sb, b);
+  /* B beyond an open A's border: a skirt up (down) from the border cuts it off on the side B is kept on */
+  if (rc == TBLD_OK) rc = tbld__ustar_skirt(ctx, a, b, keep_b, &skirted);
+  const tbld_mesh *aa = skirted ? skirted : a;
+  if (rc == TBLD_OK) rc = tbld_shim_corefine(ctx, aa, b, c);
+  if (rc == TBLD_OK) rc = tbld__sider_init(ctx, &sa, aa);
+  if (rc == TBLD_OK) rc = tbld__sider_init(ctx, &sb, b);
   if (rc == TBLD_OK) {
     ka = tbld__calloc(c[0].nt + 1, 1), kb = tbld__calloc(c[1].nt + 1, 1);
     if (!ka || !kb) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   }
-  /* on the other shell: A's piece counts as on B's positive side, B's never wins, so one copy is kept */
-  if (rc == TBLD_OK) rc = select_faces(ctx, &c[0], &sb, keep_a, TBLD_SIDE_POS, ka, &rep.patches_a, &rep.kept_a);
-  if (rc == TBLD_OK) rc = select_faces(ctx, &c[1], &sa, keep_b, -keep_b, kb, &rep.patches_b, &rep.kept_b);
+  /* On the other shell, one copy at most, A's: kept where the two agree (same orientation) for a union or
+   * an intersection (keep_a == keep_b), where they are opposite for a difference; B's never. */
+  int same = keep_a == keep_b;
+  if (rc == TBLD_OK)
+    rc = select_faces(ctx, &c[0], a->nt, &sb, keep_a, same, !same, ka, &rep.patches_a, &rep.kept_a);
+  if (rc == TBLD_OK) rc = select_faces(ctx, &c[1], b->nt, &sa, keep_b, 0, 0, kb, &rep.patches_b, &rep.kept_b);
   if (rc == TBLD_OK) rc = untouched(ctx, &c[1], kb, &rep);
   tbld_mesh *joined = NULL;
   uint32_t *vmap[2] = {NULL, NULL};
@@ -280,7 +234,8 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   tbld_mesh_free(joined);
   free(vmap[0]), free(vmap[1]);
   free(ka), free(kb);
-  sider_free(&sa), sider_free(&sb);
+  tbld__sider_free(&sa), tbld__sider_free(&sb);
+  tbld_mesh_free(skirted);
   tbld_shim_corefined_free(&c[0]), tbld_shim_corefined_free(&c[1]);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
 }

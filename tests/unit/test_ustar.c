@@ -61,6 +61,89 @@ static void four_combinations(void **state) {
   }
 }
 
+/* An axis-aligned box [x0,x1] x [y0,y1] x [z0,z1] as a closed solid, normals outward. */
+static tbld_mesh *box(tbld_context *ctx, double x0, double y0, double z0, double x1, double y1, double z1) {
+  const double xyz[24] = {x0, y0, z0, x1, y0, z0, x1, y1, z0, x0, y1, z0, x0, y0, z1, x1, y0, z1, x1, y1, z1, x0, y1, z1};
+  const uint32_t tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  uint8_t lab[12];
+  for (int f = 0; f < 12; f++) lab[f] = f < 2 ? TBLD_LABEL_BASE : f < 4 ? TBLD_LABEL_ROOF : TBLD_LABEL_WALL;
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 12, lab, NULL, &m), TBLD_OK);
+  return m;
+}
+
+/* The four combinations of one case: areas as expected, valid, boundary loops and components as given. */
+static void expect4(tbld_context *ctx, const tbld_mesh *t, const tbld_mesh *b, const double want[4], const int loops[4],
+                    const int comps[4]) {
+  const int ka[4] = {TBLD_SIDE_POS, TBLD_SIDE_NEG, TBLD_SIDE_POS, TBLD_SIDE_NEG};
+  const int kb[4] = {TBLD_SIDE_POS, TBLD_SIDE_NEG, TBLD_SIDE_NEG, TBLD_SIDE_POS};
+  for (int k = 0; k < 4; k++) {
+    tbld_mesh *u = NULL;
+    assert_int_equal(tbld_ustar(ctx, t, b, ka[k], kb[k], &u, NULL), TBLD_OK);
+    double area;
+    assert_int_equal(tbld_mesh_area(ctx, u, &area), TBLD_OK);
+    if (fabs(area - want[k]) > 1e-9 * (1 + want[k])) fail_msg("combination %d: area %.12g, want %.12g", k, area, want[k]);
+    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, u, NULL, &r), TBLD_OK);
+    if (want[k] > 0) assert_true(r.valid);
+    assert_int_equal(r.boundary_loops, loops[k]);
+    assert_int_equal(r.components, comps[k]);
+    assert_int_equal(r.unreferenced_vertices, 0);
+    tbld_mesh_free(u);
+  }
+}
+
+/* A box standing exactly on flat ground (its base coplanar with the terrain, opposite normals): the union
+ * keeps no copy of the base, the difference keeps the terrain's, nothing overlaps. Then a box whose roof is
+ * coplanar with a terrain at z = 4 (same normals): one copy kept. */
+static void coplanar(void **state) {
+  tbld_context *ctx = *state;
+  if (getenv("TBLD_UNDER_VALGRIND")) { /* coplanar predicates lean on the filters' rounding modes too */
+    skip();
+    return;
+  }
+  tbld_mesh *t = flat_terrain(ctx);
+  for (int aligned = 0; aligned < 2; aligned++) {
+    double x0 = aligned ? 3 : 3.3, x1 = aligned ? 6 : 6.6, y0 = aligned ? 3 : 3.4, y1 = aligned ? 6 : 5.9;
+    double fa = (x1 - x0) * (y1 - y0), per = 2 * ((x1 - x0) + (y1 - y0));
+    tbld_mesh *b = box(ctx, x0, y0, 0, x1, y1, 4);
+    /* union: terrain around + walls + roof; intersection: nothing; A - B: the whole terrain; B - A: the box,
+     * closed by the terrain under it turned over */
+    const double want[4] = {100 - fa + 4 * per + fa, 0, 100, fa + 4 * per + fa};
+    const int loops[4] = {1, 0, 1, 0}, comps[4] = {1, 0, 1, 1};
+    expect4(ctx, t, b, want, loops, comps);
+    tbld_mesh_free(b);
+    b = box(ctx, x0, y0, -4, x1, y1, 0); /* roof coplanar with the ground, normals alike */
+    /* union: the terrain (the roof's place taken by its copy); intersection: the box under its terrain copy,
+     * closed; A - B: the terrain with a pit; B - A: nothing */
+    const double want2[4] = {100, fa + 4 * per + fa, 100 - fa + 4 * per + fa, 0};
+    const int loops2[4] = {1, 0, 1, 0}, comps2[4] = {1, 1, 1, 0};
+    expect4(ctx, t, b, want2, loops2, comps2);
+    tbld_mesh_free(b);
+  }
+  tbld_mesh_free(t);
+}
+
+/* Boxes reaching past the terrain's border are cut by the vertical through it: the joined shell keeps the
+ * terrain's one border (now running over the cut buildings); a box wholly beyond the border is dropped. */
+static void over_the_border(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *t = flat_terrain(ctx);
+  tbld_mesh *b = box(ctx, -2, 4, -1, 2, 6, 4), *far = box(ctx, 12, 4, -1, 14, 6, 4), *both = NULL;
+  assert_int_equal(tbld_mesh_append(ctx, b, far, 0, &both), TBLD_OK);
+  /* inside the domain: 2 x 2 of footprint, 6 m of wall line (the side at x = 0 is cut open) */
+  const double fa = 4, wl = 6;
+  const double want[4] = {100 - fa + 4 * wl + fa, fa + 1 * wl + fa, 100 - fa + 1 * wl + fa, fa + 4 * wl + fa};
+  const int loops[4] = {1, 1, 1, 1}, comps[4] = {1, 1, 1, 1};
+  expect4(ctx, t, both, want, loops, comps);
+  tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
+  tbld_mesh *u = NULL;
+  assert_int_equal(tbld_ustar(ctx, t, both, TBLD_SIDE_POS, TBLD_SIDE_POS, &u, &rep), TBLD_OK);
+  assert_int_equal(rep.b_untouched_dropped, 1);
+  tbld_mesh_free(u), tbld_mesh_free(both), tbld_mesh_free(far), tbld_mesh_free(b), tbld_mesh_free(t);
+}
+
 /* Terrain + three buildings: one shell, one border; labels and objects survive, no base is left. */
 static void scene(void **state) {
   tbld_context *ctx = *state;
@@ -168,6 +251,6 @@ static void refusals(void **state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(four_combinations), TT(scene), TT(random_scenes), TT(refusals)};
+  const struct CMUnitTest tests[] = {TT(four_combinations), TT(coplanar), TT(over_the_border), TT(scene), TT(random_scenes), TT(refusals)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,29 @@
+/* Internal interface of U* (lib/ustar/): the side of a point against a shell, and the skirt along an open border. */
+#ifndef TBLD_USTAR_INTERNAL_H
+#define TBLD_USTAR_INTERNAL_H
+
+#include "../core/internal.h"
+#include "terrabld/ustar.h"
+
+/* The side of p against shell m: the sign of (p - q) . n with q the nearest point of m and n the
+ * angle-weighted pseudo-normal there (the face's inside a face, the two faces' on an edge, the vertex's at
+ * a vertex), so the sign is right for open and closed shells alike. 0 on the shell. */
+typedef struct {
+  const tbld_mesh *m;
+  tbld_locator *loc;
+  double *fn, *vn; /* unit face normals, angle-weighted vertex normals */
+  int64_t *adj;    /* face across each edge (k: tri[k] -> tri[k+1]), -1 on a border */
+} tbld__sider;
+
+int tbld__sider_init(tbld_context *ctx, tbld__sider *s, const tbld_mesh *m);
+void tbld__sider_free(tbld__sider *s);
+/* *side in {-1, 0, 1}; n (may be NULL) receives the (unnormalised) pseudo-normal used. */
+int tbld__side_of(tbld_context *ctx, const tbld__sider *s, const double p[3], int *side, double n[3]);
+
+/* A with a vertical skirt along those of its border edges that B's xy box reaches, going up (dir > 0) or
+ * down from the border to beyond B and A: B is then cut where it leaves A's domain, and its pieces beyond
+ * the border are on the far side of the skirt. A's faces come first, so faces >= a->nt are the skirt's.
+ * *out is NULL when A is closed or B reaches none of its border. */
+int tbld__ustar_skirt(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int dir, tbld_mesh **out);
+
+#endif /* TBLD_USTAR_INTERNAL_H */
