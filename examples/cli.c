@@ -1,10 +1,12 @@
 /* Shared helpers of the command-line drivers: exit codes, messages, progress bar, JSON strings. */
+#define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 static int progress_bar(void *user, double fraction, const char *stage) {
@@ -142,4 +144,10 @@ int cli_parse_ground(const char *v, tbld_extrude_options *o) {
   if (v[0] == 'p' && cli_parse_double(v + 1, &p) && p >= 0 && p <= 100)
     return o->ground = TBLD_GROUND_PERCENTILE, o->percentile = p, 1;
   return 0;
+}
+
+double cli_now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }

@@ -52,6 +52,8 @@ typedef struct {
 int cli_grid_option(int argc, char **argv, int *i, cli_grid_args *g, const char *prog);
 /* Parses a whole string as a finite or infinite number; returns 1 on success. */
 int cli_parse_double(const char *s, double *out);
+/* Monotonic seconds, for the time per stage. */
+double cli_now(void);
 
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);

@@ -27,12 +27,6 @@ static const char usage[] =
     "  -q, --quiet           only errors on stderr\n"
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input.\n";
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 int main(int argc, char **argv) {
   const char *dem = NULL, *fpath = NULL, *outp = NULL;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
@@ -102,23 +96,23 @@ int main(int argc, char **argv) {
   tbld_mesh *terrain = NULL, *solids = NULL, *scene = NULL;
   tbld_footprints *fp = NULL;
   double t[6];
-  t[0] = now();
+  t[0] = cli_now();
   int rc = tbld_grid_read(c.ctx, dem, NULL, &g);
   if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
-  t[1] = now();
+  t[1] = cli_now();
   if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
   if (rc == TBLD_OK) rc = tbld_footprints_read(c.ctx, fpath, &fo, &fp);
   /* the buildings stand on the terrain mesh itself, so every base is below the surface U* cuts */
   if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);
-  t[2] = now();
+  t[2] = cli_now();
   tbld_ustar_report ur = TBLD_USTAR_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_ustar(c.ctx, terrain, solids, TBLD_SIDE_POS, TBLD_SIDE_POS, &scene, &ur);
-  t[3] = now();
+  t[3] = cli_now();
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
-  t[4] = now();
+  t[4] = cli_now();
   if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
-  t[5] = now();
+  t[5] = cli_now();
   int status = CLI_OK;
   if (rc != TBLD_OK) status = cli_fail_ctx(&c);
   else {

@@ -66,17 +66,20 @@ int main(int argc, char **argv) {
   int rc = tbld_mesh_read(c.ctx, in[0], NULL, &m[0]);
   if (rc == TBLD_OK) rc = tbld_mesh_read(c.ctx, in[1], NULL, &m[1]);
   tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
+  double t0 = cli_now();
   if (rc == TBLD_OK) rc = tbld_ustar(c.ctx, m[0], m[1], keep[0], keep[1], &u, &rep);
+  double t1 = cli_now();
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, u, NULL, &r);
+  double t2 = cli_now();
   if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, u, outp, NULL);
   int status = CLI_OK;
   if (rc != TBLD_OK) status = cli_fail_ctx(&c);
   else {
     cli_info(&c, "%s + %s: kept %zu faces of A, %zu of B -> %zu triangles, %llu component(s), %llu border loop(s), "
-             "%s -> %s", in[0], in[1], rep.faces_a, rep.faces_b, tbld_mesh_num_triangles(c.ctx, u),
-             (unsigned long long)r.components, (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid",
-             outp);
+             "%s -> %s (U* %.3f s, check %.3f s)", in[0], in[1], rep.faces_a, rep.faces_b,
+             tbld_mesh_num_triangles(c.ctx, u), (unsigned long long)r.components, (unsigned long long)r.boundary_loops,
+             r.valid ? "valid" : "NOT valid", outp, t1 - t0, t2 - t1);
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the joined shell is not valid (run tbld-check)");
   }
   tbld_mesh_free(m[0]), tbld_mesh_free(m[1]), tbld_mesh_free(u);

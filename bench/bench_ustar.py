@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""bench_ustar: U* of terrain + buildings; prints a table (no assertions).
+
+Usage: bench/bench_ustar.py BUILD_BIN_DIR SHARED_DATA_DIR
+Cape Town: the bundled demo (tbld-scene --demo, 305 buildings on the 110 x 129 DEM at full resolution).
+Boston: the 22k footprints extruded on flat ground (tbld-buildings), then joined by tbld-ustar to a seeded
+synthetic terrain of about 1M triangles over their extent (full resolution, bumps of 0.4 m so every base
+stays below it and every roof above); 1k, 5k and all buildings, taken nearest the centre first.
+"""
+import math
+import os
+import random
+import re
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def run(binary, *args):
+    t0 = time.monotonic()
+    p = subprocess.run([binary] + list(args), capture_output=True, text=True)
+    return p.returncode, time.monotonic() - t0, p.stderr
+
+
+def read_ply(path):
+    with open(path, "rb") as f:
+        head = b""
+        while not head.endswith(b"end_header\n"):
+            head += f.read(1)
+        h = head.decode()
+        nv = int(h.split("element vertex ")[1].split()[0])
+        nf = int(h.split("element face ")[1].split()[0])
+        v = list(struct.iter_unpack("<3d", f.read(24 * nv)))
+        rec = struct.Struct("<B3IBi")
+        data = f.read(rec.size * nf)
+        faces = [(t[1:4], t[4], t[5]) for t in rec.iter_unpack(data)]
+        return v, faces
+
+
+def write_ply(path, v, faces):
+    with open(path, "wb") as f:
+        f.write(("ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty double x\nproperty double y\n"
+                 "property double z\nelement face %d\nproperty list uchar uint vertex_indices\nproperty uchar label\n"
+                 "property int object\nend_header\n" % (len(v), len(faces))).encode())
+        f.write(b"".join(struct.pack("<3d", *p) for p in v))
+        f.write(b"".join(struct.pack("<B3IBi", 3, *t, lab, obj) for t, lab, obj in faces))
+
+
+def subset(v, faces, objects):
+    keep = [fc for fc in faces if fc[2] in objects]
+    used = sorted({i for t, _, _ in keep for i in t})
+    new = {o: n for n, o in enumerate(used)}
+    return [v[i] for i in used], [(tuple(new[i] for i in t), lab, obj) for t, lab, obj in keep]
+
+
+def main():
+    bindir, real = sys.argv[1], sys.argv[2]
+    tmp = tempfile.mkdtemp()
+    print("| case | buildings | terrain triangles | output triangles | valid | U* s | s per 1k buildings |")
+    print("|---|---|---|---|---|---|---|")
+    demo = os.path.join(tmp, "demo.ply")
+    rc, dt, err = run(os.path.join(bindir, "tbld-scene"), "--demo", "-o", demo)
+    m = re.search(r"U\*[^\n]*?([0-9.]+) s", err)
+    tri = re.search(r"-> (\d+) triangles", err)
+    print("| Cape Town demo (tbld-scene) | 305 | full res 110 x 129 | %s | %s | %s | |" % (
+        tri.group(1) if tri else "?", "yes" if rc == 0 else "NO (%d)" % rc, m.group(1) if m else "%.2f (driver)" % dt))
+    solids = os.path.join(tmp, "boston.ply")
+    rc, dt, err = run(os.path.join(bindir, "tbld-buildings"), "-q", "--footprints",
+                      os.path.join(real, "boston-buildings-osgearth", "tfs_boston.zip"), "--levels-attr", "story_ht_",
+                      "--floor-height", "3.5", "--default-height", "3.5", "--flat-ground", "0", "--skip-invalid",
+                      "-o", solids)
+    if rc not in (0, 1):
+        print("tbld-buildings failed:", err)
+        return
+    v, faces = read_ply(solids)
+    # objects on a non-manifold edge (tbld-buildings' open defect at alternating-height corners) are left out
+    count, obj_of = {}, {}
+    for t, _, obj in faces:
+        for k in range(3):
+            e = (min(t[k], t[(k + 1) % 3]), max(t[k], t[(k + 1) % 3]))
+            count[e] = count.get(e, 0) + 1
+            obj_of.setdefault(e, set()).add(obj)
+    bad = set()
+    for e, n in count.items():
+        if n > 2:
+            bad |= obj_of[e]
+    cent = {}
+    for t, _, obj in faces:
+        c = cent.setdefault(obj, [0.0, 0.0, 0])
+        for i in t:
+            c[0] += v[i][0], c[1] += v[i][1], c[2] += 1
+    xs, ys = [p[0] for p in v], [p[1] for p in v]
+    x0, x1, y0, y1 = min(xs) - 5, max(xs) + 5, min(ys) - 5, max(ys) + 5
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    order = sorted((o for o in cent if o not in bad),
+                   key=lambda o: (cent[o][0] / cent[o][2] - cx) ** 2 + (cent[o][1] / cent[o][2] - cy) ** 2)
+    # the terrain: 708 x 708 samples over the extent, seeded smooth bumps of 0.4 m
+    n = 708
+    rng = random.Random(7)
+    waves = [(rng.uniform(0.002, 0.02), rng.uniform(0.002, 0.02), rng.uniform(0, 6.28)) for _ in range(6)]
+    asc = os.path.join(tmp, "terrain.asc")
+    dx, dy = (x1 - x0) / (n - 1), (y1 - y0) / (n - 1)
+    cell = max(dx, dy)
+    with open(asc, "w") as f:
+        f.write("ncols %d\nnrows %d\nxllcenter %.6f\nyllcenter %.6f\ncellsize %.9f\n" % (n, n, x0, y0, cell))
+        for j in reversed(range(n)):
+            y = y0 + j * cell
+            f.write(" ".join("%.4f" % (0.4 / 6 * sum(math.sin(a * (x0 + i * cell) + b * y + c) for a, b, c in waves))
+                             for i in range(n)) + "\n")
+    terrain = os.path.join(tmp, "terrain.ply")
+    rc, dt, err = run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid", asc, "--grid-crs", "EPSG:32619",
+                      "-o", terrain)
+    if rc != 0:
+        print("tbld-terrain failed:", err)
+        return
+    nt = 2 * (n - 1) * (n - 1)
+    for k in (1000, 5000, len(order)):
+        sel = set(order[:k])
+        sv, sf = subset(v, faces, sel)
+        path = os.path.join(tmp, "b%d.ply" % k)
+        write_ply(path, sv, sf)
+        out = os.path.join(tmp, "joined%d.ply" % k)
+        rc, dt, err = run(os.path.join(bindir, "tbld-ustar"), terrain, path, "-o", out)
+        m = re.search(r"U\* ([0-9.]+) s", err)
+        tri = re.search(r"-> (\d+) triangles", err)
+        us = float(m.group(1)) if m else float("nan")
+        print("| Boston, synthetic terrain | %d | %d | %s | %s | %.2f | %.3f |" % (
+            k, nt, tri.group(1) if tri else "?", "yes" if rc == 0 else "NO (%d)" % rc, us, us / k * 1000))
+        if rc != 0:
+            print("  " + err.strip().splitlines()[-1])
+    print("\n%d of %d Boston solids left out: on a non-manifold edge of tbld-buildings' output." % (len(bad), len(cent)))
+
+
+if __name__ == "__main__":
+    main()
