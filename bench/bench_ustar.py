@@ -58,7 +58,7 @@ def subset(v, faces, objects):
 def main():
     bindir, real = sys.argv[1], sys.argv[2]
     tmp = tempfile.mkdtemp()
-    print("| case | buildings | terrain triangles | output triangles | valid | U* s | s per 1k buildings |")
+    print("| case | footprints | terrain triangles | output triangles | valid | U* s | s per 1k buildings |")
     print("|---|---|---|---|---|---|---|")
     demo = os.path.join(tmp, "demo.ply")
     rc, dt, err = run(os.path.join(bindir, "tbld-scene"), "--demo", "-o", demo)
@@ -75,22 +75,46 @@ def main():
         print("tbld-buildings failed:", err)
         return
     v, faces = read_ply(solids)
-    # objects on a non-manifold edge (tbld-buildings' open defect at alternating-height corners) are left out
-    count, obj_of = {}, {}
-    for t, _, obj in faces:
+    # blocks = pieces connected through edges (a block's faces carry the ids of its several footprints)
+    up = list(range(len(faces)))
+
+    def find(a):
+        while up[a] != a:
+            up[a] = up[up[a]]
+            a = up[a]
+        return a
+    by_edge, count = {}, {}
+    for fi, (t, _, _) in enumerate(faces):
         for k in range(3):
             e = (min(t[k], t[(k + 1) % 3]), max(t[k], t[(k + 1) % 3]))
             count[e] = count.get(e, 0) + 1
-            obj_of.setdefault(e, set()).add(obj)
-    bad = set()
+            if e in by_edge:
+                x, y = find(fi), find(by_edge[e])
+                if x != y:
+                    up[x] = y
+            else:
+                by_edge[e] = fi
+    block = [find(fi) for fi in range(len(faces))]
+    # blocks on a non-manifold edge or vertex (tbld-buildings' open defect at alternating-height corners) are
+    # left out
+    bad, at_vertex = set(), {}
     for e, n in count.items():
         if n > 2:
-            bad |= obj_of[e]
-    cent = {}
-    for t, _, obj in faces:
-        c = cent.setdefault(obj, [0.0, 0.0, 0])
+            bad.add(block[by_edge[e]])
+    for fi, (t, _, _) in enumerate(faces):
         for i in t:
-            c[0] += v[i][0], c[1] += v[i][1], c[2] += 1
+            at_vertex.setdefault(i, set()).add(block[fi])
+    for s_ in at_vertex.values():
+        if len(s_) > 1:
+            bad |= s_
+    cent = {}
+    for fi, (t, _, _) in enumerate(faces):
+        c = cent.setdefault(block[fi], [0.0, 0.0, 0])
+        for i in t:
+            c[0] += v[i][0]
+            c[1] += v[i][1]
+            c[2] += 1
+    faces = [(t, lab, block[fi]) for fi, (t, lab, _) in enumerate(faces)]  # selected by block below
     xs, ys = [p[0] for p in v], [p[1] for p in v]
     x0, x1, y0, y1 = min(xs) - 5, max(xs) + 5, min(ys) - 5, max(ys) + 5
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
@@ -116,8 +140,16 @@ def main():
         print("tbld-terrain failed:", err)
         return
     nt = 2 * (n - 1) * (n - 1)
-    for k in (1000, 5000, len(order)):
-        sel = set(order[:k])
+    nobj = {}
+    for fi, (t, lab, obj) in enumerate(read_ply(solids)[1]):
+        nobj.setdefault(faces[fi][2], set()).add(obj)
+    for k in (1000, 5000, 10 ** 9):  # and all
+        sel, nfp = set(), 0   # blocks nearest the centre until k footprints
+        for o in order:
+            if nfp >= k:
+                break
+            sel.add(o)
+            nfp += len(nobj[o])
         sv, sf = subset(v, faces, sel)
         path = os.path.join(tmp, "b%d.ply" % k)
         write_ply(path, sv, sf)
@@ -126,11 +158,12 @@ def main():
         m = re.search(r"U\* ([0-9.]+) s", err)
         tri = re.search(r"-> (\d+) triangles", err)
         us = float(m.group(1)) if m else float("nan")
-        print("| Boston, synthetic terrain | %d | %d | %s | %s | %.2f | %.3f |" % (
-            k, nt, tri.group(1) if tri else "?", "yes" if rc == 0 else "NO (%d)" % rc, us, us / k * 1000))
+        print("| Boston, synthetic terrain | %d (%d blocks) | %d | %s | %s | %.2f | %.3f |" % (
+            nfp, len(sel), nt, tri.group(1) if tri else "?", "yes" if rc == 0 else "NO (%d)" % rc, us, us / nfp * 1000))
         if rc != 0:
             print("  " + err.strip().splitlines()[-1])
-    print("\n%d of %d Boston solids left out: on a non-manifold edge of tbld-buildings' output." % (len(bad), len(cent)))
+    print("\n%d of %d Boston blocks left out: on a non-manifold edge or vertex of tbld-buildings' output." % (
+        len(bad), len(cent)))
 
 
 if __name__ == "__main__":

@@ -251,8 +251,8 @@ int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opti
   for (size_t f = 0; f < m->nt; f++)
     if (deg[f] && r->degenerate_faces++ == 0) r->ex_degenerate_face = (uint32_t)f;
 
-  /* T-junctions: boundary vertices against boundary edges */
-  bverts = tbld__malloc(nb + 1, sizeof *bverts);
+  /* T-junctions: boundary vertices against boundary edges (open chains: more vertices than edges) */
+  bverts = tbld__malloc(2 * nb + 1, sizeof *bverts);
   bedges = tbld__malloc(nb + 1, 2 * sizeof *bedges);
   if (!bverts || !bedges) goto oom;
   size_t nbv = 0, nbe = 0;
