@@ -12,31 +12,10 @@ import os
 import random
 import re
 import struct
-import subprocess
 import sys
 import tempfile
-import time
 
-
-def run(binary, *args):
-    t0 = time.monotonic()
-    p = subprocess.run([binary] + list(args), capture_output=True, text=True)
-    return p.returncode, time.monotonic() - t0, p.stderr
-
-
-def read_ply(path):
-    with open(path, "rb") as f:
-        head = b""
-        while not head.endswith(b"end_header\n"):
-            head += f.read(1)
-        h = head.decode()
-        nv = int(h.split("element vertex ")[1].split()[0])
-        nf = int(h.split("element face ")[1].split()[0])
-        v = list(struct.iter_unpack("<3d", f.read(24 * nv)))
-        rec = struct.Struct("<B3IBi")
-        data = f.read(rec.size * nf)
-        faces = [(t[1:4], t[4], t[5]) for t in rec.iter_unpack(data)]
-        return v, faces
+from bench_buildings import read_ply, run
 
 
 def write_ply(path, v, faces):
