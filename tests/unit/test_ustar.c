@@ -31,36 +31,6 @@ static tbld_mesh *boxes(tbld_context *ctx, const double *xy, size_t n, const dou
   return m;
 }
 
-static void four_combinations(void **state) {
-  tbld_context *ctx = *state;
-  for (int aligned = 0; aligned < 2; aligned++) {
-    double x0 = aligned ? 3 : 3.3, x1 = aligned ? 6 : 6.6, y0 = aligned ? 3 : 3.4, y1 = aligned ? 6 : 5.9;
-    const double sq[8] = {x0, y0, x1, y0, x1, y1, x0, y1}, h = 4;
-    tbld_mesh *t = flat_terrain(ctx), *b = boxes(ctx, sq, 1, &h);
-    double fa = (x1 - x0) * (y1 - y0), per = 2 * ((x1 - x0) + (y1 - y0));
-    const int ka[4] = {TBLD_SIDE_POS, TBLD_SIDE_NEG, TBLD_SIDE_POS, TBLD_SIDE_NEG};
-    const int kb[4] = {TBLD_SIDE_POS, TBLD_SIDE_NEG, TBLD_SIDE_NEG, TBLD_SIDE_POS};
-    /* terrain outside / inside the box; box above (walls 4 high + roof) / below (walls 1 deep + base) */
-    const double want[4] = {100 - fa + per * 4 + fa, fa + per * 1 + fa, 100 - fa + per * 1 + fa, fa + per * 4 + fa};
-    for (int k = 0; k < 4; k++) {
-      tbld_mesh *u = NULL;
-      tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
-      assert_int_equal(tbld_ustar(ctx, t, b, ka[k], kb[k], &u, &rep), TBLD_OK);
-      double area;
-      assert_int_equal(tbld_mesh_area(ctx, u, &area), TBLD_OK);
-      assert_true(fabs(area - want[k]) <= 1e-9 * want[k]);
-      tbld_check_report r = TBLD_CHECK_REPORT_INIT;
-      assert_int_equal(tbld_mesh_check(ctx, u, NULL, &r), TBLD_OK);
-      assert_true(r.valid);
-      assert_int_equal(r.components, 1);
-      assert_int_equal(r.boundary_loops, ka[k] == TBLD_SIDE_POS ? 1 : 0); /* inside: a closed solid */
-      assert_int_equal(r.unreferenced_vertices, 0);
-      tbld_mesh_free(u);
-    }
-    tbld_mesh_free(t), tbld_mesh_free(b);
-  }
-}
-
 /* An axis-aligned box [x0,x1] x [y0,y1] x [z0,z1] as a closed solid, normals outward. */
 static tbld_mesh *box(tbld_context *ctx, double x0, double y0, double z0, double x1, double y1, double z1) {
   const double xyz[24] = {x0, y0, z0, x1, y0, z0, x1, y1, z0, x0, y1, z0, x0, y0, z1, x1, y0, z1, x1, y1, z1, x0, y1, z1};
@@ -91,6 +61,21 @@ static void expect4(tbld_context *ctx, const tbld_mesh *t, const tbld_mesh *b, c
     assert_int_equal(r.components, comps[k]);
     assert_int_equal(r.unreferenced_vertices, 0);
     tbld_mesh_free(u);
+  }
+}
+
+static void four_combinations(void **state) {
+  tbld_context *ctx = *state;
+  for (int aligned = 0; aligned < 2; aligned++) {
+    double x0 = aligned ? 3 : 3.3, x1 = aligned ? 6 : 6.6, y0 = aligned ? 3 : 3.4, y1 = aligned ? 6 : 5.9;
+    const double sq[8] = {x0, y0, x1, y0, x1, y1, x0, y1}, h = 4;
+    tbld_mesh *t = flat_terrain(ctx), *b = boxes(ctx, sq, 1, &h);
+    double fa = (x1 - x0) * (y1 - y0), per = 2 * ((x1 - x0) + (y1 - y0));
+    /* terrain outside / inside the box; box above (walls 4 high + roof) / below (walls 1 deep + base) */
+    const double want[4] = {100 - fa + per * 4 + fa, fa + per * 1 + fa, 100 - fa + per * 1 + fa, fa + per * 4 + fa};
+    const int loops[4] = {1, 0, 1, 0}, comps[4] = {1, 1, 1, 1}; /* inside: a closed solid */
+    expect4(ctx, t, b, want, loops, comps);
+    tbld_mesh_free(t), tbld_mesh_free(b);
   }
 }
 
