@@ -36,7 +36,13 @@ int cli_init(cli *c, const char *prog, int quiet) {
     return CLI_BAD_INPUT;
   }
   if (!quiet && isatty(2)) tbld_context_set_progress(c->ctx, progress_bar, NULL);
-  if (!quiet) tbld_context_set_log(c->ctx, log_line, c, TBLD_LOG_INFO);
+  /* TBLD_VERBOSE=1 in the environment adds the library's debug lines (time per stage, say) */
+  const char *verbose = getenv("TBLD_VERBOSE");
+  int level = verbose && *verbose && strcmp(verbose, "0") ? TBLD_LOG_DEBUG : TBLD_LOG_INFO;
+  if (!quiet) tbld_context_set_log(c->ctx, log_line, c, level);
+  /* TBLD_THREADS=N caps the worker threads (default: all cores) */
+  const char *threads = getenv("TBLD_THREADS");
+  if (threads && *threads) tbld_context_set_threads(c->ctx, atoi(threads));
   return CLI_OK;
 }
 

@@ -6,13 +6,13 @@ if(TBLD_WITH_GDAL)
 endif()
 
 set(TBLD_C_SOURCES
-  core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
+  core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c core/parallel.c
   io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c
   io/lex.c io/locale_c.c io/read_asc.c io/crs.c io/read_gdal.c io/read_grid.c
   terrain/grid.c terrain/terrain.c terrain/fill.c terrain/tin_greedy.c terrain/deviation.c
   terrain/slice.c io/write_contours.c buildings/footprints.c buildings/ground.c buildings/extrude.c
   buildings/heights.c buildings/merge.c buildings/snap.c buildings/solid_mesh.c io/read_footprints.c
-  ustar/ustar.c ustar/side.c ustar/skirt.c)
+  ustar/ustar.c ustar/side.c ustar/skirt.c ustar/clusters.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp
   shim/corefine.cpp)

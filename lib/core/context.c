@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "internal.h"
 
@@ -108,6 +109,12 @@ int tbld__progress(tbld_context *ctx, double fraction, const char *stage) {
 void *tbld__malloc(size_t n, size_t size) {
   if (size && n > SIZE_MAX / size) return NULL;
   return malloc(n && size ? n * size : 1);
+}
+
+double tbld__now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 void *tbld__calloc(size_t n, size_t size) { return calloc(n ? n : 1, size ? size : 1); }

@@ -47,6 +47,12 @@ int tbld__error(tbld_context *ctx, int code, const char *fmt, ...) TBLD_PRINTF(3
 int tbld__ok(tbld_context *ctx);
 /* Sends a formatted line to the log callback if level is enabled. */
 void tbld__log(tbld_context *ctx, int level, const char *fmt, ...) TBLD_PRINTF(3, 4);
+/* Seconds on a monotonic clock, for the time per stage that is logged. */
+double tbld__now(void);
+/* Runs job(wctx, i, user) for i in [0, njobs) on up to ctx's thread count of threads (this one too), each
+ * thread with a context of its own (no callbacks). Stops handing out jobs after a failure and returns the
+ * lowest failed job's code with its message recorded on ctx. */
+int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *wctx, size_t i, void *user), void *user);
 /* Reports progress; returns TBLD_ECANCELED (recorded) when the callback asks to stop. */
 int tbld__progress(tbld_context *ctx, double fraction, const char *stage);
 

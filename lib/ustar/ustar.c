@@ -103,6 +103,34 @@ static int check_input(tbld_context *ctx, const tbld_mesh *m, const char *name) 
   return TBLD_OK;
 }
 
+typedef struct {
+  const tbld_mesh *m[2];
+} inputs;
+
+static int check_job(tbld_context *ctx, size_t i, void *user) {
+  const inputs *in = user;
+  return check_input(ctx, in->m[i], i ? "B" : "A");
+}
+
+/* Classifying one shell's corefined faces against the other shell: job 0 for A, 1 for B, on two threads. */
+typedef struct {
+  const tbld_shim_corefined *c;
+  size_t nreal;
+  const tbld_mesh *other;
+  int keep, on_same, on_opp;
+  tbld__sider s; /* of the other shell */
+  uint8_t *keepf;
+  size_t npatch, nkept;
+} classify;
+
+static int classify_job(tbld_context *ctx, size_t i, void *user) {
+  classify *k = (classify *)user + i;
+  int rc = tbld__sider_init(ctx, &k->s, k->other);
+  return rc == TBLD_OK ? select_faces(ctx, k->c, k->nreal, &k->s, k->keep, k->on_same, k->on_opp, k->keepf, &k->npatch,
+                                      &k->nkept)
+                       : rc;
+}
+
 /* Pieces of B the cut never reached (no vertex on an intersection curve): kept whole (floating above the
  * terrain, say) or dropped whole (buried). Counted per connected piece and logged. */
 static int untouched(tbld_context *ctx, const tbld_shim_corefined *c, const uint8_t *keep, tbld_ustar_report *rep) {
@@ -152,19 +180,18 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   TBLD_CHECK_ARG(ctx, a->nt && b->nt, "a or b has no face");
   tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
   tbld_shim_corefined c[2];
-  tbld__sider sa, sb;
   tbld_mesh *skirted = NULL; /* A with its skirt, when B reaches A's border */
-  memset(&sa, 0, sizeof sa), memset(&sb, 0, sizeof sb);
   uint8_t *ka = NULL, *kb = NULL;
   memset(c, 0, sizeof c);
-  int rc = check_input(ctx, a, "A");
-  if (rc == TBLD_OK) rc = check_input(ctx, b, "B");
+  double t0 = tbld__now(), tc, tk, ts;
+  inputs in = {{a, b}}; /* both at once, on two threads */
+  int rc = tbld__parallel(ctx, 2, check_job, &in);
+  tc = tbld__now();
   /* B beyond an open A's border: a skirt up (down) from the border cuts it off on the side B is kept on */
   if (rc == TBLD_OK) rc = tbld__ustar_skirt(ctx, a, b, keep_b, &skirted);
   const tbld_mesh *aa = skirted ? skirted : a;
-  if (rc == TBLD_OK) rc = tbld_shim_corefine(ctx, aa, b, c);
-  if (rc == TBLD_OK) rc = tbld__sider_init(ctx, &sa, aa);
-  if (rc == TBLD_OK) rc = tbld__sider_init(ctx, &sb, b);
+  if (rc == TBLD_OK) rc = tbld__ustar_corefine(ctx, aa, b, c);
+  tk = tbld__now();
   if (rc == TBLD_OK) {
     ka = tbld__calloc(c[0].nt + 1, 1), kb = tbld__calloc(c[1].nt + 1, 1);
     if (!ka || !kb) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
@@ -172,10 +199,11 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   /* On the other shell, one copy at most, A's: kept where the two agree (same orientation) for a union or
    * an intersection (keep_a == keep_b), where they are opposite for a difference; B's never. */
   int same = keep_a == keep_b;
-  if (rc == TBLD_OK)
-    rc = select_faces(ctx, &c[0], a->nt, &sb, keep_a, same, !same, ka, &rep.patches_a, &rep.kept_a);
-  if (rc == TBLD_OK) rc = select_faces(ctx, &c[1], b->nt, &sa, keep_b, 0, 0, kb, &rep.patches_b, &rep.kept_b);
+  classify cl[2] = {{&c[0], a->nt, b, keep_a, same, !same, {0}, ka, 0, 0}, {&c[1], b->nt, aa, keep_b, 0, 0, {0}, kb, 0, 0}};
+  if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, classify_job, cl);
+  rep.patches_a = cl[0].npatch, rep.kept_a = cl[0].nkept, rep.patches_b = cl[1].npatch, rep.kept_b = cl[1].nkept;
   if (rc == TBLD_OK) rc = untouched(ctx, &c[1], kb, &rep);
+  ts = tbld__now();
   tbld_mesh *joined = NULL;
   uint32_t *vmap[2] = {NULL, NULL};
   size_t nused = 0;
@@ -230,11 +258,13 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
     if (report) *report = rep;
     tbld__log(ctx, TBLD_LOG_INFO, "U*: kept %zu of %zu patches of A (%zu faces), %zu of %zu of B (%zu faces)",
               rep.kept_a, rep.patches_a, rep.faces_a, rep.kept_b, rep.patches_b, rep.faces_b);
+    tbld__log(ctx, TBLD_LOG_DEBUG, "U*: %.2f s checking the inputs, %.2f s skirt and corefinement, %.2f s "
+              "classifying, %.2f s stitching", tc - t0, tk - tc, ts - tk, tbld__now() - ts);
   }
   tbld_mesh_free(joined);
   free(vmap[0]), free(vmap[1]);
   free(ka), free(kb);
-  tbld__sider_free(&sa), tbld__sider_free(&sb);
+  tbld__sider_free(&cl[0].s), tbld__sider_free(&cl[1].s);
   tbld_mesh_free(skirted);
   tbld_shim_corefined_free(&c[0]), tbld_shim_corefined_free(&c[1]);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

@@ -4,6 +4,7 @@
 
 #include "../core/internal.h"
 #include "terrabld/ustar.h"
+#include "../shim/shim.h"
 
 /* The side of p against shell m: the sign of (p - q) . n with q the nearest point of m and n the
  * angle-weighted pseudo-normal there (the face's inside a face, the two faces' on an edge, the vertex's at
@@ -25,5 +26,10 @@ int tbld__side_of(tbld_context *ctx, const tbld__sider *s, const double p[3], in
  * the border are on the far side of the skirt. A's faces come first, so faces >= a->nt are the skirt's.
  * *out is NULL when A is closed or B reaches none of its border. */
 int tbld__ustar_skirt(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int dir, tbld_mesh **out);
+
+/* Corefines A with B as tbld_shim_corefine does, cluster by cluster on the worker threads: each connected
+ * piece of B (pieces under one face of A together) with the faces of A its box meets. c[0] holds every face
+ * of A (origin: its input face), A's vertices first in their order; c[1] the same for B. */
+int tbld__ustar_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, tbld_shim_corefined c[2]);
 
 #endif /* TBLD_USTAR_INTERNAL_H */

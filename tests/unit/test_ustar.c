@@ -158,6 +158,37 @@ static void scene(void **state) {
 
 static double bump(double x, double y) { return 3 * sin(0.3 * x) * cos(0.25 * y) + 0.1 * x; }
 
+static double total_area(tbld_context *ctx, const tbld_mesh *m) {
+  double a = 0;
+  assert_int_equal(tbld_mesh_area(ctx, m, &a), TBLD_OK);
+  return a;
+}
+
+/* The corefinement cut into small batches gives the same shell (area, faces, validity) as in one batch,
+ * and the very same mesh on one thread as on two. */
+static void same_in_batches(tbld_context *ctx, const tbld_mesh *t, const tbld_mesh *b, const tbld_mesh *whole) {
+  tbld_mesh *u[2] = {NULL, NULL};
+  setenv("TBLD_USTAR_BATCH_FACES", "40", 1);
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(tbld_context_set_threads(ctx, k ? 2 : 1), TBLD_OK);
+    assert_int_equal(tbld_ustar(ctx, t, b, TBLD_SIDE_POS, TBLD_SIDE_POS, &u[k], NULL), TBLD_OK);
+  }
+  unsetenv("TBLD_USTAR_BATCH_FACES");
+  assert_int_equal(tbld_context_set_threads(ctx, 0), TBLD_OK);
+  size_t nt = tbld_mesh_num_triangles(ctx, u[0]), nv = tbld_mesh_num_vertices(ctx, u[0]);
+  assert_int_equal(nt, tbld_mesh_num_triangles(ctx, whole));
+  assert_int_equal(nv, tbld_mesh_num_vertices(ctx, whole));
+  assert_true(fabs(total_area(ctx, u[0]) - total_area(ctx, whole)) <= 1e-9 * total_area(ctx, whole));
+  assert_int_equal(nt, tbld_mesh_num_triangles(ctx, u[1]));
+  assert_int_equal(nv, tbld_mesh_num_vertices(ctx, u[1]));
+  assert_memory_equal(tbld_mesh_vertices(ctx, u[0]), tbld_mesh_vertices(ctx, u[1]), 3 * nv * sizeof(double));
+  assert_memory_equal(tbld_mesh_triangles(ctx, u[0]), tbld_mesh_triangles(ctx, u[1]), 3 * nt * sizeof(uint32_t));
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, u[0], NULL, &r), TBLD_OK);
+  assert_true(r.valid && r.boundary_loops == 1 && r.components == 2);
+  tbld_mesh_free(u[0]), tbld_mesh_free(u[1]);
+}
+
 /* Seeded random scenes: a bumpy terrain, boxes touching and overlapping (merged into blocks), straddling
  * ridges, plus one floating and one buried box: the joined shell is always valid with one border. */
 static void random_scenes(void **state) {
@@ -213,6 +244,7 @@ static void random_scenes(void **state) {
     assert_true(r.valid);
     assert_int_equal(r.boundary_loops, 1);
     assert_int_equal(r.components, 2); /* the joined shell and the floating box */
+    same_in_batches(ctx, t, all, u);
     tbld_mesh_free(u), tbld_mesh_free(all), tbld_mesh_free(tmp), tbld_mesh_free(extra), tbld_mesh_free(b);
     tbld_mesh_free(t);
     tbld_footprints_free(fp), tbld_footprints_free(fx);

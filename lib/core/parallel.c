@@ -1,0 +1,81 @@
+/* Jobs on worker threads: as many as the context allows (0: the online cores), each with its own context. */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "internal.h"
+
+typedef struct {
+  pthread_mutex_t lock;
+  size_t next, njobs;
+  int (*job)(tbld_context *, size_t, void *);
+  void *user;
+  int *rc;                /* per job */
+  tbld_context **ctx;     /* per worker */
+  size_t *failed_at;      /* per worker: the first job that failed there */
+} pool;
+
+static void *worker(void *arg) {
+  void **a = arg;
+  pool *p = a[0];
+  size_t w = (size_t)(uintptr_t)a[1];
+  p->failed_at[w] = SIZE_MAX;
+  for (;;) {
+    pthread_mutex_lock(&p->lock);
+    size_t i = p->next < p->njobs ? p->next++ : SIZE_MAX;
+    pthread_mutex_unlock(&p->lock);
+    if (i == SIZE_MAX) break;
+    p->rc[i] = p->job(p->ctx[w], i, p->user);
+    if (p->rc[i] != TBLD_OK) {
+      p->failed_at[w] = i;
+      pthread_mutex_lock(&p->lock);
+      p->next = p->njobs; /* the others stop after their current job */
+      pthread_mutex_unlock(&p->lock);
+      break;
+    }
+  }
+  return NULL;
+}
+
+int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *, size_t, void *), void *user) {
+  if (!njobs) return TBLD_OK;
+  long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  size_t nt = ctx->threads > 0 ? (size_t)ctx->threads : cores > 0 ? (size_t)cores : 1;
+  if (nt > njobs) nt = njobs;
+  if (nt > 64) nt = 64;
+  pool p;
+  memset(&p, 0, sizeof p);
+  p.njobs = njobs, p.job = job, p.user = user;
+  p.rc = tbld__calloc(njobs, sizeof(int));
+  p.ctx = tbld__calloc(nt, sizeof(tbld_context *));
+  p.failed_at = tbld__calloc(nt, sizeof(size_t));
+  pthread_t *th = tbld__calloc(nt, sizeof(pthread_t));
+  void *(*args)[2] = tbld__calloc(nt, sizeof *args);
+  int rc = p.rc && p.ctx && p.failed_at && th && args ? TBLD_OK : TBLD_ENOMEM;
+  for (size_t w = 0; w < nt && rc == TBLD_OK; w++) rc = tbld_context_new(&p.ctx[w]);
+  if (rc != TBLD_OK || pthread_mutex_init(&p.lock, NULL) != 0) {
+    for (size_t w = 0; p.ctx && w < nt; w++) tbld_context_free(p.ctx[w]);
+    free(p.rc), free(p.ctx), free(p.failed_at), free(th), free(args);
+    return tbld__error(ctx, TBLD_ENOMEM, "out of memory starting %zu worker threads", nt);
+  }
+  size_t started = 0;
+  for (size_t w = 0; w < nt; w++) {
+    p.ctx[w]->threads = 1;
+    args[w][0] = &p, args[w][1] = (void *)(uintptr_t)w;
+    if (w == 0 || pthread_create(&th[w], NULL, worker, args[w]) == 0) started = w + 1;
+    else break;
+  }
+  worker(args[0]); /* this thread is worker 0 */
+  for (size_t w = 1; w < started; w++) pthread_join(th[w], NULL);
+  pthread_mutex_destroy(&p.lock);
+  /* the error of the lowest failed job, so the message does not depend on the threads' timing */
+  size_t first = SIZE_MAX, fw = 0;
+  for (size_t w = 0; w < started; w++)
+    if (p.failed_at[w] < first) first = p.failed_at[w], fw = w;
+  rc = TBLD_OK;
+  if (first != SIZE_MAX) rc = tbld__error(ctx, p.rc[first], "%s", p.ctx[fw]->msg);
+  for (size_t w = 0; w < nt; w++) tbld_context_free(p.ctx[w]);
+  free(p.rc), free(p.ctx), free(p.failed_at), free(th), free(args);
+  return rc;
+}
