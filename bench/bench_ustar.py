@@ -42,7 +42,7 @@ def main():
     demo = os.path.join(tmp, "demo.ply")
     rc, dt, err = run(os.path.join(bindir, "tbld-scene"), "--demo", "-o", demo)
     m = re.search(r"U\*[^\n]*?([0-9.]+) s", err)
-    tri = re.search(r"-> (\d+) triangles", err)
+    tri = re.search(r"check +(\d+) triangles", err)
     print("| Cape Town demo (tbld-scene) | 305 | full res 110 x 129 | %s | %s | %s | |" % (
         tri.group(1) if tri else "?", "yes" if rc == 0 else "NO (%d)" % rc, m.group(1) if m else "%.2f (driver)" % dt))
     solids = os.path.join(tmp, "boston.ply")

@@ -41,6 +41,42 @@ typedef struct tbld_ustar_report {
 TBLD_API int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b,
                         tbld_mesh **out, tbld_ustar_report *report);
 
+/** Options of tbld_solids_union(). \since 0.1 */
+typedef struct tbld_union_options {
+  unsigned int version; /**< TBLD_UNION_OPTIONS_VERSION */
+  int skip_invalid;     /**< 1: leave out (with a warning naming each) solids that are open, non-manifold or
+                             self-intersecting; 0: refuse them (TBLD_ENONMANIFOLD), the default */
+  double touch_gap;     /**< where two solids touch along an edge or at a corner only, each gets its own
+                             copy of the vertices there, moved this far into it (0.001: 1 mm) */
+} tbld_union_options;
+#define TBLD_UNION_OPTIONS_VERSION 1
+#define TBLD_UNION_OPTIONS_INIT {TBLD_UNION_OPTIONS_VERSION, 0, 0.001}
+
+/** What tbld_solids_union() did. \since 0.1 */
+typedef struct tbld_union_report {
+  unsigned int version; /**< TBLD_UNION_REPORT_VERSION */
+  size_t solids;        /**< connected pieces of the input */
+  size_t left_out;      /**< of them, unfit and left out (skip_invalid) */
+  size_t groups;        /**< groups of two or more solids whose boxes overlap, each joined by U* */
+  size_t joined;        /**< solids in those groups */
+  size_t pieces;        /**< connected pieces of the union */
+  size_t separated;     /**< vertex copies made where solids touch along an edge or at a corner only */
+  size_t not_joined;    /**< solids of the groups left out because their join was not valid */
+} tbld_union_report;
+#define TBLD_UNION_REPORT_VERSION 1
+#define TBLD_UNION_REPORT_INIT {TBLD_UNION_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0}
+
+/** The union of closed solids that may overlap or share walls (third-party building meshes, each made a
+ *  solid by tbld_solid_from_mesh(), appended): each connected piece of solids is a solid; those whose boxes
+ *  overlap are joined by tbld_ustar() with both outsides kept, one at a time along x, each join checked
+ *  (a solid whose join is not valid, as where walls nearly coincide, is left out with a warning and counted),
+ *  group by group on the context's threads; walls two solids share face to face vanish, faces they share side by side keep one copy.
+ *  Labels and object ids survive. The result is the B of terrain + buildings. Where two solids touch along
+ *  an edge or at a corner only (the union is not a 2-manifold there), each keeps its own copy of those
+ *  vertices, moved touch_gap into it. opts and report may be NULL. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_union_options *opts,
+                               tbld_mesh **out, tbld_union_report *report);
+
 TBLD_END_DECLS
 
 #endif /* TERRABLD_USTAR_H */

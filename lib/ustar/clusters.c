@@ -22,56 +22,24 @@ static size_t find(size_t *up, size_t a) {
   return a;
 }
 
-static int cmp_u32(const void *a, const void *b) {
-  uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
-  return x < y ? -1 : x > y;
-}
-
-/* The faces of m listed in faces[0..n) as a mesh of their own; *vmap: its vertices in m's numbering. */
-static int submesh(const tbld_mesh *m, const size_t *faces, size_t n, tbld_mesh *sub, uint32_t **vmap) {
-  uint32_t *v = tbld__malloc(3 * n + 1, sizeof(uint32_t));
-  sub->tri = tbld__malloc(3 * n + 1, sizeof(uint32_t));
-  sub->xyz = NULL;
-  if (!v || !sub->tri) {
-    free(v);
-    return TBLD_ENOMEM;
-  }
-  for (size_t i = 0; i < n; i++) memcpy(v + 3 * i, m->tri + 3 * faces[i], 3 * sizeof(uint32_t));
-  qsort(v, 3 * n, sizeof *v, cmp_u32);
-  size_t nv = 0;
-  for (size_t i = 0; i < 3 * n; i++)
-    if (!nv || v[i] != v[nv - 1]) v[nv++] = v[i];
-  sub->nv = nv, sub->nt = n, sub->label = NULL, sub->object = NULL;
-  if (!(sub->xyz = tbld__malloc(3 * nv + 1, sizeof(double)))) {
-    free(v);
-    return TBLD_ENOMEM;
-  }
-  for (size_t i = 0; i < nv; i++) memcpy(sub->xyz + 3 * i, m->xyz + 3 * (size_t)v[i], 3 * sizeof(double));
-  for (size_t i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) {
-      uint32_t g = m->tri[3 * faces[i] + k];
-      sub->tri[3 * i + k] = (uint32_t)((uint32_t *)bsearch(&g, v, nv, sizeof *v, cmp_u32) - v);
-    }
-  *vmap = v;
-  return TBLD_OK;
-}
-
 static int corefine_batch(tbld_context *ctx, size_t k, void *user) {
   plan *p = user;
-  tbld_mesh sub[2];
-  memset(sub, 0, sizeof sub);
+  tbld_mesh *sub[2] = {NULL, NULL};
   int rc = TBLD_OK;
   for (int s = 0; s < 2 && rc == TBLD_OK; s++) {
-    rc = submesh(p->m[s], p->faces[s] + p->off[s][k], p->off[s][k + 1] - p->off[s][k], &sub[s], &p->vmap[s][k]);
-    p->nvin[s][k] = sub[s].nv;
-    if (rc != TBLD_OK) rc = tbld__error(ctx, rc, "out of memory");
+    sub[s] = tbld__mesh_subset(p->m[s], p->faces[s] + p->off[s][k], p->off[s][k + 1] - p->off[s][k], &p->vmap[s][k]);
+    if (!sub[s]) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+    else p->nvin[s][k] = sub[s]->nv;
   }
-  if (rc == TBLD_OK) rc = tbld_shim_corefine(ctx, &sub[0], &sub[1], p->out[k]);
-  /* corefinement only adds vertices: the first ones are the input's, in its order */
-  for (int s = 0; s < 2 && rc == TBLD_OK; s++)
-    if (p->out[k][s].nv < sub[s].nv || memcmp(p->out[k][s].xyz, sub[s].xyz, 3 * sub[s].nv * sizeof(double)))
-      rc = tbld__error(ctx, TBLD_EINTERNAL, "U*: the corefinement renumbered the input vertices of cluster %zu", k);
-  for (int s = 0; s < 2; s++) free(sub[s].xyz), free(sub[s].tri);
+  if (rc == TBLD_OK) rc = tbld_shim_corefine(ctx, sub[0], sub[1], p->out[k]);
+  /* corefinement only adds vertices: the first ones are the input's, in its order (compared by value: CGAL
+   * may turn -0 into 0) */
+  for (int s = 0; s < 2 && rc == TBLD_OK; s++) {
+    int same = p->out[k][s].nv >= sub[s]->nv;
+    for (size_t i = 0; same && i < 3 * sub[s]->nv; i++) same = p->out[k][s].xyz[i] == sub[s]->xyz[i];
+    if (!same) rc = tbld__error(ctx, TBLD_EINTERNAL, "U*: the corefinement renumbered the input vertices of cluster %zu", k);
+  }
+  tbld_mesh_free(sub[0]), tbld_mesh_free(sub[1]);
   return rc;
 }
 

@@ -170,6 +170,11 @@ static int untouched(tbld_context *ctx, const tbld_shim_corefined *c, const uint
 
 int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, tbld_mesh **out,
                tbld_ustar_report *report) {
+  return tbld__ustar_run(ctx, a, b, keep_a, keep_b, 0, out, report);
+}
+
+int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
+                    tbld_mesh **out, tbld_ustar_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, a && b, "a or b is NULL");
@@ -184,8 +189,8 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   uint8_t *ka = NULL, *kb = NULL;
   memset(c, 0, sizeof c);
   double t0 = tbld__now(), tc, tk, ts;
-  inputs in = {{a, b}}; /* both at once, on two threads */
-  int rc = tbld__parallel(ctx, 2, check_job, &in);
+  inputs in = {{a_checked ? b : a, b}}; /* both at once, on two threads */
+  int rc = a_checked ? check_input(ctx, b, "B") : tbld__parallel(ctx, 2, check_job, &in);
   tc = tbld__now();
   /* B beyond an open A's border: a skirt up (down) from the border cuts it off on the side B is kept on */
   if (rc == TBLD_OK) rc = tbld__ustar_skirt(ctx, a, b, keep_b, &skirted);
@@ -247,10 +252,15 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
       }
     }
     /* Stitch: the intersection vertices of both pieces are the very same points. */
-    tbld_mesh *w = NULL;
-    if (tbld__mesh_weld(joined, &w) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory stitching");
+    tbld_mesh *w = NULL, *clean = NULL;
+    size_t collapsed = 0;
+    if (tbld__mesh_weld(joined, &w) != TBLD_OK || tbld__ustar_clean(w, &clean, &collapsed) != TBLD_OK)
+      rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory stitching");
     tbld_mesh_free(joined);
-    joined = w;
+    joined = clean ? clean : w;
+    if (clean) tbld_mesh_free(w);
+    if (collapsed)
+      tbld__log(ctx, TBLD_LOG_DEBUG, "U*: %zu edge(s) a few ulps long (rounding slivers of the cut) collapsed", collapsed);
   }
   if (rc == TBLD_OK) {
     *out = joined;

@@ -32,4 +32,19 @@ int tbld__ustar_skirt(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
  * of A (origin: its input face), A's vertices first in their order; c[1] the same for B. */
 int tbld__ustar_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, tbld_shim_corefined c[2]);
 
+/* tbld_ustar, with A's input check left out when a_checked (A is known valid). */
+int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
+                    tbld_mesh **out, tbld_ustar_report *report);
+
+/* Rounding slivers of a stitched shell cleaned: vertices joined by an edge shorter than 1024 ulps of the
+ * largest coordinate merged (the lower index stays), faces left with a repeated vertex removed, faces then on
+ * the same three vertices cancelled in opposite pairs, copies dropped. *out is NULL when nothing needed it;
+ * *collapsed: edges collapsed. */
+int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed);
+
+/* Where two solids of a union touch along an edge or at a corner only (not a 2-manifold there), each fan of
+ * faces around such a vertex gets its own copy, moved gap into its solid; *moved: the copies. *out is always
+ * a new mesh on success. */
+int tbld__unpinch(const tbld_mesh *m, double gap, tbld_mesh **out, size_t *moved);
+
 #endif /* TBLD_USTAR_INTERNAL_H */

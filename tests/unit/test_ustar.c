@@ -267,7 +267,79 @@ static void refusals(void **state) {
   tbld_mesh_free(fold), tbld_mesh_free(t);
 }
 
+/* Solids appended into one mesh, object k for the k-th. */
+static tbld_mesh *solids(tbld_context *ctx, tbld_mesh **m, size_t n) {
+  tbld_mesh *all = NULL;
+  for (size_t k = 0; k < n; k++) {
+    int32_t *obj = (int32_t *)tbld_mesh_objects(ctx, m[k]);
+    for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m[k]); f++) obj[f] = (int32_t)k;
+    tbld_mesh *t = NULL;
+    if (!all) assert_int_equal(tbld_mesh_append(ctx, m[k], NULL, 0, &t), TBLD_OK);
+    else assert_int_equal(tbld_mesh_append(ctx, all, m[k], 0, &t), TBLD_OK);
+    tbld_mesh_free(all), tbld_mesh_free(m[k]);
+    all = t;
+  }
+  return all;
+}
+
+/* The union of the solids: valid and closed, with the area, volume and pieces given (tol: relative). */
+static void expect_union(tbld_context *ctx, tbld_mesh *all, double area, double volume, size_t pieces, double tol,
+                         tbld_union_report *rep) {
+  tbld_mesh *u = NULL;
+  assert_int_equal(tbld_solids_union(ctx, all, NULL, &u, rep), TBLD_OK);
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, u, NULL, &r), TBLD_OK);
+  assert_true(r.valid && r.closed);
+  assert_int_equal(r.components, pieces);
+  assert_int_equal(rep->pieces, pieces);
+  if (fabs(r.area - area) > tol * area) fail_msg("area %.12g, want %.12g", r.area, area);
+  if (fabs(r.signed_volume - volume) > tol * volume) fail_msg("volume %.12g, want %.12g", r.signed_volume, volume);
+  tbld_mesh_free(u), tbld_mesh_free(all);
+}
+
+/* Unions of boxes against exact areas and volumes: overlapping, sharing a wall, nested, a row of three; two
+ * touching along an edge only are set apart by 1 mm; unfit solids refused, or left out on request. */
+static void solids_union(void **state) {
+  tbld_context *ctx = *state;
+  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
+    skip();
+    return;
+  }
+  tbld_union_report rep = TBLD_UNION_REPORT_INIT;
+  tbld_mesh *two[2] = {box(ctx, 0, 0, 0, 2, 2, 2), box(ctx, 1, 1, 1, 3, 3, 3)};
+  expect_union(ctx, solids(ctx, two, 2), 42, 15, 1, 1e-9, &rep); /* 2 x 24 - 2 x 3 inside the other */
+  assert_true(rep.solids == 2 && rep.groups == 1 && rep.joined == 2 && rep.not_joined == 0);
+  tbld_mesh *wall[2] = {box(ctx, 0, 0, 0, 1, 1, 1), box(ctx, 1, 0, 0, 2, 1, 1)};
+  expect_union(ctx, solids(ctx, wall, 2), 10, 2, 1, 1e-9, &rep); /* the shared wall vanishes */
+  tbld_mesh *nest[2] = {box(ctx, 0, 0, 0, 4, 4, 4), box(ctx, 1, 1, 1, 2, 2, 2)};
+  expect_union(ctx, solids(ctx, nest, 2), 96, 64, 1, 1e-9, &rep);
+  tbld_mesh *row[4] = {box(ctx, 0, 0, 0, 2, 1, 1), box(ctx, 1, 0, 0, 3, 1, 1), box(ctx, 2, 0, 0, 4, 1, 1),
+                       box(ctx, 10, 0, 0, 11, 1, 1)};
+  expect_union(ctx, solids(ctx, row, 4), 18 + 6, 4 + 1, 2, 1e-9, &rep); /* a 4 x 1 x 1 bar and a lone cube */
+  assert_true(rep.solids == 4 && rep.groups == 1 && rep.joined == 3);
+  tbld_mesh *edge[2] = {box(ctx, 0, 0, 0, 1, 1, 1), box(ctx, 1, 1, 0, 2, 2, 1)};
+  expect_union(ctx, solids(ctx, edge, 2), 12, 2, 2, 1e-2, &rep); /* apart by 1 mm at the shared edge */
+  assert_int_equal(rep.separated, 4); /* both ends of the edge, once per box */
+  /* an open box: refused, naming it, or left out */
+  tbld_mesh *open[2] = {box(ctx, 0, 0, 0, 1, 1, 1), box(ctx, 5, 0, 0, 6, 1, 1)};
+  tbld_mesh *all = solids(ctx, open, 2), *u = NULL, *cut = NULL;
+  const uint32_t *tri = tbld_mesh_triangles(ctx, all);
+  assert_int_equal(tbld_mesh_new(ctx, tbld_mesh_vertices(ctx, all), tbld_mesh_num_vertices(ctx, all), tri,
+                                 tbld_mesh_num_triangles(ctx, all) - 1, tbld_mesh_labels(ctx, all),
+                                 tbld_mesh_objects(ctx, all), &cut), TBLD_OK);
+  assert_int_equal(tbld_solids_union(ctx, cut, NULL, &u, NULL), TBLD_ENONMANIFOLD);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "solid 1 (object 1)"));
+  assert_null(u);
+  tbld_union_options o = TBLD_UNION_OPTIONS_INIT;
+  o.skip_invalid = 1;
+  assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, &rep), TBLD_OK);
+  assert_true(rep.solids == 2 && rep.left_out == 1 && rep.pieces == 1);
+  assert_int_equal(tbld_mesh_num_triangles(ctx, u), 12);
+  tbld_mesh_free(u), tbld_mesh_free(cut), tbld_mesh_free(all);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(four_combinations), TT(coplanar), TT(over_the_border), TT(scene), TT(random_scenes), TT(refusals)};
+  const struct CMUnitTest tests[] = {TT(four_combinations), TT(coplanar), TT(over_the_border), TT(scene), TT(random_scenes), TT(refusals),
+                                     TT(solids_union)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

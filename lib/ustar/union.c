@@ -1,0 +1,269 @@
+/* Union of closed solids (building meshes that overlap or share walls): groups of overlapping boxes, each
+ * group joined pairwise by U* with both outsides kept, the groups on the worker threads. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/geom.h"
+#include "../core/topo.h"
+#include "ustar_internal.h"
+
+typedef struct {
+  tbld_mesh **solid;    /* per solid, in group order (kept to the end: a failed join of halves retries them) */
+  size_t *goff, *gsol;  /* group g: solids gsol[goff[g] .. goff[g + 1]) */
+  tbld_mesh **result;   /* per group */
+  size_t *moved;        /* per group: vertex copies made where solids touch along an edge or at a corner */
+  size_t *dropped;      /* per group: solids left out because their join was not valid */
+  double gap;
+} groups;
+
+static size_t find(size_t *up, size_t a) {
+  while (up[a] != a) a = up[a] = up[up[a]];
+  return a;
+}
+
+/* The object id most faces of m carry (-1 if none): names a solid in messages. */
+static int32_t object_of(const tbld_mesh *m) {
+  for (size_t f = 0; f < m->nt; f++)
+    if (m->object[f] >= 0) return m->object[f];
+  return -1;
+}
+
+/* One solid is fit for the union: closed, an oriented 2-manifold, no self-intersection. */
+static int solid_ok(tbld_context *ctx, const tbld_mesh *m, size_t index, int *ok) {
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  int rc = tbld_mesh_check(ctx, m, NULL, &r);
+  if (rc != TBLD_OK) return rc;
+  *ok = r.closed && !r.self_intersections && !r.nonmanifold_edges && !r.nonmanifold_vertices && !r.inconsistent_edges &&
+        !r.degenerate_faces && !r.duplicate_faces;
+  if (!*ok && index != SIZE_MAX)
+    tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) is %s", index, (int)object_of(m),
+              m->nt, r.self_intersections ? "self-intersecting" : !r.closed ? "not closed" : "not an oriented 2-manifold");
+  return TBLD_OK;
+}
+
+/* X ∪ Y into *out, set apart where they only touch, checked: *out NULL when the join is not a valid solid. */
+static int join(tbld_context *ctx, const tbld_mesh *x, const tbld_mesh *y, double gap, tbld_mesh **out, size_t *moved) {
+  tbld_mesh *next = NULL, *sep = NULL;
+  int ok = 0;
+  *out = NULL;
+  int rc = tbld__ustar_run(ctx, x, y, TBLD_SIDE_POS, TBLD_SIDE_POS, 1, &next, NULL);
+  if (rc == TBLD_OK && tbld__unpinch(next, gap, &sep, moved) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  tbld_mesh_free(next);
+  if (rc == TBLD_OK) rc = solid_ok(ctx, sep, SIZE_MAX, &ok);
+  if (rc == TBLD_OK && ok) *out = sep, sep = NULL;
+  tbld_mesh_free(sep);
+  return rc;
+}
+
+/* The union of solids s[0..n) of group g (s: indices into the group), by halves; where the join of the two
+ * halves is not a valid solid (rounding where walls nearly coincide), the second half's solids are added
+ * to the first one at a time instead, and a solid whose own join fails is left out with a warning. */
+static int union_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **out) {
+  tbld_mesh *const *m = G->solid + G->goff[g];
+  *out = NULL;
+  if (hi - lo == 1) return tbld_mesh_append(ctx, m[lo], NULL, 0, out); /* a copy */
+  size_t mid = lo + (hi - lo) / 2, moved = 0;
+  tbld_mesh *x = NULL, *y = NULL, *u = NULL;
+  int rc = union_range(ctx, G, g, lo, mid, &x);
+  if (rc == TBLD_OK) rc = union_range(ctx, G, g, mid, hi, &y);
+  if (rc == TBLD_OK) rc = join(ctx, x, y, G->gap, &u, &moved);
+  if (rc == TBLD_OK && u) {
+    G->moved[g] += moved;
+    tbld_mesh_free(x), tbld_mesh_free(y);
+    *out = u;
+    return TBLD_OK;
+  }
+  tbld_mesh_free(y);
+  if (rc == TBLD_OK) { /* one at a time: the second half's solids again from the input */
+    for (size_t i = mid; i < hi && rc == TBLD_OK; i++) {
+      const tbld_mesh *s = m[i];
+      moved = 0;
+      if (hi - lo == 2) u = NULL; /* the pair itself failed */
+      else rc = join(ctx, x, s, G->gap, &u, &moved);
+      if (rc == TBLD_OK && u) {
+        G->moved[g] += moved;
+        tbld_mesh_free(x), x = u;
+      } else if (rc == TBLD_OK) {
+        G->dropped[g]++;
+        tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d) left out: joined to the solids it overlaps "
+                  "it gives a defect (walls that nearly coincide)", G->gsol[G->goff[g] + i], (int)object_of(s));
+      }
+    }
+  }
+  if (rc != TBLD_OK) tbld_mesh_free(x), x = NULL;
+  *out = x;
+  return rc;
+}
+
+static int union_group(tbld_context *ctx, size_t g, void *user) {
+  groups *G = user;
+  return union_range(ctx, G, g, 0, G->goff[g + 1] - G->goff[g], &G->result[g]);
+}
+
+typedef struct {
+  double x;
+  size_t s;
+} keyed;
+
+static int cmp_keyed(const void *a, const void *b) {
+  const keyed *p = a, *q = b;
+  return p->x < q->x ? -1 : p->x > q->x ? 1 : p->s < q->s ? -1 : p->s > q->s;
+}
+
+/* All the meshes m[0..n) in one (no welding: they are apart). NULL on OOM. */
+static tbld_mesh *concat(tbld_mesh *const *m, size_t n) {
+  size_t nv = 0, nt = 0;
+  for (size_t i = 0; i < n; i++) nv += m[i]->nv, nt += m[i]->nt;
+  tbld_mesh *c = nv <= UINT32_MAX ? tbld__mesh_alloc(nv, nt) : NULL;
+  if (!c) return NULL;
+  size_t v = 0, t = 0;
+  for (size_t i = 0; i < n; i++) {
+    memcpy(c->xyz + 3 * v, m[i]->xyz, 3 * m[i]->nv * sizeof(double));
+    for (size_t k = 0; k < 3 * m[i]->nt; k++) c->tri[3 * t + k] = m[i]->tri[k] + (uint32_t)v;
+    memcpy(c->label + t, m[i]->label, m[i]->nt);
+    memcpy(c->object + t, m[i]->object, m[i]->nt * sizeof(int32_t));
+    v += m[i]->nv, t += m[i]->nt;
+  }
+  return c;
+}
+
+int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_union_options *opts, tbld_mesh **out,
+                      tbld_union_report *report) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, solids, "solids is NULL");
+  tbld_union_options o = TBLD_UNION_OPTIONS_INIT;
+  if (opts) {
+    if (opts->version != TBLD_UNION_OPTIONS_VERSION)
+      return tbld__error(ctx, TBLD_EINVAL, "union options version %u is not %u", opts->version, TBLD_UNION_OPTIONS_VERSION);
+    o = *opts;
+  }
+  if (report && report->version != TBLD_UNION_REPORT_VERSION)
+    return tbld__error(ctx, TBLD_EINVAL, "union report version %u is not %u", report->version, TBLD_UNION_REPORT_VERSION);
+  tbld_union_report rep = TBLD_UNION_REPORT_INIT;
+  groups G;
+  memset(&G, 0, sizeof G);
+  tbld__edges e;
+  memset(&e, 0, sizeof e);
+  uint32_t *comp = tbld__malloc(solids->nt + 1, sizeof(uint32_t));
+  size_t *faces = NULL, *off = NULL, *order = NULL, *up = NULL, ns = 0, nkept = 0, ngroups = 0;
+  double *box = NULL;
+  tbld_mesh **piece = NULL, *joined = NULL;
+  int rc = comp && tbld__edges_build(solids, &e) == TBLD_OK ? TBLD_OK : TBLD_ENOMEM;
+  if (rc == TBLD_OK && (ns = tbld__face_components(solids, &e, comp)) == SIZE_MAX) rc = TBLD_ENOMEM;
+  /* the solids (connected pieces) as meshes of their own */
+  if (rc == TBLD_OK) {
+    faces = tbld__malloc(solids->nt + 1, sizeof(size_t)), off = tbld__calloc(ns + 2, sizeof(size_t));
+    piece = tbld__calloc(ns + 1, sizeof(tbld_mesh *)), box = tbld__malloc(6 * ns + 1, sizeof(double));
+    order = tbld__malloc(ns + 1, sizeof(size_t)), up = tbld__malloc(ns + 1, sizeof(size_t));
+    if (!faces || !off || !piece || !box || !order || !up) rc = TBLD_ENOMEM;
+  }
+  if (rc == TBLD_OK) {
+    for (size_t f = 0; f < solids->nt; f++) off[comp[f] + 2]++;
+    for (size_t s = 0; s < ns; s++) off[s + 2] += off[s + 1];
+    for (size_t f = 0; f < solids->nt; f++) faces[off[comp[f] + 1]++] = f;
+    for (size_t s = 0; s < ns && rc == TBLD_OK; s++)
+      if (!(piece[s] = tbld__mesh_subset(solids, faces + off[s], off[s + 1] - off[s], NULL))) rc = TBLD_ENOMEM;
+  }
+  if (rc == TBLD_ENOMEM) rc = tbld__error(ctx, rc, "solid union: out of memory splitting %zu faces", solids->nt);
+  /* unfit solids refused, or left out with a warning each */
+  for (size_t s = 0; s < ns && rc == TBLD_OK; s++) {
+    int ok = 0;
+    rc = solid_ok(ctx, piece[s], s, &ok);
+    if (rc != TBLD_OK || ok) continue;
+    if (!o.skip_invalid)
+      rc = tbld__error(ctx, TBLD_ENONMANIFOLD, "solid union: solid %zu (object %d) is not a closed oriented 2-manifold "
+                       "without self-intersections (run tbld-check on it, or skip such solids)", s, (int)object_of(piece[s]));
+    tbld_mesh_free(piece[s]), piece[s] = NULL;
+    rep.left_out++;
+  }
+  /* groups of solids whose boxes (grown a little) overlap: a sweep along x */
+  keyed *byx = rc == TBLD_OK ? tbld__malloc(ns + 1, sizeof(keyed)) : NULL;
+  if (rc == TBLD_OK && !byx) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+  if (rc == TBLD_OK) {
+    for (size_t s = 0; s < ns; s++) {
+      up[s] = s;
+      if (!piece[s]) continue;
+      tbld__bbox(piece[s]->xyz, piece[s]->nv, box + 6 * s);
+      double grow = 1e-7 * (fabs(box[6 * s]) + fabs(box[6 * s + 4]) + fabs(box[6 * s + 5]) + 1.0);
+      for (int k = 0; k < 3; k++) box[6 * s + k] -= grow, box[6 * s + 3 + k] += grow;
+      byx[nkept].x = box[6 * s], byx[nkept++].s = s;
+    }
+    qsort(byx, nkept, sizeof *byx, cmp_keyed);
+    for (size_t i = 0; i < nkept; i++) {
+      const double *p = box + 6 * byx[i].s;
+      for (size_t j = i + 1; j < nkept && byx[j].x <= p[3]; j++) {
+        const double *q = box + 6 * byx[j].s;
+        if (p[1] <= q[4] && q[1] <= p[4] && p[2] <= q[5] && q[2] <= p[5]) {
+          size_t x = find(up, byx[i].s), y = find(up, byx[j].s);
+          if (x != y) up[x] = y;
+        }
+      }
+    }
+    /* groups numbered as they come along x, their solids together in x order */
+    for (size_t s = 0; s < ns; s++) order[s] = SIZE_MAX;
+    for (size_t i = 0; i < nkept; i++) {
+      size_t r = find(up, byx[i].s);
+      if (order[r] == SIZE_MAX) order[r] = ngroups++;
+    }
+    G.goff = tbld__calloc(ngroups + 2, sizeof(size_t));
+    G.gsol = tbld__malloc(nkept + 1, sizeof(size_t));
+    G.solid = tbld__calloc(nkept + 1, sizeof(tbld_mesh *));
+    G.result = tbld__calloc(ngroups + 1, sizeof(tbld_mesh *));
+    G.moved = tbld__calloc(ngroups + 1, sizeof(size_t));
+    G.dropped = tbld__calloc(ngroups + 1, sizeof(size_t));
+    G.gap = o.touch_gap;
+    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.dropped) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+  }
+  if (rc == TBLD_OK) {
+    for (size_t i = 0; i < nkept; i++) G.goff[order[find(up, byx[i].s)] + 2]++;
+    for (size_t g = 0; g < ngroups; g++) {
+      size_t n = G.goff[g + 2];
+      if (n > 1) rep.groups++, rep.joined += n;
+      G.goff[g + 2] += G.goff[g + 1];
+    }
+    for (size_t i = 0; i < nkept; i++) {
+      size_t at = G.goff[order[find(up, byx[i].s)] + 1]++;
+      G.gsol[at] = byx[i].s, G.solid[at] = piece[byx[i].s], piece[byx[i].s] = NULL;
+    }
+    rc = tbld__parallel(ctx, ngroups, union_group, &G);
+    if (rc != TBLD_OK) {
+      char why[TBLD_ERRMSG_MAX];
+      snprintf(why, sizeof why, "%s", tbld_context_errmsg(ctx));
+      rc = tbld__error(ctx, rc, "solid union: %s", why);
+    }
+  }
+  for (size_t g = 0; rc == TBLD_OK && g < ngroups; g++) rep.separated += G.moved[g], rep.not_joined += G.dropped[g];
+  if (rc == TBLD_OK && ngroups && !(joined = concat(G.result, ngroups)))
+    rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+  if (rc == TBLD_OK && !joined && !(joined = tbld__mesh_alloc(0, 0)))
+    rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+  if (rc == TBLD_OK) {
+    rep.solids = ns;
+    tbld__edges e2;
+    uint32_t *c2 = tbld__malloc(joined->nt + 1, sizeof(uint32_t));
+    if (!c2 || tbld__edges_build(joined, &e2) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+    else {
+      rep.pieces = joined->nt ? tbld__face_components(joined, &e2, c2) : 0;
+      tbld__edges_free(&e2);
+    }
+    free(c2);
+  }
+  if (rc == TBLD_OK) {
+    *out = joined, joined = NULL;
+    if (report) *report = rep;
+    tbld__log(ctx, TBLD_LOG_INFO, "solid union: %zu solids (%zu unfit left out), %zu in %zu overlapping groups joined (%zu "
+              "left out) -> %zu pieces; %zu vertex copies where solids touch along an edge or at a corner", rep.solids,
+              rep.left_out, rep.joined, rep.groups, rep.not_joined, rep.pieces, rep.separated);
+  }
+  tbld_mesh_free(joined);
+  for (size_t s = 0; piece && s < ns; s++) tbld_mesh_free(piece[s]);
+  for (size_t i = 0; G.solid && i < nkept; i++) tbld_mesh_free(G.solid[i]);
+  for (size_t g = 0; G.result && g < ngroups; g++) tbld_mesh_free(G.result[g]);
+  free(G.goff), free(G.gsol), free(G.moved), free(G.dropped), free(G.solid), free(G.result), free(byx);
+  free(comp), free(faces), free(off), free(order), free(up), free(box), free(piece);
+  tbld__edges_free(&e);
+  return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
