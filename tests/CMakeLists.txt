@@ -50,6 +50,11 @@ add_test(NAME cli_ustar COMMAND ${TBLD_PYTHON} -m unittest -v test_ustar_cli WOR
 set_tests_properties(cli_ustar PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
 
+# tbld-solids on the Sionna Munich buildings, then on a terrain by tbld-ustar; bad input.
+add_test(NAME cli_solids COMMAND ${TBLD_PYTHON} -m unittest -v test_solids_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_solids PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
 # tbld-buildings on the real footprints (and meshcheck's verdict), and its bad input.
 add_test(NAME cli_buildings COMMAND ${TBLD_PYTHON} -m unittest -v test_buildings_cli
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)

@@ -6,6 +6,28 @@
 
 #include "internal.h"
 
+/* The log lines of one job, replayed on the caller's context in job order once all are done. */
+typedef struct {
+  int *level;
+  char **msg;
+  size_t n, cap;
+} job_log;
+
+static void keep_line(void *user, int level, const char *msg) {
+  job_log *l = user;
+  if (l->n == l->cap) {
+    size_t cap = l->cap ? 2 * l->cap : 8;
+    int *lv = realloc(l->level, cap * sizeof *lv);
+    if (lv) l->level = lv;
+    char **m = realloc(l->msg, cap * sizeof *m);
+    if (m) l->msg = m;
+    if (!lv || !m) return; /* a line lost to a lack of memory */
+    l->cap = cap;
+  }
+  char *d = tbld__strdup(msg);
+  if (d) l->level[l->n] = level, l->msg[l->n++] = d;
+}
+
 typedef struct {
   pthread_mutex_t lock;
   size_t next, njobs;
@@ -14,6 +36,7 @@ typedef struct {
   int *rc;                /* per job */
   tbld_context **ctx;     /* per worker */
   size_t *failed_at;      /* per worker: the first job that failed there */
+  job_log *logs;          /* per job, when the caller logs */
 } pool;
 
 static void *worker(void *arg) {
@@ -26,6 +49,7 @@ static void *worker(void *arg) {
     size_t i = p->next < p->njobs ? p->next++ : SIZE_MAX;
     pthread_mutex_unlock(&p->lock);
     if (i == SIZE_MAX) break;
+    if (p->logs) tbld_context_set_log(p->ctx[w], keep_line, &p->logs[i], p->ctx[w]->log_level);
     p->rc[i] = p->job(p->ctx[w], i, p->user);
     if (p->rc[i] != TBLD_OK) {
       p->failed_at[w] = i;
@@ -52,16 +76,18 @@ int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *, s
   p.failed_at = tbld__calloc(nt, sizeof(size_t));
   pthread_t *th = tbld__calloc(nt, sizeof(pthread_t));
   void *(*args)[2] = tbld__calloc(nt, sizeof *args);
-  int rc = p.rc && p.ctx && p.failed_at && th && args ? TBLD_OK : TBLD_ENOMEM;
+  if (ctx->log_fn) p.logs = tbld__calloc(njobs, sizeof(job_log));
+  int rc = p.rc && p.ctx && p.failed_at && th && args && (p.logs || !ctx->log_fn) ? TBLD_OK : TBLD_ENOMEM;
   for (size_t w = 0; w < nt && rc == TBLD_OK; w++) rc = tbld_context_new(&p.ctx[w]);
   if (rc != TBLD_OK || pthread_mutex_init(&p.lock, NULL) != 0) {
     for (size_t w = 0; p.ctx && w < nt; w++) tbld_context_free(p.ctx[w]);
-    free(p.rc), free(p.ctx), free(p.failed_at), free(th), free(args);
+    free(p.rc), free(p.ctx), free(p.failed_at), free(th), free(args), free(p.logs);
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory starting %zu worker threads", nt);
   }
   size_t started = 0;
   for (size_t w = 0; w < nt; w++) {
     p.ctx[w]->threads = 1;
+    p.ctx[w]->log_level = ctx->log_level;
     args[w][0] = &p, args[w][1] = (void *)(uintptr_t)w;
     if (w == 0 || pthread_create(&th[w], NULL, worker, args[w]) == 0) started = w + 1;
     else break;
@@ -73,6 +99,14 @@ int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *, s
   size_t first = SIZE_MAX, fw = 0;
   for (size_t w = 0; w < started; w++)
     if (p.failed_at[w] < first) first = p.failed_at[w], fw = w;
+  for (size_t i = 0; p.logs && i < njobs; i++) { /* the jobs' log lines, in job order */
+    for (size_t k = 0; k < p.logs[i].n; k++) {
+      tbld__log(ctx, p.logs[i].level[k], "%s", p.logs[i].msg[k]);
+      free(p.logs[i].msg[k]);
+    }
+    free(p.logs[i].level), free(p.logs[i].msg);
+  }
+  free(p.logs);
   rc = TBLD_OK;
   if (first != SIZE_MAX) rc = tbld__error(ctx, p.rc[first], "%s", p.ctx[fw]->msg);
   for (size_t w = 0; w < nt; w++) tbld_context_free(p.ctx[w]);

@@ -38,8 +38,9 @@ static int solid_ok(tbld_context *ctx, const tbld_mesh *m, size_t index, int *ok
   *ok = r.closed && !r.self_intersections && !r.nonmanifold_edges && !r.nonmanifold_vertices && !r.inconsistent_edges &&
         !r.degenerate_faces && !r.duplicate_faces;
   if (!*ok && index != SIZE_MAX)
-    tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) is %s", index, (int)object_of(m),
-              m->nt, r.self_intersections ? "self-intersecting" : !r.closed ? "not closed" : "not an oriented 2-manifold");
+    tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) left out: %s", index,
+              (int)object_of(m), m->nt, r.self_intersections ? "self-intersecting" : !r.closed ? "not closed" :
+              "not an oriented 2-manifold");
   return TBLD_OK;
 }
 
@@ -171,7 +172,7 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   /* unfit solids refused, or left out with a warning each */
   for (size_t s = 0; s < ns && rc == TBLD_OK; s++) {
     int ok = 0;
-    rc = solid_ok(ctx, piece[s], s, &ok);
+    rc = solid_ok(ctx, piece[s], o.skip_invalid ? s : SIZE_MAX, &ok);
     if (rc != TBLD_OK || ok) continue;
     if (!o.skip_invalid)
       rc = tbld__error(ctx, TBLD_ENONMANIFOLD, "solid union: solid %zu (object %d) is not a closed oriented 2-manifold "

@@ -1,0 +1,110 @@
+"""tbld-solids on the Sionna Munich buildings (made solids, overlapping ones joined: one valid closed union),
+then tbld-ustar with a seeded bumpy terrain under them (valid, one border), meshcheck agreeing; bad input."""
+import json
+import math
+import os
+import re
+import subprocess
+import tempfile
+import unittest
+
+from test_buildings_cli import REAL, meshcheck, run
+
+TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
+MUNICH = os.path.join(REAL, "sionna-munich", "meshes")
+
+
+def write_bumps(path):
+    """300 x 245 samples 5 m apart over the scene, between -0.9 and -0.1 m: under every wall's foot (z = 0),
+    above the bottoms (extended to -1 m)."""
+    nx, ny, x0, y0 = 300, 245, -810.0, -692.0
+    with open(path, "w") as f:
+        f.write("ncols %d\nnrows %d\nxllcenter %g\nyllcenter %g\ncellsize 5\n" % (nx, ny, x0, y0))
+        for j in reversed(range(ny)):
+            y = y0 + 5 * j
+            f.write(" ".join("%.4f" % (-0.5 + 0.3 * math.sin(0.013 * (x0 + 5 * i) + 0.4) * math.cos(0.017 * y) +
+                                       0.1 * math.sin(0.05 * (x0 + 5 * i + y))) for i in range(nx)) + "\n")
+
+
+def agree(test, path):
+    """tbld-check's verdict, and meshcheck's where it is built."""
+    _, js, _ = run("tbld-check", "-q", path)
+    ours = json.loads(js)
+    mc = meshcheck()
+    if mc:
+        p = subprocess.run([mc, path], capture_output=True, text=True)
+        theirs = json.loads(re.sub(r"\b(-?inf|nan)\b", "null", p.stdout))
+        for key in ("valid", "closed", "components", "boundary_loops", "self_intersections", "nonmanifold_vertices"):
+            test.assertEqual(ours[key], theirs[key], key)
+    return ours
+
+
+@unittest.skipUnless(os.path.isdir(MUNICH), "shared data absent: " + MUNICH)
+class Munich(unittest.TestCase):
+    def test_union_and_terrain(self):
+        solids, objects = os.path.join(TMP, "ts_munich.ply"), os.path.join(TMP, "ts_munich.csv")
+        rc, _, err = run("tbld-solids", MUNICH, "--exclude", "ground.ply", "--parts-sep", "-itu_", "--bottom", "-1",
+                         "--skip-invalid", "--objects", objects, "-o", solids)
+        self.assertEqual(rc, 0, err)
+        m = re.search(r"(\d+) buildings \((\d+) left out\) -> (\d+) solids \((\d+) unfit left out, (\d+) in (\d+) "
+                      r"overlapping groups, (\d+) of them left out\)", err)
+        self.assertIsNotNone(m, err)
+        buildings, _, nsolids, unfit, joined, groups, not_joined = map(int, m.groups())
+        self.assertEqual(buildings, 1188)
+        self.assertGreater(joined, 1000)            # most stand in blocks of shared walls
+        self.assertLess(unfit + not_joined, 0.06 * nsolids)
+        named = re.findall(r"solid \d+ \(object -?\d+[^)]*\) left out", err)
+        self.assertEqual(len(named), unfit + not_joined, "each one named")
+        with open(objects) as f:
+            self.assertEqual(len(f.read().splitlines()), 1 + buildings)
+        ours = agree(self, solids)
+        self.assertTrue(ours["valid"] and ours["closed"])
+        asc, terrain = os.path.join(TMP, "ts_bumps.asc"), os.path.join(TMP, "ts_bumps.ply")
+        write_bumps(asc)
+        rc, _, err = run("tbld-terrain", "-q", "--grid", asc, "-o", terrain)
+        self.assertEqual(rc, 0, err)
+        scene = os.path.join(TMP, "ts_munich_scene.ply")
+        rc, _, err = run("tbld-ustar", terrain, solids, "-o", scene)
+        self.assertEqual(rc, 0, err)
+        ours = agree(self, scene)
+        self.assertTrue(ours["valid"])
+        self.assertEqual(ours["boundary_loops"], 1)
+
+
+class BadInput(unittest.TestCase):
+    def test_refusals(self):
+        out = os.path.join(TMP, "ts_bad.ply")
+        if os.path.exists(out):
+            os.remove(out)
+        rc, _, err = run("tbld-solids", "-o", out)
+        self.assertEqual(rc, 2)
+        rc, _, err = run("tbld-solids", "--frobnicate", "x.ply", "-o", out)
+        self.assertEqual((rc, "unknown option" in err), (2, True))
+        rc, _, err = run("tbld-solids", os.path.join(TMP, "no_such_building.ply"), "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("no_such_building.ply", err)
+        empty = os.path.join(TMP, "ts_empty_dir")
+        os.makedirs(empty, exist_ok=True)
+        rc, _, err = run("tbld-solids", empty, "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("no building mesh", err)
+        # an open, non-planar sheet cannot be made a solid: refused, or left out with --skip-invalid
+        sheet = os.path.join(TMP, "ts_sheet.off")
+        with open(sheet, "w") as f:
+            f.write("OFF\n4 2 0\n0 0 0\n1 0 1\n1 1 0\n0 1 1\n3 0 1 2\n3 0 2 3\n")
+        box = os.path.join(TMP, "ts_box.off")
+        with open(box, "w") as f:
+            f.write("OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+                    "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n"
+                    "3 3 0 4\n3 3 4 7\n")
+        rc, _, err = run("tbld-solids", sheet, box, "-o", out)
+        self.assertEqual(rc, 2, err)
+        self.assertIn("not a closed oriented 2-manifold", err)
+        self.assertFalse(os.path.exists(out), "no partial output")
+        rc, _, err = run("tbld-solids", sheet, box, "--skip-invalid", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("1 unfit left out", err)
+
+
+if __name__ == "__main__":
+    unittest.main()
