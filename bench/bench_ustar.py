@@ -2,6 +2,8 @@
 """bench_ustar: U* of terrain + buildings; prints a table (no assertions).
 
 Usage: bench/bench_ustar.py BUILD_BIN_DIR SHARED_DATA_DIR
+Sionna Munich: tbld-solids (1,188 building meshes made solids, overlapping ones joined), then tbld-ustar on a
+seeded bumpy terrain of 5 m cells under them.
 Cape Town: the bundled demo (tbld-scene --demo, 305 buildings on the 110 x 129 DEM at full resolution).
 Boston: the 22k footprints extruded on flat ground (tbld-buildings), then joined by tbld-ustar to a seeded
 synthetic terrain of about 1M triangles over their extent (full resolution, bumps of 0.4 m so every base
@@ -143,6 +145,40 @@ def main():
             print("  " + err.strip().splitlines()[-1])
     print("\n%d of %d Boston blocks left out: on a non-manifold edge or vertex of tbld-buildings' output." % (
         len(bad), len(cent)))
+    munich(bindir, real, tmp)
+
+
+def munich(bindir, real, tmp):
+    """Sionna Munich: tbld-solids (solids + union), then tbld-ustar on a seeded bumpy terrain at 5 m."""
+    meshes = os.path.join(real, "sionna-munich", "meshes")
+    solids = os.path.join(tmp, "munich_solids.ply")
+    rc, dt, err = run(os.path.join(bindir, "tbld-solids"), meshes, "--exclude", "ground.ply", "--parts-sep", "-itu_",
+                      "--bottom", "-1", "--skip-invalid", "-o", solids)
+    m = re.search(r"(\d+) buildings .*-> (\d+) solids \((\d+) unfit left out, (\d+) in (\d+) overlapping groups, "
+                  r"(\d+) of them grown[^,]*, (\d+) left out\).*-> (\d+) pieces, (\d+) triangles.*union ([0-9.]+) s", err)
+    print("\n| Sionna Munich | buildings | solids | unfit, left out | in overlap groups | grown 1 mm | not joined | "
+          "union triangles | union s | terrain triangles | joined triangles | valid | U* s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    if rc != 0 or not m:
+        print("tbld-solids failed:", err.strip().splitlines()[-1])
+        return
+    nx, ny, x0, y0 = 300, 245, -810.0, -692.0
+    asc = os.path.join(tmp, "munich_terrain.asc")
+    with open(asc, "w") as f:
+        f.write("ncols %d\nnrows %d\nxllcenter %g\nyllcenter %g\ncellsize 5\n" % (nx, ny, x0, y0))
+        for j in reversed(range(ny)):
+            y = y0 + 5 * j
+            f.write(" ".join("%.4f" % (-0.5 + 0.3 * math.sin(0.013 * (x0 + 5 * i) + 0.4) * math.cos(0.017 * y) +
+                                       0.1 * math.sin(0.05 * (x0 + 5 * i + y))) for i in range(nx)) + "\n")
+    terrain = os.path.join(tmp, "munich_terrain.ply")
+    run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid", asc, "-o", terrain)
+    out = os.path.join(tmp, "munich_joined.ply")
+    rc2, _, err2 = run(os.path.join(bindir, "tbld-ustar"), terrain, solids, "-o", out)
+    j = re.search(r"-> (\d+) triangles.*U\* ([0-9.]+) s", err2)
+    b, s_, unfit, joined, groups, grown, nj, pieces, tri, us = m.groups()
+    print("| bumpy terrain, 5 m | %s | %s | %s | %s (%s groups) | %s | %s | %s | %s | %d | %s | %s | %s |" % (
+        b, s_, unfit, joined, groups, grown, nj, tri, us, 2 * (nx - 1) * (ny - 1), j.group(1) if j else "?",
+        "yes" if rc2 == 0 else "NO (%d)" % rc2, j.group(2) if j else "?"))
 
 
 if __name__ == "__main__":

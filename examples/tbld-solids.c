@@ -201,9 +201,9 @@ int main(int argc, char **argv) {
     }
   }
   cli_info(&c, "%zu files, %zu buildings (%zu left out) -> %zu solids (%zu unfit left out, %zu in %zu overlapping "
-           "groups, %zu of them left out), %zu vertex copies where solids only touch -> %zu pieces, %zu triangles, %s "
+           "groups, %zu of them grown 1 touch gap to overlap clearly, %zu left out), %zu vertex copies where solids only touch -> %zu pieces, %zu triangles, %s "
            "-> %s (solids %.2f s, union %.2f s)", files.n, built.n + bad, bad, rep.solids, rep.left_out, rep.joined,
-           rep.groups, rep.not_joined, rep.separated, rep.pieces, tbld_mesh_num_triangles(c.ctx, u),
+           rep.groups, rep.grown, rep.not_joined, rep.separated, rep.pieces, tbld_mesh_num_triangles(c.ctx, u),
            r.valid && r.closed ? "valid, closed" : "NOT valid", outp, t1 - t0, t2 - t1);
   status = CLI_OK;
   if (!r.valid || !r.closed) status = CLI_FAILED_CHECK, cli_fail(&c, "the union is not a valid closed shell (run tbld-check)");

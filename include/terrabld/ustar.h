@@ -62,14 +62,16 @@ typedef struct tbld_union_report {
   size_t pieces;        /**< connected pieces of the union */
   size_t separated;     /**< vertex copies made where solids touch along an edge or at a corner only */
   size_t not_joined;    /**< solids of the groups left out because their join was not valid */
+  size_t grown;         /**< solids joined only once grown by touch_gap (walls nearly coinciding) */
 } tbld_union_report;
 #define TBLD_UNION_REPORT_VERSION 1
-#define TBLD_UNION_REPORT_INIT {TBLD_UNION_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0}
+#define TBLD_UNION_REPORT_INIT {TBLD_UNION_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0}
 
 /** The union of closed solids that may overlap or share walls (third-party building meshes, each made a
  *  solid by tbld_solid_from_mesh(), appended): each connected piece of solids is a solid; those whose boxes
  *  overlap are joined by tbld_ustar() with both outsides kept, one at a time along x, each join checked
- *  (a solid whose join is not valid, as where walls nearly coincide, is left out with a warning and counted),
+ *  (a solid whose join is not valid, as where walls nearly coincide, is tried again grown by touch_gap along
+ *  its vertex normals, so that its walls clearly overlap its neighbours', then left out with a warning),
  *  group by group on the context's threads; walls two solids share face to face vanish, faces they share side by side keep one copy.
  *  Labels and object ids survive. The result is the B of terrain + buildings. Where two solids touch along
  *  an edge or at a corner only (the union is not a 2-manifold there), each keeps its own copy of those

@@ -15,6 +15,7 @@ typedef struct {
   tbld_mesh **result;   /* per group */
   size_t *moved;        /* per group: vertex copies made where solids touch along an edge or at a corner */
   size_t *dropped;      /* per group: solids left out because their join was not valid */
+  size_t *grown;        /* per group: solids joined once grown by gap */
   double gap;
 } groups;
 
@@ -41,6 +42,11 @@ static int solid_ok(tbld_context *ctx, const tbld_mesh *m, size_t index, int *ok
     tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) left out: %s", index,
               (int)object_of(m), m->nt, r.self_intersections ? "self-intersecting" : !r.closed ? "not closed" :
               "not an oriented 2-manifold");
+  if (!*ok && index == SIZE_MAX)
+    tbld__log(ctx, TBLD_LOG_DEBUG, "solid union: a join has %llu self-intersecting pairs, %llu boundary, %llu "
+              "non-manifold edges, %llu non-manifold vertices, %llu degenerate faces", (unsigned long long)r.self_intersections,
+              (unsigned long long)r.boundary_edges, (unsigned long long)r.nonmanifold_edges,
+              (unsigned long long)r.nonmanifold_vertices, (unsigned long long)r.degenerate_faces);
   return TBLD_OK;
 }
 
@@ -49,12 +55,30 @@ static int join(tbld_context *ctx, const tbld_mesh *x, const tbld_mesh *y, doubl
   tbld_mesh *next = NULL, *sep = NULL;
   int ok = 0;
   *out = NULL;
+  tbld_log_fn log = ctx->log_fn; /* U*'s own lines (floating pieces, patches kept) say nothing here */
+  ctx->log_fn = NULL;
   int rc = tbld__ustar_run(ctx, x, y, TBLD_SIDE_POS, TBLD_SIDE_POS, 1, &next, NULL);
+  ctx->log_fn = log;
   if (rc == TBLD_OK && tbld__unpinch(next, gap, &sep, moved) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   tbld_mesh_free(next);
   if (rc == TBLD_OK) rc = solid_ok(ctx, sep, SIZE_MAX, &ok);
   if (rc == TBLD_OK && ok) *out = sep, sep = NULL;
   tbld_mesh_free(sep);
+  return rc;
+}
+
+/* A copy of solid s grown by d along its angle-weighted vertex normals (a corner moves d along its
+ * diagonal): where its walls nearly coincide with a neighbour's, they then clearly overlap. */
+static int grown(tbld_context *ctx, const tbld_mesh *s, double d, tbld_mesh **out) {
+  double *n = tbld__malloc(3 * s->nv + 1, sizeof(double));
+  int rc = n ? tbld_mesh_vertex_normals(ctx, s, n, 3 * s->nv) : tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  if (rc == TBLD_OK) rc = tbld_mesh_append(ctx, s, NULL, 0, out);
+  for (size_t v = 0; rc == TBLD_OK && v < s->nv; v++) {
+    double *q = n + 3 * v;
+    tbld__normalize(q);
+    for (int k = 0; k < 3; k++) (*out)->xyz[3 * v + k] += d * q[k];
+  }
+  free(n);
   return rc;
 }
 
@@ -83,6 +107,13 @@ static int union_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t
       moved = 0;
       if (hi - lo == 2) u = NULL; /* the pair itself failed */
       else rc = join(ctx, x, s, G->gap, &u, &moved);
+      if (rc == TBLD_OK && !u) { /* walls that nearly coincide: made to overlap clearly */
+        tbld_mesh *big = NULL;
+        rc = grown(ctx, s, G->gap, &big);
+        if (rc == TBLD_OK) rc = join(ctx, x, big, G->gap, &u, &moved);
+        tbld_mesh_free(big);
+        if (u) G->grown[g]++;
+      }
       if (rc == TBLD_OK && u) {
         G->moved[g] += moved;
         tbld_mesh_free(x), x = u;
@@ -215,8 +246,9 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     G.result = tbld__calloc(ngroups + 1, sizeof(tbld_mesh *));
     G.moved = tbld__calloc(ngroups + 1, sizeof(size_t));
     G.dropped = tbld__calloc(ngroups + 1, sizeof(size_t));
+    G.grown = tbld__calloc(ngroups + 1, sizeof(size_t));
     G.gap = o.touch_gap;
-    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.dropped) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.dropped || !G.grown) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
   }
   if (rc == TBLD_OK) {
     for (size_t i = 0; i < nkept; i++) G.goff[order[find(up, byx[i].s)] + 2]++;
@@ -236,7 +268,7 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
       rc = tbld__error(ctx, rc, "solid union: %s", why);
     }
   }
-  for (size_t g = 0; rc == TBLD_OK && g < ngroups; g++) rep.separated += G.moved[g], rep.not_joined += G.dropped[g];
+  for (size_t g = 0; rc == TBLD_OK && g < ngroups; g++) rep.separated += G.moved[g], rep.not_joined += G.dropped[g], rep.grown += G.grown[g];
   if (rc == TBLD_OK && ngroups && !(joined = concat(G.result, ngroups)))
     rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
   if (rc == TBLD_OK && !joined && !(joined = tbld__mesh_alloc(0, 0)))
@@ -256,14 +288,15 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     *out = joined, joined = NULL;
     if (report) *report = rep;
     tbld__log(ctx, TBLD_LOG_INFO, "solid union: %zu solids (%zu unfit left out), %zu in %zu overlapping groups joined (%zu "
-              "left out) -> %zu pieces; %zu vertex copies where solids touch along an edge or at a corner", rep.solids,
-              rep.left_out, rep.joined, rep.groups, rep.not_joined, rep.pieces, rep.separated);
+              "of them grown by %g to overlap clearly, %zu left out) -> %zu pieces; %zu vertex copies where solids touch "
+              "along an edge or at a corner", rep.solids, rep.left_out, rep.joined, rep.groups, rep.grown, o.touch_gap,
+              rep.not_joined, rep.pieces, rep.separated);
   }
   tbld_mesh_free(joined);
   for (size_t s = 0; piece && s < ns; s++) tbld_mesh_free(piece[s]);
   for (size_t i = 0; G.solid && i < nkept; i++) tbld_mesh_free(G.solid[i]);
   for (size_t g = 0; G.result && g < ngroups; g++) tbld_mesh_free(G.result[g]);
-  free(G.goff), free(G.gsol), free(G.moved), free(G.dropped), free(G.solid), free(G.result), free(byx);
+  free(G.goff), free(G.gsol), free(G.moved), free(G.dropped), free(G.grown), free(G.solid), free(G.result), free(byx);
   free(comp), free(faces), free(off), free(order), free(up), free(box), free(piece);
   tbld__edges_free(&e);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

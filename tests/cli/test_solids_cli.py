@@ -1,9 +1,11 @@
-"""tbld-solids on the Sionna Munich buildings (made solids, overlapping ones joined: one valid closed union),
-then tbld-ustar with a seeded bumpy terrain under them (valid, one border), meshcheck agreeing; bad input."""
+"""tbld-solids on a block of the Sionna Munich buildings (made solids, overlapping ones joined: one valid closed
+union), then tbld-ustar with a seeded bumpy terrain under them (valid, one border), meshcheck agreeing; bad
+input. The whole city is measured by bench/bench_ustar.py."""
 import json
 import math
 import os
 import re
+import struct
 import subprocess
 import tempfile
 import unittest
@@ -26,6 +28,35 @@ def write_bumps(path):
                                        0.1 * math.sin(0.05 * (x0 + 5 * i + y))) for i in range(nx)) + "\n")
 
 
+def first_xy(path):
+    """x, y of the first vertex of a binary little-endian PLY whose vertices start with float x, y."""
+    with open(path, "rb") as f:
+        data = f.read(4096)
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    return struct.unpack_from("<ff", data, end)
+
+
+def block(dst, x0, y0, x1, y1):
+    """The buildings whose first file starts inside the rectangle, linked into dst (a debug build under
+    the sanitizers is too slow for the whole city)."""
+    os.makedirs(dst, exist_ok=True)
+    for name in os.listdir(dst):
+        os.remove(os.path.join(dst, name))
+    inside, n = set(), 0
+    for name in sorted(os.listdir(MUNICH)):
+        if not name.endswith(".ply") or name == "ground.ply":
+            continue
+        key = name.split("-itu_")[0]
+        if key not in inside:
+            x, y = first_xy(os.path.join(MUNICH, name))
+            if not (x0 <= x < x1 and y0 <= y < y1):
+                continue
+            inside.add(key)
+        os.symlink(os.path.join(os.path.abspath(MUNICH), name), os.path.join(dst, name))
+        n += 1
+    return len(inside), n
+
+
 def agree(test, path):
     """tbld-check's verdict, and meshcheck's where it is built."""
     _, js, _ = run("tbld-check", "-q", path)
@@ -43,16 +74,20 @@ def agree(test, path):
 class Munich(unittest.TestCase):
     def test_union_and_terrain(self):
         solids, objects = os.path.join(TMP, "ts_munich.ply"), os.path.join(TMP, "ts_munich.csv")
-        rc, _, err = run("tbld-solids", MUNICH, "--exclude", "ground.ply", "--parts-sep", "-itu_", "--bottom", "-1",
+        src = os.path.join(TMP, "ts_munich_block")
+        nb, nfiles = block(src, 200, -200, 400, 0)   # about 70 buildings south-east of the Frauenkirche
+        rc, _, err = run("tbld-solids", src, "--parts-sep", "-itu_", "--bottom", "-1",
                          "--skip-invalid", "--objects", objects, "-o", solids)
         self.assertEqual(rc, 0, err)
         m = re.search(r"(\d+) buildings \((\d+) left out\) -> (\d+) solids \((\d+) unfit left out, (\d+) in (\d+) "
-                      r"overlapping groups, (\d+) of them left out\)", err)
+                      r"overlapping groups, (\d+) of them grown 1 touch gap to overlap clearly, (\d+) left out\)", err)
         self.assertIsNotNone(m, err)
-        buildings, _, nsolids, unfit, joined, groups, not_joined = map(int, m.groups())
-        self.assertEqual(buildings, 1188)
-        self.assertGreater(joined, 1000)            # most stand in blocks of shared walls
-        self.assertLess(unfit + not_joined, 0.06 * nsolids)
+        buildings, _, nsolids, unfit, joined, groups, grown, not_joined = map(int, m.groups())
+        self.assertEqual(buildings, nb)
+        self.assertIn("%d files" % nfiles, err)
+        self.assertGreater(joined, nsolids / 2)     # most stand in blocks of shared walls
+        self.assertLess(unfit, 0.05 * nsolids)      # a few intersect themselves or are open
+        self.assertEqual(not_joined, 0)             # nearly coinciding walls are joined once grown 1 mm
         named = re.findall(r"solid \d+ \(object -?\d+[^)]*\) left out", err)
         self.assertEqual(len(named), unfit + not_joined, "each one named")
         with open(objects) as f:

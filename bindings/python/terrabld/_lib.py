@@ -65,6 +65,30 @@ class ExtrudeOptions(ctypes.Structure):
                 ("snap", ctypes.c_double)]
 
 
+class UstarReport(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint)] + [(n, ctypes.c_size_t) for n in (
+        "patches_a", "kept_a", "patches_b", "kept_b", "faces_a", "faces_b", "b_untouched_kept", "b_untouched_dropped")]
+
+
+class SolidOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("plane_tol", ctypes.c_double), ("extend_bottom", ctypes.c_int),
+                ("bottom_z", ctypes.c_double)]
+
+
+class SolidReport(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("holes", ctypes.c_size_t), ("closed_holes", ctypes.c_size_t),
+                ("open_holes", ctypes.c_size_t), ("flipped", ctypes.c_int)]
+
+
+class UnionOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("skip_invalid", ctypes.c_int), ("touch_gap", ctypes.c_double)]
+
+
+class UnionReport(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint)] + [(n, ctypes.c_size_t) for n in (
+        "solids", "left_out", "groups", "joined", "pieces", "separated", "not_joined", "grown")]
+
+
 P = ctypes.c_void_p
 PP = ctypes.POINTER(ctypes.c_void_p)
 I, SZ, D = ctypes.c_int, ctypes.c_size_t, ctypes.c_double
@@ -130,6 +154,9 @@ PROTOTYPES = {
     "tbld_footprints_height_rule": ([P, P, SZ], I),
     "tbld_footprints_read": ([P, CHARP, ctypes.POINTER(FootprintsReadOptions), PP], I),
     "tbld_buildings_extrude": ([P, P, P, P, ctypes.POINTER(ExtrudeOptions), PP], I),
+    "tbld_solid_from_mesh": ([P, P, ctypes.POINTER(SolidOptions), PP, ctypes.POINTER(SolidReport)], I),
+    "tbld_ustar": ([P, P, P, I, I, PP, ctypes.POINTER(UstarReport)], I),
+    "tbld_solids_union": ([P, P, ctypes.POINTER(UnionOptions), PP, ctypes.POINTER(UnionReport)], I),
 }
 
 

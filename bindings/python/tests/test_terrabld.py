@@ -144,6 +144,26 @@ class TestBuildings(unittest.TestCase):
         self.assertEqual(r["components"], 1)
         self.assertEqual(set(m.labels.tolist()), {2, 3, 4})
 
+    def test_ustar_and_union(self):
+        a = terrabld.Mesh.from_arrays([(x * 2, y * 2, z * 2) for x, y, z in CUBE_V], CUBE_T)
+        b = terrabld.Mesh.from_arrays([(x * 2 + 1, y * 2 + 1, z * 2 + 1) for x, y, z in CUBE_V], CUBE_T)
+        u, rep = terrabld.ustar(a, b)  # both outsides: the union of two 2 m cubes sharing a 1 m cube
+        self.assertAlmostEqual(u.area, 42.0)
+        self.assertTrue(u.check()["closed"])
+        self.assertEqual(rep["kept_a"], 1)
+        both = terrabld.Mesh.from_arrays([(x * 2, y * 2, z * 2) for x, y, z in CUBE_V] +
+                                         [(x * 2 + 1, y * 2 + 1, z * 2 + 1) for x, y, z in CUBE_V],
+                                         CUBE_T + [(i + 8, j + 8, k + 8) for i, j, k in CUBE_T])
+        m, rep = terrabld.solids_union(both)
+        self.assertAlmostEqual(m.check()["signed_volume"], 15.0)
+        self.assertEqual((rep["solids"], rep["groups"], rep["pieces"]), (2, 1, 1))
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.ustar(a, b, keep_a="up")
+        sheet = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:10])  # a cube without one side
+        solid, rep = terrabld.solid_from_mesh(sheet)
+        self.assertTrue(solid.check()["closed"])
+        self.assertEqual((rep["holes"], rep["closed_holes"]), (1, 1))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -1,0 +1,43 @@
+"""U* and the union of solids (wraps tbld_ustar, tbld_solid_from_mesh and tbld_solids_union)."""
+import ctypes
+
+from . import InvalidArgument, Mesh, _call, _ctx
+from ._lib import SolidOptions, SolidReport, UnionOptions, UnionReport, UstarReport, lib
+
+SIDES = {"pos": 1, "neg": -1}
+
+
+def _fields(rep):
+    return {name: getattr(rep, name) for name, _ in rep._fields_ if name != "version"}
+
+
+def ustar(a, b, keep_a="pos", keep_b="pos"):
+    """U*: the part of Mesh a on side keep_a ("pos": where b's normals point, or "neg") of b and the part of b on
+    side keep_b of a, stitched. Terrain + buildings: a = terrain, b = solids, both "pos". Returns (Mesh, report)."""
+    if keep_a not in SIDES or keep_b not in SIDES:
+        raise InvalidArgument(-1, "keep_a and keep_b must be 'pos' or 'neg', not %r, %r" % (keep_a, keep_b))
+    rep = UstarReport(version=1)
+    out = ctypes.c_void_p()
+    _call(lib.tbld_ustar(_ctx(), a._ptr, b._ptr, SIDES[keep_a], SIDES[keep_b], ctypes.byref(out), ctypes.byref(rep)))
+    return Mesh(out), _fields(rep)
+
+
+def solid_from_mesh(parts, bottom_z=None, plane_tol=0.05):
+    """One building's third-party Mesh made a closed solid (welded, planar holes capped, normals outward; with
+    bottom_z, an open bottom extended down to it first). Returns (Mesh, report)."""
+    o = SolidOptions(version=1, plane_tol=plane_tol, extend_bottom=int(bottom_z is not None),
+                     bottom_z=bottom_z if bottom_z is not None else 0.0)
+    rep = SolidReport(version=1)
+    out = ctypes.c_void_p()
+    _call(lib.tbld_solid_from_mesh(_ctx(), parts._ptr, ctypes.byref(o), ctypes.byref(out), ctypes.byref(rep)))
+    return Mesh(out), _fields(rep)
+
+
+def solids_union(solids, skip_invalid=False, touch_gap=0.001):
+    """The union of the closed solids in one Mesh (each connected piece a solid; they may overlap or share
+    walls). Returns (Mesh, report)."""
+    o = UnionOptions(version=1, skip_invalid=int(bool(skip_invalid)), touch_gap=touch_gap)
+    rep = UnionReport(version=1)
+    out = ctypes.c_void_p()
+    _call(lib.tbld_solids_union(_ctx(), solids._ptr, ctypes.byref(o), ctypes.byref(out), ctypes.byref(rep)))
+    return Mesh(out), _fields(rep)
