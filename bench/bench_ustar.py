@@ -162,14 +162,10 @@ def munich(bindir, real, tmp):
     if rc != 0 or not m:
         print("tbld-solids failed:", err.strip().splitlines()[-1])
         return
-    nx, ny, x0, y0 = 300, 245, -810.0, -692.0
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "cli"))
+    from test_solids_cli import write_bumps  # the terrain the CLI test uses: 300 x 245 samples, 5 m
     asc = os.path.join(tmp, "munich_terrain.asc")
-    with open(asc, "w") as f:
-        f.write("ncols %d\nnrows %d\nxllcenter %g\nyllcenter %g\ncellsize 5\n" % (nx, ny, x0, y0))
-        for j in reversed(range(ny)):
-            y = y0 + 5 * j
-            f.write(" ".join("%.4f" % (-0.5 + 0.3 * math.sin(0.013 * (x0 + 5 * i) + 0.4) * math.cos(0.017 * y) +
-                                       0.1 * math.sin(0.05 * (x0 + 5 * i + y))) for i in range(nx)) + "\n")
+    write_bumps(asc)
     terrain = os.path.join(tmp, "munich_terrain.ply")
     run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid", asc, "-o", terrain)
     out = os.path.join(tmp, "munich_joined.ply")
@@ -177,7 +173,7 @@ def munich(bindir, real, tmp):
     j = re.search(r"-> (\d+) triangles.*U\* ([0-9.]+) s", err2)
     b, s_, unfit, joined, groups, grown, nj, pieces, tri, us = m.groups()
     print("| bumpy terrain, 5 m | %s | %s | %s | %s (%s groups) | %s | %s | %s | %s | %d | %s | %s | %s |" % (
-        b, s_, unfit, joined, groups, grown, nj, tri, us, 2 * (nx - 1) * (ny - 1), j.group(1) if j else "?",
+        b, s_, unfit, joined, groups, grown, nj, tri, us, 2 * 299 * 244, j.group(1) if j else "?",
         "yes" if rc2 == 0 else "NO (%d)" % rc2, j.group(2) if j else "?"))
 
 

@@ -157,3 +157,9 @@ double cli_now(void) {
   clock_gettime(CLOCK_MONOTONIC, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
+
+int cli_output_format_ok(const char *prog, const char *path) {
+  if (tbld_format_from_path(path) != TBLD_FORMAT_AUTO) return 1;
+  fprintf(stderr, "%s: %s: unknown output format (use .ply, .obj, .stl, .off or .wrl)\n", prog, path);
+  return 0;
+}

@@ -54,6 +54,8 @@ int cli_grid_option(int argc, char **argv, int *i, cli_grid_args *g, const char 
 int cli_parse_double(const char *s, double *out);
 /* Monotonic seconds, for the time per stage. */
 double cli_now(void);
+/* Whether the extension of an output path names a mesh format; if not, says so on stderr. */
+int cli_output_format_ok(const char *prog, const char *path);
 
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);

@@ -62,7 +62,7 @@ static int expand(const char *arg, names *files, const names *exclude) {
     ok = push(&here, path);
   }
   closedir(d);
-  qsort(here.v, here.n, sizeof *here.v, cmp_str);
+  if (here.n) qsort(here.v, here.n, sizeof *here.v, cmp_str);
   for (size_t k = 0; k < here.n; k++) ok = ok && push(files, here.v[k]), free(here.v[k]);
   free(here.v);
   return ok ? 0 : -1;
@@ -122,10 +122,7 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
-  if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO) {
-    fprintf(stderr, "tbld-solids: %s: unknown output format (use .ply, .obj, .stl, .off or .wrl)\n", outp);
-    return CLI_BAD_INPUT;
-  }
+  if (!cli_output_format_ok("tbld-solids", outp)) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-solids", quiet) != CLI_OK) return CLI_BAD_INPUT;
   for (size_t k = 0; k < args.n; k++)

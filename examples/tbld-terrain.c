@@ -91,10 +91,7 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
-  if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO) {
-    fprintf(stderr, "tbld-terrain: %s: unknown output format (use .ply, .obj, .stl, .off or .wrl)\n", outp);
-    return CLI_BAD_INPUT;
-  }
+  if (!cli_output_format_ok("tbld-terrain", outp)) return CLI_BAD_INPUT;
   tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
   if (origin && strcmp(origin, "auto")) {
     if (!cli_parse_xyz(origin, wo.origin)) {

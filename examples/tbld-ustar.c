@@ -56,10 +56,7 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
-  if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO) {
-    fprintf(stderr, "tbld-ustar: %s: unknown output format (use .ply, .obj, .stl, .off or .wrl)\n", outp);
-    return CLI_BAD_INPUT;
-  }
+  if (!cli_output_format_ok("tbld-ustar", outp)) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-ustar", quiet) != CLI_OK) return CLI_BAD_INPUT;
   tbld_mesh *m[2] = {NULL, NULL}, *u = NULL;

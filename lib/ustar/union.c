@@ -167,11 +167,10 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   *out = NULL;
   TBLD_CHECK_ARG(ctx, solids, "solids is NULL");
   tbld_union_options o = TBLD_UNION_OPTIONS_INIT;
-  if (opts) {
-    if (opts->version != TBLD_UNION_OPTIONS_VERSION)
-      return tbld__error(ctx, TBLD_EINVAL, "union options version %u is not %u", opts->version, TBLD_UNION_OPTIONS_VERSION);
-    o = *opts;
-  }
+  if (opts) o = *opts;
+  if (o.version != TBLD_UNION_OPTIONS_VERSION || !(o.touch_gap > 0) || !isfinite(o.touch_gap))
+    return tbld__error(ctx, TBLD_EINVAL, "union options: version %u (want %u), touch_gap %g (want > 0)", o.version,
+                       TBLD_UNION_OPTIONS_VERSION, o.touch_gap);
   if (report && report->version != TBLD_UNION_REPORT_VERSION)
     return tbld__error(ctx, TBLD_EINVAL, "union report version %u is not %u", report->version, TBLD_UNION_REPORT_VERSION);
   tbld_union_report rep = TBLD_UNION_REPORT_INIT;

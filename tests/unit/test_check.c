@@ -206,11 +206,44 @@ static void unwelded_copy_is_caught(void **state) {
   tbld_mesh_free(m);
 }
 
+/* A 23,562-face grid pierced by thin vertical triangles (one across the median x, where the test splits for
+ * two threads, one on each side): as many intersecting pairs on two threads as on one, and none without. */
+static void self_intersections_split_for_threads(void **state) {
+  tbld_context *ctx = *state;
+  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
+    skip();
+    return;
+  }
+  tbld_mesh *g = tt_grid(ctx, 120, 100, wave), *all = NULL, *stick = NULL;
+  const double at[3] = {58.6, 10.3, 101.7}; /* across the median x (59), left, right */
+  double xyz[27];
+  uint32_t tri[9];
+  for (int k = 0; k < 3; k++) {
+    const double p[9] = {at[k], 20.1, -9, at[k] + 0.9, 20.2 + k, -9, at[k] + 0.5, 20.4, 9};
+    memcpy(xyz + 9 * k, p, sizeof p);
+    for (int j = 0; j < 3; j++) tri[3 * k + j] = (uint32_t)(3 * k + j);
+  }
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 9, tri, 3, NULL, NULL, &stick), TBLD_OK);
+  assert_int_equal(tbld_mesh_append(ctx, g, stick, 0, &all), TBLD_OK);
+  uint64_t pairs[2];
+  for (int t = 0; t < 2; t++) {
+    assert_int_equal(tbld_context_set_threads(ctx, t ? 2 : 1), TBLD_OK);
+    tbld_check_report r = check(ctx, all);
+    pairs[t] = r.self_intersections;
+    assert_true(r.ex_intersection[0] >= tbld_mesh_num_triangles(ctx, g) || r.ex_intersection[1] >= tbld_mesh_num_triangles(ctx, g));
+    assert_int_equal(check(ctx, g).self_intersections, 0);
+  }
+  assert_true(pairs[0] >= 3); /* each stick crosses the surface */
+  assert_int_equal(pairs[1], pairs[0]);
+  assert_int_equal(tbld_context_set_threads(ctx, 0), TBLD_OK);
+  tbld_mesh_free(all), tbld_mesh_free(stick), tbld_mesh_free(g);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       TT(closed_cube_is_valid_and_closed), TT(open_cube_is_valid_not_closed), TT(each_defect_is_named),
       TT(examples_point_at_the_defect), TT(options_skip_and_limit), TT(report_version_is_checked),
-      TT(terrain_grid_and_empty_mesh), TT(unwelded_copy_is_caught),
+      TT(terrain_grid_and_empty_mesh), TT(unwelded_copy_is_caught), TT(self_intersections_split_for_threads),
   };
   return cmocka_run_group_tests_name("check", tests, NULL, NULL);
 }

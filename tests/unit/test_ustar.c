@@ -335,7 +335,12 @@ static void solids_union(void **state) {
   assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, &rep), TBLD_OK);
   assert_true(rep.solids == 2 && rep.left_out == 1 && rep.pieces == 1);
   assert_int_equal(tbld_mesh_num_triangles(ctx, u), 12);
-  tbld_mesh_free(u), tbld_mesh_free(cut), tbld_mesh_free(all);
+  tbld_mesh_free(u), u = NULL;
+  o.touch_gap = 0;
+  assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, NULL), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "touch_gap"));
+  assert_null(u);
+  tbld_mesh_free(cut), tbld_mesh_free(all);
 }
 
 int main(void) {
