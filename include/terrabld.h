@@ -14,5 +14,6 @@
 #include "terrabld/contours.h"
 #include "terrabld/buildings.h"
 #include "terrabld/ustar.h"
+#include "terrabld/simplify.h"
 
 #endif /* TERRABLD_H */

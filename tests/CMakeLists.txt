@@ -8,7 +8,7 @@ if(NOT TBLD_PYTHON)
 endif()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
 
-foreach(module version context mesh check io grid terrain buildings ustar)
+foreach(module version context mesh check io grid terrain buildings ustar simplify)
   tbld_add_unit_test(${module})
 endforeach()
 
