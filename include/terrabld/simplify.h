@@ -1,4 +1,4 @@
-/* libterrabld: simplification of a shell: best-fit planes (PCA) of face sets; clustering comes next. */
+/* libterrabld: simplification of a shell: best-fit planes (PCA), clusters of near-coplanar faces as flat polygons. */
 #ifndef TERRABLD_SIMPLIFY_H
 #define TERRABLD_SIMPLIFY_H
 
@@ -25,6 +25,52 @@ typedef struct tbld_plane {
  *  along one line (no plane is defined); TBLD_EINVAL for an index out of range. \since 0.1 */
 TBLD_API int tbld_mesh_fit_plane(tbld_context *ctx, const tbld_mesh *mesh, const uint32_t *faces, size_t n,
                                  tbld_plane *out);
+
+/** Options of tbld_mesh_cluster(). \since 0.1 */
+typedef struct tbld_cluster_options {
+  unsigned int version; /**< TBLD_CLUSTER_OPTIONS_VERSION */
+  double angle_tol;     /**< degrees: a face joins when its normal is within this of the cluster's plane (2) */
+  double dist_tol;      /**< metres: ... and its corners within this of the plane (0.1) */
+  int by_object;        /**< 1: faces of different object ids never share a cluster (the default) */
+} tbld_cluster_options;
+#define TBLD_CLUSTER_OPTIONS_VERSION 1
+#define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1}
+
+/** Flat polygons with holes: the clusters of a mesh. Immutable; free with tbld_polyset_free(). \since 0.1 */
+typedef struct tbld_polyset tbld_polyset;
+
+/** One polygon of a polyset. \since 0.1 */
+typedef struct tbld_polygon_info {
+  tbld_plane plane;  /**< its plane (rms, max_dist and area measured over its faces) */
+  uint8_t label;     /**< TBLD_LABEL_* of its faces */
+  int32_t object;    /**< object id of its faces (that of its first face when by_object is 0) */
+  size_t faces;      /**< faces of the mesh it covers */
+  size_t contours;   /**< its outer contour (counter-clockwise about the normal) and holes (clockwise) */
+} tbld_polygon_info;
+
+/** Clusters the faces of an oriented 2-manifold by region growing over edge-adjacent faces of the same label
+ *  (and object id): a face joins when its normal is within angle_tol of the cluster's plane and its corners
+ *  within dist_tol of it, the plane refitted by PCA as the cluster grows and every face checked against the
+ *  final plane (a face that strays is left to a later cluster), so each polygon's faces lie within dist_tol
+ *  of its plane. Each polygon's contours are the borders of its faces, as vertex ids of mesh, so neighbours'
+ *  contours share vertices exactly. A non-manifold edge is refused (TBLD_ENONMANIFOLD, naming it); bad
+ *  tolerances are TBLD_EINVAL. opts may be NULL. \since 0.1 */
+TBLD_API int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_cluster_options *opts,
+                               tbld_polyset **out);
+/** Frees a polyset; NULL is ignored. \since 0.1 */
+TBLD_API void tbld_polyset_free(tbld_polyset *ps);
+/** Polygons in the set. \since 0.1 */
+TBLD_API size_t tbld_polyset_count(tbld_context *ctx, const tbld_polyset *ps);
+/** Contours of all polygons (outer ones and holes), the paper's second count. \since 0.1 */
+TBLD_API size_t tbld_polyset_num_contours(tbld_context *ctx, const tbld_polyset *ps);
+/** Polygon i. TBLD_EINVAL when out of range. \since 0.1 */
+TBLD_API int tbld_polyset_polygon(tbld_context *ctx, const tbld_polyset *ps, size_t i, tbld_polygon_info *out);
+/** The faces of the mesh polygon i covers (*n of them); NULL when i is out of range. \since 0.1 */
+TBLD_API const uint32_t *tbld_polyset_faces(tbld_context *ctx, const tbld_polyset *ps, size_t i, size_t *n);
+/** Contour k of polygon i (0: the outer one, then the holes) as *n vertex ids of the mesh, in order, not
+ *  repeating the first; NULL when i or k is out of range. \since 0.1 */
+TBLD_API const uint32_t *tbld_polyset_contour(tbld_context *ctx, const tbld_polyset *ps, size_t i, size_t k,
+                                              size_t *n);
 
 TBLD_END_DECLS
 

@@ -92,6 +92,29 @@ int tbld__moments_plane(const tbld__moments *s, tbld_plane *p) {
   return TBLD_OK;
 }
 
+void tbld__plane_measure(const tbld_mesh *mesh, const uint32_t *faces, size_t count, tbld_plane *p) {
+  /* the distances straight from the plane: the squared distance integrated exactly over each face, free of
+   * the cancellation in the covariance (whose smallest eigenvalue is only good to rounding of the largest) */
+  double sq = 0, area = 0;
+  p->max_dist = 0;
+  for (size_t i = 0; i < count; i++) {
+    size_t f = faces ? faces[i] : i;
+    double d[3];
+    for (int k = 0; k < 3; k++) {
+      double r[3];
+      tbld__sub(tbld__vtx(mesh, f, k), p->point, r);
+      d[k] = tbld__dot(r, p->normal);
+      if (fabs(d[k]) > p->max_dist) p->max_dist = fabs(d[k]);
+    }
+    double a = tbld__tri_area(mesh, f);
+    area += a;
+    sq += a / 6.0 * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + d[0] * d[1] + d[1] * d[2] + d[0] * d[2]);
+  }
+  p->area = area;
+  p->spread[0] = area > 0 ? sq / area : 0;
+  p->rms = sqrt(p->spread[0]);
+}
+
 int tbld_mesh_fit_plane(tbld_context *ctx, const tbld_mesh *mesh, const uint32_t *faces, size_t n, tbld_plane *out) {
   TBLD_CHECK_ARG(ctx, mesh && out, "mesh or out is NULL");
   size_t count = faces ? n : mesh->nt;
@@ -109,22 +132,6 @@ int tbld_mesh_fit_plane(tbld_context *ctx, const tbld_mesh *mesh, const uint32_t
   int rc = tbld__moments_plane(&s, out);
   if (rc != TBLD_OK)
     return tbld__error(ctx, rc, "tbld_mesh_fit_plane: the %zu face(s) have no area or lie along a line: no plane", count);
-  /* the distances straight from the plane: the squared distance integrated exactly over each face, free of
-   * the cancellation in the covariance (whose smallest eigenvalue is only good to rounding of the largest) */
-  double sq = 0;
-  for (size_t i = 0; i < count; i++) {
-    size_t f = faces ? faces[i] : i;
-    double d[3];
-    for (int k = 0; k < 3; k++) {
-      double r[3];
-      tbld__sub(tbld__vtx(mesh, f, k), out->point, r);
-      d[k] = tbld__dot(r, out->normal);
-      if (fabs(d[k]) > out->max_dist) out->max_dist = fabs(d[k]);
-    }
-    sq += tbld__tri_area(mesh, f) / 6.0 *
-          (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + d[0] * d[1] + d[1] * d[2] + d[0] * d[2]);
-  }
-  out->spread[0] = sq / out->area;
-  out->rms = sqrt(out->spread[0]);
+  tbld__plane_measure(mesh, faces, count, out);
   return tbld__ok(ctx);
 }

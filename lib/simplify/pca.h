@@ -22,4 +22,7 @@ int tbld__moments_plane(const tbld__moments *s, tbld_plane *p);
  * (xx yy zz xy xz yz). */
 void tbld__eigen_sym3(const double m[6], double val[3], double v[9]);
 
+/* Sets p's area, rms, spread[0] and max_dist from faces faces[0..count) (NULL: all) against its plane. */
+void tbld__plane_measure(const tbld_mesh *mesh, const uint32_t *faces, size_t count, tbld_plane *p);
+
 #endif /* TBLD_SIMPLIFY_PCA_H */

@@ -91,7 +91,149 @@ static void degenerate_sets(void **state) {
   tbld_mesh_free(m);
 }
 
+/* Twice the signed area of a contour about the polygon's normal. */
+static double contour_area(tbld_context *ctx, const tbld_mesh *m, const uint32_t *v, size_t n, const double *nrm) {
+  const double *xyz = tbld_mesh_vertices(ctx, m);
+  double s[3] = {0, 0, 0};
+  for (size_t i = 0; i < n; i++) {
+    const double *a = xyz + 3 * (size_t)v[i], *b = xyz + 3 * (size_t)v[(i + 1) % n];
+    s[0] += a[1] * b[2] - a[2] * b[1], s[1] += a[2] * b[0] - a[0] * b[2], s[2] += a[0] * b[1] - a[1] * b[0];
+  }
+  return s[0] * nrm[0] + s[1] * nrm[1] + s[2] * nrm[2];
+}
+
+/* Every face in exactly one polygon; each polygon one label (and object), within dist_tol of its plane, its
+ * outer contour counter-clockwise and its holes clockwise. Returns the polygon count. */
+static size_t expect_partition(tbld_context *ctx, const tbld_mesh *m, const tbld_polyset *ps, double dist_tol) {
+  size_t nt = tbld_mesh_num_triangles(ctx, m), np = tbld_polyset_count(ctx, ps), seen = 0, contours = 0;
+  int *owner = calloc(nt, sizeof *owner);
+  assert_non_null(owner);
+  for (size_t i = 0; i < np; i++) {
+    tbld_polygon_info info;
+    assert_int_equal(tbld_polyset_polygon(ctx, ps, i, &info), TBLD_OK);
+    assert_true(info.plane.max_dist <= dist_tol + 1e-12);
+    size_t n = 0;
+    const uint32_t *f = tbld_polyset_faces(ctx, ps, i, &n);
+    assert_int_equal(n, info.faces);
+    for (size_t k = 0; k < n; k++) {
+      assert_int_equal(owner[f[k]]++, 0);
+      assert_int_equal(tbld_mesh_labels(ctx, m)[f[k]], info.label);
+      assert_int_equal(tbld_mesh_objects(ctx, m)[f[k]], info.object);
+    }
+    seen += n;
+    assert_true(info.contours >= 1);
+    for (size_t k = 0; k < info.contours; k++) {
+      size_t nv = 0;
+      const uint32_t *v = tbld_polyset_contour(ctx, ps, i, k, &nv);
+      assert_true(nv >= 3);
+      double a = contour_area(ctx, m, v, nv, info.plane.normal);
+      if (k == 0) assert_true(a > 0);
+      else assert_true(a < 0);
+    }
+    contours += info.contours;
+  }
+  assert_int_equal(seen, nt);
+  assert_int_equal(contours, tbld_polyset_num_contours(ctx, ps));
+  free(owner);
+  return np;
+}
+
+/* A cube: six squares of two faces, each edge of the cube in two contours, sharing its vertices. */
+static void cluster_cube(void **state) {
+  tbld_context *ctx = *state;
+  const double xyz[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+  const uint32_t tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 12, NULL, NULL, &m), TBLD_OK);
+  tbld_polyset *ps = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, NULL, &ps), TBLD_OK);
+  assert_int_equal(expect_partition(ctx, m, ps, 0.1), 6);
+  assert_int_equal(tbld_polyset_num_contours(ctx, ps), 6);
+  int edge[8][8] = {{0}};
+  for (size_t i = 0; i < 6; i++) {
+    size_t n = 0;
+    const uint32_t *v = tbld_polyset_contour(ctx, ps, i, 0, &n);
+    assert_int_equal(n, 4);
+    for (size_t k = 0; k < 4; k++) edge[v[k]][v[(k + 1) % 4]]++;
+  }
+  for (int a = 0; a < 8; a++) /* each of the 12 edges once each way */
+    for (int b = 0; b < 8; b++) assert_int_equal(edge[a][b], edge[b][a]);
+  size_t dummy;
+  assert_null(tbld_polyset_contour(ctx, ps, 0, 1, &dummy));
+  assert_null(tbld_polyset_faces(ctx, ps, 6, &dummy));
+  tbld_polygon_info info;
+  assert_int_equal(tbld_polyset_polygon(ctx, ps, 6, &info), TBLD_EINVAL);
+  tbld_polyset_free(ps), tbld_mesh_free(m);
+}
+
+static double flat(double x, double y) { (void)x, (void)y; return 0; }
+static double bumps(double x, double y) { return 3 * sin(0.3 * x) + 2 * cos(0.2 * y); }
+
+/* A flat grid with a square hole: one polygon, its border counter-clockwise, the hole clockwise; labels
+ * keep apart what is coplanar; a bumpy grid stays within dist_tol of each plane. */
+static void cluster_grid_hole_labels_bumps(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *g = tt_grid(ctx, 20, 20, flat), *holed = NULL;
+  size_t nt = tbld_mesh_num_triangles(ctx, g), keep = 0;
+  uint32_t *tri = malloc(3 * nt * sizeof *tri);
+  uint8_t *lab = malloc(nt);
+  const double *xyz = tbld_mesh_vertices(ctx, g);
+  for (size_t f = 0; f < nt; f++) {
+    const uint32_t *t = tbld_mesh_triangles(ctx, g) + 3 * f;
+    double cx = (xyz[3 * t[0]] + xyz[3 * t[1]] + xyz[3 * t[2]]) / 3, cy = (xyz[3 * t[0] + 1] + xyz[3 * t[1] + 1] + xyz[3 * t[2] + 1]) / 3;
+    if (cx > 8 && cx < 11 && cy > 8 && cy < 11) continue; /* a 3 x 3 hole */
+    memcpy(tri + 3 * keep, t, 3 * sizeof *t);
+    lab[keep++] = cx < 4 ? TBLD_LABEL_ROOF : TBLD_LABEL_TERRAIN;
+  }
+  assert_int_equal(tbld_mesh_new(ctx, xyz, tbld_mesh_num_vertices(ctx, g), tri, keep, NULL, NULL, &holed), TBLD_OK);
+  tbld_polyset *ps = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, holed, NULL, &ps), TBLD_OK);
+  assert_int_equal(expect_partition(ctx, holed, ps, 0.1), 1);
+  tbld_polygon_info info;
+  assert_int_equal(tbld_polyset_polygon(ctx, ps, 0, &info), TBLD_OK);
+  assert_int_equal(info.contours, 2);
+  size_t n = 0;
+  tbld_polyset_contour(ctx, ps, 0, 0, &n);
+  assert_int_equal(n, 4 * 19);
+  tbld_polyset_contour(ctx, ps, 0, 1, &n);
+  assert_int_equal(n, 4 * 3);
+  tbld_polyset_free(ps);
+  tbld_mesh *labelled = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, tbld_mesh_num_vertices(ctx, g), tri, keep, lab, NULL, &labelled), TBLD_OK);
+  assert_int_equal(tbld_mesh_cluster(ctx, labelled, NULL, &ps), TBLD_OK);
+  assert_int_equal(expect_partition(ctx, labelled, ps, 0.1), 2);
+  tbld_polyset_free(ps);
+  tbld_mesh *b = tt_grid(ctx, 60, 50, bumps);
+  tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
+  o.dist_tol = 0.5, o.angle_tol = 20;
+  assert_int_equal(tbld_mesh_cluster(ctx, b, &o, &ps), TBLD_OK);
+  size_t np = expect_partition(ctx, b, ps, 0.5);
+  assert_true(np > 1 && np < tbld_mesh_num_triangles(ctx, b) / 4);
+  tbld_polyset_free(ps);
+  o.dist_tol = -1;
+  assert_int_equal(tbld_mesh_cluster(ctx, b, &o, &ps), TBLD_EINVAL);
+  assert_null(ps);
+  free(tri), free(lab);
+  tbld_mesh_free(b), tbld_mesh_free(labelled), tbld_mesh_free(holed), tbld_mesh_free(g);
+}
+
+/* Three faces on one edge: refused, naming the edge. */
+static void cluster_refuses_nonmanifold(void **state) {
+  tbld_context *ctx = *state;
+  const double xyz[15] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1};
+  const uint32_t tri[9] = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 5, tri, 3, NULL, NULL, &m), TBLD_OK);
+  tbld_polyset *ps = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, NULL, &ps), TBLD_ENONMANIFOLD);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "edge (0, 1) has 3 faces"));
+  assert_null(ps);
+  tbld_mesh_free(m);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets)};
+  const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
+                                     TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

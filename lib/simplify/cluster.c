@@ -1,0 +1,133 @@
+/* Clustering: region growing of near-coplanar faces (same label and object) into flat polygons with holes. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/geom.h"
+#include "../core/topo.h"
+#include "pca.h"
+#include "polyset.h"
+
+typedef struct {
+  const tbld_mesh *m;
+  const double *fn;  /* unit face normals */
+  const int64_t *adj;
+  int32_t *owner;    /* cluster of each face, -1 none yet */
+  uint32_t *queue;   /* the cluster's faces in the order they joined */
+  double cos_tol, dist_tol;
+  int by_object;
+} grower;
+
+static int fits(const grower *g, size_t f, size_t seed, const tbld_plane *p) {
+  const tbld_mesh *m = g->m;
+  if (m->label[f] != m->label[seed] || (g->by_object && m->object[f] != m->object[seed])) return 0;
+  if (tbld__dot(g->fn + 3 * f, p->normal) < g->cos_tol) return 0;
+  for (int k = 0; k < 3; k++) {
+    double r[3];
+    tbld__sub(tbld__vtx(m, f, k), p->point, r);
+    if (fabs(tbld__dot(r, p->normal)) > g->dist_tol) return 0;
+  }
+  return 1;
+}
+
+/* Grows cluster c from seed: with refit, the plane follows the faces (refitted each time the cluster has
+ * grown by a quarter); without, against the plane p given. Returns the faces taken (queue[0..n)). */
+static size_t grow(grower *g, size_t seed, int32_t c, int refit, tbld_plane *p) {
+  const tbld_mesh *m = g->m;
+  tbld__moments s;
+  tbld__moments_init(&s, tbld__vtx(m, seed, 0));
+  size_t n = 0, head = 0, next_fit = 4;
+  g->owner[seed] = c, g->queue[n++] = (uint32_t)seed;
+  tbld__moments_add(&s, tbld__vtx(m, seed, 0), tbld__vtx(m, seed, 1), tbld__vtx(m, seed, 2));
+  while (head < n) {
+    size_t f = g->queue[head++];
+    for (int k = 0; k < 3; k++) {
+      int64_t h = g->adj[3 * f + k];
+      if (h < 0 || g->owner[h] != -1 || !fits(g, (size_t)h, seed, p)) continue;
+      g->owner[h] = c, g->queue[n++] = (uint32_t)h;
+      if (!refit) continue;
+      tbld__moments_add(&s, tbld__vtx(m, h, 0), tbld__vtx(m, h, 1), tbld__vtx(m, h, 2));
+      if (n >= next_fit) {
+        tbld_plane q;
+        if (tbld__moments_plane(&s, &q) == TBLD_OK) *p = q;
+        next_fit = n + n / 4 + 1;
+      }
+    }
+  }
+  if (refit) {
+    tbld_plane q;
+    if (n > 1 && tbld__moments_plane(&s, &q) == TBLD_OK) *p = q;
+  }
+  return n;
+}
+
+/* The seed face's own plane. */
+static void face_plane(const grower *g, size_t f, tbld_plane *p) {
+  memset(p, 0, sizeof *p);
+  for (int k = 0; k < 3; k++) {
+    p->normal[k] = g->fn[3 * f + k];
+    p->point[k] = (tbld__vtx(g->m, f, 0)[k] + tbld__vtx(g->m, f, 1)[k] + tbld__vtx(g->m, f, 2)[k]) / 3.0;
+  }
+}
+
+/* Refuses a non-manifold edge, naming it. */
+static int manifold_edges(tbld_context *ctx, const tbld_mesh *m) {
+  tbld__edges e;
+  if (tbld__edges_build(m, &e) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "clustering: out of memory");
+  int rc = TBLD_OK;
+  for (size_t i = 0; i < e.nedges && rc == TBLD_OK; i++)
+    if (e.start[i + 1] - e.start[i] > 2)
+      rc = tbld__error(ctx, TBLD_ENONMANIFOLD, "clustering: edge (%u, %u) has %zu faces: the mesh is not a 2-manifold",
+                       (unsigned)(e.he[e.start[i]].key >> 32), (unsigned)(uint32_t)e.he[e.start[i]].key,
+                       e.start[i + 1] - e.start[i]);
+  tbld__edges_free(&e);
+  return rc;
+}
+
+int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_cluster_options *opts, tbld_polyset **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
+  tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
+  if (opts) o = *opts;
+  if (o.version != TBLD_CLUSTER_OPTIONS_VERSION || !(o.angle_tol >= 0 && o.angle_tol < 90) || !(o.dist_tol >= 0) ||
+      !isfinite(o.dist_tol))
+    return tbld__error(ctx, TBLD_EINVAL, "cluster options: version %u (want %u), angle_tol %g (want 0 to 90 degrees), "
+                       "dist_tol %g (want >= 0)", o.version, TBLD_CLUSTER_OPTIONS_VERSION, o.angle_tol, o.dist_tol);
+  int rc = manifold_edges(ctx, mesh);
+  if (rc != TBLD_OK) return rc;
+  size_t nt = mesh->nt;
+  double *fn = tbld__malloc(3 * nt + 1, sizeof(double));
+  int64_t *adj = tbld__malloc(3 * nt + 1, sizeof(int64_t));
+  int32_t *owner = tbld__malloc(nt + 1, sizeof(int32_t));
+  uint32_t *queue = tbld__malloc(nt + 1, sizeof(uint32_t));
+  tbld__polyset_builder b;
+  tbld__polyset_builder_init(&b, mesh);
+  if (!fn || !adj || !owner || !queue) rc = tbld__error(ctx, TBLD_ENOMEM, "clustering: out of memory");
+  if (rc == TBLD_OK) rc = tbld_mesh_face_adjacency(ctx, mesh, adj, 3 * nt);
+  if (rc == TBLD_OK) {
+    for (size_t f = 0; f < nt; f++) tbld__tri_normal(mesh, f, fn + 3 * f), owner[f] = -1;
+    grower g = {mesh, fn, adj, owner, queue, cos(o.angle_tol * 3.14159265358979323846 / 180.0), o.dist_tol, o.by_object};
+    int32_t nc = 0;
+    for (size_t seed = 0; seed < nt && rc == TBLD_OK; seed++) {
+      if (owner[seed] != -1) continue;
+      tbld_plane p;
+      face_plane(&g, seed, &p);
+      size_t n = grow(&g, seed, nc, 1, &p);
+      int strays = 0; /* faces the final plane no longer holds: grow again against it, fixed */
+      for (size_t i = 0; i < n && !strays; i++) strays = !fits(&g, queue[i], seed, &p) && queue[i] != seed;
+      if (strays || (n > 0 && !fits(&g, seed, seed, &p))) {
+        for (size_t i = 0; i < n; i++) owner[queue[i]] = -1;
+        if (!fits(&g, seed, seed, &p)) face_plane(&g, seed, &p);
+        n = grow(&g, seed, nc, 0, &p);
+      }
+      rc = tbld__polyset_builder_add(&b, &p, queue, n);
+      nc++;
+    }
+    if (rc != TBLD_OK) rc = tbld__error(ctx, rc, "clustering: out of memory");
+  }
+  if (rc == TBLD_OK) rc = tbld__polyset_builder_finish(ctx, &b, out);
+  tbld__polyset_builder_free(&b);
+  free(fn), free(adj), free(owner), free(queue);
+  return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}

@@ -1,0 +1,35 @@
+/* Internal polyset: its layout and the builder the clustering fills polygon by polygon. */
+#ifndef TBLD_SIMPLIFY_POLYSET_H
+#define TBLD_SIMPLIFY_POLYSET_H
+
+#include "../core/internal.h"
+#include "terrabld/simplify.h"
+
+struct tbld_polyset {
+  size_t n, ncontours;
+  tbld_plane *plane;
+  uint8_t *label;
+  int32_t *object;
+  size_t *face_off;    /* n + 1: polygon i covers faces[face_off[i] .. face_off[i + 1]) */
+  uint32_t *faces;
+  size_t *contour_off; /* n + 1: polygon i has contours contour_off[i] .. contour_off[i + 1] */
+  size_t *pt_off;      /* ncontours + 1: contour c is pts[pt_off[c] .. pt_off[c + 1]) */
+  uint32_t *pts;
+};
+
+/* Growing arrays of a polyset under construction over mesh m. */
+typedef struct {
+  const tbld_mesh *m;
+  tbld_polyset ps;
+  size_t cap_poly, cap_faces, cap_contours, cap_pts;
+} tbld__polyset_builder;
+
+void tbld__polyset_builder_init(tbld__polyset_builder *b, const tbld_mesh *m);
+/* Adds the polygon of faces[0..n) on plane p (measured again over them); its contours are their borders,
+ * the outer one (largest, counter-clockwise about the normal) first. TBLD_ENOMEM on failure. */
+int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, const uint32_t *faces, size_t n);
+/* Hands the set over (*out) and leaves the builder empty. */
+int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tbld_polyset **out);
+void tbld__polyset_builder_free(tbld__polyset_builder *b);
+
+#endif /* TBLD_SIMPLIFY_POLYSET_H */
