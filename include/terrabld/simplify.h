@@ -72,6 +72,14 @@ TBLD_API const uint32_t *tbld_polyset_faces(tbld_context *ctx, const tbld_polyse
 TBLD_API const uint32_t *tbld_polyset_contour(tbld_context *ctx, const tbld_polyset *ps, size_t i, size_t k,
                                               size_t *n);
 
+/** Rebuilds mesh from the polyset clustered from it: each polygon triangulated in its plane by a constrained
+ *  Delaunay triangulation of its contours (CGAL), on the contour vertices only, at their own positions, so
+ *  neighbours still share every vertex (no crack, no T-junction); each new face takes its polygon's label
+ *  and object. A polygon whose contours cross in its plane keeps its own faces (counted in *kept, may be
+ *  NULL). TBLD_EINVAL when ps was not clustered from a mesh of this size. \since 0.1 */
+TBLD_API int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
+                                      tbld_mesh **out, size_t *kept);
+
 TBLD_END_DECLS
 
 #endif /* TERRABLD_SIMPLIFY_H */

@@ -4,8 +4,18 @@
 
 #include "topo.h"
 
+static int cmp_hekey(const void *x, const void *y) { /* by key, then half-edge: stable like the radix sort */
+  const tbld__hekey *p = x, *q = y;
+  if (p->key != q->key) return p->key < q->key ? -1 : 1;
+  return p->he < q->he ? -1 : p->he > q->he;
+}
+
 int tbld__radix_sort(tbld__hekey *a, tbld__hekey *tmp, size_t n) {
   enum { BITS = 16, BUCKETS = 1 << BITS };
+  if (n < 4096) { /* small sets: the buckets would cost more than the sort (the input comes in he order) */
+    qsort(a, n, sizeof *a, cmp_hekey);
+    return TBLD_OK;
+  }
   size_t *count = malloc(BUCKETS * sizeof *count);
   if (!count) return TBLD_ENOMEM;
   tbld__hekey *src = a, *dst = tmp;

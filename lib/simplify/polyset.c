@@ -101,6 +101,7 @@ int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tb
   tbld_polyset *ps = tbld__malloc(1, sizeof *ps);
   if (!ps) return tbld__error(ctx, TBLD_ENOMEM, "clustering: out of memory");
   *ps = b->ps;
+  ps->mesh_nv = b->m->nv, ps->mesh_nt = b->m->nt;
   memset(&b->ps, 0, sizeof b->ps);
   *out = ps;
   return TBLD_OK;

@@ -7,6 +7,7 @@
 
 struct tbld_polyset {
   size_t n, ncontours;
+  size_t mesh_nv, mesh_nt; /* the mesh it was clustered from */
   tbld_plane *plane;
   uint8_t *label;
   int32_t *object;

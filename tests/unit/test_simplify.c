@@ -218,6 +218,66 @@ static void cluster_grid_hole_labels_bumps(void **state) {
   tbld_mesh_free(b), tbld_mesh_free(labelled), tbld_mesh_free(holed), tbld_mesh_free(g);
 }
 
+/* The clusters triangulated again: valid, the same borders and area (flat parts), fewer faces, labels kept. */
+static void expect_retriangulated(tbld_context *ctx, const tbld_mesh *m, const tbld_cluster_options *o, int flat,
+                                  size_t max_faces) {
+  tbld_polyset *ps = NULL;
+  tbld_mesh *t = NULL;
+  size_t kept = 99;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, o, &ps), TBLD_OK);
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, &t, &kept), TBLD_OK);
+  assert_int_equal(kept, 0);
+  tbld_check_report a = TBLD_CHECK_REPORT_INIT, b = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, m, NULL, &a), TBLD_OK);
+  assert_int_equal(tbld_mesh_check(ctx, t, NULL, &b), TBLD_OK);
+  assert_true(b.valid);
+  assert_int_equal(b.boundary_loops, a.boundary_loops);
+  assert_int_equal(b.components, a.components);
+  assert_int_equal(b.closed, a.closed);
+  if (flat) assert_true(fabs(b.area - a.area) <= 1e-9 * a.area);
+  assert_true(tbld_mesh_num_triangles(ctx, t) <= max_faces);
+  size_t n = tbld_mesh_num_triangles(ctx, t);
+  for (size_t f = 0; f < n; f++) /* each new face carries a label its polygon's faces had */
+    assert_true(tbld_mesh_labels(ctx, t)[f] == TBLD_LABEL_UNKNOWN || tbld_mesh_labels(ctx, t)[f] == TBLD_LABEL_ROOF ||
+                tbld_mesh_labels(ctx, t)[f] == TBLD_LABEL_TERRAIN);
+  tbld_mesh_free(t), t = NULL;
+  tbld_mesh *other = tt_grid(ctx, 3, 3, flat ? NULL : bumps);
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, other, &t, NULL), TBLD_EINVAL); /* not its mesh */
+  assert_null(t);
+  tbld_mesh_free(other);
+  tbld_polyset_free(ps), tbld_mesh_free(t);
+}
+
+static void triangulate_cube_grid_bumps(void **state) {
+  tbld_context *ctx = *state;
+  const double xyz[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+  const uint32_t tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  tbld_mesh *cube = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 12, NULL, NULL, &cube), TBLD_OK);
+  expect_retriangulated(ctx, cube, NULL, 1, 12);
+  tbld_mesh *g = tt_grid(ctx, 20, 20, flat), *holed = NULL;
+  size_t nt = tbld_mesh_num_triangles(ctx, g), keep = 0;
+  uint32_t *t = malloc(3 * nt * sizeof *t);
+  uint8_t *lab = malloc(nt);
+  const double *v = tbld_mesh_vertices(ctx, g);
+  for (size_t f = 0; f < nt; f++) {
+    const uint32_t *q = tbld_mesh_triangles(ctx, g) + 3 * f;
+    double cx = (v[3 * q[0]] + v[3 * q[1]] + v[3 * q[2]]) / 3, cy = (v[3 * q[0] + 1] + v[3 * q[1] + 1] + v[3 * q[2] + 1]) / 3;
+    if (cx > 8 && cx < 11 && cy > 8 && cy < 11) continue;
+    memcpy(t + 3 * keep, q, 3 * sizeof *q);
+    lab[keep++] = cx < 4 ? TBLD_LABEL_ROOF : TBLD_LABEL_TERRAIN;
+  }
+  assert_int_equal(tbld_mesh_new(ctx, v, tbld_mesh_num_vertices(ctx, g), t, keep, lab, NULL, &holed), TBLD_OK);
+  expect_retriangulated(ctx, holed, NULL, 1, 200); /* from 700: the 88 contour points only */
+  tbld_mesh *b = tt_grid(ctx, 60, 50, bumps);
+  tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
+  o.dist_tol = 0.5, o.angle_tol = 20;
+  expect_retriangulated(ctx, b, &o, 0, tbld_mesh_num_triangles(ctx, b));
+  free(t), free(lab);
+  tbld_mesh_free(b), tbld_mesh_free(holed), tbld_mesh_free(g), tbld_mesh_free(cube);
+}
+
 /* Three faces on one edge: refused, naming the edge. */
 static void cluster_refuses_nonmanifold(void **state) {
   tbld_context *ctx = *state;
@@ -234,6 +294,7 @@ static void cluster_refuses_nonmanifold(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
-                                     TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold)};
+                                     TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
+                                     TT(triangulate_cube_grid_bumps)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
