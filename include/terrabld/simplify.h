@@ -75,8 +75,8 @@ TBLD_API const uint32_t *tbld_polyset_contour(tbld_context *ctx, const tbld_poly
 /** Rebuilds mesh from the polyset clustered from it: each polygon triangulated in its plane by a constrained
  *  Delaunay triangulation of its contours (CGAL), on the contour vertices only, at their own positions, so
  *  neighbours still share every vertex (no crack, no T-junction); each new face takes its polygon's label
- *  and object. A polygon whose contours cross in its plane keeps its own faces (counted in *kept, may be
- *  NULL). TBLD_EINVAL when ps was not clustered from a mesh of this size. \since 0.1 */
+ *  and object. A polygon pinched at a vertex (met twice by its contours) or whose contours cross in its
+ *  plane keeps its own faces (counted in *kept, may be NULL). TBLD_EINVAL when ps was not clustered from a mesh of this size. \since 0.1 */
 TBLD_API int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
                                       tbld_mesh **out, size_t *kept);
 

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "../core/geom.h"
+#include "../core/topo.h"
 #include "../shim/shim.h"
 #include "polyset.h"
 
@@ -26,13 +27,23 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
                        "%zu faces, not this one (%zu, %zu)", ps->mesh_nv, ps->mesh_nt, mesh->nv, mesh->nt);
   /* new faces per polygon, appended as they come: vertex ids of mesh, compacted at the end */
   size_t cap = 3 * mesh->nt + 16, nt = 0, nkept = 0;
+  if (ps->n > UINT32_MAX) return tbld__error(ctx, TBLD_EINVAL, "tbld_polyset_triangulate: too many polygons");
   uint32_t *tri = tbld__malloc(cap, sizeof(uint32_t));
   uint8_t *lab = tbld__malloc(cap / 3 + 1, 1);
   int32_t *obj = tbld__malloc(cap / 3 + 1, sizeof(int32_t));
-  int rc = tri && lab && obj ? TBLD_OK : TBLD_ENOMEM;
+  size_t *seen = tbld__calloc(mesh->nv + 1, sizeof(size_t)); /* the last polygon (+1) met at each vertex */
+  uint32_t *poly = tbld__malloc(cap / 3 + 1, sizeof(uint32_t));  /* the polygon of each new face */
+  uint8_t *force = tbld__calloc(ps->n + 1, 1);                    /* polygons that must keep their faces */
+  int rc = tri && lab && obj && seen && poly && force ? TBLD_OK : TBLD_ENOMEM;
   double *xy = NULL;
   size_t *sizes = NULL, xycap = 0, szcap = 0;
   uint32_t *ids = NULL;
+  /* Where two polygons' triangulations overlap (a chain that bulges out of both in their own planes), an
+   * edge gets more than two faces or two faces the same way round: those polygons keep their faces, and
+   * the pass is made again. */
+  for (int pass = 0; pass < 8 && rc == TBLD_OK; pass++) {
+  nt = 0, nkept = 0;
+  memset(seen, 0, (mesh->nv + 1) * sizeof(size_t));
   for (size_t i = 0; i < ps->n && rc == TBLD_OK; i++) {
     size_t c0 = ps->contour_off[i], c1 = ps->contour_off[i + 1], p0 = ps->pt_off[c0], np = ps->pt_off[c1] - p0;
     if (np * 2 > xycap) {
@@ -60,7 +71,14 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
     for (size_t c = c0; c < c1; c++) sizes[c - c0] = ps->pt_off[c + 1] - ps->pt_off[c];
     uint32_t *t = NULL;
     size_t n = 0;
-    int crc = tbld_shim_polygon_cdt(ctx, xy, sizes, c1 - c0, &t, &n);
+    /* a vertex met twice on the contours (the polygon pinched there) leaves the inside ambiguous for the
+     * triangulation: such a polygon keeps its faces */
+    int pinched = force[i];
+    for (size_t q = 0; q < np; q++) {
+      if (seen[ids[q]] == i + 1) pinched = 1;
+      seen[ids[q]] = i + 1;
+    }
+    int crc = pinched ? TBLD_EDEGENERATE : tbld_shim_polygon_cdt(ctx, xy, sizes, c1 - c0, &t, &n);
     size_t f0 = ps->face_off[i], nf = ps->face_off[i + 1] - f0;
     int own = crc != TBLD_OK || n == 0; /* contours that cross in the plane: the polygon keeps its faces */
     if (crc == TBLD_ENOMEM) rc = crc;
@@ -70,20 +88,41 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
       uint32_t *t2 = realloc(tri, nc * sizeof *tri);
       uint8_t *l2 = t2 ? realloc(lab, nc / 3 + 1) : NULL;
       int32_t *o2 = l2 ? realloc(obj, (nc / 3 + 1) * sizeof *obj) : NULL;
+      uint32_t *p2 = o2 ? realloc(poly, (nc / 3 + 1) * sizeof *poly) : NULL;
       if (t2) tri = t2;
       if (l2) lab = l2;
-      if (o2) obj = o2, cap = nc;
+      if (o2) obj = o2;
+      if (p2) poly = p2, cap = nc;
       else rc = TBLD_ENOMEM;
     }
     if (rc == TBLD_OK) {
       for (size_t k = 0; k < add; k++, nt++) {
         for (int j = 0; j < 3; j++)
           tri[3 * nt + j] = own ? mesh->tri[3 * (size_t)ps->faces[f0 + k] + j] : ids[t[3 * k + j]];
-        lab[nt] = ps->label[i], obj[nt] = ps->object[i];
+        lab[nt] = ps->label[i], obj[nt] = ps->object[i], poly[nt] = (uint32_t)i;
       }
       nkept += own;
     }
     free(t);
+  }
+  if (rc != TBLD_OK) break;
+  tbld_mesh view = {mesh->nv, nt, mesh->xyz, tri, lab, obj};
+  tbld__edges e;
+  if (tbld__edges_build(&view, &e) != TBLD_OK) {
+    rc = TBLD_ENOMEM;
+    break;
+  }
+  size_t bad = 0;
+  for (size_t k = 0; k < e.nedges; k++) {
+    size_t h0 = e.start[k], h1 = e.start[k + 1];
+    int ok = h1 - h0 == 1 || (h1 - h0 == 2 && tbld__he_from(&view, e.he[h0].he) != tbld__he_from(&view, e.he[h0 + 1].he));
+    for (size_t h = h0; !ok && h < h1; h++) {
+      uint32_t q = poly[e.he[h].he / 3];
+      if (!force[q]) force[q] = 1, bad++;
+    }
+  }
+  tbld__edges_free(&e);
+  if (!bad) break;
   }
   tbld_mesh *m = NULL;
   if (rc == TBLD_OK) { /* only the vertices still used */
@@ -104,12 +143,12 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
     }
     free(map);
   }
-  free(tri), free(lab), free(obj), free(xy), free(ids), free(sizes);
+  free(tri), free(lab), free(obj), free(xy), free(ids), free(sizes), free(seen), free(poly), free(force);
   if (rc != TBLD_OK) return tbld__error(ctx, rc, "tbld_polyset_triangulate: out of memory");
   *out = m;
   if (kept) *kept = nkept;
   if (nkept)
-    tbld__log(ctx, TBLD_LOG_WARNING, "triangulation: %zu polygon(s) whose contours cross in their plane keep their "
-              "own faces", nkept);
+    tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu polygon(s) pinched at a vertex or whose contours cross in "
+              "their plane keep their own faces", nkept);
   return tbld__ok(ctx);
 }
