@@ -55,6 +55,11 @@ add_test(NAME cli_solids COMMAND ${TBLD_PYTHON} -m unittest -v test_solids_cli W
 set_tests_properties(cli_solids PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
 
+# tbld-simplify on the demo shell and Fuji: valid, same borders, meshcheck and its Hausdorff distance; bad input.
+add_test(NAME cli_simplify COMMAND ${TBLD_PYTHON} -m unittest -v test_simplify_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_simplify PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
 # tbld-buildings on the real footprints (and meshcheck's verdict), and its bad input.
 add_test(NAME cli_buildings COMMAND ${TBLD_PYTHON} -m unittest -v test_buildings_cli
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)

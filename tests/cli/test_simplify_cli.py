@@ -1,0 +1,80 @@
+"""tbld-simplify on the Cape Town demo shell and on Fuji's full-resolution terrain: valid, the same border and
+components, meshcheck agreeing, within twice the tolerance (Hausdorff, meshcheck); bad input."""
+import json
+import os
+import re
+import subprocess
+import tempfile
+import unittest
+
+from test_buildings_cli import REAL, meshcheck, run
+
+TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
+
+
+def report(path):
+    _, js, _ = run("tbld-check", "-q", path)
+    return json.loads(js)
+
+
+class Simplify(unittest.TestCase):
+    def simplify(self, src, tol, angle):
+        out = src.replace(".ply", "_simplified.ply")
+        rc, _, err = run("tbld-simplify", src, "--tol", str(tol), "--angle", str(angle), "-o", out)
+        self.assertEqual(rc, 0, err)
+        m = re.search(r"(\d+) triangles -> (\d+) polygons, (\d+) contours -> (\d+) triangles", err)
+        self.assertIsNotNone(m, err)
+        before, polygons, contours, after = map(int, m.groups())
+        self.assertLess(after, before)
+        self.assertGreaterEqual(contours, polygons)
+        a, b = report(src), report(out)
+        self.assertTrue(b["valid"])
+        for key in ("boundary_loops", "components", "closed"):
+            self.assertEqual(a[key], b[key], key)
+        mc = meshcheck()
+        if mc:
+            p = subprocess.run([mc, out], capture_output=True, text=True)
+            theirs = json.loads(re.sub(r"\b(-?inf|nan)\b", "null", p.stdout))
+            for key in ("valid", "boundary_loops", "components", "self_intersections"):
+                self.assertEqual(b[key], theirs[key], key)
+            p = subprocess.run([mc, "--hausdorff", src, out, "20000"], capture_output=True, text=True)
+            self.assertLessEqual(json.loads(p.stdout)["hausdorff"], 2 * tol + 1e-9)
+        return before, after
+
+    def test_demo_shell(self):
+        demo = os.path.join(TMP, "tsi_demo.ply")
+        rc, _, err = run("tbld-scene", "--demo", "-q", "-o", demo)
+        self.assertEqual(rc, 0, err)
+        self.simplify(demo, 0.25, 2)
+
+    @unittest.skipUnless(os.path.isdir(os.path.join(REAL, "fuji")), "shared data absent")
+    def test_fuji_terrain(self):
+        fuji = os.path.join(TMP, "tsi_fuji.ply")
+        rc, _, err = run("tbld-terrain", "-q", "--grid", os.path.join(REAL, "fuji", "fuji_512x512.asc"), "-o", fuji)
+        self.assertEqual(rc, 0, err)
+        self.simplify(fuji, 5, 10)
+
+    def test_bad_input(self):
+        out = os.path.join(TMP, "tsi_bad.ply")
+        if os.path.exists(out):
+            os.remove(out)
+        self.assertEqual(run("tbld-simplify", "-o", out)[0], 2)
+        rc, _, err = run("tbld-simplify", os.path.join(TMP, "tsi_none.ply"), "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("tsi_none.ply", err)
+        fin = os.path.join(TMP, "tsi_fin.off")  # three faces on one edge
+        with open(fin, "w") as f:
+            f.write("OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n")
+        rc, _, err = run("tbld-simplify", fin, "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("edge (0, 1) has 3 faces", err)
+        rc, _, err = run("tbld-simplify", fin, "--tol", "-1", "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("dist_tol", err)
+        rc, _, err = run("tbld-simplify", fin, "--angle", "abc", "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertFalse(os.path.exists(out), "no partial output")
+
+
+if __name__ == "__main__":
+    unittest.main()
