@@ -4,6 +4,40 @@
 #include "tbld_test.h"
 
 static double tilted(double x, double y) { return 0.3 * x - 0.2 * y + 5; }
+static double flat(double x, double y) { (void)x, (void)y; return 0; }
+static double bumps(double x, double y) { return 3 * sin(0.3 * x) + 2 * cos(0.2 * y); }
+
+/* The unit cube [0, 1]^3, normals outward. */
+static tbld_mesh *unit_cube(tbld_context *ctx) {
+  const double xyz[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+  const uint32_t tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 12, NULL, NULL, &m), TBLD_OK);
+  return m;
+}
+
+/* A flat 20 x 20 grid with a 3 x 3 hole in its middle; labelled: the strip x < 4 is ROOF, the rest TERRAIN. */
+static tbld_mesh *holed_grid(tbld_context *ctx, int labelled) {
+  tbld_mesh *g = tt_grid(ctx, 20, 20, flat), *m = NULL;
+  size_t nt = tbld_mesh_num_triangles(ctx, g), keep = 0;
+  uint32_t *tri = malloc(3 * nt * sizeof *tri);
+  uint8_t *lab = malloc(nt);
+  assert_true(tri && lab);
+  const double *v = tbld_mesh_vertices(ctx, g);
+  for (size_t f = 0; f < nt; f++) {
+    const uint32_t *q = tbld_mesh_triangles(ctx, g) + 3 * f;
+    double cx = (v[3 * q[0]] + v[3 * q[1]] + v[3 * q[2]]) / 3, cy = (v[3 * q[0] + 1] + v[3 * q[1] + 1] + v[3 * q[2] + 1]) / 3;
+    if (cx > 8 && cx < 11 && cy > 8 && cy < 11) continue;
+    memcpy(tri + 3 * keep, q, 3 * sizeof *q);
+    lab[keep++] = cx < 4 ? TBLD_LABEL_ROOF : TBLD_LABEL_TERRAIN;
+  }
+  assert_int_equal(tbld_mesh_new(ctx, v, tbld_mesh_num_vertices(ctx, g), tri, keep, labelled ? lab : NULL, NULL, &m),
+                   TBLD_OK);
+  free(tri), free(lab);
+  tbld_mesh_free(g);
+  return m;
+}
 
 static void expect_normal(const tbld_plane *p, double nx, double ny, double nz, double tol) {
   double n = sqrt(nx * nx + ny * ny + nz * nz);
@@ -58,11 +92,7 @@ static void spreads_single_face_and_side(void **state) {
 /* A unit cube is no plane: its surface spreads alike along every axis (5/36 m^2). */
 static void not_flat(void **state) {
   tbld_context *ctx = *state;
-  const double xyz[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
-  const uint32_t tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
-  tbld_mesh *m = NULL;
-  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 12, NULL, NULL, &m), TBLD_OK);
+  tbld_mesh *m = unit_cube(ctx);
   tbld_plane p;
   assert_int_equal(tbld_mesh_fit_plane(ctx, m, NULL, 0, &p), TBLD_OK);
   /* per axis: 2 faces at +-1/2 (variance 1/4) and 4 faces spanning it (1/12): (2/4 + 4/12) / 6 = 5/36 */
@@ -141,11 +171,7 @@ static size_t expect_partition(tbld_context *ctx, const tbld_mesh *m, const tbld
 /* A cube: six squares of two faces, each edge of the cube in two contours, sharing its vertices. */
 static void cluster_cube(void **state) {
   tbld_context *ctx = *state;
-  const double xyz[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
-  const uint32_t tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
-  tbld_mesh *m = NULL;
-  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 12, NULL, NULL, &m), TBLD_OK);
+  tbld_mesh *m = unit_cube(ctx);
   tbld_polyset *ps = NULL;
   assert_int_equal(tbld_mesh_cluster(ctx, m, NULL, &ps), TBLD_OK);
   assert_int_equal(expect_partition(ctx, m, ps, 0.1), 6);
@@ -167,26 +193,11 @@ static void cluster_cube(void **state) {
   tbld_polyset_free(ps), tbld_mesh_free(m);
 }
 
-static double flat(double x, double y) { (void)x, (void)y; return 0; }
-static double bumps(double x, double y) { return 3 * sin(0.3 * x) + 2 * cos(0.2 * y); }
-
 /* A flat grid with a square hole: one polygon, its border counter-clockwise, the hole clockwise; labels
  * keep apart what is coplanar; a bumpy grid stays within dist_tol of each plane. */
 static void cluster_grid_hole_labels_bumps(void **state) {
   tbld_context *ctx = *state;
-  tbld_mesh *g = tt_grid(ctx, 20, 20, flat), *holed = NULL;
-  size_t nt = tbld_mesh_num_triangles(ctx, g), keep = 0;
-  uint32_t *tri = malloc(3 * nt * sizeof *tri);
-  uint8_t *lab = malloc(nt);
-  const double *xyz = tbld_mesh_vertices(ctx, g);
-  for (size_t f = 0; f < nt; f++) {
-    const uint32_t *t = tbld_mesh_triangles(ctx, g) + 3 * f;
-    double cx = (xyz[3 * t[0]] + xyz[3 * t[1]] + xyz[3 * t[2]]) / 3, cy = (xyz[3 * t[0] + 1] + xyz[3 * t[1] + 1] + xyz[3 * t[2] + 1]) / 3;
-    if (cx > 8 && cx < 11 && cy > 8 && cy < 11) continue; /* a 3 x 3 hole */
-    memcpy(tri + 3 * keep, t, 3 * sizeof *t);
-    lab[keep++] = cx < 4 ? TBLD_LABEL_ROOF : TBLD_LABEL_TERRAIN;
-  }
-  assert_int_equal(tbld_mesh_new(ctx, xyz, tbld_mesh_num_vertices(ctx, g), tri, keep, NULL, NULL, &holed), TBLD_OK);
+  tbld_mesh *holed = holed_grid(ctx, 0), *labelled = holed_grid(ctx, 1);
   tbld_polyset *ps = NULL;
   assert_int_equal(tbld_mesh_cluster(ctx, holed, NULL, &ps), TBLD_OK);
   assert_int_equal(expect_partition(ctx, holed, ps, 0.1), 1);
@@ -199,8 +210,6 @@ static void cluster_grid_hole_labels_bumps(void **state) {
   tbld_polyset_contour(ctx, ps, 0, 1, &n);
   assert_int_equal(n, 4 * 3);
   tbld_polyset_free(ps);
-  tbld_mesh *labelled = NULL;
-  assert_int_equal(tbld_mesh_new(ctx, xyz, tbld_mesh_num_vertices(ctx, g), tri, keep, lab, NULL, &labelled), TBLD_OK);
   assert_int_equal(tbld_mesh_cluster(ctx, labelled, NULL, &ps), TBLD_OK);
   assert_int_equal(expect_partition(ctx, labelled, ps, 0.1), 2);
   tbld_polyset_free(ps);
@@ -214,8 +223,7 @@ static void cluster_grid_hole_labels_bumps(void **state) {
   o.dist_tol = -1;
   assert_int_equal(tbld_mesh_cluster(ctx, b, &o, &ps), TBLD_EINVAL);
   assert_null(ps);
-  free(tri), free(lab);
-  tbld_mesh_free(b), tbld_mesh_free(labelled), tbld_mesh_free(holed), tbld_mesh_free(g);
+  tbld_mesh_free(b), tbld_mesh_free(labelled), tbld_mesh_free(holed);
 }
 
 /* The clusters triangulated again: valid, the same borders and area (flat parts), fewer faces, labels kept. */
@@ -250,32 +258,14 @@ static void expect_retriangulated(tbld_context *ctx, const tbld_mesh *m, const t
 
 static void triangulate_cube_grid_bumps(void **state) {
   tbld_context *ctx = *state;
-  const double xyz[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
-  const uint32_t tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
-                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
-  tbld_mesh *cube = NULL;
-  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 12, NULL, NULL, &cube), TBLD_OK);
+  tbld_mesh *cube = unit_cube(ctx), *holed = holed_grid(ctx, 1);
   expect_retriangulated(ctx, cube, NULL, 1, 12);
-  tbld_mesh *g = tt_grid(ctx, 20, 20, flat), *holed = NULL;
-  size_t nt = tbld_mesh_num_triangles(ctx, g), keep = 0;
-  uint32_t *t = malloc(3 * nt * sizeof *t);
-  uint8_t *lab = malloc(nt);
-  const double *v = tbld_mesh_vertices(ctx, g);
-  for (size_t f = 0; f < nt; f++) {
-    const uint32_t *q = tbld_mesh_triangles(ctx, g) + 3 * f;
-    double cx = (v[3 * q[0]] + v[3 * q[1]] + v[3 * q[2]]) / 3, cy = (v[3 * q[0] + 1] + v[3 * q[1] + 1] + v[3 * q[2] + 1]) / 3;
-    if (cx > 8 && cx < 11 && cy > 8 && cy < 11) continue;
-    memcpy(t + 3 * keep, q, 3 * sizeof *q);
-    lab[keep++] = cx < 4 ? TBLD_LABEL_ROOF : TBLD_LABEL_TERRAIN;
-  }
-  assert_int_equal(tbld_mesh_new(ctx, v, tbld_mesh_num_vertices(ctx, g), t, keep, lab, NULL, &holed), TBLD_OK);
   expect_retriangulated(ctx, holed, NULL, 1, 200); /* from 700: the 88 contour points only */
   tbld_mesh *b = tt_grid(ctx, 60, 50, bumps);
   tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
   o.dist_tol = 0.5, o.angle_tol = 20;
   expect_retriangulated(ctx, b, &o, 0, tbld_mesh_num_triangles(ctx, b));
-  free(t), free(lab);
-  tbld_mesh_free(b), tbld_mesh_free(holed), tbld_mesh_free(g), tbld_mesh_free(cube);
+  tbld_mesh_free(b), tbld_mesh_free(holed), tbld_mesh_free(cube);
 }
 
 /* Three faces on one edge: refused, naming the edge. */
