@@ -127,6 +127,7 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
     if (rc != TBLD_OK) rc = tbld__error(ctx, rc, "clustering: out of memory");
   }
   if (rc == TBLD_OK) rc = tbld__polyset_builder_finish(ctx, &b, out);
+  if (rc == TBLD_OK) (*out)->dist_tol = o.dist_tol;
   tbld__polyset_builder_free(&b);
   free(fn), free(adj), free(owner), free(queue);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

@@ -8,6 +8,7 @@
 struct tbld_polyset {
   size_t n, ncontours;
   size_t mesh_nv, mesh_nt; /* the mesh it was clustered from */
+  double dist_tol;         /* the clustering's tolerance, also the chains' */
   tbld_plane *plane;
   uint8_t *label;
   int32_t *object;
@@ -32,5 +33,10 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
 /* Hands the set over (*out) and leaves the builder empty. */
 int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tbld_polyset **out);
 void tbld__polyset_builder_free(tbld__polyset_builder *b);
+
+/* Which vertices of mesh the triangulation keeps (keep[v], room for mesh->nv): the border, the corners
+ * (met by three or more polygons, or twice by one) and what Douglas-Peucker keeps of each chain between
+ * corners within tol, each chain decided once for both polygons it separates. */
+int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, double tol, uint8_t *keep);
 
 #endif /* TBLD_SIMPLIFY_POLYSET_H */

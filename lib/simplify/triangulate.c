@@ -41,9 +41,15 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   /* Where two polygons' triangulations overlap (a chain that bulges out of both in their own planes), an
    * edge gets more than two faces or two faces the same way round: those polygons keep their faces, and
    * the pass is made again. */
-  for (int pass = 0; pass < 8 && rc == TBLD_OK; pass++) {
+  uint8_t *keep = tbld__malloc(mesh->nv + 1, 1); /* contour vertices kept by the chain simplification */
+  if (rc == TBLD_OK && (!keep || tbld__polyset_chains(ps, mesh, ps->dist_tol, keep) != TBLD_OK)) rc = TBLD_ENOMEM;
+  for (int pass = 0; pass < 16 && rc == TBLD_OK; pass++) {
   nt = 0, nkept = 0;
+  size_t bad = 0;
   memset(seen, 0, (mesh->nv + 1) * sizeof(size_t));
+  for (size_t i = 0; i < ps->n; i++) /* a polygon keeping its faces keeps its whole contours: so do its neighbours */
+    if (force[i])
+      for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) keep[ps->pts[q]] = 1;
   for (size_t i = 0; i < ps->n && rc == TBLD_OK; i++) {
     size_t c0 = ps->contour_off[i], c1 = ps->contour_off[i + 1], p0 = ps->pt_off[c0], np = ps->pt_off[c1] - p0;
     if (np * 2 > xycap) {
@@ -62,25 +68,34 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
     }
     double u[3], v[3];
     frame(ps->plane[i].normal, u, v);
-    for (size_t q = 0; q < np; q++) {
-      uint32_t id = ps->pts[p0 + q];
-      double r[3];
-      tbld__sub(mesh->xyz + 3 * (size_t)id, ps->plane[i].point, r);
-      xy[2 * q] = tbld__dot(r, u), xy[2 * q + 1] = tbld__dot(r, v), ids[q] = id;
+    size_t nk = 0;
+    int thin = 0; /* a contour the chains left with fewer than three points */
+    for (size_t c = c0; c < c1; c++) {
+      size_t before = nk;
+      for (size_t q = ps->pt_off[c]; q < ps->pt_off[c + 1]; q++) {
+        uint32_t id = ps->pts[q];
+        if (!keep[id]) continue;
+        double r[3];
+        tbld__sub(mesh->xyz + 3 * (size_t)id, ps->plane[i].point, r);
+        xy[2 * nk] = tbld__dot(r, u), xy[2 * nk + 1] = tbld__dot(r, v), ids[nk++] = id;
+      }
+      sizes[c - c0] = nk - before;
+      thin |= nk - before < 3;
     }
-    for (size_t c = c0; c < c1; c++) sizes[c - c0] = ps->pt_off[c + 1] - ps->pt_off[c];
+    if (thin && !force[i]) force[i] = 1, bad++;
     uint32_t *t = NULL;
     size_t n = 0;
     /* a vertex met twice on the contours (the polygon pinched there) leaves the inside ambiguous for the
      * triangulation: such a polygon keeps its faces */
     int pinched = force[i];
-    for (size_t q = 0; q < np; q++) {
+    for (size_t q = 0; q < nk; q++) {
       if (seen[ids[q]] == i + 1) pinched = 1;
       seen[ids[q]] = i + 1;
     }
     int crc = pinched ? TBLD_EDEGENERATE : tbld_shim_polygon_cdt(ctx, xy, sizes, c1 - c0, &t, &n);
     size_t f0 = ps->face_off[i], nf = ps->face_off[i + 1] - f0;
     int own = crc != TBLD_OK || n == 0; /* contours that cross in the plane: the polygon keeps its faces */
+    if (own && !force[i]) force[i] = 1, bad++; /* and its whole contours, for its neighbours: another pass */
     if (crc == TBLD_ENOMEM) rc = crc;
     size_t add = own ? nf : n;
     if (rc == TBLD_OK && 3 * (nt + add) > cap) {
@@ -112,7 +127,6 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
     rc = TBLD_ENOMEM;
     break;
   }
-  size_t bad = 0;
   for (size_t k = 0; k < e.nedges; k++) {
     size_t h0 = e.start[k], h1 = e.start[k + 1];
     int ok = h1 - h0 == 1 || (h1 - h0 == 2 && tbld__he_from(&view, e.he[h0].he) != tbld__he_from(&view, e.he[h0 + 1].he));
@@ -143,7 +157,7 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
     }
     free(map);
   }
-  free(tri), free(lab), free(obj), free(xy), free(ids), free(sizes), free(seen), free(poly), free(force);
+  free(tri), free(lab), free(obj), free(xy), free(ids), free(sizes), free(seen), free(poly), free(force), free(keep);
   if (rc != TBLD_OK) return tbld__error(ctx, rc, "tbld_polyset_triangulate: out of memory");
   *out = m;
   if (kept) *kept = nkept;

@@ -261,6 +261,21 @@ static void triangulate_cube_grid_bumps(void **state) {
   tbld_mesh *cube = unit_cube(ctx), *holed = holed_grid(ctx, 1);
   expect_retriangulated(ctx, cube, NULL, 1, 12);
   expect_retriangulated(ctx, holed, NULL, 1, 200); /* from 700: the 88 contour points only */
+  /* the straight chain between the ROOF strip and the TERRAIN keeps only its ends (on the border, which
+   * stays whole): no vertex left on x = 4 inside */
+  tbld_polyset *ps = NULL;
+  tbld_mesh *t = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, holed, NULL, &ps), TBLD_OK);
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, holed, &t, NULL), TBLD_OK);
+  const double *w = tbld_mesh_vertices(ctx, t);
+  size_t inner = 0, border = 0;
+  for (size_t k = 0; k < tbld_mesh_num_vertices(ctx, t); k++) {
+    inner += w[3 * k] == 4 && w[3 * k + 1] > 0 && w[3 * k + 1] < 19;
+    border += w[3 * k] == 0 || w[3 * k] == 19 || w[3 * k + 1] == 0 || w[3 * k + 1] == 19;
+  }
+  assert_int_equal(inner, 0);
+  assert_int_equal(border, 4 * 19);
+  tbld_polyset_free(ps), tbld_mesh_free(t);
   tbld_mesh *b = tt_grid(ctx, 60, 50, bumps);
   tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
   o.dist_tol = 0.5, o.angle_tol = 20;
