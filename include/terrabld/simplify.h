@@ -30,7 +30,8 @@ TBLD_API int tbld_mesh_fit_plane(tbld_context *ctx, const tbld_mesh *mesh, const
 typedef struct tbld_cluster_options {
   unsigned int version; /**< TBLD_CLUSTER_OPTIONS_VERSION */
   double angle_tol;     /**< degrees: a face joins when its normal is within this of the cluster's plane (2) */
-  double dist_tol;      /**< metres: ... and its corners within this of the plane (0.1) */
+  double dist_tol;      /**< metres: the deviation allowed (0.1): corners within half of it of the plane, and
+                             the contour chains simplified within the other half */
   int by_object;        /**< 1: faces of different object ids never share a cluster (the default) */
 } tbld_cluster_options;
 #define TBLD_CLUSTER_OPTIONS_VERSION 1
@@ -50,8 +51,8 @@ typedef struct tbld_polygon_info {
 
 /** Clusters the faces of an oriented 2-manifold by region growing over edge-adjacent faces of the same label
  *  (and object id): a face joins when its normal is within angle_tol of the cluster's plane and its corners
- *  within dist_tol of it, the plane refitted by PCA as the cluster grows and every face checked against the
- *  final plane (a face that strays is left to a later cluster), so each polygon's faces lie within dist_tol
+ *  within dist_tol / 2 of it, the plane refitted by PCA as the cluster grows and every face checked against the
+ *  final plane (a face that strays is left to a later cluster), so each polygon's faces lie within dist_tol / 2
  *  of its plane. Each polygon's contours are the borders of its faces, as vertex ids of mesh, so neighbours'
  *  contours share vertices exactly. A non-manifold edge is refused (TBLD_ENONMANIFOLD, naming it); bad
  *  tolerances are TBLD_EINVAL. opts may be NULL. \since 0.1 */
@@ -72,10 +73,12 @@ TBLD_API const uint32_t *tbld_polyset_faces(tbld_context *ctx, const tbld_polyse
 TBLD_API const uint32_t *tbld_polyset_contour(tbld_context *ctx, const tbld_polyset *ps, size_t i, size_t k,
                                               size_t *n);
 
-/** Rebuilds mesh from the polyset clustered from it: each polygon triangulated in its plane by a constrained
- *  Delaunay triangulation of its contours (CGAL), on the contour vertices only, at their own positions, so
- *  neighbours still share every vertex (no crack, no T-junction); each new face takes its polygon's label
- *  and object. A polygon pinched at a vertex (met twice by its contours) or whose contours cross in its
+/** Rebuilds mesh from the polyset clustered from it: the contours cut into chains between corners (vertices
+ *  met by three or more polygons, or twice by one; the mesh border stays whole), each chain simplified once
+ *  by Douglas-Peucker within dist_tol / 2 for both polygons it separates, then each polygon triangulated in
+ *  its plane by a constrained Delaunay triangulation (CGAL) of what stays of its contours, at the vertices'
+ *  own positions, so neighbours still share every vertex (no crack, no T-junction); each new face takes its
+ *  polygon's label and object. The old and the new surface both lie within dist_tol / 2 of each plane. A polygon pinched at a vertex (met twice by its contours) or whose contours cross in its
  *  plane keeps its own faces (counted in *kept, may be NULL). TBLD_EINVAL when ps was not clustered from a mesh of this size. \since 0.1 */
 TBLD_API int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
                                       tbld_mesh **out, size_t *kept);

@@ -107,7 +107,10 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
   if (rc == TBLD_OK) rc = tbld_mesh_face_adjacency(ctx, mesh, adj, 3 * nt);
   if (rc == TBLD_OK) {
     for (size_t f = 0; f < nt; f++) tbld__tri_normal(mesh, f, fn + 3 * f), owner[f] = -1;
-    grower g = {mesh, fn, adj, owner, queue, cos(o.angle_tol * 3.14159265358979323846 / 180.0), o.dist_tol, o.by_object};
+    /* half the tolerance for the planes, half for the chains: the old and the new surface then both lie within
+     * dist_tol / 2 of each plane */
+    grower g = {mesh, fn, adj, owner, queue, cos(o.angle_tol * 3.14159265358979323846 / 180.0), 0.5 * o.dist_tol,
+                o.by_object};
     int32_t nc = 0;
     for (size_t seed = 0; seed < nt && rc == TBLD_OK; seed++) {
       if (owner[seed] != -1) continue;
@@ -127,7 +130,7 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
     if (rc != TBLD_OK) rc = tbld__error(ctx, rc, "clustering: out of memory");
   }
   if (rc == TBLD_OK) rc = tbld__polyset_builder_finish(ctx, &b, out);
-  if (rc == TBLD_OK) (*out)->dist_tol = o.dist_tol;
+  if (rc == TBLD_OK) (*out)->dist_tol = 0.5 * o.dist_tol;
   tbld__polyset_builder_free(&b);
   free(fn), free(adj), free(owner), free(queue);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

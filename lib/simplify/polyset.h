@@ -8,7 +8,7 @@
 struct tbld_polyset {
   size_t n, ncontours;
   size_t mesh_nv, mesh_nt; /* the mesh it was clustered from */
-  double dist_tol;         /* the clustering's tolerance, also the chains' */
+  double dist_tol;         /* the chains' tolerance: half the clustering's dist_tol (planes take the other half) */
   tbld_plane *plane;
   uint8_t *label;
   int32_t *object;

@@ -1,5 +1,5 @@
 """tbld-simplify on the Cape Town demo shell and on Fuji's full-resolution terrain: valid, the same border and
-components, meshcheck agreeing, within twice the tolerance (Hausdorff, meshcheck); bad input."""
+components, meshcheck agreeing, within the tolerance (Hausdorff, meshcheck); bad input."""
 import json
 import os
 import re
@@ -38,14 +38,14 @@ class Simplify(unittest.TestCase):
             for key in ("valid", "boundary_loops", "components", "self_intersections"):
                 self.assertEqual(b[key], theirs[key], key)
             p = subprocess.run([mc, "--hausdorff", src, out, "20000"], capture_output=True, text=True)
-            self.assertLessEqual(json.loads(p.stdout)["hausdorff"], 2 * tol + 1e-9)
+            self.assertLessEqual(json.loads(p.stdout)["hausdorff"], tol + 1e-9)
         return before, after
 
     def test_demo_shell(self):
         demo = os.path.join(TMP, "tsi_demo.ply")
         rc, _, err = run("tbld-scene", "--demo", "-q", "-o", demo)
         self.assertEqual(rc, 0, err)
-        self.simplify(demo, 0.25, 2)
+        self.simplify(demo, 0.5, 2)
 
     @unittest.skipUnless(os.path.isdir(os.path.join(REAL, "fuji")), "shared data absent")
     def test_fuji_terrain(self):

@@ -141,7 +141,7 @@ static size_t expect_partition(tbld_context *ctx, const tbld_mesh *m, const tbld
   for (size_t i = 0; i < np; i++) {
     tbld_polygon_info info;
     assert_int_equal(tbld_polyset_polygon(ctx, ps, i, &info), TBLD_OK);
-    assert_true(info.plane.max_dist <= dist_tol + 1e-12);
+    assert_true(info.plane.max_dist <= dist_tol / 2 + 1e-12); /* half for the plane, half for the chains */
     size_t n = 0;
     const uint32_t *f = tbld_polyset_faces(ctx, ps, i, &n);
     assert_int_equal(n, info.faces);
