@@ -5,12 +5,14 @@
 #include "cli.h"
 
 static const char *usage =
-    "usage: tbld-simplify IN -o OUT [--tol M] [--angle DEG] [--any-object]\n"
+    "usage: tbld-simplify IN -o OUT [--tol M] [--tol-terrain M] [--tol-buildings M] [--angle DEG] [--any-object]\n"
     "Clusters the faces of a valid shell into flat polygons (same label and object, normals within --angle of\n"
     "the polygon's plane, corners within --tol / 2 of it), simplifies the contours between corners within\n"
     "--tol / 2 and triangulates each polygon again on what stays (constrained Delaunay): neighbours keep\n"
     "sharing every vertex. The output is checked before it is written.\n"
     "  --tol M        the deviation allowed (0.1)\n"
+    "  --tol-terrain M, --tol-buildings M\n"
+    "                 the same for terrain faces, for walls, roofs and bases (default: --tol)\n"
     "  --angle DEG    largest angle of a face's normal to its polygon's plane (2)\n"
     "  --any-object   let faces of different objects share a polygon\n"
     "  -o OUT         output mesh\n"
@@ -28,15 +30,19 @@ int main(int argc, char **argv) {
       return CLI_OK;
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--any-object")) o.by_object = 0;
-    else if (!strcmp(a, "-o") || !strcmp(a, "--tol") || !strcmp(a, "--angle")) {
+    else if (!strcmp(a, "-o") || !strcmp(a, "--tol") || !strcmp(a, "--angle") || !strcmp(a, "--tol-terrain") ||
+             !strcmp(a, "--tol-buildings")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "tbld-simplify: %s needs a value\n", a);
         return CLI_BAD_INPUT;
       }
       const char *v = argv[++i];
+      double *dst = !strcmp(a, "--tol") ? &o.dist_tol : !strcmp(a, "--angle") ? &o.angle_tol
+                    : !strcmp(a, "--tol-terrain") ? &o.label_tol[TBLD_LABEL_TERRAIN] : &o.label_tol[TBLD_LABEL_WALL];
       if (!strcmp(a, "-o")) outp = v;
-      else if (!cli_parse_double(v, !strcmp(a, "--tol") ? &o.dist_tol : &o.angle_tol)) {
-        fprintf(stderr, "tbld-simplify: %s wants a number, got '%s'\n", a, v);
+      else if (!cli_parse_double(v, dst) || (dst == &o.label_tol[TBLD_LABEL_WALL] && *dst <= 0) ||
+               (dst == &o.label_tol[TBLD_LABEL_TERRAIN] && *dst <= 0)) {
+        fprintf(stderr, "tbld-simplify: %s wants a number (a positive one for a label's), got '%s'\n", a, v);
         return CLI_BAD_INPUT;
       }
     } else if (a[0] == '-' && a[1]) {
@@ -52,6 +58,7 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
+  o.label_tol[TBLD_LABEL_ROOF] = o.label_tol[TBLD_LABEL_BASE] = o.label_tol[TBLD_LABEL_WALL];
   if (!cli_output_format_ok("tbld-simplify", outp)) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-simplify", quiet) != CLI_OK) return CLI_BAD_INPUT;

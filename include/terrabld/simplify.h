@@ -33,9 +33,11 @@ typedef struct tbld_cluster_options {
   double dist_tol;      /**< metres: the deviation allowed (0.1): corners within half of it of the plane, and
                              the contour chains simplified within the other half */
   int by_object;        /**< 1: faces of different object ids never share a cluster (the default) */
+  double label_tol[TBLD_LABEL_COUNT]; /**< > 0: dist_tol for the faces of that label (TBLD_LABEL_*), say 1 m
+                                           for terrain from a 25 m DEM and 0.05 m for walls and roofs; 0: dist_tol */
 } tbld_cluster_options;
 #define TBLD_CLUSTER_OPTIONS_VERSION 1
-#define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1}
+#define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1, {0, 0, 0, 0, 0}}
 
 /** Flat polygons with holes: the clusters of a mesh. Immutable; free with tbld_polyset_free(). \since 0.1 */
 typedef struct tbld_polyset tbld_polyset;
@@ -54,8 +56,8 @@ typedef struct tbld_polygon_info {
  *  within dist_tol / 2 of it, the plane refitted by PCA as the cluster grows and every face checked against the
  *  final plane (a face that strays is left to a later cluster), so each polygon's faces lie within dist_tol / 2
  *  of its plane. Each polygon's contours are the borders of its faces, as vertex ids of mesh, so neighbours'
- *  contours share vertices exactly. A non-manifold edge is refused (TBLD_ENONMANIFOLD, naming it); bad
- *  tolerances are TBLD_EINVAL. opts may be NULL. \since 0.1 */
+ *  contours share vertices exactly. Each polygon's tolerance is that of its label (label_tol, else dist_tol). A
+ *  non-manifold edge is refused (TBLD_ENONMANIFOLD, naming it); bad tolerances are TBLD_EINVAL. opts may be NULL. \since 0.1 */
 TBLD_API int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_cluster_options *opts,
                                tbld_polyset **out);
 /** Frees a polyset; NULL is ignored. \since 0.1 */
@@ -75,10 +77,10 @@ TBLD_API const uint32_t *tbld_polyset_contour(tbld_context *ctx, const tbld_poly
 
 /** Rebuilds mesh from the polyset clustered from it: the contours cut into chains between corners (vertices
  *  met by three or more polygons, or twice by one; the mesh border stays whole), each chain simplified once
- *  by Douglas-Peucker within dist_tol / 2 for both polygons it separates, then each polygon triangulated in
+ *  by Douglas-Peucker within half the smaller tolerance of the two polygons it separates, then each polygon triangulated in
  *  its plane by a constrained Delaunay triangulation (CGAL) of what stays of its contours, at the vertices'
  *  own positions, so neighbours still share every vertex (no crack, no T-junction); each new face takes its
- *  polygon's label and object. The old and the new surface both lie within dist_tol / 2 of each plane. A polygon pinched at a vertex (met twice by its contours) or whose contours cross in its
+ *  polygon's label and object. The old and the new surface both lie within half its tolerance of each plane. A polygon pinched at a vertex (met twice by its contours) or whose contours cross in its
  *  plane keeps its own faces (counted in *kept, may be NULL). TBLD_EINVAL when ps was not clustered from a mesh of this size. \since 0.1 */
 TBLD_API int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
                                       tbld_mesh **out, size_t *kept);

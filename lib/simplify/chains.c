@@ -38,22 +38,25 @@ static void simplify_chain(const tbld_mesh *m, const uint32_t *v, size_t n, doub
   }
 }
 
-int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, double tol, uint8_t *keep) {
+int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, uint8_t *keep) {
   size_t nv = mesh->nv, total = ps->pt_off[ps->ncontours];
   uint32_t *occ = tbld__calloc(nv + 1, sizeof(uint32_t)), *npoly = tbld__calloc(nv + 1, sizeof(uint32_t));
   size_t *last = tbld__calloc(nv + 1, sizeof(size_t)), *stack = tbld__malloc(2 * total + 4, sizeof(size_t));
   uint8_t *fixed = tbld__calloc(nv + 1, 1), *done = tbld__calloc(nv + 1, 1);
   uint32_t *chain = tbld__malloc(total + 2, sizeof(uint32_t));
+  double *vtol = tbld__malloc(nv + 1, sizeof(double)); /* the smallest tolerance of the polygons at a vertex */
   tbld__edges e;
-  int rc = occ && npoly && last && stack && fixed && done && chain ? tbld__edges_build(mesh, &e) : TBLD_ENOMEM;
+  int rc = occ && npoly && last && stack && fixed && done && chain && vtol ? tbld__edges_build(mesh, &e) : TBLD_ENOMEM;
   if (rc != TBLD_OK) goto out;
   for (size_t k = 0; k < e.nedges; k++) /* the mesh border stays as it is */
     if (e.start[k + 1] - e.start[k] == 1) fixed[e.he[e.start[k]].key >> 32] = fixed[(uint32_t)e.he[e.start[k]].key] = 1;
   tbld__edges_free(&e);
+  for (size_t v = 0; v < nv; v++) vtol[v] = INFINITY;
   for (size_t i = 0; i < ps->n; i++)
     for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) {
       uint32_t v = ps->pts[q];
       occ[v]++;
+      vtol[v] = fmin(vtol[v], ps->tol[i]);
       if (last[v] != i + 1) last[v] = i + 1, npoly[v]++;
     }
   /* a vertex between exactly two polygons, once on each, may go; the others are corners */
@@ -88,6 +91,8 @@ int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, double t
         if (fixed[v]) break;
       }
       if (len > 2 && !done[chain[1]]) {
+        double tol = INFINITY;
+        for (size_t k = 1; k + 1 < len; k++) tol = fmin(tol, vtol[chain[k]]);
         simplify_chain(mesh, chain, len, tol, keep, stack);
         for (size_t k = 1; k + 1 < len; k++) done[chain[k]] = 1;
       }
@@ -95,6 +100,6 @@ int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, double t
     }
   }
 out:
-  free(occ), free(npoly), free(last), free(stack), free(fixed), free(done), free(chain);
+  free(occ), free(npoly), free(last), free(stack), free(fixed), free(done), free(chain), free(vtol);
   return rc;
 }

@@ -14,18 +14,23 @@ typedef struct {
   const int64_t *adj;
   int32_t *owner;    /* cluster of each face, -1 none yet */
   uint32_t *queue;   /* the cluster's faces in the order they joined */
-  double cos_tol, dist_tol;
+  double cos_tol, dist_tol[TBLD_LABEL_COUNT + 1]; /* per label (the last: any other label), already halved */
   int by_object;
 } grower;
 
+static double tol_of(const grower *g, uint8_t label) {
+  return g->dist_tol[label < TBLD_LABEL_COUNT ? label : TBLD_LABEL_COUNT];
+}
+
 static int fits(const grower *g, size_t f, size_t seed, const tbld_plane *p) {
   const tbld_mesh *m = g->m;
+  double tol = tol_of(g, m->label[seed]);
   if (m->label[f] != m->label[seed] || (g->by_object && m->object[f] != m->object[seed])) return 0;
   if (tbld__dot(g->fn + 3 * f, p->normal) < g->cos_tol) return 0;
   for (int k = 0; k < 3; k++) {
     double r[3];
     tbld__sub(tbld__vtx(m, f, k), p->point, r);
-    if (fabs(tbld__dot(r, p->normal)) > g->dist_tol) return 0;
+    if (fabs(tbld__dot(r, p->normal)) > tol) return 0;
   }
   return 1;
 }
@@ -90,10 +95,12 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
   TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
   tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
   if (opts) o = *opts;
+  int bad_label = 0;
+  for (int l = 0; l < TBLD_LABEL_COUNT; l++) bad_label |= !(o.label_tol[l] >= 0) || !isfinite(o.label_tol[l]);
   if (o.version != TBLD_CLUSTER_OPTIONS_VERSION || !(o.angle_tol >= 0 && o.angle_tol < 90) || !(o.dist_tol >= 0) ||
-      !isfinite(o.dist_tol))
+      !isfinite(o.dist_tol) || bad_label)
     return tbld__error(ctx, TBLD_EINVAL, "cluster options: version %u (want %u), angle_tol %g (want 0 to 90 degrees), "
-                       "dist_tol %g (want >= 0)", o.version, TBLD_CLUSTER_OPTIONS_VERSION, o.angle_tol, o.dist_tol);
+                       "dist_tol %g and label_tol (want >= 0)", o.version, TBLD_CLUSTER_OPTIONS_VERSION, o.angle_tol, o.dist_tol);
   int rc = manifold_edges(ctx, mesh);
   if (rc != TBLD_OK) return rc;
   size_t nt = mesh->nt;
@@ -108,9 +115,10 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
   if (rc == TBLD_OK) {
     for (size_t f = 0; f < nt; f++) tbld__tri_normal(mesh, f, fn + 3 * f), owner[f] = -1;
     /* half the tolerance for the planes, half for the chains: the old and the new surface then both lie within
-     * dist_tol / 2 of each plane */
-    grower g = {mesh, fn, adj, owner, queue, cos(o.angle_tol * 3.14159265358979323846 / 180.0), 0.5 * o.dist_tol,
-                o.by_object};
+     * half of it of each plane */
+    grower g = {mesh, fn, adj, owner, queue, cos(o.angle_tol * 3.14159265358979323846 / 180.0), {0}, o.by_object};
+    for (int l = 0; l <= TBLD_LABEL_COUNT; l++)
+      g.dist_tol[l] = 0.5 * (l < TBLD_LABEL_COUNT && o.label_tol[l] > 0 ? o.label_tol[l] : o.dist_tol);
     int32_t nc = 0;
     for (size_t seed = 0; seed < nt && rc == TBLD_OK; seed++) {
       if (owner[seed] != -1) continue;
@@ -124,13 +132,12 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
         if (!fits(&g, seed, seed, &p)) face_plane(&g, seed, &p);
         n = grow(&g, seed, nc, 0, &p);
       }
-      rc = tbld__polyset_builder_add(&b, &p, queue, n);
+      rc = tbld__polyset_builder_add(&b, &p, queue, n, tol_of(&g, mesh->label[seed]));
       nc++;
     }
     if (rc != TBLD_OK) rc = tbld__error(ctx, rc, "clustering: out of memory");
   }
   if (rc == TBLD_OK) rc = tbld__polyset_builder_finish(ctx, &b, out);
-  if (rc == TBLD_OK) (*out)->dist_tol = 0.5 * o.dist_tol;
   tbld__polyset_builder_free(&b);
   free(fn), free(adj), free(owner), free(queue);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

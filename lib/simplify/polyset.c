@@ -34,7 +34,8 @@ static double loop_area(const tbld_mesh *m, const uint32_t *v, size_t n, const d
   return tbld__dot(s, nrm);
 }
 
-int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, const uint32_t *faces, size_t n) {
+int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, const uint32_t *faces, size_t n,
+                              double tol) {
   tbld_polyset *ps = &b->ps;
   size_t i = ps->n;
   size_t *idx = tbld__malloc(n + 1, sizeof(size_t));
@@ -52,8 +53,9 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
   }
   size_t nl = loops ? loops->count : 0, npts = loops ? loops->off[nl] : 0;
   if (rc == TBLD_OK && i + 2 > b->cap_poly) { /* the per-polygon arrays grow together */
-    size_t c = b->cap_poly, c1 = c, c2 = c, c3 = c, c4 = c;
+    size_t c = b->cap_poly, c1 = c, c2 = c, c3 = c, c4 = c, c5 = c;
     if (!reserve((void **)&ps->plane, &c, i + 2, sizeof *ps->plane) || !reserve((void **)&ps->label, &c1, i + 2, 1) ||
+        !reserve((void **)&ps->tol, &c5, i + 2, sizeof *ps->tol) ||
         !reserve((void **)&ps->object, &c2, i + 2, sizeof *ps->object) ||
         !reserve((void **)&ps->face_off, &c3, i + 2, sizeof *ps->face_off) ||
         !reserve((void **)&ps->contour_off, &c4, i + 2, sizeof *ps->contour_off))
@@ -70,7 +72,7 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
     b->cap_faces = cf, b->cap_contours = cc, b->cap_pts = cp;
     ps->plane[i] = *p;
     tbld__plane_measure(b->m, faces, n, &ps->plane[i]);
-    ps->label[i] = b->m->label[faces[0]], ps->object[i] = b->m->object[faces[0]];
+    ps->label[i] = b->m->label[faces[0]], ps->object[i] = b->m->object[faces[0]], ps->tol[i] = tol;
     if (!i) ps->face_off[0] = 0, ps->contour_off[0] = 0, ps->pt_off[0] = 0;
     memcpy(ps->faces + nf0, faces, n * sizeof *faces);
     ps->face_off[i + 1] = nf0 + n;
@@ -109,7 +111,7 @@ int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tb
 
 void tbld__polyset_builder_free(tbld__polyset_builder *b) {
   tbld_polyset *ps = &b->ps;
-  free(ps->plane), free(ps->label), free(ps->object), free(ps->face_off), free(ps->faces);
+  free(ps->plane), free(ps->label), free(ps->object), free(ps->tol), free(ps->face_off), free(ps->faces);
   free(ps->contour_off), free(ps->pt_off), free(ps->pts);
   memset(b, 0, sizeof *b);
 }

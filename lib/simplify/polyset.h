@@ -8,7 +8,7 @@
 struct tbld_polyset {
   size_t n, ncontours;
   size_t mesh_nv, mesh_nt; /* the mesh it was clustered from */
-  double dist_tol;         /* the chains' tolerance: half the clustering's dist_tol (planes take the other half) */
+  double *tol;             /* per polygon: half its tolerance, for the chains (the plane took the other half) */
   tbld_plane *plane;
   uint8_t *label;
   int32_t *object;
@@ -29,14 +29,15 @@ typedef struct {
 void tbld__polyset_builder_init(tbld__polyset_builder *b, const tbld_mesh *m);
 /* Adds the polygon of faces[0..n) on plane p (measured again over them); its contours are their borders,
  * the outer one (largest, counter-clockwise about the normal) first. TBLD_ENOMEM on failure. */
-int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, const uint32_t *faces, size_t n);
+int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, const uint32_t *faces, size_t n,
+                              double tol);
 /* Hands the set over (*out) and leaves the builder empty. */
 int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tbld_polyset **out);
 void tbld__polyset_builder_free(tbld__polyset_builder *b);
 
 /* Which vertices of mesh the triangulation keeps (keep[v], room for mesh->nv): the border, the corners
  * (met by three or more polygons, or twice by one) and what Douglas-Peucker keeps of each chain between
- * corners within tol, each chain decided once for both polygons it separates. */
-int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, double tol, uint8_t *keep);
+ * corners within the smaller tol of its two polygons, each chain decided once for both. */
+int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, uint8_t *keep);
 
 #endif /* TBLD_SIMPLIFY_POLYSET_H */

@@ -42,7 +42,7 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
    * edge gets more than two faces or two faces the same way round: those polygons keep their faces, and
    * the pass is made again. */
   uint8_t *keep = tbld__malloc(mesh->nv + 1, 1); /* contour vertices kept by the chain simplification */
-  if (rc == TBLD_OK && (!keep || tbld__polyset_chains(ps, mesh, ps->dist_tol, keep) != TBLD_OK)) rc = TBLD_ENOMEM;
+  if (rc == TBLD_OK && (!keep || tbld__polyset_chains(ps, mesh, keep) != TBLD_OK)) rc = TBLD_ENOMEM;
   for (int pass = 0; pass < 16 && rc == TBLD_OK; pass++) {
   nt = 0, nkept = 0;
   size_t bad = 0;

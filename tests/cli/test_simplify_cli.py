@@ -46,6 +46,11 @@ class Simplify(unittest.TestCase):
         rc, _, err = run("tbld-scene", "--demo", "-q", "-o", demo)
         self.assertEqual(rc, 0, err)
         self.simplify(demo, 0.5, 2)
+        # walls and roofs held to 0.1 m: more triangles than at 0.5 m everywhere, and still valid
+        out = os.path.join(TMP, "tsi_demo_labels.ply")
+        rc, _, err = run("tbld-simplify", demo, "--tol", "0.5", "--tol-buildings", "0.1", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertTrue(report(out)["valid"])
 
     @unittest.skipUnless(os.path.isdir(os.path.join(REAL, "fuji")), "shared data absent")
     def test_fuji_terrain(self):
@@ -73,6 +78,9 @@ class Simplify(unittest.TestCase):
         self.assertIn("dist_tol", err)
         rc, _, err = run("tbld-simplify", fin, "--angle", "abc", "-o", out)
         self.assertEqual(rc, 2)
+        rc, _, err = run("tbld-simplify", fin, "--tol-terrain", "0", "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("positive", err)
         self.assertFalse(os.path.exists(out), "no partial output")
 
 

@@ -283,6 +283,44 @@ static void triangulate_cube_grid_bumps(void **state) {
   tbld_mesh_free(b), tbld_mesh_free(holed), tbld_mesh_free(cube);
 }
 
+/* A tolerance per label: on a bumpy grid half ROOF (0.05 m) and half TERRAIN (1 m), each polygon within half
+ * its own label's tolerance, the roofs cut into far more polygons; a negative one refused. */
+static void label_tolerances(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *g = tt_grid(ctx, 40, 40, bumps), *m = NULL;
+  size_t nt = tbld_mesh_num_triangles(ctx, g);
+  uint8_t *lab = malloc(nt);
+  assert_non_null(lab);
+  const double *v = tbld_mesh_vertices(ctx, g);
+  for (size_t f = 0; f < nt; f++) lab[f] = v[3 * tbld_mesh_triangles(ctx, g)[3 * f]] < 19.5 ? TBLD_LABEL_ROOF : TBLD_LABEL_TERRAIN;
+  assert_int_equal(tbld_mesh_new(ctx, v, tbld_mesh_num_vertices(ctx, g), tbld_mesh_triangles(ctx, g), nt, lab, NULL, &m),
+                   TBLD_OK);
+  tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
+  o.dist_tol = 1, o.angle_tol = 30, o.label_tol[TBLD_LABEL_ROOF] = 0.05;
+  tbld_polyset *ps = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, &o, &ps), TBLD_OK);
+  size_t n[2] = {0, 0};
+  for (size_t i = 0; i < tbld_polyset_count(ctx, ps); i++) {
+    tbld_polygon_info info;
+    assert_int_equal(tbld_polyset_polygon(ctx, ps, i, &info), TBLD_OK);
+    int roof = info.label == TBLD_LABEL_ROOF;
+    assert_true(info.plane.max_dist <= (roof ? 0.025 : 0.5) + 1e-12);
+    n[roof]++;
+  }
+  assert_true(n[1] > 3 * n[0]);
+  tbld_mesh *t = NULL;
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, &t, NULL), TBLD_OK);
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, t, NULL, &r), TBLD_OK);
+  assert_true(r.valid && r.boundary_loops == 1);
+  tbld_polyset_free(ps), ps = NULL;
+  o.label_tol[TBLD_LABEL_TERRAIN] = -1;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, &o, &ps), TBLD_EINVAL);
+  assert_null(ps);
+  free(lab);
+  tbld_mesh_free(t), tbld_mesh_free(m), tbld_mesh_free(g);
+}
+
 /* Three faces on one edge: refused, naming the edge. */
 static void cluster_refuses_nonmanifold(void **state) {
   tbld_context *ctx = *state;
@@ -300,6 +338,6 @@ static void cluster_refuses_nonmanifold(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
                                      TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
-                                     TT(triangulate_cube_grid_bumps)};
+                                     TT(triangulate_cube_grid_bumps), TT(label_tolerances)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
