@@ -45,12 +45,13 @@ class Simplify(unittest.TestCase):
         demo = os.path.join(TMP, "tsi_demo.ply")
         rc, _, err = run("tbld-scene", "--demo", "-q", "-o", demo)
         self.assertEqual(rc, 0, err)
-        self.simplify(demo, 0.5, 2)
-        # walls and roofs held to 0.1 m: more triangles than at 0.5 m everywhere, and still valid
+        _, everywhere = self.simplify(demo, 0.5, 2)
+        # walls and roofs held to 0.1 m: at least as many triangles as at 0.5 m everywhere, and still valid
         out = os.path.join(TMP, "tsi_demo_labels.ply")
         rc, _, err = run("tbld-simplify", demo, "--tol", "0.5", "--tol-buildings", "0.1", "-o", out)
         self.assertEqual(rc, 0, err)
         self.assertTrue(report(out)["valid"])
+        self.assertGreaterEqual(report(out)["triangles"], everywhere)
 
     @unittest.skipUnless(os.path.isdir(os.path.join(REAL, "fuji")), "shared data absent")
     def test_fuji_terrain(self):
