@@ -40,8 +40,7 @@ int main(int argc, char **argv) {
       double *dst = !strcmp(a, "--tol") ? &o.dist_tol : !strcmp(a, "--angle") ? &o.angle_tol
                     : !strcmp(a, "--tol-terrain") ? &o.label_tol[TBLD_LABEL_TERRAIN] : &o.label_tol[TBLD_LABEL_WALL];
       if (!strcmp(a, "-o")) outp = v;
-      else if (!cli_parse_double(v, dst) || (dst == &o.label_tol[TBLD_LABEL_WALL] && *dst <= 0) ||
-               (dst == &o.label_tol[TBLD_LABEL_TERRAIN] && *dst <= 0)) {
+      else if (!cli_parse_double(v, dst) || (dst != &o.dist_tol && dst != &o.angle_tol && *dst <= 0)) {
         fprintf(stderr, "tbld-simplify: %s wants a number (a positive one for a label's), got '%s'\n", a, v);
         return CLI_BAD_INPUT;
       }

@@ -189,7 +189,7 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
   uint8_t *ka = NULL, *kb = NULL;
   memset(c, 0, sizeof c);
   double t0 = tbld__now(), tc, tk, ts;
-  inputs in = {{a_checked ? b : a, b}}; /* both at once, on two threads */
+  inputs in = {{a, b}}; /* both at once, on two threads (B alone when A is known valid) */
   int rc = a_checked ? check_input(ctx, b, "B") : tbld__parallel(ctx, 2, check_job, &in);
   tc = tbld__now();
   /* B beyond an open A's border: a skirt up (down) from the border cuts it off on the side B is kept on */
