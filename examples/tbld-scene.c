@@ -16,12 +16,17 @@ static const char usage[] =
     "usage: tbld-scene --dem FILE --footprints FILE [options] -o OUT\n"
     "       tbld-scene --demo -o OUT\n"
     "The whole pipeline: the terrain of the DEM, the buildings of the footprints standing on it, joined by\n"
-    "U* into one shell (terrain outside the solids, solids above the terrain), checked, written.\n"
+    "U* into one shell (terrain outside the solids, solids above the terrain), simplified (as tbld-simplify),\n"
+    "checked, written.\n"
     "  --dem FILE            elevation grid (as tbld-terrain --grid)\n"
     "  --max-error M         adaptive terrain within M (default full resolution)\n"
     "  --footprints FILE     building footprints (as tbld-buildings), with --footprints-crs, --height-attr,\n"
     "                        --levels-attr, --floor-height, --default-height, --ground, --base-margin,\n"
     "                        --skip-outside, --skip-invalid\n"
+    "  --tol-terrain M       simplification: terrain within M (default --max-error, else 0.5)\n"
+    "  --tol-buildings M     walls and roofs within M (0.1)\n"
+    "  --min-angle DEG       refine the simplified faces to DEG where the input allows (default 0: none)\n"
+    "  --no-simplify         the joined shell as U* made it\n"
     "  --demo                the bundled sample: Cape Town University Estate (NGI DEM, OSM footprints)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
     "  -q, --quiet           only errors on stderr\n"
@@ -32,7 +37,9 @@ int main(int argc, char **argv) {
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
-  int quiet = 0, demo = 0;
+  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
+  double tol_terrain = 0, tol_buildings = 0.1;
+  int quiet = 0, demo = 0, simplify = 1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -43,6 +50,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--demo")) demo = 1;
     else if (!strcmp(a, "--skip-outside")) eo.skip_outside = 1;
     else if (!strcmp(a, "--skip-invalid")) fo.skip_invalid = 1;
+    else if (!strcmp(a, "--no-simplify")) simplify = 0;
     else if (a[0] != '-' || i + 1 >= argc) {
       fprintf(stderr, "tbld-scene: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
       return CLI_BAD_INPUT;
@@ -61,6 +69,10 @@ int main(int argc, char **argv) {
           fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
           return CLI_BAD_INPUT;
         }
+      } else if ((!strcmp(a, "--tol-terrain") || !strcmp(a, "--tol-buildings")) && num && d > 0) {
+        *(a[6] == 't' ? &tol_terrain : &tol_buildings) = d;
+      } else if (!strcmp(a, "--min-angle") && num && d >= 0 && d <= 35) {
+        so.quality.min_angle = d;
       } else if ((!strcmp(a, "--max-error") || !strcmp(a, "--floor-height") || !strcmp(a, "--default-height") ||
                   !strcmp(a, "--base-margin")) && num && d > 0) {
         if (a[2] == 'm') to.max_error = d;
@@ -92,7 +104,7 @@ int main(int argc, char **argv) {
   tbld_grid *g = NULL;
   tbld_mesh *terrain = NULL, *solids = NULL, *scene = NULL;
   tbld_footprints *fp = NULL;
-  double t[6];
+  double t[7];
   t[0] = cli_now();
   int rc = tbld_grid_read(c.ctx, dem, NULL, &g);
   if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
@@ -105,11 +117,23 @@ int main(int argc, char **argv) {
   tbld_ustar_report ur = TBLD_USTAR_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_ustar(c.ctx, terrain, solids, TBLD_SIDE_POS, TBLD_SIDE_POS, &scene, &ur);
   t[3] = cli_now();
+  /* simplified: terrain within its own error bound, walls and roofs within centimetres */
+  tbld_simplify_report sr;
+  memset(&sr, 0, sizeof sr);
+  so.cluster.label_tol[TBLD_LABEL_TERRAIN] = tol_terrain > 0 ? tol_terrain : to.max_error > 0 ? to.max_error : 0.5;
+  so.cluster.label_tol[TBLD_LABEL_WALL] = so.cluster.label_tol[TBLD_LABEL_ROOF] = tol_buildings;
+  so.cluster.label_tol[TBLD_LABEL_BASE] = so.cluster.dist_tol = tol_buildings;
+  if (rc == TBLD_OK && simplify) {
+    tbld_mesh *s = NULL;
+    rc = tbld_mesh_simplify(c.ctx, scene, &so, &s, &sr);
+    if (rc == TBLD_OK) tbld_mesh_free(scene), scene = s;
+  }
+  t[4] = cli_now();
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
-  t[4] = cli_now();
-  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
   t[5] = cli_now();
+  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
+  t[6] = cli_now();
   int status = CLI_OK;
   if (rc != TBLD_OK) status = cli_fail_ctx(&c);
   else {
@@ -123,9 +147,13 @@ int main(int argc, char **argv) {
              "(%.2f s)", fpath, tbld_footprints_count(c.ctx, fp), rules[TBLD_HEIGHT_ATTRIBUTE], rules[TBLD_HEIGHT_LEVELS],
              rules[TBLD_HEIGHT_DEFAULT], tbld_mesh_num_triangles(c.ctx, solids), t[2] - t[1]);
     cli_info(&c, "U*        %zu terrain + %zu building faces kept (%.2f s)", ur.faces_a, ur.faces_b, t[3] - t[2]);
+    if (simplify)
+      cli_info(&c, "simplify  %zu -> %zu triangles (%.1f %%; terrain within %g m, buildings %g m; %zu polygons, %zu "
+               "terrain TINs) (%.2f s)", sr.faces_in, sr.faces_out, 100.0 * (double)sr.faces_out / (double)sr.faces_in,
+               so.cluster.label_tol[TBLD_LABEL_TERRAIN], tol_buildings, sr.polygons, sr.heightfields, t[4] - t[3]);
     cli_info(&c, "check     %zu triangles, %llu component(s), %llu border loop(s): %s (%.2f s); written to %s",
              tbld_mesh_num_triangles(c.ctx, scene), (unsigned long long)r.components,
-             (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", t[4] - t[3], outp);
+             (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", t[5] - t[4], outp);
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the joined shell is not valid (run tbld-check)");
   }
   tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);

@@ -35,9 +35,12 @@ typedef struct tbld_cluster_options {
   int by_object;        /**< 1: faces of different object ids never share a cluster (the default) */
   double label_tol[TBLD_LABEL_COUNT]; /**< > 0: dist_tol for the faces of that label (TBLD_LABEL_*), say 1 m
                                            for terrain from a 25 m DEM and 0.05 m for walls and roofs; 0: dist_tol */
+  int terrain_tin;      /**< 1 (the default): each connected region of terrain faces that all face up (a height
+                             field) is one polygon, re-triangulated as a greedy TIN within half its tolerance
+                             vertically (far fewer faces than planes on a DEM); 0: terrain clustered in planes */
 } tbld_cluster_options;
 #define TBLD_CLUSTER_OPTIONS_VERSION 1
-#define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1, {0, 0, 0, 0, 0}}
+#define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1, {0, 0, 0, 0, 0}, 1}
 
 /** Flat polygons with holes: the clusters of a mesh. Immutable; free with tbld_polyset_free(). \since 0.1 */
 typedef struct tbld_polyset tbld_polyset;
@@ -49,6 +52,7 @@ typedef struct tbld_polygon_info {
   int32_t object;    /**< object id of its faces (that of its first face when by_object is 0) */
   size_t faces;      /**< faces of the mesh it covers */
   size_t contours;   /**< its outer contour (counter-clockwise about the normal) and holes (clockwise) */
+  int heightfield;   /**< 1: a terrain height field (plane horizontal), re-triangulated as a TIN in plan */
 } tbld_polygon_info;
 
 /** Clusters the faces of an oriented 2-manifold by region growing over edge-adjacent faces of the same label
@@ -75,15 +79,67 @@ TBLD_API const uint32_t *tbld_polyset_faces(tbld_context *ctx, const tbld_polyse
 TBLD_API const uint32_t *tbld_polyset_contour(tbld_context *ctx, const tbld_polyset *ps, size_t i, size_t k,
                                               size_t *n);
 
+/** Options of tbld_polyset_triangulate(): the quality of the new faces. \since 0.1 */
+typedef struct tbld_triangulate_options {
+  unsigned int version; /**< TBLD_TRIANGULATE_OPTIONS_VERSION */
+  double min_angle;     /**< degrees: Delaunay refinement until every new angle is at least this, where the
+                             input's own angles allow (0: none; up to about 30, 20.7 always terminates) */
+  double max_area;      /**< m^2: largest new face (terrain: in plan); 0: no limit */
+  double max_edge;      /**< m: longest new edge (terrain: in plan); 0: no limit */
+} tbld_triangulate_options;
+#define TBLD_TRIANGULATE_OPTIONS_VERSION 1
+#define TBLD_TRIANGULATE_OPTIONS_INIT {TBLD_TRIANGULATE_OPTIONS_VERSION, 0, 0, 0}
+
+/** What a simplification did and measured. \since 0.1 */
+typedef struct tbld_simplify_report {
+  size_t faces_in, faces_out;
+  size_t polygons, contours; /**< the paper's two counts */
+  size_t heightfields;       /**< polygons re-triangulated as terrain TINs */
+  size_t kept;               /**< polygons that kept their own faces (pinched, or contours crossing in their plane) */
+  size_t steiner;            /**< points the quality refinement added (on shared chains: once for both sides) */
+  double min_angle;          /**< degrees: the smallest angle of a new face (in its plane; terrain: in plan) */
+  size_t below_min_angle;    /**< new faces with an angle below min_angle: where an input angle is smaller, or
+                                  a refinement stopped at its budget (see capped) */
+  size_t capped;             /**< polygons whose refinement stopped at its point budget */
+  double tin_max_err;        /**< terrain TINs: the largest vertical distance to the input left (measured at
+                                  the input's vertices and where its edges cross the TIN's) */
+  double seconds_cluster, seconds_triangulate;
+} tbld_simplify_report;
+
 /** Rebuilds mesh from the polyset clustered from it: the contours cut into chains between corners (vertices
  *  met by three or more polygons, or twice by one; the mesh border stays whole), each chain simplified once
- *  by Douglas-Peucker within half the smaller tolerance of the two polygons it separates, then each polygon triangulated in
- *  its plane by a constrained Delaunay triangulation (CGAL) of what stays of its contours, at the vertices'
- *  own positions, so neighbours still share every vertex (no crack, no T-junction); each new face takes its
- *  polygon's label and object. The old and the new surface both lie within half its tolerance of each plane. A polygon pinched at a vertex (met twice by its contours) or whose contours cross in its
- *  plane keeps its own faces (counted in *kept, may be NULL). TBLD_EINVAL when ps was not clustered from a mesh of this size. \since 0.1 */
+ *  by Douglas-Peucker within half the smaller tolerance of the two polygons it separates, then each polygon
+ *  triangulated in its plane by a constrained Delaunay triangulation (CGAL) of what stays of its contours, at
+ *  the vertices' own positions, so neighbours still share every vertex (no crack, no T-junction); each new
+ *  face takes its polygon's label and object. The old and the new surface both lie within half its tolerance
+ *  of each plane. A height field polygon (terrain) is a greedy TIN in plan: its inner vertices are inserted,
+ *  worst first, until the TIN is within half its tolerance of the input vertically, checked at the input's
+ *  vertices and wherever an input edge crosses a TIN edge (so everywhere, the two surfaces being linear
+ *  between those points). With opts->min_angle, max_area or max_edge each polygon is then refined by CGAL's
+ *  Delaunay mesher: inner points on its plane (on the TIN), points on a shared chain added to both sides
+ *  (the neighbour is re-meshed with them until no side adds more). A polygon pinched at a vertex (met twice
+ *  by its contours) or whose contours cross in its plane keeps its own faces. opts and report may be NULL.
+ *  TBLD_EINVAL when ps was not clustered from a mesh of this size or for bad options. \since 0.1 */
 TBLD_API int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
-                                      tbld_mesh **out, size_t *kept);
+                                      const tbld_triangulate_options *opts, tbld_mesh **out,
+                                      tbld_simplify_report *report);
+
+/** Options of tbld_mesh_simplify(). \since 0.1 */
+typedef struct tbld_simplify_options {
+  unsigned int version; /**< TBLD_SIMPLIFY_OPTIONS_VERSION */
+  tbld_cluster_options cluster;
+  tbld_triangulate_options quality;
+} tbld_simplify_options;
+#define TBLD_SIMPLIFY_OPTIONS_VERSION 1
+#define TBLD_SIMPLIFY_OPTIONS_INIT {TBLD_SIMPLIFY_OPTIONS_VERSION, TBLD_CLUSTER_OPTIONS_INIT, TBLD_TRIANGULATE_OPTIONS_INIT}
+
+/** Simplifies an oriented 2-manifold: tbld_mesh_cluster() then tbld_polyset_triangulate() (by default
+ *  dist_tol 0.1 m, 2 degrees, terrain as TINs, no quality refinement: the fewest faces; set quality.min_angle
+ *  to 20 for well-shaped ones, at a cost in faces where walls are thin). The result has the same border
+ *  loops and components, every face the label and object of the faces it replaces, and lies within dist_tol
+ *  (per label) of the input both ways. opts and report may be NULL. \since 0.1 */
+TBLD_API int tbld_mesh_simplify(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simplify_options *opts,
+                                tbld_mesh **out, tbld_simplify_report *report);
 
 TBLD_END_DECLS
 

@@ -5,10 +5,10 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
-#include <list>
 #include <vector>
 
 #include "firewall.hpp"
+#include "nesting.hpp"
 #include "shim.h"
 
 namespace {
@@ -22,40 +22,6 @@ typedef CGAL::Triangulation_face_base_with_info_2<face_info, K> Fbi;
 typedef CGAL::Constrained_triangulation_face_base_2<K, Fbi> Fb;
 typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
 typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag> CDT;
-
-// Nesting depth of every face: 0 outside, 1 inside the outer ring, 2 in a hole, ... (flood fill that
-// crosses a constrained edge only to go one level deeper).
-void mark(CDT &cdt) {
-  std::list<CDT::Face_handle> queue{cdt.infinite_face()};
-  cdt.infinite_face()->info().nesting = 0;
-  std::list<CDT::Edge> border;
-  int level = 0;
-  while (!queue.empty() || !border.empty()) {
-    while (!queue.empty()) {
-      CDT::Face_handle f = queue.front();
-      queue.pop_front();
-      for (int i = 0; i < 3; ++i) {
-        CDT::Face_handle n = f->neighbor(i);
-        if (n->info().nesting != -1) continue;
-        if (cdt.is_constrained(CDT::Edge(f, i))) border.push_back(CDT::Edge(f, i));
-        else {
-          n->info().nesting = level;
-          queue.push_back(n);
-        }
-      }
-    }
-    ++level;
-    std::list<CDT::Edge> next;
-    for (const CDT::Edge &e : border) {
-      CDT::Face_handle n = e.first->neighbor(e.second);
-      if (n->info().nesting == -1) {
-        n->info().nesting = level;
-        queue.push_back(n);
-      }
-    }
-    border.clear();
-  }
-}
 
 }  // namespace
 
@@ -79,7 +45,7 @@ extern "C" int tbld_shim_polygon_cdt(tbld_context *ctx, const double *xy, const 
       base += sizes[r];
     }
     (void)base; // a point given twice (a pinched overlay cell) keeps its first index
-    mark(cdt);
+    tbld_shim::mark_nesting(cdt);
     std::vector<uint32_t> out;
     for (CDT::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
       if (f->info().nesting % 2 == 1)

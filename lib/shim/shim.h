@@ -44,6 +44,40 @@ int tbld_shim_rings_cross(tbld_context *ctx, const double *xy, const size_t *siz
 int tbld_shim_polygon_cdt(tbld_context *ctx, const double *xy, const size_t *sizes, size_t nrings, uint32_t **tris,
                           size_t *ntris);
 
+/* One polygon of a polyset, meshed in its plane (planar) or in plan (a height field), refined with inner
+ * points only: a face that stays below min_angle for want of a point on a ring edge asks for it (split). Points: the rings
+ * first (sizes[r] each, outer then holes, as constraints), then ncand candidates (height field: inserted
+ * greedily until the TIN is within tol of the input surface vertically, at the points and where input
+ * edges cross the TIN's edges), then points only the input faces use. */
+typedef struct {
+  size_t npts, nrings, ncand, nin;
+  const double *xy;       /* 2 per point */
+  const double *z;        /* height field: 1 per point; NULL: planar */
+  const size_t *sizes;
+  const uint32_t *in_tris; /* height field: nin input faces over the points */
+  double tol;             /* height field: vertical error allowed */
+  double min_angle;       /* degrees, 0: no quality refinement */
+  double max_edge, max_area; /* 0: none */
+  size_t max_steiner;     /* refinement stops after this many points */
+  int split_requests;     /* 1: ask for ring edges to split where a face stays below min_angle */
+} tbld_shim_pmesh_in;
+typedef struct {
+  uint32_t *tri;   /* 3 per triangle (counter-clockwise), point indices; >= npts: new points */
+  size_t ntri, nnew;
+  double *new_xyz; /* 3 per new point (all inside): x, y and (height field) z on the TIN */
+  uint32_t *split; /* 2 per ring edge to split (its ring points), to lift a face above min_angle */
+  size_t nsplit;
+  double min_angle; /* degrees, smallest angle of the result */
+  size_t below;    /* triangles with an angle below min_angle */
+  size_t inserted; /* height field: candidates inserted */
+  double max_err;  /* height field: the largest vertical error left (measured) */
+  int capped;      /* refinement stopped at max_steiner */
+} tbld_shim_pmesh_out;
+/* Meshes one polygon (see above); the out arrays are malloc'd, free with tbld_shim_pmesh_free (also after a
+ * failure). Rings that cross are TBLD_EDEGENERATE. */
+int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out);
+void tbld_shim_pmesh_free(tbld_shim_pmesh_out *out);
+
 /* The overlay of footprints: vertices, bounded faces (the footprint giving each covered face its roof, -1
  * when uncovered; its block), the rings of covered faces (outer CCW, then holes CW, as vertex ids), and the
  * edges with a covered side (u, v; the face on the left of u->v and on the right, -1 when not covered). */

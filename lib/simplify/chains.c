@@ -69,16 +69,22 @@ int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, uint8_t 
     size_t n = ps->pt_off[c + 1] - ps->pt_off[c], first = SIZE_MAX;
     for (size_t k = 0; k < n && first == SIZE_MAX; k++)
       if (fixed[p[k]]) first = k;
-    if (first == SIZE_MAX) { /* a loop without corners: two of its points become ones, the first and the farthest */
+    if (first == SIZE_MAX) { /* a loop without corners: three of its points become ones (the first, the
+                              * farthest from it and the farthest from the line of those two), so it stays a polygon */
       if (done[p[0]]) continue;
-      size_t far = 0;
+      size_t far = 0, third = 0;
       double dmax = -1;
       for (size_t k = 1; k < n; k++) {
         double d[3];
         tbld__sub(mesh->xyz + 3 * (size_t)p[k], mesh->xyz + 3 * (size_t)p[0], d);
         if (tbld__dot(d, d) > dmax) dmax = tbld__dot(d, d), far = k;
       }
-      fixed[p[0]] = fixed[p[far]] = 1;
+      dmax = -1;
+      for (size_t k = 1; k < n; k++) {
+        double d = seg_dist(mesh->xyz + 3 * (size_t)p[k], mesh->xyz + 3 * (size_t)p[0], mesh->xyz + 3 * (size_t)p[far]);
+        if (k != far && d > dmax) dmax = d, third = k;
+      }
+      fixed[p[0]] = fixed[p[far]] = fixed[p[third]] = 1;
       first = 0;
     }
     /* the chains between consecutive corners, each simplified once (its first inner vertex marks it) */

@@ -75,6 +75,27 @@ static void face_plane(const grower *g, size_t f, tbld_plane *p) {
   }
 }
 
+/* A terrain face facing up (the height field's faces). */
+static int up(const grower *g, size_t f, size_t seed) {
+  const tbld_mesh *m = g->m;
+  return m->label[f] == TBLD_LABEL_TERRAIN && g->fn[3 * f + 2] > 0.01 && m->label[seed] == TBLD_LABEL_TERRAIN &&
+         (!g->by_object || m->object[f] == m->object[seed]);
+}
+
+/* The connected region of terrain faces facing up around seed (queue[0..n)), as cluster c. */
+static size_t grow_heightfield(grower *g, size_t seed, int32_t c) {
+  size_t n = 0, head = 0;
+  g->owner[seed] = c, g->queue[n++] = (uint32_t)seed;
+  while (head < n) {
+    size_t f = g->queue[head++];
+    for (int k = 0; k < 3; k++) {
+      int64_t h = g->adj[3 * f + k];
+      if (h >= 0 && g->owner[h] == -1 && up(g, (size_t)h, seed)) g->owner[h] = c, g->queue[n++] = (uint32_t)h;
+    }
+  }
+  return n;
+}
+
 /* Refuses a non-manifold edge, naming it. */
 static int manifold_edges(tbld_context *ctx, const tbld_mesh *m) {
   tbld__edges e;
@@ -120,6 +141,25 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
     for (int l = 0; l <= TBLD_LABEL_COUNT; l++)
       g.dist_tol[l] = 0.5 * (l < TBLD_LABEL_COUNT && o.label_tol[l] > 0 ? o.label_tol[l] : o.dist_tol);
     int32_t nc = 0;
+    /* terrain height fields first: one polygon per region of 8 faces or more (smaller ones go to the planes) */
+    for (size_t seed = 0; seed < nt && rc == TBLD_OK && o.terrain_tin; seed++) {
+      if (owner[seed] != -1 || !up(&g, seed, seed)) continue;
+      size_t n = grow_heightfield(&g, seed, nc);
+      if (n < 8) {
+        for (size_t i = 0; i < n; i++) owner[queue[i]] = -2; /* not a seed again; released below */
+        continue;
+      }
+      tbld_plane p;
+      memset(&p, 0, sizeof p);
+      p.normal[2] = 1;
+      for (size_t i = 0; i < n; i++) /* the mean corner, a point to project about */
+        for (int k = 0; k < 3; k++)
+          for (int d = 0; d < 3; d++) p.point[d] += tbld__vtx(mesh, queue[i], k)[d] / (3.0 * (double)n);
+      rc = tbld__polyset_builder_add(&b, &p, queue, n, tol_of(&g, TBLD_LABEL_TERRAIN), 1);
+      nc++;
+    }
+    for (size_t f = 0; f < nt; f++)
+      if (owner[f] == -2) owner[f] = -1;
     for (size_t seed = 0; seed < nt && rc == TBLD_OK; seed++) {
       if (owner[seed] != -1) continue;
       tbld_plane p;
@@ -132,7 +172,7 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
         if (!fits(&g, seed, seed, &p)) face_plane(&g, seed, &p);
         n = grow(&g, seed, nc, 0, &p);
       }
-      rc = tbld__polyset_builder_add(&b, &p, queue, n, tol_of(&g, mesh->label[seed]));
+      rc = tbld__polyset_builder_add(&b, &p, queue, n, tol_of(&g, mesh->label[seed]), 0);
       nc++;
     }
     if (rc != TBLD_OK) rc = tbld__error(ctx, rc, "clustering: out of memory");

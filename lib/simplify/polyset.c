@@ -35,7 +35,7 @@ static double loop_area(const tbld_mesh *m, const uint32_t *v, size_t n, const d
 }
 
 int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, const uint32_t *faces, size_t n,
-                              double tol) {
+                              double tol, int heightfield) {
   tbld_polyset *ps = &b->ps;
   size_t i = ps->n;
   size_t *idx = tbld__malloc(n + 1, sizeof(size_t));
@@ -53,8 +53,9 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
   }
   size_t nl = loops ? loops->count : 0, npts = loops ? loops->off[nl] : 0;
   if (rc == TBLD_OK && i + 2 > b->cap_poly) { /* the per-polygon arrays grow together */
-    size_t c = b->cap_poly, c1 = c, c2 = c, c3 = c, c4 = c, c5 = c;
+    size_t c = b->cap_poly, c1 = c, c2 = c, c3 = c, c4 = c, c5 = c, c6 = c;
     if (!reserve((void **)&ps->plane, &c, i + 2, sizeof *ps->plane) || !reserve((void **)&ps->label, &c1, i + 2, 1) ||
+        !reserve((void **)&ps->hf, &c6, i + 2, 1) ||
         !reserve((void **)&ps->tol, &c5, i + 2, sizeof *ps->tol) ||
         !reserve((void **)&ps->object, &c2, i + 2, sizeof *ps->object) ||
         !reserve((void **)&ps->face_off, &c3, i + 2, sizeof *ps->face_off) ||
@@ -73,6 +74,7 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
     ps->plane[i] = *p;
     tbld__plane_measure(b->m, faces, n, &ps->plane[i]);
     ps->label[i] = b->m->label[faces[0]], ps->object[i] = b->m->object[faces[0]], ps->tol[i] = tol;
+    ps->hf[i] = (uint8_t)(heightfield != 0);
     if (!i) ps->face_off[0] = 0, ps->contour_off[0] = 0, ps->pt_off[0] = 0;
     memcpy(ps->faces + nf0, faces, n * sizeof *faces);
     ps->face_off[i + 1] = nf0 + n;
@@ -111,7 +113,7 @@ int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tb
 
 void tbld__polyset_builder_free(tbld__polyset_builder *b) {
   tbld_polyset *ps = &b->ps;
-  free(ps->plane), free(ps->label), free(ps->object), free(ps->tol), free(ps->face_off), free(ps->faces);
+  free(ps->plane), free(ps->label), free(ps->hf), free(ps->object), free(ps->tol), free(ps->face_off), free(ps->faces);
   free(ps->contour_off), free(ps->pt_off), free(ps->pts);
   memset(b, 0, sizeof *b);
 }
@@ -142,6 +144,7 @@ int tbld_polyset_polygon(tbld_context *ctx, const tbld_polyset *ps, size_t i, tb
   out->label = ps->label[i], out->object = ps->object[i];
   out->faces = ps->face_off[i + 1] - ps->face_off[i];
   out->contours = ps->contour_off[i + 1] - ps->contour_off[i];
+  out->heightfield = ps->hf[i];
   return tbld__ok(ctx);
 }
 

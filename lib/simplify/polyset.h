@@ -11,6 +11,7 @@ struct tbld_polyset {
   double *tol;             /* per polygon: half its tolerance, for the chains (the plane took the other half) */
   tbld_plane *plane;
   uint8_t *label;
+  uint8_t *hf;             /* per polygon: 1 for a height field (terrain TIN) */
   int32_t *object;
   size_t *face_off;    /* n + 1: polygon i covers faces[face_off[i] .. face_off[i + 1]) */
   uint32_t *faces;
@@ -27,10 +28,10 @@ typedef struct {
 } tbld__polyset_builder;
 
 void tbld__polyset_builder_init(tbld__polyset_builder *b, const tbld_mesh *m);
-/* Adds the polygon of faces[0..n) on plane p (measured again over them); its contours are their borders,
+/* Adds the polygon (a height field if heightfield) of faces[0..n) on plane p (measured again over them); its contours are their borders,
  * the outer one (largest, counter-clockwise about the normal) first. TBLD_ENOMEM on failure. */
 int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, const uint32_t *faces, size_t n,
-                              double tol);
+                              double tol, int heightfield);
 /* Hands the set over (*out) and leaves the builder empty. */
 int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tbld_polyset **out);
 void tbld__polyset_builder_free(tbld__polyset_builder *b);
@@ -39,5 +40,8 @@ void tbld__polyset_builder_free(tbld__polyset_builder *b);
  * (met by three or more polygons, or twice by one) and what Douglas-Peucker keeps of each chain between
  * corners within the smaller tol of its two polygons, each chain decided once for both. */
 int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, uint8_t *keep);
+
+/* TBLD_EINVAL (with the message) for options out of range. */
+int tbld__triangulate_options_check(tbld_context *ctx, const tbld_triangulate_options *o);
 
 #endif /* TBLD_SIMPLIFY_POLYSET_H */

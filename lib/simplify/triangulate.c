@@ -1,4 +1,4 @@
-/* Retriangulation of a polyset: each polygon's contours, projected to its plane, triangulated by CDT. */
+/* Retriangulation of a polyset: each polygon meshed in its plane (terrain: a TIN in plan), chains shared. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,153 +16,555 @@ static void frame(const double *n, double *u, double *v) {
   tbld__cross(v, n, u);                     /* u = v x n, so u x v = n */
 }
 
-int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh, tbld_mesh **out,
-                             size_t *kept) {
-  TBLD_CHECK_ARG(ctx, out, "out is NULL");
-  *out = NULL;
-  if (kept) *kept = 0;
-  TBLD_CHECK_ARG(ctx, ps && mesh, "polyset or mesh is NULL");
-  if (ps->mesh_nv != mesh->nv || ps->mesh_nt != mesh->nt)
-    return tbld__error(ctx, TBLD_EINVAL, "tbld_polyset_triangulate: the polyset comes from a mesh of %zu vertices and "
-                       "%zu faces, not this one (%zu, %zu)", ps->mesh_nv, ps->mesh_nt, mesh->nv, mesh->nt);
-  /* new faces per polygon, appended as they come: vertex ids of mesh, compacted at the end */
-  size_t cap = 3 * mesh->nt + 16, nt = 0, nkept = 0;
-  if (ps->n > UINT32_MAX) return tbld__error(ctx, TBLD_EINVAL, "tbld_polyset_triangulate: too many polygons");
-  uint32_t *tri = tbld__malloc(cap, sizeof(uint32_t));
-  uint8_t *lab = tbld__malloc(cap / 3 + 1, 1);
-  int32_t *obj = tbld__malloc(cap / 3 + 1, sizeof(int32_t));
-  size_t *seen = tbld__calloc(mesh->nv + 1, sizeof(size_t)); /* the last polygon (+1) met at each vertex */
-  uint32_t *poly = tbld__malloc(cap / 3 + 1, sizeof(uint32_t));  /* the polygon of each new face */
-  uint8_t *force = tbld__calloc(ps->n + 1, 1);                    /* polygons that must keep their faces */
-  int rc = tri && lab && obj && seen && poly && force ? TBLD_OK : TBLD_ENOMEM;
-  double *xy = NULL;
-  size_t *sizes = NULL, xycap = 0, szcap = 0;
-  uint32_t *ids = NULL;
-  /* Where two polygons' triangulations overlap (a chain that bulges out of both in their own planes), an
-   * edge gets more than two faces or two faces the same way round: those polygons keep their faces, and
-   * the pass is made again. */
-  uint8_t *keep = tbld__malloc(mesh->nv + 1, 1); /* contour vertices kept by the chain simplification */
-  if (rc == TBLD_OK && (!keep || tbld__polyset_chains(ps, mesh, keep) != TBLD_OK)) rc = TBLD_ENOMEM;
-  for (int pass = 0; pass < 16 && rc == TBLD_OK; pass++) {
-  nt = 0, nkept = 0;
-  size_t bad = 0;
-  memset(seen, 0, (mesh->nv + 1) * sizeof(size_t));
-  for (size_t i = 0; i < ps->n; i++) /* a polygon keeping its faces keeps its whole contours: so do its neighbours */
-    if (force[i])
-      for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) keep[ps->pts[q]] = 1;
-  for (size_t i = 0; i < ps->n && rc == TBLD_OK; i++) {
-    size_t c0 = ps->contour_off[i], c1 = ps->contour_off[i + 1], p0 = ps->pt_off[c0], np = ps->pt_off[c1] - p0;
-    if (np * 2 > xycap) {
-      free(xy), free(ids);
-      xycap = 4 * np + 16;
-      xy = tbld__malloc(xycap, sizeof(double)), ids = tbld__malloc(xycap / 2, sizeof(uint32_t));
+/* The points refinement put on one segment of a chain, by place t from its smaller vertex id. */
+typedef struct {
+  size_t n, cap;
+  double *t;
+  uint32_t *v;
+} splits;
+
+/* One point of a polygon's ring: its vertex, the segment the ring edge from it lies on and the places of
+ * its two ends along that segment. */
+typedef struct {
+  uint32_t v;
+  size_t seg;
+  double t0, t1;
+} ringpt;
+
+/* What each polygon's meshing measured. */
+typedef struct {
+  double amin, err;
+  size_t below;
+  int capped;
+} polystat;
+
+typedef struct {
+  tbld_context *ctx;
+  const tbld_polyset *ps;
+  const tbld_mesh *mesh;
+  tbld_triangulate_options o;
+  uint8_t *keep; /* contour vertices the chains keep */
+  double *X;     /* the mesh's vertices, then the points refinement adds */
+  size_t nX, capX;
+  tbld__hekey *seg; /* segments between kept contour vertices, sorted by key; .he: unused */
+  size_t nseg;
+  uint32_t *seg_poly; /* 2 per segment: its polygons (UINT32_MAX: none) */
+  splits *sp;
+  uint32_t **res; /* per polygon: its faces as vertex ids of X */
+  size_t *res_n;
+  polystat *stat;
+  uint8_t *force, *norefine, *dirty, *next_dirty;
+  int restart;
+  /* scratch */
+  ringpt *rp;
+  size_t cap_rp;
+  uint32_t *stamp, *local; /* per mesh vertex: the call that numbered it last, and its number */
+  uint32_t calls;
+} tri_state;
+
+static int grow(void **p, size_t *cap, size_t need, size_t elem) {
+  if (need <= *cap) return 1;
+  size_t c = *cap ? 2 * *cap : 64;
+  while (c < need) c *= 2;
+  void *q = realloc(*p, c * elem);
+  if (!q) return 0;
+  *p = q, *cap = c;
+  return 1;
+}
+
+static uint64_t seg_key(uint32_t a, uint32_t b) {
+  return a < b ? (uint64_t)a << 32 | b : (uint64_t)b << 32 | a;
+}
+
+static size_t seg_find(const tri_state *s, uint64_t key) {
+  size_t lo = 0, hi = s->nseg;
+  while (lo < hi) {
+    size_t mid = (lo + hi) / 2;
+    if (s->seg[mid].key < key) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < s->nseg && s->seg[lo].key == key ? lo : SIZE_MAX;
+}
+
+/* The kept vertices of contour c (n of them) into out (room for the contour). */
+static size_t kept_of(const tri_state *s, size_t c, uint32_t *out) {
+  size_t n = 0;
+  for (size_t q = s->ps->pt_off[c]; q < s->ps->pt_off[c + 1]; q++)
+    if (s->keep[s->ps->pts[q]]) out[n++] = s->ps->pts[q];
+  return n;
+}
+
+static void splits_clear(tri_state *s) {
+  for (size_t k = 0; k < s->nseg; k++) free(s->sp[k].t), free(s->sp[k].v);
+  free(s->sp), free(s->seg), free(s->seg_poly);
+  s->sp = NULL, s->seg = NULL, s->seg_poly = NULL, s->nseg = 0;
+}
+
+/* The segments of the polygons that do not keep their faces, with their polygons; no split points yet. */
+static int segments_build(tri_state *s) {
+  const tbld_polyset *ps = s->ps;
+  splits_clear(s);
+  size_t n = 0, cap = 0;
+  tbld__hekey *k = NULL;
+  uint32_t *kv = tbld__malloc(ps->pt_off[ps->ncontours] + 1, sizeof(uint32_t));
+  if (!kv) return TBLD_ENOMEM;
+  for (size_t i = 0; i < ps->n; i++) {
+    if (s->force[i]) continue;
+    for (size_t c = ps->contour_off[i]; c < ps->contour_off[i + 1]; c++) {
+      size_t m = kept_of(s, c, kv);
+      if (!grow((void **)&k, &cap, n + m, sizeof *k)) {
+        free(kv), free(k);
+        return TBLD_ENOMEM;
+      }
+      for (size_t j = 0; j < m; j++) k[n].key = seg_key(kv[j], kv[(j + 1) % m]), k[n++].he = (uint32_t)i;
     }
-    if (c1 - c0 > szcap) {
-      free(sizes);
-      szcap = 2 * (c1 - c0) + 4;
-      sizes = tbld__malloc(szcap, sizeof(size_t));
+  }
+  free(kv);
+  tbld__hekey *tmp = tbld__malloc(n + 1, sizeof *tmp);
+  int rc = tmp && tbld__radix_sort(k ? k : tmp, tmp, n) == TBLD_OK ? TBLD_OK : TBLD_ENOMEM;
+  free(tmp);
+  size_t ns = 0;
+  uint32_t *poly = rc == TBLD_OK ? tbld__malloc(2 * n + 2, sizeof(uint32_t)) : NULL;
+  if (!poly) rc = TBLD_ENOMEM;
+  for (size_t q = 0; rc == TBLD_OK && q < n; q++) {
+    if (ns && k[ns - 1].key == k[q].key) {
+      poly[2 * (ns - 1) + 1] = k[q].he;
+      continue;
     }
-    if (!xy || !ids || !sizes) {
-      rc = TBLD_ENOMEM;
-      break;
+    k[ns] = k[q], poly[2 * ns] = k[q].he, poly[2 * ns + 1] = UINT32_MAX, ns++;
+  }
+  s->sp = rc == TBLD_OK ? tbld__calloc(ns + 1, sizeof(splits)) : NULL;
+  if (!s->sp) {
+    free(k), free(poly);
+    return TBLD_ENOMEM;
+  }
+  s->seg = k, s->nseg = ns, s->seg_poly = poly;
+  return TBLD_OK;
+}
+
+static uint32_t add_vertex(tri_state *s, const double *p) {
+  if (s->nX >= UINT32_MAX || !grow((void **)&s->X, &s->capX, 3 * (s->nX + 1), sizeof(double))) return UINT32_MAX;
+  memcpy(s->X + 3 * s->nX, p, 3 * sizeof(double));
+  return (uint32_t)s->nX++;
+}
+
+/* A new point at place t of segment g (from its smaller vertex), shared with the polygons on both sides:
+ * those other than i are meshed again with it. */
+static uint32_t add_split(tri_state *s, size_t g, double t, size_t i) {
+  uint32_t a = (uint32_t)(s->seg[g].key >> 32), b = (uint32_t)s->seg[g].key;
+  double p[3];
+  for (int d = 0; d < 3; d++) p[d] = s->X[3 * (size_t)a + d] + t * (s->X[3 * (size_t)b + d] - s->X[3 * (size_t)a + d]);
+  uint32_t v = add_vertex(s, p);
+  splits *l = &s->sp[g];
+  size_t c1 = l->cap, c2 = l->cap;
+  if (v == UINT32_MAX || !grow((void **)&l->t, &c1, l->n + 1, sizeof(double)) ||
+      !grow((void **)&l->v, &c2, l->n + 1, sizeof(uint32_t)))
+    return UINT32_MAX;
+  l->cap = c1;
+  size_t at = l->n;
+  while (at > 0 && l->t[at - 1] > t) l->t[at] = l->t[at - 1], l->v[at] = l->v[at - 1], at--;
+  l->t[at] = t, l->v[at] = v, l->n++;
+  for (int k = 0; k < 2; k++) {
+    uint32_t q = s->seg_poly[2 * g + k];
+    if (q != UINT32_MAX && q != i) s->next_dirty[q] = 1;
+  }
+  return v;
+}
+
+/* Polygon i keeps its own faces from now on (and its whole contours, for its neighbours): start again. */
+static void give_up(tri_state *s, size_t i) {
+  s->force[i] = 1, s->restart = 1;
+}
+
+static int keep_own(tri_state *s, size_t i) {
+  size_t f0 = s->ps->face_off[i], nf = s->ps->face_off[i + 1] - f0;
+  free(s->res[i]);
+  s->res[i] = tbld__malloc(3 * nf + 1, sizeof(uint32_t));
+  if (!s->res[i]) return TBLD_ENOMEM;
+  for (size_t k = 0; k < nf; k++)
+    for (int j = 0; j < 3; j++) s->res[i][3 * k + j] = s->mesh->tri[3 * (size_t)s->ps->faces[f0 + k] + j];
+  s->res_n[i] = nf;
+  return TBLD_OK;
+}
+
+/* Point q of the segment walked from a (fwd: a is its smaller vertex): 0 is a, 1.. the splits, n + 1 the
+ * other end; and its place along the segment. */
+static uint32_t point_at(const splits *l, int fwd, size_t q, uint32_t a) {
+  return q == 0 ? a : l->v[fwd ? q - 1 : l->n - q];
+}
+static double place(const splits *l, int fwd, size_t q) {
+  if (q == 0) return fwd ? 0 : 1;
+  if (q == l->n + 1) return fwd ? 1 : 0;
+  return l->t[fwd ? q - 1 : l->n - q];
+}
+
+/* Numbers mesh vertex v for the call tagged tag (first come, first numbered); returns its number. */
+static uint32_t number(tri_state *s, uint32_t tag, uint32_t v, size_t *n) {
+  if (s->stamp[v] != tag) s->stamp[v] = tag, s->local[v] = (uint32_t)(*n)++;
+  return s->local[v];
+}
+
+/* The first point of the ring holding point e (rings of sizes[0..nr) points, one after the other). */
+static size_t ring_start(const size_t *sizes, size_t nr, size_t e) {
+  size_t base = 0;
+  for (size_t r = 0; r < nr && base + sizes[r] <= e; r++) base += sizes[r];
+  return base;
+}
+
+/* The point after e on its ring. */
+static size_t ring_next(const size_t *sizes, size_t nr, size_t e) {
+  size_t base = 0, r = 0;
+  while (r < nr && base + sizes[r] <= e) base += sizes[r++];
+  return r < nr ? base + (e - base + 1) % sizes[r] : SIZE_MAX;
+}
+
+/* Meshes polygon i once with the chains' current points; refine: with the quality options; requests: and
+ * split the ring edges of faces left below min_angle (it is meshed again then, and so are its neighbours). */
+static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
+  const tbld_polyset *ps = s->ps;
+  if (s->force[i]) return keep_own(s, i);
+  size_t c0 = ps->contour_off[i], c1 = ps->contour_off[i + 1], nr = c1 - c0;
+  size_t np = ps->pt_off[c1] - ps->pt_off[c0];
+  uint32_t *kv = tbld__malloc(np + 1, sizeof(uint32_t));
+  size_t *sizes = tbld__malloc(nr + 1, sizeof(size_t));
+  if (!kv || !sizes) {
+    free(kv), free(sizes);
+    return TBLD_ENOMEM;
+  }
+  /* the rings: kept vertices and the split points between them */
+  size_t n = 0, thin = 0;
+  int rc = TBLD_OK;
+  uint32_t tag = ++s->calls; /* marks the mesh vertices this call numbered */
+  for (size_t c = c0; c < c1 && rc == TBLD_OK; c++) {
+    size_t m = kept_of(s, c, kv), before = n;
+    thin |= m < 3;
+    for (size_t j = 0; j < m && rc == TBLD_OK; j++) {
+      uint32_t a = kv[j], b = kv[(j + 1) % m];
+      size_t g = seg_find(s, seg_key(a, b));
+      if (g == SIZE_MAX) {
+        thin = 1;
+        continue;
+      }
+      const splits *l = &s->sp[g];
+      if (!grow((void **)&s->rp, &s->cap_rp, n + l->n + 1, sizeof(ringpt))) rc = TBLD_ENOMEM;
+      for (size_t q = 0; rc == TBLD_OK && q <= l->n; q++) { /* a, then the splits from a towards b */
+        ringpt *r = &s->rp[n++];
+        r->seg = g, r->v = point_at(l, a < b, q, a), r->t0 = place(l, a < b, q), r->t1 = place(l, a < b, q + 1);
+      }
     }
-    double u[3], v[3];
-    frame(ps->plane[i].normal, u, v);
-    size_t nk = 0;
-    int thin = 0; /* a contour the chains left with fewer than three points */
-    for (size_t c = c0; c < c1; c++) {
-      size_t before = nk;
-      for (size_t q = ps->pt_off[c]; q < ps->pt_off[c + 1]; q++) {
-        uint32_t id = ps->pts[q];
-        if (!keep[id]) continue;
+    sizes[c - c0] = n - before;
+  }
+  free(kv);
+  int hf = ps->hf[i];
+  if (rc == TBLD_OK && thin) give_up(s, i);
+  /* number the points: the rings, then (height field) the inner vertices, then the contour vertices dropped */
+  size_t nring = n, npts = n, ncand = 0;
+  int pinched = 0;
+  for (size_t q = 0; rc == TBLD_OK && !s->force[i] && q < nring; q++) {
+    uint32_t v = s->rp[q].v;
+    if (v < s->mesh->nv) {
+      if (s->stamp[v] == tag) pinched = 1;
+      s->stamp[v] = tag, s->local[v] = (uint32_t)q;
+    }
+  }
+  if (pinched && !hf) give_up(s, i); /* the inside is ambiguous for a plane's triangulation */
+  size_t f0 = ps->face_off[i], nf = ps->face_off[i + 1] - f0;
+  uint32_t *in_tris = NULL;
+  if (rc == TBLD_OK && !s->force[i] && hf) {
+    in_tris = tbld__malloc(3 * nf + 1, sizeof(uint32_t));
+    if (!in_tris) rc = TBLD_ENOMEM;
+    /* candidates: face corners not on a contour (numbered first), then dropped contour vertices */
+    for (size_t q = ps->pt_off[c0]; rc == TBLD_OK && q < ps->pt_off[c1]; q++)
+      if (s->stamp[ps->pts[q]] != tag) s->stamp[ps->pts[q]] = tag, s->local[ps->pts[q]] = UINT32_MAX;
+    for (size_t k = 0; rc == TBLD_OK && k < nf; k++)
+      for (int j = 0; j < 3; j++) {
+        uint32_t v = s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j];
+        if (s->stamp[v] != tag) number(s, tag, v, &npts), ncand++;
+      }
+    for (size_t q = ps->pt_off[c0]; rc == TBLD_OK && q < ps->pt_off[c1]; q++)
+      if (s->local[ps->pts[q]] == UINT32_MAX) s->local[ps->pts[q]] = (uint32_t)npts++;
+    for (size_t k = 0; rc == TBLD_OK && k < nf; k++)
+      for (int j = 0; j < 3; j++) in_tris[3 * k + j] = s->local[s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j]];
+  }
+  double *xy = NULL, *z = NULL, u[3], v[3];
+  const double *nrm = ps->plane[i].normal, *org = ps->plane[i].point;
+  frame(nrm, u, v);
+  if (rc == TBLD_OK && !s->force[i]) {
+    xy = tbld__malloc(2 * npts + 1, sizeof(double));
+    z = tbld__malloc(npts + 1, sizeof(double));
+    if (!xy || !z) rc = TBLD_ENOMEM;
+  }
+  if (rc == TBLD_OK && !s->force[i]) {
+    for (size_t q = 0; q < nring; q++) {
+      double r[3];
+      tbld__sub(s->X + 3 * (size_t)s->rp[q].v, org, r);
+      xy[2 * q] = tbld__dot(r, u), xy[2 * q + 1] = tbld__dot(r, v), z[q] = tbld__dot(r, nrm);
+    }
+    if (hf) {
+      for (size_t k = 0; k < nf; k++)
+        for (int j = 0; j < 3; j++) {
+          uint32_t w = s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j], q = s->local[w];
+          if (q < nring && s->rp[q].v == w) continue;
+          double r[3];
+          tbld__sub(s->mesh->xyz + 3 * (size_t)w, org, r);
+          xy[2 * (size_t)q] = tbld__dot(r, u), xy[2 * (size_t)q + 1] = tbld__dot(r, v), z[q] = tbld__dot(r, nrm);
+        }
+      for (size_t q = ps->pt_off[c0]; q < ps->pt_off[c1]; q++) {
+        uint32_t w = ps->pts[q], l = s->local[w];
         double r[3];
-        tbld__sub(mesh->xyz + 3 * (size_t)id, ps->plane[i].point, r);
-        xy[2 * nk] = tbld__dot(r, u), xy[2 * nk + 1] = tbld__dot(r, v), ids[nk++] = id;
+        tbld__sub(s->mesh->xyz + 3 * (size_t)w, org, r);
+        xy[2 * (size_t)l] = tbld__dot(r, u), xy[2 * (size_t)l + 1] = tbld__dot(r, v), z[l] = tbld__dot(r, nrm);
       }
-      sizes[c - c0] = nk - before;
-      thin |= nk - before < 3;
     }
-    if (thin && !force[i]) force[i] = 1, bad++;
-    uint32_t *t = NULL;
-    size_t n = 0;
-    /* a vertex met twice on the contours (the polygon pinched there) leaves the inside ambiguous for the
-     * triangulation: such a polygon keeps its faces */
-    int pinched = force[i];
-    for (size_t q = 0; q < nk; q++) {
-      if (seen[ids[q]] == i + 1) pinched = 1;
-      seen[ids[q]] = i + 1;
-    }
-    int crc = pinched ? TBLD_EDEGENERATE : tbld_shim_polygon_cdt(ctx, xy, sizes, c1 - c0, &t, &n);
-    size_t f0 = ps->face_off[i], nf = ps->face_off[i + 1] - f0;
-    int own = crc != TBLD_OK || n == 0; /* contours that cross in the plane: the polygon keeps its faces */
-    if (own && !force[i]) force[i] = 1, bad++; /* and its whole contours, for its neighbours: another pass */
+    int q = refine && !s->norefine[i];
+    /* a TIN gets the whole tolerance vertically: it is exact along its (simplified) chains */
+    tbld_shim_pmesh_in in = {npts, nr, ncand, hf ? nf : 0, xy, hf ? z : NULL, sizes, in_tris, 2 * ps->tol[i],
+                             q ? s->o.min_angle : 0, q ? s->o.max_edge : 0, q ? s->o.max_area : 0, 10 * npts + 100,
+                             q && requests};
+    tbld_shim_pmesh_out out;
+    int crc = tbld_shim_polygon_mesh(s->ctx, &in, &out);
     if (crc == TBLD_ENOMEM) rc = crc;
-    size_t add = own ? nf : n;
-    if (rc == TBLD_OK && 3 * (nt + add) > cap) {
-      size_t nc = 2 * cap + 3 * add;
-      uint32_t *t2 = realloc(tri, nc * sizeof *tri);
-      uint8_t *l2 = t2 ? realloc(lab, nc / 3 + 1) : NULL;
-      int32_t *o2 = l2 ? realloc(obj, (nc / 3 + 1) * sizeof *obj) : NULL;
-      uint32_t *p2 = o2 ? realloc(poly, (nc / 3 + 1) * sizeof *poly) : NULL;
-      if (t2) tri = t2;
-      if (l2) lab = l2;
-      if (o2) obj = o2;
-      if (p2) poly = p2, cap = nc;
-      else rc = TBLD_ENOMEM;
+    else if (crc != TBLD_OK || out.ntri == 0) give_up(s, i); /* contours that cross in the plane */
+    uint32_t *gid = NULL;
+    if (rc == TBLD_OK && !s->force[i]) {
+      gid = tbld__malloc(npts + out.nnew + 1, sizeof(uint32_t));
+      if (!gid) rc = TBLD_ENOMEM;
     }
-    if (rc == TBLD_OK) {
-      for (size_t k = 0; k < add; k++, nt++) {
-        for (int j = 0; j < 3; j++)
-          tri[3 * nt + j] = own ? mesh->tri[3 * (size_t)ps->faces[f0 + k] + j] : ids[t[3 * k + j]];
-        lab[nt] = ps->label[i], obj[nt] = ps->object[i], poly[nt] = (uint32_t)i;
+    if (rc == TBLD_OK && !s->force[i]) {
+      for (size_t k = 0; k < nring; k++) gid[k] = s->rp[k].v;
+      for (size_t k = nring; k < npts; k++) gid[k] = UINT32_MAX;
+      for (size_t k = 0; k < nf && hf; k++)
+        for (int j = 0; j < 3; j++) {
+          uint32_t w = s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j];
+          if (s->local[w] >= nring) gid[s->local[w]] = w;
+        }
+      for (size_t k = 0; k < out.nnew && rc == TBLD_OK; k++) { /* inside: on the plane (on the TIN) */
+        double p[3];
+        for (int d = 0; d < 3; d++)
+          p[d] = org[d] + out.new_xyz[3 * k] * u[d] + out.new_xyz[3 * k + 1] * v[d] + out.new_xyz[3 * k + 2] * nrm[d];
+        if ((gid[npts + k] = add_vertex(s, p)) == UINT32_MAX) rc = TBLD_ENOMEM;
       }
-      nkept += own;
+      /* ring edges a face below min_angle asks to split: in the middle, for both sides, once per call */
+      uint8_t *asked = out.nsplit ? tbld__calloc(nring + 1, 1) : NULL;
+      if (out.nsplit && !asked) rc = TBLD_ENOMEM;
+      for (size_t k = 0; k < out.nsplit && rc == TBLD_OK; k++) {
+        uint32_t e1 = out.split[2 * k], e2 = out.split[2 * k + 1];
+        size_t j = SIZE_MAX;
+        if (ring_start(sizes, nr, e1) == ring_start(sizes, nr, e2)) {
+          if (ring_next(sizes, nr, e1) == e2) j = e1;
+          else if (ring_next(sizes, nr, e2) == e1) j = e2;
+        }
+        if (j == SIZE_MAX || asked[j]) continue;
+        asked[j] = 1;
+        const ringpt *rj = &s->rp[j];
+        if (add_split(s, rj->seg, 0.5 * (rj->t0 + rj->t1), i) == UINT32_MAX) rc = TBLD_ENOMEM;
+        s->next_dirty[i] = 1;
+      }
+      free(asked);
     }
-    free(t);
+    if (rc == TBLD_OK && !s->force[i]) {
+      free(s->res[i]);
+      s->res[i] = tbld__malloc(3 * out.ntri + 1, sizeof(uint32_t));
+      if (!s->res[i]) rc = TBLD_ENOMEM;
+      for (size_t k = 0; rc == TBLD_OK && k < 3 * out.ntri; k++) s->res[i][k] = gid[out.tri[k]];
+      s->res_n[i] = rc == TBLD_OK ? out.ntri : 0;
+      polystat st = {out.min_angle, out.max_err, out.below, out.capped};
+      s->stat[i] = st;
+    }
+    free(gid);
+    tbld_shim_pmesh_free(&out);
   }
-  if (rc != TBLD_OK) break;
-  tbld_mesh view = {mesh->nv, nt, mesh->xyz, tri, lab, obj};
+  if (rc == TBLD_OK && s->force[i]) rc = keep_own(s, i);
+  free(sizes), free(in_tris), free(xy), free(z);
+  return rc;
+}
+
+/* All polygons' faces in one mesh view over X (tri, poly: malloc'd); *nt faces. */
+static int assemble(const tri_state *s, uint32_t **tri, uint32_t **poly, size_t *nt) {
+  size_t n = 0;
+  for (size_t i = 0; i < s->ps->n; i++) n += s->res_n[i];
+  *tri = tbld__malloc(3 * n + 1, sizeof(uint32_t)), *poly = tbld__malloc(n + 1, sizeof(uint32_t));
+  if (!*tri || !*poly) return TBLD_ENOMEM;
+  size_t at = 0;
+  for (size_t i = 0; i < s->ps->n; i++) {
+    memcpy(*tri + 3 * at, s->res[i], 3 * s->res_n[i] * sizeof(uint32_t));
+    for (size_t k = 0; k < s->res_n[i]; k++) (*poly)[at + k] = (uint32_t)i;
+    at += s->res_n[i];
+  }
+  *nt = n;
+  return TBLD_OK;
+}
+
+/* Where two polygons' triangulations overlap (a chain that bulges out of both in their own planes), an edge
+ * gets more than two faces or two faces the same way round: those polygons keep their faces. Returns how
+ * many were given up, or SIZE_MAX on OOM. */
+static size_t overlaps(tri_state *s, const uint32_t *tri, const uint32_t *poly, size_t nt) {
+  tbld_mesh view = {s->nX, nt, s->X, (uint32_t *)tri, NULL, NULL};
   tbld__edges e;
-  if (tbld__edges_build(&view, &e) != TBLD_OK) {
-    rc = TBLD_ENOMEM;
-    break;
-  }
+  if (tbld__edges_build(&view, &e) != TBLD_OK) return SIZE_MAX;
+  size_t bad = 0;
   for (size_t k = 0; k < e.nedges; k++) {
     size_t h0 = e.start[k], h1 = e.start[k + 1];
     int ok = h1 - h0 == 1 || (h1 - h0 == 2 && tbld__he_from(&view, e.he[h0].he) != tbld__he_from(&view, e.he[h0 + 1].he));
     for (size_t h = h0; !ok && h < h1; h++) {
       uint32_t q = poly[e.he[h].he / 3];
-      if (!force[q]) force[q] = 1, bad++;
+      if (!s->force[q]) give_up(s, q), bad++;
     }
   }
   tbld__edges_free(&e);
-  if (!bad) break;
+  return bad;
+}
+
+/* Polygons next to one that keeps its faces are not refined: a point on their shared chain would be a
+ * T-junction. */
+static void mark_norefine(tri_state *s) {
+  const tbld_polyset *ps = s->ps;
+  uint8_t *near = tbld__calloc(s->mesh->nv + 1, 1);
+  if (!near) { /* no room to tell: refine nothing */
+    memset(s->norefine, 1, ps->n);
+    return;
+  }
+  for (size_t i = 0; i < ps->n; i++)
+    if (s->force[i])
+      for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) near[ps->pts[q]] = 1;
+  for (size_t i = 0; i < ps->n; i++)
+    for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]] && !s->norefine[i]; q++)
+      s->norefine[i] = near[ps->pts[q]];
+  free(near);
+}
+
+static int run(tri_state *s) {
+  const tbld_polyset *ps = s->ps;
+  int rc = tbld__polyset_chains(ps, s->mesh, s->keep), done = 0;
+  for (int attempt = 0; rc == TBLD_OK && !done && attempt < 16; attempt++) {
+    for (size_t i = 0; i < ps->n; i++) /* a polygon keeping its faces keeps its whole contours: so do its neighbours */
+      if (s->force[i])
+        for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) s->keep[ps->pts[q]] = 1;
+    mark_norefine(s);
+    s->nX = s->mesh->nv, s->restart = 0;
+    if ((rc = segments_build(s)) != TBLD_OK) break;
+    memset(s->dirty, 1, ps->n);
+    /* mesh, and mesh again the polygons that got new points on their chains, until none does (the last round
+     * asks for no more, so that ends) */
+    for (int round = 0; round < 8 && rc == TBLD_OK && !s->restart; round++) {
+      memset(s->next_dirty, 0, ps->n);
+      size_t any = 0;
+      for (int big = 0; big < 2; big++) /* the height fields last: a polygon given up starts all again */
+        for (size_t i = 0; i < ps->n && rc == TBLD_OK && !s->restart; i++)
+          if (s->dirty[i] && ps->hf[i] == big) rc = mesh_polygon(s, i, 1, round < 6), any++;
+      memcpy(s->dirty, s->next_dirty, ps->n);
+        if (!any) break;
+    }
+    if (rc != TBLD_OK || s->restart) continue;
+    uint32_t *tri = NULL, *poly = NULL;
+    size_t nt = 0, bad = 0;
+    rc = assemble(s, &tri, &poly, &nt);
+    if (rc == TBLD_OK && (bad = overlaps(s, tri, poly, nt)) == SIZE_MAX) rc = TBLD_ENOMEM;
+    free(tri), free(poly);
+    done = rc == TBLD_OK && !bad;
+  }
+  if (rc == TBLD_OK && !done) { /* no consistent set after all these attempts: the input, unchanged */
+    tbld__log(s->ctx, TBLD_LOG_WARNING, "triangulation: no consistent retriangulation found; the mesh is left as it is");
+    for (size_t i = 0; i < ps->n && rc == TBLD_OK; i++) s->force[i] = 1, rc = keep_own(s, i);
+  }
+  return rc;
+}
+
+/* The new mesh: only the vertices its faces use, each face its polygon's label and object. */
+static tbld_mesh *compact(const tri_state *s, size_t *steiner) {
+  uint32_t *tri = NULL, *poly = NULL;
+  size_t nt = 0, nv = 0;
+  tbld_mesh *m = NULL;
+  uint32_t *map = tbld__malloc(s->nX + 1, sizeof(uint32_t));
+  if (map && assemble(s, &tri, &poly, &nt) == TBLD_OK) {
+    memset(map, 0xff, (s->nX + 1) * sizeof(uint32_t));
+    *steiner = 0;
+    for (size_t k = 0; k < 3 * nt; k++)
+      if (map[tri[k]] == UINT32_MAX) map[tri[k]] = (uint32_t)nv++, *steiner += tri[k] >= s->mesh->nv;
+    m = tbld__mesh_alloc(nv, nt);
+  }
+  if (m) {
+    for (size_t w = 0; w < s->nX; w++)
+      if (map[w] != UINT32_MAX) memcpy(m->xyz + 3 * (size_t)map[w], s->X + 3 * w, 3 * sizeof(double));
+    for (size_t k = 0; k < 3 * nt; k++) m->tri[k] = map[tri[k]];
+    for (size_t k = 0; k < nt; k++) m->label[k] = s->ps->label[poly[k]], m->object[k] = s->ps->object[poly[k]];
+  }
+  free(map), free(tri), free(poly);
+  return m;
+}
+
+int tbld__triangulate_options_check(tbld_context *ctx, const tbld_triangulate_options *o) {
+  if (o->version != TBLD_TRIANGULATE_OPTIONS_VERSION || !(o->min_angle >= 0 && o->min_angle <= 35) ||
+      !(o->max_area >= 0) || !isfinite(o->max_area) || !(o->max_edge >= 0) || !isfinite(o->max_edge))
+    return tbld__error(ctx, TBLD_EINVAL, "triangulate options: version %u (want %u), min_angle %g (want 0 to 35 "
+                       "degrees), max_area %g and max_edge %g (want >= 0)", o->version, TBLD_TRIANGULATE_OPTIONS_VERSION,
+                       o->min_angle, o->max_area, o->max_edge);
+  return TBLD_OK;
+}
+
+int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
+                             const tbld_triangulate_options *opts, tbld_mesh **out, tbld_simplify_report *report) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, ps && mesh, "polyset or mesh is NULL");
+  tbld_triangulate_options o = TBLD_TRIANGULATE_OPTIONS_INIT;
+  if (opts) o = *opts;
+  if (tbld__triangulate_options_check(ctx, &o) != TBLD_OK) return TBLD_EINVAL;
+  if (ps->mesh_nv != mesh->nv || ps->mesh_nt != mesh->nt)
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_polyset_triangulate: the polyset comes from a mesh of %zu vertices and "
+                       "%zu faces, not this one (%zu, %zu)", ps->mesh_nv, ps->mesh_nt, mesh->nv, mesh->nt);
+  if (ps->n > UINT32_MAX - 1 || mesh->nv > UINT32_MAX - 1)
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_polyset_triangulate: too many polygons or vertices");
+  double t0 = tbld__now();
+  tri_state s;
+  memset(&s, 0, sizeof s);
+  s.ctx = ctx, s.ps = ps, s.mesh = mesh, s.o = o;
+  size_t n = ps->n + 1;
+  s.keep = tbld__malloc(mesh->nv + 1, 1);
+  s.res = tbld__calloc(n, sizeof *s.res), s.res_n = tbld__calloc(n, sizeof *s.res_n);
+  s.stat = tbld__calloc(n, sizeof *s.stat);
+  s.force = tbld__calloc(n, 1), s.norefine = tbld__calloc(n, 1), s.dirty = tbld__calloc(n, 1);
+  s.next_dirty = tbld__calloc(n, 1);
+  s.stamp = tbld__calloc(mesh->nv + 1, sizeof(uint32_t)), s.local = tbld__malloc(mesh->nv + 1, sizeof(uint32_t));
+  int rc = s.keep && s.res && s.res_n && s.stat && s.force && s.norefine && s.dirty && s.next_dirty && s.stamp &&
+           s.local && grow((void **)&s.X, &s.capX, 3 * mesh->nv + 3, sizeof(double)) ? TBLD_OK : TBLD_ENOMEM;
+  if (rc == TBLD_OK) {
+    memcpy(s.X, mesh->xyz, 3 * mesh->nv * sizeof(double));
+    rc = run(&s);
   }
   tbld_mesh *m = NULL;
-  if (rc == TBLD_OK) { /* only the vertices still used */
-    uint32_t *map = tbld__malloc(mesh->nv + 1, sizeof(uint32_t));
-    size_t nv = 0;
-    if (map) {
-      memset(map, 0xff, (mesh->nv + 1) * sizeof(uint32_t));
-      for (size_t k = 0; k < 3 * nt; k++)
-        if (map[tri[k]] == UINT32_MAX) map[tri[k]] = (uint32_t)nv++;
-      m = tbld__mesh_alloc(nv, nt);
+  size_t steiner = 0;
+  if (rc == TBLD_OK && !(m = compact(&s, &steiner))) rc = TBLD_ENOMEM;
+  tbld_simplify_report r;
+  memset(&r, 0, sizeof r);
+  if (m) {
+    r.faces_in = mesh->nt, r.faces_out = m->nt, r.polygons = ps->n, r.contours = ps->ncontours, r.steiner = steiner;
+    r.min_angle = 180;
+    for (size_t i = 0; i < ps->n; i++) {
+      r.heightfields += ps->hf[i];
+      if (s.force[i]) {
+        r.kept++;
+        continue;
+      }
+      if (s.stat[i].amin < r.min_angle) r.min_angle = s.stat[i].amin;
+      if (s.stat[i].err > r.tin_max_err) r.tin_max_err = s.stat[i].err;
+      r.below_min_angle += s.stat[i].below, r.capped += s.stat[i].capped != 0;
     }
-    if (!m) rc = TBLD_ENOMEM;
-    else {
-      for (size_t w = 0; w < mesh->nv; w++)
-        if (map[w] != UINT32_MAX) memcpy(m->xyz + 3 * (size_t)map[w], mesh->xyz + 3 * w, 3 * sizeof(double));
-      for (size_t k = 0; k < 3 * nt; k++) m->tri[k] = map[tri[k]];
-      memcpy(m->label, lab, nt), memcpy(m->object, obj, nt * sizeof(int32_t));
-    }
-    free(map);
+    r.seconds_triangulate = tbld__now() - t0;
   }
-  free(tri), free(lab), free(obj), free(xy), free(ids), free(sizes), free(seen), free(poly), free(force), free(keep);
+  for (size_t i = 0; i < ps->n && s.res; i++) free(s.res[i]);
+  splits_clear(&s);
+  free(s.keep), free(s.res), free(s.res_n), free(s.stat), free(s.force), free(s.norefine), free(s.dirty);
+  free(s.next_dirty), free(s.stamp), free(s.local), free(s.X), free(s.rp);
   if (rc != TBLD_OK) return tbld__error(ctx, rc, "tbld_polyset_triangulate: out of memory");
   *out = m;
-  if (kept) *kept = nkept;
-  if (nkept)
+  if (report) *report = r;
+  if (r.kept)
     tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu polygon(s) pinched at a vertex or whose contours cross in "
-              "their plane keep their own faces", nkept);
+              "their plane keep their own faces", r.kept);
+  if (r.below_min_angle)
+    tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu new face(s) below the minimum angle of %g degrees (smallest "
+              "%.2f): the input's own angles there are smaller%s", r.below_min_angle, o.min_angle, r.min_angle,
+              r.capped ? ", or a refinement stopped at its point budget" : "");
   return tbld__ok(ctx);
 }

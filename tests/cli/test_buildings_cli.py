@@ -1,5 +1,6 @@
 """tbld-buildings on Cape Town, Delft and Göteborg (valid closed solids, labels, meshcheck), and bad input."""
 import json
+import re
 import os
 import struct
 import subprocess
@@ -125,6 +126,14 @@ class RealFootprints(unittest.TestCase):
         rc, _, err = run("tbld-scene", "--demo", "-o", out)
         self.assertEqual(rc, 0, err)
         self.assertIn("valid", err)
+        # simplified by default: fewer than half the joined shell's triangles; --no-simplify keeps them all
+        m = re.search(r"simplify  (\d+) -> (\d+) triangles", err)
+        self.assertIsNotNone(m, err)
+        self.assertLess(int(m.group(2)), int(m.group(1)) / 2)
+        rc, _, raw = run("tbld-scene", "--demo", "--no-simplify", "-o", tmp("demo_raw.ply"))
+        self.assertEqual(rc, 0, raw)
+        self.assertNotIn("simplify  ", raw)
+        self.assertIn("check     %s triangles" % m.group(1), raw)
         rc, rep, _ = run("tbld-check", "-q", out)
         r = json.loads(rep)
         self.assertTrue(r["valid"] and r["boundary_loops"] == 1 and r["components"] == 1, r["defects"])

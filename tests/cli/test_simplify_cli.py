@@ -18,13 +18,15 @@ def report(path):
 
 
 class Simplify(unittest.TestCase):
-    def simplify(self, src, tol, angle):
-        out = src.replace(".ply", "_simplified.ply")
-        rc, _, err = run("tbld-simplify", src, "--tol", str(tol), "--angle", str(angle), "-o", out)
+    def simplify(self, src, tol, angle, min_angle, suffix=""):
+        out = src.replace(".ply", "_simplified%s.ply" % suffix)
+        rc, _, err = run("tbld-simplify", src, "--tol", str(tol), "--angle", str(angle), "--min-angle", str(min_angle),
+                         "-o", out)
         self.assertEqual(rc, 0, err)
-        m = re.search(r"(\d+) triangles -> (\d+) polygons, (\d+) contours -> (\d+) triangles", err)
+        m = re.search(r"(\d+) triangles -> (\d+) polygons \((\d+) terrain TINs\), (\d+) contours -> (\d+) triangles", err)
         self.assertIsNotNone(m, err)
-        before, polygons, contours, after = map(int, m.groups())
+        before, polygons, tins, contours, after = map(int, m.groups())
+        self.assertGreaterEqual(tins, 1)
         self.assertLess(after, before)
         self.assertGreaterEqual(contours, polygons)
         a, b = report(src), report(out)
@@ -43,12 +45,16 @@ class Simplify(unittest.TestCase):
 
     def test_demo_shell(self):
         demo = os.path.join(TMP, "tsi_demo.ply")
-        rc, _, err = run("tbld-scene", "--demo", "-q", "-o", demo)
+        rc, _, err = run("tbld-scene", "--demo", "--no-simplify", "-q", "-o", demo)
         self.assertEqual(rc, 0, err)
-        _, everywhere = self.simplify(demo, 0.5, 2)
+        # the case: 20 degrees, valid, the same border, within 0.5 m (Hausdorff); without the quality
+        # refinement fewer than the paper's 44.2 % of the triangles
+        self.simplify(demo, 0.5, 2, 20, "_q")
+        before, everywhere = self.simplify(demo, 0.5, 2, 0)
+        self.assertLess(everywhere, 0.442 * before)
         # walls and roofs held to 0.1 m: at least as many triangles as at 0.5 m everywhere, and still valid
         out = os.path.join(TMP, "tsi_demo_labels.ply")
-        rc, _, err = run("tbld-simplify", demo, "--tol", "0.5", "--tol-buildings", "0.1", "-o", out)
+        rc, _, err = run("tbld-simplify", demo, "--tol", "0.5", "--tol-buildings", "0.1", "--min-angle", "0", "-o", out)
         self.assertEqual(rc, 0, err)
         self.assertTrue(report(out)["valid"])
         self.assertGreaterEqual(report(out)["triangles"], everywhere)
@@ -58,7 +64,7 @@ class Simplify(unittest.TestCase):
         fuji = os.path.join(TMP, "tsi_fuji.ply")
         rc, _, err = run("tbld-terrain", "-q", "--grid", os.path.join(REAL, "fuji", "fuji_512x512.asc"), "-o", fuji)
         self.assertEqual(rc, 0, err)
-        self.simplify(fuji, 5, 10)
+        self.simplify(fuji, 5, 10, 0)
 
     def test_bad_input(self):
         out = os.path.join(TMP, "tsi_bad.ply")
@@ -79,6 +85,13 @@ class Simplify(unittest.TestCase):
         self.assertIn("dist_tol", err)
         rc, _, err = run("tbld-simplify", fin, "--angle", "abc", "-o", out)
         self.assertEqual(rc, 2)
+        for bad in ("50", "nan", "-1"):
+            rc, _, err = run("tbld-simplify", fin, "--min-angle", bad, "-o", out)
+            self.assertEqual(rc, 2, bad)
+            self.assertIn("min", err)
+        rc, _, err = run("tbld-simplify", fin, "--max-edge", "-2", "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("max_edge", err)
         rc, _, err = run("tbld-simplify", fin, "--tol-terrain", "0", "-o", out)
         self.assertEqual(rc, 2)
         self.assertIn("positive", err)

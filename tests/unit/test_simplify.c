@@ -231,10 +231,11 @@ static void expect_retriangulated(tbld_context *ctx, const tbld_mesh *m, const t
                                   size_t max_faces) {
   tbld_polyset *ps = NULL;
   tbld_mesh *t = NULL;
-  size_t kept = 99;
+  tbld_simplify_report rep;
+  rep.kept = 99;
   assert_int_equal(tbld_mesh_cluster(ctx, m, o, &ps), TBLD_OK);
-  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, &t, &kept), TBLD_OK);
-  assert_int_equal(kept, 0);
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, NULL, &t, &rep), TBLD_OK);
+  assert_int_equal(rep.kept, 0);
   tbld_check_report a = TBLD_CHECK_REPORT_INIT, b = TBLD_CHECK_REPORT_INIT;
   assert_int_equal(tbld_mesh_check(ctx, m, NULL, &a), TBLD_OK);
   assert_int_equal(tbld_mesh_check(ctx, t, NULL, &b), TBLD_OK);
@@ -250,7 +251,7 @@ static void expect_retriangulated(tbld_context *ctx, const tbld_mesh *m, const t
                 tbld_mesh_labels(ctx, t)[f] == TBLD_LABEL_TERRAIN);
   tbld_mesh_free(t), t = NULL;
   tbld_mesh *other = tt_grid(ctx, 3, 3, flat ? NULL : bumps);
-  assert_int_equal(tbld_polyset_triangulate(ctx, ps, other, &t, NULL), TBLD_EINVAL); /* not its mesh */
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, other, NULL, &t, NULL), TBLD_EINVAL); /* not its mesh */
   assert_null(t);
   tbld_mesh_free(other);
   tbld_polyset_free(ps), tbld_mesh_free(t);
@@ -266,7 +267,7 @@ static void triangulate_cube_grid_bumps(void **state) {
   tbld_polyset *ps = NULL;
   tbld_mesh *t = NULL;
   assert_int_equal(tbld_mesh_cluster(ctx, holed, NULL, &ps), TBLD_OK);
-  assert_int_equal(tbld_polyset_triangulate(ctx, ps, holed, &t, NULL), TBLD_OK);
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, holed, NULL, &t, NULL), TBLD_OK);
   const double *w = tbld_mesh_vertices(ctx, t);
   size_t inner = 0, border = 0;
   for (size_t k = 0; k < tbld_mesh_num_vertices(ctx, t); k++) {
@@ -296,7 +297,7 @@ static void label_tolerances(void **state) {
   assert_int_equal(tbld_mesh_new(ctx, v, tbld_mesh_num_vertices(ctx, g), tbld_mesh_triangles(ctx, g), nt, lab, NULL, &m),
                    TBLD_OK);
   tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
-  o.dist_tol = 1, o.angle_tol = 30, o.label_tol[TBLD_LABEL_ROOF] = 0.05;
+  o.dist_tol = 1, o.angle_tol = 30, o.label_tol[TBLD_LABEL_ROOF] = 0.05, o.terrain_tin = 0; /* planes only */
   tbld_polyset *ps = NULL;
   assert_int_equal(tbld_mesh_cluster(ctx, m, &o, &ps), TBLD_OK);
   size_t n[2] = {0, 0};
@@ -309,7 +310,7 @@ static void label_tolerances(void **state) {
   }
   assert_true(n[1] > 3 * n[0]);
   tbld_mesh *t = NULL;
-  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, &t, NULL), TBLD_OK);
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, NULL, &t, NULL), TBLD_OK);
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   assert_int_equal(tbld_mesh_check(ctx, t, NULL, &r), TBLD_OK);
   assert_true(r.valid && r.boundary_loops == 1);
@@ -335,9 +336,169 @@ static void cluster_refuses_nonmanifold(void **state) {
   tbld_mesh_free(m);
 }
 
+/* A mesh like g with every face labelled lab. */
+static tbld_mesh *relabelled(tbld_context *ctx, const tbld_mesh *g, uint8_t lab) {
+  size_t nt = tbld_mesh_num_triangles(ctx, g);
+  uint8_t *l = malloc(nt);
+  assert_non_null(l);
+  memset(l, lab, nt);
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, tbld_mesh_vertices(ctx, g), tbld_mesh_num_vertices(ctx, g),
+                                 tbld_mesh_triangles(ctx, g), nt, l, NULL, &m), TBLD_OK);
+  free(l);
+  return m;
+}
+
+/* Height of surface m (a height field) at (x, y), by brute force over its faces; NAN outside. */
+static double height_at(tbld_context *ctx, const tbld_mesh *m, double x, double y) {
+  const double *v = tbld_mesh_vertices(ctx, m);
+  const uint32_t *t = tbld_mesh_triangles(ctx, m);
+  for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++) {
+    const double *a = v + 3 * t[3 * f], *b = v + 3 * t[3 * f + 1], *c = v + 3 * t[3 * f + 2];
+    double d = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+    double l1 = ((x - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (y - a[1])) / d;
+    double l2 = ((b[0] - a[0]) * (y - a[1]) - (x - a[0]) * (b[1] - a[1])) / d;
+    if (l1 >= -1e-12 && l2 >= -1e-12 && l1 + l2 <= 1 + 1e-12) return a[2] + l1 * (b[2] - a[2]) + l2 * (c[2] - a[2]);
+  }
+  return NAN;
+}
+
+/* Largest vertical distance from the vertices of a to surface b. */
+static double vertical_gap(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b) {
+  double worst = 0;
+  const double *v = tbld_mesh_vertices(ctx, a);
+  for (size_t k = 0; k < tbld_mesh_num_vertices(ctx, a); k++) {
+    double z = height_at(ctx, b, v[3 * k], v[3 * k + 1]);
+    assert_false(isnan(z));
+    worst = fmax(worst, fabs(z - v[3 * k + 2]));
+  }
+  return worst;
+}
+
+/* Terrain as one height field polygon, a greedy TIN: the same border, far fewer faces, each surface within the
+ * tolerance of the other vertically (checked here at both meshes' vertices by brute force), as reported. */
+static void terrain_tin(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *g = tt_grid(ctx, 40, 40, bumps), *m = relabelled(ctx, g, TBLD_LABEL_TERRAIN), *t = NULL;
+  tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
+  o.dist_tol = 0.4;
+  tbld_polyset *ps = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, &o, &ps), TBLD_OK);
+  assert_int_equal(tbld_polyset_count(ctx, ps), 1);
+  tbld_polygon_info info;
+  assert_int_equal(tbld_polyset_polygon(ctx, ps, 0, &info), TBLD_OK);
+  assert_true(info.heightfield && info.plane.normal[2] == 1 && info.contours == 1);
+  tbld_simplify_report r;
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, NULL, &t, &r), TBLD_OK);
+  assert_true(r.heightfields == 1 && r.kept == 0 && r.faces_in == tbld_mesh_num_triangles(ctx, m));
+  assert_true(r.faces_out == tbld_mesh_num_triangles(ctx, t) && r.faces_out < r.faces_in / 4);
+  assert_true(r.tin_max_err <= 0.4);
+  tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
+  assert_true(c.valid && c.boundary_loops == 1 && c.components == 1);
+  assert_true(vertical_gap(ctx, m, t) <= 0.4 + 1e-9);
+  assert_true(vertical_gap(ctx, t, m) <= 1e-9); /* the TIN's vertices are the grid's own */
+  for (size_t f = 0; f < r.faces_out; f++) assert_int_equal(tbld_mesh_labels(ctx, t)[f], TBLD_LABEL_TERRAIN);
+  tbld_mesh_free(t), t = NULL;
+  /* refined to 20 degrees (in plan): the new points lie on the TIN, so still within the tolerance */
+  tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+  q.min_angle = 20;
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, &q, &t, &r), TBLD_OK);
+  assert_true(r.steiner > 0 && r.tin_max_err <= 0.4);
+  assert_true(vertical_gap(ctx, m, t) <= 0.4 + 1e-9);
+  assert_true(vertical_gap(ctx, t, m) <= 0.4 + 1e-9);
+  tbld_mesh_free(t), t = NULL;
+  tbld_polyset_free(ps), ps = NULL;
+  /* planes instead: more faces for the same tolerance */
+  o.terrain_tin = 0;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, &o, &ps), TBLD_OK);
+  tbld_simplify_report p;
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, NULL, &t, &p), TBLD_OK);
+  assert_true(p.heightfields == 0 && p.faces_out > r.faces_out);
+  tbld_polyset_free(ps), tbld_mesh_free(t), tbld_mesh_free(m), tbld_mesh_free(g);
+}
+
+/* Smallest angle (degrees, in 3D) of the faces of m. */
+static double smallest_angle(tbld_context *ctx, const tbld_mesh *m) {
+  const double *v = tbld_mesh_vertices(ctx, m);
+  const uint32_t *t = tbld_mesh_triangles(ctx, m);
+  double best = 180;
+  for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++)
+    for (int k = 0; k < 3; k++) {
+      const double *a = v + 3 * t[3 * f + k], *b = v + 3 * t[3 * f + (k + 1) % 3], *c = v + 3 * t[3 * f + (k + 2) % 3];
+      double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      double d = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+      double x[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      best = fmin(best, atan2(sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), d) * 180 / 3.14159265358979323846);
+    }
+  return best;
+}
+
+/* Longest edge of m. */
+static double longest_edge(tbld_context *ctx, const tbld_mesh *m) {
+  const double *v = tbld_mesh_vertices(ctx, m);
+  const uint32_t *t = tbld_mesh_triangles(ctx, m);
+  double best = 0;
+  for (size_t k = 0; k < 3 * tbld_mesh_num_triangles(ctx, m); k++) {
+    const double *a = v + 3 * t[k], *b = v + 3 * t[k - k % 3 + (k + 1) % 3];
+    best = fmax(best, sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2])));
+  }
+  return best;
+}
+
+/* A tall thin box (1 x 1 x 12): its sides' two triangles have 4.8 degree angles; refined to 20 degrees, with
+ * the points on the shared vertical edges in both sides' faces: closed, valid (no T-junction), every angle at
+ * least 20 degrees as measured here, as reported. tbld_mesh_simplify does the same in one call; bad options. */
+static void quality_refinement(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *cube = unit_cube(ctx), *box = NULL, *t = NULL;
+  double xyz[24];
+  memcpy(xyz, tbld_mesh_vertices(ctx, cube), sizeof xyz);
+  for (int k = 0; k < 8; k++) xyz[3 * k + 2] *= 12;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tbld_mesh_triangles(ctx, cube), 12, NULL, NULL, &box), TBLD_OK);
+  assert_true(smallest_angle(ctx, box) < 5);
+  tbld_polyset *ps = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, box, NULL, &ps), TBLD_OK);
+  tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+  q.min_angle = 20;
+  tbld_simplify_report r;
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, box, &q, &t, &r), TBLD_OK);
+  tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
+  assert_true(c.valid && c.closed && c.components == 1);
+  assert_true(fabs(c.signed_volume - 12) < 1e-9);
+  assert_true(r.steiner > 0 && r.below_min_angle == 0 && r.min_angle >= 20);
+  assert_true(smallest_angle(ctx, t) >= 20 - 1e-9);
+  tbld_mesh_free(t), t = NULL;
+  q.min_angle = 40; /* too much */
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, box, &q, &t, NULL), TBLD_EINVAL);
+  q.min_angle = 20, q.max_edge = NAN;
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, box, &q, &t, NULL), TBLD_EINVAL);
+  assert_null(t);
+  q.max_edge = 1; /* a longest edge too: the 12 m edges cut in 16 */
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, box, &q, &t, &r), TBLD_OK);
+  assert_true(tbld_mesh_check(ctx, t, NULL, &c) == TBLD_OK && c.valid && c.closed);
+  assert_true(longest_edge(ctx, t) <= 1 + 1e-9);
+  tbld_mesh_free(t), t = NULL;
+  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT; /* one call */
+  so.quality.min_angle = 20;
+  assert_int_equal(tbld_mesh_simplify(ctx, box, &so, &t, &r), TBLD_OK);
+  assert_true(smallest_angle(ctx, t) >= 20 - 1e-9 && r.polygons == 6);
+  tbld_mesh_free(t), t = NULL;
+  so.version = 99;
+  assert_int_equal(tbld_mesh_simplify(ctx, box, &so, &t, NULL), TBLD_EINVAL);
+  tbld_mesh *empty = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, NULL, 0, NULL, 0, NULL, NULL, &empty), TBLD_OK);
+  assert_int_equal(tbld_mesh_simplify(ctx, empty, NULL, &t, NULL), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "empty"));
+  assert_null(t);
+  tbld_mesh_free(empty), tbld_polyset_free(ps), tbld_mesh_free(box), tbld_mesh_free(cube);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
                                      TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
-                                     TT(triangulate_cube_grid_bumps), TT(label_tolerances)};
+                                     TT(triangulate_cube_grid_bumps), TT(label_tolerances),
+                                     TT(terrain_tin), TT(quality_refinement)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

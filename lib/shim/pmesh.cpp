@@ -1,0 +1,417 @@
+// One polygon of a polyset meshed by CGAL: constrained Delaunay of its rings, greedy insertion of candidates
+// for a height field (a vertical bound checked at the points and where input edges cross the TIN's edges),
+// then optional Delaunay refinement (Mesh_2) for a minimum angle, a longest edge and a largest area.
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesher_no_edge_refinement_2.h>
+#include <CGAL/Delaunay_mesh_criteria_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/spatial_sort.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "firewall.hpp"
+#include "nesting.hpp"
+#include "shim.h"
+
+namespace {
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+struct vinfo {
+  uint32_t id = UINT32_MAX; // the point's index; UINT32_MAX for a point the refinement added
+  double z = 0;
+};
+struct finfo {
+  int nesting = -1;
+  double err = 0;                // greedy pass: the worst candidate in the face and its error
+  uint32_t cand = UINT32_MAX;
+};
+typedef CGAL::Triangulation_vertex_base_with_info_2<vinfo, K> Vb;
+typedef CGAL::Triangulation_face_base_with_info_2<finfo, K> Fbi;
+typedef CGAL::Constrained_triangulation_face_base_2<K, Fbi> Fbc;
+typedef CGAL::Delaunay_mesh_face_base_2<K, Fbc> Fb;
+typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag> CDT;
+typedef CDT::Face_handle Face;
+typedef CDT::Vertex_handle Vertex;
+typedef K::Point_2 P2;
+
+// Shape (sin^2 of the smallest angle), longest edge and area criteria for Mesh_2.
+// A face with an edge shorter than min_edge is never bad for its shape (inner points alone cannot mend the
+// corner of a small input angle: they would crowd into it without end).
+class criteria : public CGAL::Delaunay_mesh_criteria_2<CDT> {
+  double edge2_, area_, min2_;
+
+ public:
+  typedef CGAL::Delaunay_mesh_criteria_2<CDT> Base;
+  typedef Base::Quality Quality;
+  criteria(double sin2, double max_edge, double max_area, double min_edge)
+      : Base(sin2), edge2_(max_edge * max_edge), area_(max_area), min2_(min_edge * min_edge) {}
+  class Is_bad : public Base::Is_bad {
+    double edge2_, area_, min2_;
+
+   public:
+    Is_bad(double b, double e2, double a, double m2, const K &k) : Base::Is_bad(b, k), edge2_(e2), area_(a), min2_(m2) {}
+    CGAL::Mesh_2::Face_badness operator()(const Quality q) const { return Base::Is_bad::operator()(q); }
+    CGAL::Mesh_2::Face_badness operator()(const Face &f, Quality &q) const {
+      const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+      double l2[3] = {CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)};
+      double l = std::max({l2[0], l2[1], l2[2]}), s = std::min({l2[0], l2[1], l2[2]});
+      if ((edge2_ > 0 && l > edge2_) || (area_ > 0 && std::fabs(CGAL::area(a, b, c)) > area_)) {
+        q = Quality(1);
+        return CGAL::Mesh_2::IMPERATIVELY_BAD;
+      }
+      CGAL::Mesh_2::Face_badness r = Base::Is_bad::operator()(f, q);
+      return r == CGAL::Mesh_2::BAD && s < min2_ ? CGAL::Mesh_2::NOT_BAD : r;
+    }
+  };
+  Is_bad is_bad_object() const { return Is_bad(this->bound(), edge2_, area_, min2_, this->traits); }
+};
+
+// Refines cdt by Mesh_2 with inner points only (the rings' edges are shared: the caller splits them, on both
+// sides) up to max_steiner points; true when that stopped it.
+bool refine(CDT &cdt, const criteria &crit, size_t max_steiner) {
+  CGAL::Delaunay_mesher_no_edge_refinement_2<CDT, criteria> mesher(cdt, crit);
+  mesher.init(true);
+  size_t steps = 0;
+  while (steps < max_steiner && mesher.step_by_step_refine_mesh()) ++steps;
+  return steps >= max_steiner && !mesher.is_refinement_done();
+}
+
+// Height of the plane through face f's corners at (x, y).
+double plane_z(const Face &f, double x, double y) {
+  const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+  double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
+  double d = bx * cy - cx * by, px = x - a.x(), py = y - a.y();
+  if (d == 0) return f->vertex(0)->info().z;
+  double l1 = (px * cy - cx * py) / d, l2 = (bx * py - px * by) / d;
+  double za = f->vertex(0)->info().z;
+  return za + l1 * (f->vertex(1)->info().z - za) + l2 * (f->vertex(2)->info().z - za);
+}
+
+// The angle at a of triangle a b c, in degrees.
+double corner_angle(const P2 &a, const P2 &b, const P2 &c) {
+  double ux = b.x() - a.x(), uy = b.y() - a.y(), wx = c.x() - a.x(), wy = c.y() - a.y();
+  return std::atan2(std::fabs(ux * wy - uy * wx), ux * wx + uy * wy) * 180.0 / M_PI;
+}
+
+double min_angle_deg(const P2 &a, const P2 &b, const P2 &c) {
+  return std::min({corner_angle(a, b, c), corner_angle(b, c, a), corner_angle(c, a, b)});
+}
+
+// Point i of a vector, for spatial sorting of indices.
+struct point_map {
+  const std::vector<P2> *v;
+  typedef uint32_t key_type;
+  typedef P2 value_type;
+  typedef const P2 &reference;
+  typedef boost::readable_property_map_tag category;
+  friend reference get(const point_map &m, uint32_t i) { return (*m.v)[i]; }
+};
+
+struct greedy {
+  const tbld_shim_pmesh_in *in;
+  size_t nring;
+  CDT &cdt;
+  std::vector<Vertex> vh; // per point, once in the triangulation
+  std::vector<Face> loc;  // per point not in it: the face holding it (last pass)
+  std::vector<double> err;
+  double max_err = 0;
+  size_t inserted = 0;
+
+  P2 pt(uint32_t i) const { return P2(in->xy[2 * i], in->xy[2 * i + 1]); }
+
+  void insert(uint32_t c) {
+    CDT::Locate_type lt;
+    int li;
+    Face f = cdt.locate(pt(c), lt, li, loc[c]);
+    // on a ring (a constraint) the point would split it where the neighbour does not: leave it out
+    if (lt == CDT::EDGE && cdt.is_constrained(CDT::Edge(f, li))) return;
+    if (lt == CDT::VERTEX) {
+      vh[c] = f->vertex(li);
+      return;
+    }
+    if (cdt.is_infinite(f) || !f->is_in_domain()) return; // cut off by a simplified chain
+    Vertex v = cdt.insert(pt(c), lt, f, li);
+    v->info().id = c, v->info().z = in->z[c];
+    vh[c] = v;
+    ++inserted;
+    CDT::Face_circulator fc = cdt.incident_faces(v), done(fc); // the star of v is in the polygon
+    do fc->set_in_domain(true); while (++fc != done);
+  }
+
+  // The error of the TIN along input edge a-b (where it crosses the TIN's edges), inside the polygon.
+  double along(uint32_t a, uint32_t b) {
+    P2 p = pt(a), q = pt(b);
+    if (p == q) return 0;
+    Face start = vh[a] != Vertex() ? vh[a]->face() : loc[a];
+    if (vh[a] == Vertex() && vh[b] == Vertex() && loc[a] == loc[b]) return 0;
+    CDT::Line_face_circulator lfc = cdt.line_walk(p, q, start), done(lfc);
+    if (lfc == nullptr) return 0;
+    double worst = 0, za = in->z[a], zb = in->z[b], dx = q.x() - p.x(), dy = q.y() - p.y();
+    for (int steps = 0; steps < 1000000; ++steps, ++lfc) {
+      Face f = lfc;
+      if (cdt.is_infinite(f)) break;
+      bool has_q = true;
+      for (int i = 0; i < 3; ++i) {
+        const P2 &u = f->vertex(CDT::ccw(i))->point(), &w = f->vertex(CDT::cw(i))->point();
+        if (CGAL::orientation(u, w, q) == CGAL::RIGHT_TURN) has_q = false;
+        // on a ring edge (the border, a simplified chain) the vertical gap says little on a steep slope: the
+        // chain has its own bound; inside, where segment p + t (q - p) meets edge u-w
+        if (!f->is_in_domain() || (f->is_constrained(i) && f->vertex(CDT::ccw(i))->info().id < nring &&
+                                   f->vertex(CDT::cw(i))->info().id < nring))
+          continue;
+        double ex = w.x() - u.x(), ey = w.y() - u.y(), den = dx * ey - dy * ex;
+        if (den == 0) continue;
+        double rx = u.x() - p.x(), ry = u.y() - p.y();
+        double t = (rx * ey - ry * ex) / den, s = (rx * dy - ry * dx) / den;
+        if (t < 0 || t > 1 || s < 0 || s > 1) continue;
+        double e = std::fabs(za + t * (zb - za) - plane_z(f, p.x() + t * dx, p.y() + t * dy));
+        worst = std::max(worst, e);
+      }
+      if (has_q || ++lfc == done) break;
+      --lfc;
+    }
+    return worst;
+  }
+
+  struct forced {
+    uint32_t a, b;
+    double err;
+  };
+
+  // Makes input edge a-b (both ends in the TIN) an edge of it, as a constraint, when the segment stays inside
+  // the polygon and meets no constraint and no other vertex; false when it cannot.
+  bool force(uint32_t a, uint32_t b) {
+    Vertex va = vh[a], vb = vh[b];
+    if (va == vb) return false;
+    Face f0;
+    int i0;
+    if (cdt.is_edge(va, vb, f0, i0)) return true;
+    const P2 &p = va->point(), &q = vb->point();
+    CDT::Line_face_circulator lfc = cdt.line_walk(p, q, va->face()), done(lfc);
+    if (lfc == nullptr) return false;
+    for (int steps = 0; steps < 100000; ++steps) {
+      Face f = lfc;
+      if (cdt.is_infinite(f) || !f->is_in_domain()) return false;
+      bool has_q = false;
+      for (int i = 0; i < 3; ++i) {
+        Vertex w = f->vertex(i);
+        if (w == vb) has_q = true;
+        if (w != va && w != vb && CGAL::collinear(p, q, w->point()) && CGAL::collinear_are_strictly_ordered_along_line(p, w->point(), q))
+          return false;
+        const P2 &u = f->vertex(CDT::ccw(i))->point(), &x = f->vertex(CDT::cw(i))->point();
+        if (f->is_constrained(i) && CGAL::do_intersect(K::Segment_2(p, q), K::Segment_2(u, x)) &&
+            f->vertex(CDT::ccw(i)) != va && f->vertex(CDT::cw(i)) != va && f->vertex(CDT::ccw(i)) != vb &&
+            f->vertex(CDT::cw(i)) != vb)
+          return false;
+      }
+      if (has_q || ++lfc == done) break;
+    }
+    cdt.insert_constraint(va, vb);
+    if (!cdt.is_edge(va, vb, f0, i0)) return false;
+    // the faces made again around the new edge are inside the polygon: mark them, up to the old ones
+    std::vector<Face> stack{f0, f0->neighbor(i0)};
+    while (!stack.empty()) {
+      Face f = stack.back();
+      stack.pop_back();
+      if (cdt.is_infinite(f)) continue;
+      f->set_in_domain(true);
+      for (int i = 0; i < 3; ++i)
+        if (!f->is_constrained(i) && !f->neighbor(i)->is_in_domain() && !cdt.is_infinite(f->neighbor(i)))
+          stack.push_back(f->neighbor(i));
+    }
+    return true;
+  }
+
+  void run() {
+    std::vector<P2> pts;
+    for (size_t i = 0; i < in->npts; ++i) pts.push_back(pt((uint32_t)i));
+    typedef CGAL::Spatial_sort_traits_adapter_2<K, point_map> sort_traits;
+    std::vector<uint32_t> active;
+    for (size_t c = nring; c < in->npts; ++c) active.push_back((uint32_t)c); // the dropped contour points too
+    CGAL::spatial_sort(active.begin(), active.end(),
+                       sort_traits(point_map{&pts}));
+    std::vector<forced> edges;
+    for (;;) {
+      for (Face f : cdt.all_face_handles()) f->info().err = 0, f->info().cand = UINT32_MAX;
+      Face hint;
+      size_t keep = 0;
+      for (uint32_t c : active) {
+        if (vh[c] != Vertex()) continue;
+        active[keep++] = c;
+        Face f = loc[c] = cdt.locate(pt(c), hint);
+        hint = f;
+        err[c] = 0;
+        if (cdt.is_infinite(f) || !f->is_in_domain()) continue;
+        double e = err[c] = std::fabs(in->z[c] - plane_z(f, in->xy[2 * c], in->xy[2 * c + 1]));
+        if (e > in->tol && e > f->info().err) f->info().err = e, f->info().cand = c;
+      }
+      active.resize(keep);
+      // close to one-at-a-time greedy, in batches: the faces' worst points within a factor of the worst of all
+      double worst = 0, factor = 0.3;
+      for (Face f : cdt.finite_face_handles()) worst = std::max(worst, f->info().err);
+      std::vector<uint32_t> pick;
+      for (Face f : cdt.finite_face_handles())
+        if (f->info().cand != UINT32_MAX && f->info().err >= factor * worst) pick.push_back(f->info().cand);
+      if (pick.empty()) { // the points are within tol: now where input edges cross the TIN's edges
+        std::vector<char> picked(in->npts, 0);
+        max_err = 0;
+        for (uint32_t c : active) max_err = std::max(max_err, err[c]);
+        for (size_t t = 0; t < in->nin; ++t)
+          for (int k = 0; k < 3; ++k) {
+            uint32_t a = in->in_tris[3 * t + k], b = in->in_tris[3 * t + (k + 1) % 3], o = in->in_tris[3 * t + (k + 2) % 3];
+            double e = along(a, b);
+            if (e <= in->tol) continue;
+            uint32_t c = UINT32_MAX; // the endpoint (else the opposite corner) still out of the TIN, worse first
+            auto cand = [&](uint32_t x) { return x >= nring && vh[x] == Vertex(); };
+            if (cand(a) && (!cand(b) || err[a] >= err[b])) c = a;
+            else if (cand(b)) c = b;
+            else if (cand(o)) c = o;
+            if (c != UINT32_MAX) {
+              if (!picked[c]) picked[c] = 1, pick.push_back(c);
+            } else if (vh[a] != Vertex() && vh[b] != Vertex() && vh[a] != cdt.infinite_vertex() &&
+                       vh[b] != cdt.infinite_vertex()) {
+              edges.push_back({a, b, e}); // all corners in: the TIN took the other diagonal, take this one
+            } else max_err = std::max(max_err, e); // left: reported
+          }
+        if (pick.empty() && edges.empty()) break;
+      }
+      CGAL::spatial_sort(pick.begin(), pick.end(),
+                         sort_traits(point_map{&pts}));
+      for (uint32_t c : pick) {
+        size_t before = inserted;
+        insert(c);
+        if (inserted == before && vh[c] == Vertex()) vh[c] = cdt.infinite_vertex(); // left out: never again
+      }
+      for (const forced &e : edges)
+        if (!force(e.a, e.b)) max_err = std::max(max_err, e.err);
+      edges.clear();
+    }
+  }
+};
+
+}  // namespace
+
+extern "C" void tbld_shim_pmesh_free(tbld_shim_pmesh_out *o) {
+  free(o->tri), free(o->new_xyz), free(o->split);
+  o->tri = NULL, o->new_xyz = NULL, o->split = NULL;
+}
+
+extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out) {
+  *out = tbld_shim_pmesh_out();
+  return tbld_shim::guard(ctx, "polygon meshing", [&] {
+    CDT cdt;
+    size_t base = 0;
+    std::vector<Vertex> ring_vh(in->npts);
+    for (size_t r = 0; r < in->nrings; ++r) {
+      std::vector<Vertex> v;
+      for (size_t i = 0; i < in->sizes[r]; ++i) {
+        size_t before = cdt.number_of_vertices(), k = base + i;
+        Vertex h = cdt.insert(P2(in->xy[2 * k], in->xy[2 * k + 1]));
+        if (cdt.number_of_vertices() > before) h->info().id = (uint32_t)k, h->info().z = in->z ? in->z[k] : 0;
+        v.push_back(h), ring_vh[k] = h;
+      }
+      for (size_t i = 0; i < v.size(); ++i)
+        if (v[i] != v[(i + 1) % v.size()]) cdt.insert_constraint(v[i], v[(i + 1) % v.size()]);
+      base += in->sizes[r];
+    }
+    size_t nring = base;
+    tbld_shim::mark_nesting(cdt);
+    for (Face f : cdt.all_face_handles()) f->set_in_domain(!cdt.is_infinite(f) && f->info().nesting % 2 == 1);
+    greedy g{in, nring, cdt, ring_vh, std::vector<Face>(in->npts), std::vector<double>(in->npts, 0)};
+    if (in->z) g.run();
+    if (in->min_angle > 0 || in->max_edge > 0 || in->max_area > 0) {
+      double s = std::sin(std::min(in->min_angle, 34.0) * M_PI / 180.0);
+      double shortest = HUGE_VAL; // the shortest ring edge: no new edge shorter than half of it for the shape
+      for (size_t r = 0, b0 = 0; r < in->nrings; b0 += in->sizes[r++])
+        for (size_t i = 0; i < in->sizes[r]; ++i) {
+          size_t j = b0 + (i + 1) % in->sizes[r], k = b0 + i;
+          double l = std::hypot(in->xy[2 * j] - in->xy[2 * k], in->xy[2 * j + 1] - in->xy[2 * k + 1]);
+          if (l > 0) shortest = std::min(shortest, l);
+        }
+      criteria crit(s * s, in->max_edge, in->max_area, std::isfinite(shortest) ? 0.5 * shortest : 0);
+      // A TIN refined is another surface (the flips change it): its new points take their heights on the TIN
+      // as it was, then the greedy check runs again and puts back the candidates it needs; a few times.
+      for (int pass = 0; pass < 4; ++pass) {
+        CDT before;
+        if (in->z) before = cdt;
+        out->capped |= refine(cdt, crit, in->max_steiner);
+        if (!in->z) break;
+        Face hint;
+        for (Vertex v : cdt.finite_vertex_handles())
+          if (v->info().id == UINT32_MAX) {
+            Face f = hint = before.locate(v->point(), hint);
+            v->info().z = before.is_infinite(f) ? 0 : plane_z(f, v->point().x(), v->point().y());
+            v->info().id = UINT32_MAX - 1; // new, its height known
+          }
+        size_t had = g.inserted;
+        g.run();
+        if (g.inserted == had) break;
+      }
+      // number the new points (all inside: this mesher never splits a ring edge)
+      std::vector<Vertex> added;
+      for (Vertex v : cdt.finite_vertex_handles())
+        if (v->info().id >= UINT32_MAX - 1) v->info().id = (uint32_t)(in->npts + added.size()), added.push_back(v);
+      out->nnew = added.size();
+      out->new_xyz = (double *)tbld__malloc(3 * added.size() + 1, sizeof(double));
+      if (!out->new_xyz) throw std::bad_alloc();
+      for (size_t k = 0; k < added.size(); ++k) {
+        const P2 &p = added[k]->point();
+        out->new_xyz[3 * k] = p.x(), out->new_xyz[3 * k + 1] = p.y(), out->new_xyz[3 * k + 2] = in->z ? added[k]->info().z : 0;
+      }
+      // a face still bad whose smallest angle is not between two ring edges: ask for its longest ring edge
+      // to be split (in the middle, on both sides of the chain)
+      std::vector<uint32_t> req;
+      for (Face f : cdt.finite_face_handles()) {
+        if (!in->split_requests || !f->is_in_domain()) continue;
+        double ang[3];
+        for (int k = 0; k < 3; ++k)
+          ang[k] = corner_angle(f->vertex(k)->point(), f->vertex(CDT::ccw(k))->point(), f->vertex(CDT::cw(k))->point());
+        int k = ang[0] <= ang[1] && ang[0] <= ang[2] ? 0 : ang[1] <= ang[2] ? 1 : 2;
+        const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+        double l2[3] = {CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)};
+        double lmax = std::max({l2[0], l2[1], l2[2]}), lmin = std::min({l2[0], l2[1], l2[2]});
+        bool big = (in->max_edge > 0 && lmax > in->max_edge * in->max_edge) ||
+                   (in->max_area > 0 && std::fabs(CGAL::area(a, b, c)) > in->max_area);
+        bool thin = ang[k] < in->min_angle && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k)));
+        if (!big && !thin) continue;
+        int best = -1; // the longest ring edge: for the shape, when at least 1.2 times the face's shortest edge
+        double len = big ? 0 : 1.44 * lmin;
+        for (int e = 0; e < 3; ++e) {
+          Vertex u = f->vertex(CDT::ccw(e)), w = f->vertex(CDT::cw(e));
+          if (!f->is_constrained(e) || u->info().id >= nring || w->info().id >= nring) continue;
+          double l = CGAL::squared_distance(u->point(), w->point());
+          if (l > len) len = l, best = e;
+        }
+        if (best >= 0)
+          req.push_back(f->vertex(CDT::ccw(best))->info().id), req.push_back(f->vertex(CDT::cw(best))->info().id);
+      }
+      out->nsplit = req.size() / 2;
+      out->split = (uint32_t *)tbld__malloc(req.size() + 1, sizeof(uint32_t));
+      if (!out->split) throw std::bad_alloc();
+      std::copy(req.begin(), req.end(), out->split);
+    }
+    out->inserted = g.inserted, out->max_err = g.max_err;
+    std::vector<uint32_t> tri;
+    double amin = 180;
+    size_t below = 0;
+    for (Face f : cdt.finite_face_handles())
+      if (f->is_in_domain()) {
+        for (int k = 0; k < 3; ++k) tri.push_back(f->vertex(k)->info().id);
+        double a = min_angle_deg(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+        amin = std::min(amin, a);
+        below += a < in->min_angle;
+      }
+    out->tri = (uint32_t *)tbld__malloc(tri.size() + 1, sizeof(uint32_t));
+    if (!out->tri) throw std::bad_alloc();
+    std::copy(tri.begin(), tri.end(), out->tri);
+    out->ntri = tri.size() / 3, out->min_angle = tri.empty() ? 0 : amin, out->below = below;
+    return TBLD_OK;
+  });
+}
