@@ -95,7 +95,8 @@ typedef struct tbld_simplify_report {
   size_t faces_in, faces_out;
   size_t polygons, contours; /**< the paper's two counts */
   size_t heightfields;       /**< polygons re-triangulated as terrain TINs */
-  size_t kept;               /**< polygons that kept their own faces (pinched, or contours crossing in their plane) */
+  size_t kept;               /**< polygons that kept their own faces (pinched, contours crossing in their plane,
+                                  new faces crossing others) */
   size_t steiner;            /**< points the quality refinement added (on shared chains: once for both sides) */
   double min_angle;          /**< degrees: the smallest angle of a new face (in its plane; terrain: in plan) */
   size_t below_min_angle;    /**< new faces with an angle below min_angle: where an input angle is smaller, or
@@ -118,7 +119,8 @@ typedef struct tbld_simplify_report {
  *  between those points). With opts->min_angle, max_area or max_edge each polygon is then refined by CGAL's
  *  Delaunay mesher: inner points on its plane (on the TIN), points on a shared chain added to both sides
  *  (the neighbour is re-meshed with them until no side adds more). A polygon pinched at a vertex (met twice
- *  by its contours) or whose contours cross in its plane keeps its own faces. opts and report may be NULL.
+ *  by its contours), whose contours cross in its plane, or whose new faces would cross other faces (two
+ *  buildings millimetres apart) keeps its own faces; the result is checked for that. opts and report may be NULL.
  *  TBLD_EINVAL when ps was not clustered from a mesh of this size or for bad options. \since 0.1 */
 TBLD_API int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
                                       const tbld_triangulate_options *opts, tbld_mesh **out,

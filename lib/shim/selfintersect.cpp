@@ -65,34 +65,61 @@ extern "C" int tbld_shim_degenerate_faces(tbld_context *ctx, const double *xyz, 
   });
 }
 
+namespace {
+
+// Calls fn(fa, fb) for every pair of non-degenerate faces (deg may be NULL) that meet other than in what they
+// share.
+template <class F>
+void each_pair(const double *xyz, const uint32_t *tri, size_t nt, const uint8_t *deg, F &&fn) {
+  std::vector<Box> boxes;
+  boxes.reserve(nt);
+  for (size_t f = 0; f < nt; ++f) {
+    if (deg && deg[f]) continue;
+    const uint32_t *t = tri + 3 * f;
+    boxes.push_back(Box(pt(xyz, t[0]).bbox() + pt(xyz, t[1]).bbox() + pt(xyz, t[2]).bbox(), f));
+  }
+  auto report = [&](const Box &x, const Box &y) {
+    uint32_t fa = (uint32_t)x.handle(), fb = (uint32_t)y.handle();
+    if (!faces_meet(xyz, tri + 3 * (size_t)fa, tri + 3 * (size_t)fb)) return;
+    if (fa > fb) std::swap(fa, fb);
+    fn(fa, fb);
+  };
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), report);
+}
+
+}  // namespace
+
 extern "C" int tbld_shim_self_intersections(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
                                             const uint8_t *deg, uint64_t max_pairs, tbld_shim_si *out) {
   return tbld_shim::guard(ctx, "self-intersection test", [&] {
     out->pairs = 0;
     out->stopped = 0;
     out->first[0] = out->first[1] = UINT32_MAX;
-    std::vector<Box> boxes;
-    boxes.reserve(nt);
-    for (size_t f = 0; f < nt; ++f) {
-      if (deg[f]) continue;
-      const uint32_t *t = tri + 3 * f;
-      boxes.push_back(Box(pt(xyz, t[0]).bbox() + pt(xyz, t[1]).bbox() + pt(xyz, t[2]).bbox(), f));
-    }
-    auto report = [&](const Box &x, const Box &y) {
-      uint32_t fa = (uint32_t)x.handle(), fb = (uint32_t)y.handle();
-      if (!faces_meet(xyz, tri + 3 * (size_t)fa, tri + 3 * (size_t)fb)) return;
-      if (fa > fb) std::swap(fa, fb);
-      if (out->pairs == 0 || fa < out->first[0] || (fa == out->first[0] && fb < out->first[1])) {
-        out->first[0] = fa;
-        out->first[1] = fb;
-      }
-      if (++out->pairs == max_pairs && max_pairs) throw stop_counting();
-    };
     try {
-      CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), report);
+      each_pair(xyz, tri, nt, deg, [&](uint32_t fa, uint32_t fb) {
+        if (out->pairs == 0 || fa < out->first[0] || (fa == out->first[0] && fb < out->first[1])) {
+          out->first[0] = fa;
+          out->first[1] = fb;
+        }
+        if (++out->pairs == max_pairs && max_pairs) throw stop_counting();
+      });
     } catch (const stop_counting &) {
       out->stopped = 1;
     }
+    return TBLD_OK;
+  });
+}
+
+extern "C" int tbld_shim_intersecting_faces(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
+                                            uint8_t *hit) {
+  return tbld_shim::guard(ctx, "self-intersection test", [&] {
+    std::vector<uint8_t> deg(nt, 0);
+    for (size_t f = 0; f < nt; ++f) {
+      const uint32_t *t = tri + 3 * f;
+      deg[f] = t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
+               CGAL::collinear(pt(xyz, t[0]), pt(xyz, t[1]), pt(xyz, t[2]));
+    }
+    each_pair(xyz, tri, nt, deg.data(), [&](uint32_t fa, uint32_t fb) { hit[fa] = hit[fb] = 1; });
     return TBLD_OK;
   });
 }

@@ -415,6 +415,18 @@ static size_t overlaps(tri_state *s, const uint32_t *tri, const uint32_t *poly, 
   return bad;
 }
 
+/* Where new faces cross others (two buildings a few millimetres apart, each polygon moved within its
+ * tolerance), the polygons with a new face in such a pair keep their faces; *bad counts them. */
+static int crossings(tri_state *s, const uint32_t *tri, const uint32_t *poly, size_t nt, size_t *bad) {
+  uint8_t *hit = tbld__calloc(nt + 1, 1);
+  if (!hit) return TBLD_ENOMEM;
+  int rc = tbld_shim_intersecting_faces(s->ctx, s->X, tri, nt, hit);
+  for (size_t f = 0; rc == TBLD_OK && f < nt; f++)
+    if (hit[f] && !s->force[poly[f]]) give_up(s, poly[f]), ++*bad;
+  free(hit);
+  return rc;
+}
+
 /* Polygons next to one that keeps its faces are not refined: a point on their shared chain would be a
  * T-junction. */
 static void mark_norefine(tri_state *s) {
@@ -460,6 +472,7 @@ static int run(tri_state *s) {
     size_t nt = 0, bad = 0;
     rc = assemble(s, &tri, &poly, &nt);
     if (rc == TBLD_OK && (bad = overlaps(s, tri, poly, nt)) == SIZE_MAX) rc = TBLD_ENOMEM;
+    if (rc == TBLD_OK && !bad) rc = crossings(s, tri, poly, nt, &bad);
     free(tri), free(poly);
     done = rc == TBLD_OK && !bad;
   }
@@ -560,8 +573,8 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   *out = m;
   if (report) *report = r;
   if (r.kept)
-    tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu polygon(s) pinched at a vertex or whose contours cross in "
-              "their plane keep their own faces", r.kept);
+    tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu polygon(s) pinched at a vertex, whose contours cross in "
+              "their plane or whose new faces would cross others keep their own faces", r.kept);
   if (r.below_min_angle)
     tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu new face(s) below the minimum angle of %g degrees (smallest "
               "%.2f): the input's own angles there are smaller%s", r.below_min_angle, o.min_angle, r.min_angle,

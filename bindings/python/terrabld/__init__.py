@@ -242,3 +242,4 @@ def read_mesh(path, weld=False, apply_origin=True):
 from ._terrain import Grid, read_grid, terrain_from_grid, Contours, slice_mesh  # noqa: E402,F401
 from ._buildings import Footprints, read_footprints, extrude_buildings  # noqa: E402,F401
 from ._ustar import ustar, solid_from_mesh, solids_union  # noqa: E402,F401
+from ._simplify import simplify  # noqa: E402,F401

@@ -89,6 +89,30 @@ class UnionReport(ctypes.Structure):
         "solids", "left_out", "groups", "joined", "pieces", "separated", "not_joined", "grown")]
 
 
+LABELS = {"unknown": 0, "terrain": 1, "wall": 2, "roof": 3, "base": 4}
+
+
+class ClusterOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("angle_tol", ctypes.c_double), ("dist_tol", ctypes.c_double),
+                ("by_object", ctypes.c_int), ("label_tol", ctypes.c_double * 5), ("terrain_tin", ctypes.c_int)]
+
+
+class TriangulateOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("min_angle", ctypes.c_double), ("max_area", ctypes.c_double),
+                ("max_edge", ctypes.c_double)]
+
+
+class SimplifyOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("cluster", ClusterOptions), ("quality", TriangulateOptions)]
+
+
+class SimplifyReport(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_size_t) for n in ("faces_in", "faces_out", "polygons", "contours", "heightfields",
+                                                 "kept", "steiner")] + [
+        ("min_angle", ctypes.c_double), ("below_min_angle", ctypes.c_size_t), ("capped", ctypes.c_size_t),
+        ("tin_max_err", ctypes.c_double), ("seconds_cluster", ctypes.c_double), ("seconds_triangulate", ctypes.c_double)]
+
+
 P = ctypes.c_void_p
 PP = ctypes.POINTER(ctypes.c_void_p)
 I, SZ, D = ctypes.c_int, ctypes.c_size_t, ctypes.c_double
@@ -157,6 +181,7 @@ PROTOTYPES = {
     "tbld_solid_from_mesh": ([P, P, ctypes.POINTER(SolidOptions), PP, ctypes.POINTER(SolidReport)], I),
     "tbld_ustar": ([P, P, P, I, I, PP, ctypes.POINTER(UstarReport)], I),
     "tbld_solids_union": ([P, P, ctypes.POINTER(UnionOptions), PP, ctypes.POINTER(UnionReport)], I),
+    "tbld_mesh_simplify": ([P, P, ctypes.POINTER(SimplifyOptions), PP, ctypes.POINTER(SimplifyReport)], I),
 }
 
 

@@ -165,5 +165,27 @@ class TestBuildings(unittest.TestCase):
         self.assertEqual((rep["holes"], rep["closed_holes"]), (1, 1))
 
 
+class TestSimplify(unittest.TestCase):
+    def test_tall_box_and_terrain(self):
+        box = terrabld.Mesh.from_arrays([(x, y, 12 * z) for x, y, z in CUBE_V], CUBE_T)
+        s, rep = terrabld.simplify(box, min_angle=20)
+        self.assertTrue(s.check()["closed"])
+        self.assertEqual(rep["polygons"], 6)
+        self.assertGreaterEqual(rep["min_angle"], 20)
+        self.assertEqual(rep["below_min_angle"], 0)
+        self.assertGreater(s.num_triangles, 12)
+        # a tilted terrain sheet (10 x 10 cells): one TIN polygon, two triangles left
+        v = [(x, y, 0.3 * x + 0.1 * y) for y in range(11) for x in range(11)]
+        t = [c for y in range(10) for x in range(10) for c in (
+            (y * 11 + x, y * 11 + x + 1, y * 11 + x + 12), (y * 11 + x, y * 11 + x + 12, y * 11 + x + 11))]
+        sheet = terrabld.Mesh.from_arrays(v, t, labels=[1] * len(t))
+        s, rep = terrabld.simplify(sheet, tol=0.01, terrain_tin=True)
+        self.assertEqual(rep["heightfields"], 1)
+        self.assertLess(rep["faces_out"], 80)  # the border (40 points) stays whole
+        self.assertAlmostEqual(s.area, sheet.area)
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.simplify(sheet, min_angle=50)
+
+
 if __name__ == "__main__":
     unittest.main()
