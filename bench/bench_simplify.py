@@ -8,7 +8,8 @@ Usage: bench/bench_simplify.py BUILD_BIN_DIR SHARED_DATA_DIR [MESHCHECK]
 (3) a city centre: the Sionna Munich buildings (tbld-solids) joined by U* to a seeded bumpy terrain of 5 m cells.
 Faces before and after, polygons, contours, terrain TINs, the ratio, the Hausdorff distance and the smallest
 angle measured by meshcheck (when given), the faces left below the minimum angle and the time, beside the
-paper's 13.2 / 29.5 / 44.2 %.
+paper's 13.2 / 29.5 / 44.2 %; then OpenMesh's quadric Decimater at the same face count on the Cape Town
+shell (bench/om_decimate.cpp, built here when libopenmesh-dev is installed).
 """
 import json
 import os
@@ -31,6 +32,41 @@ def measure(mc, src, out):
     rep = subprocess.run([mc, out], capture_output=True, text=True).stdout
     m = json.loads(re.sub(r"\b(-?inf|nan)\b", "null", rep))
     return "%.3f" % h["hausdorff"], "%s (valid %s)" % (m.get("min_angle_deg"), "yes" if m.get("valid") else "NO")
+
+
+def openmesh(bindir, mc, tmp, name, src, args):
+    """OpenMesh's quadric Decimater at the face count tbld-simplify reaches: both meshes' deviation."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    tool = os.path.join(tmp, "om_decimate")
+    if not os.path.exists(tool):
+        p = subprocess.run(["g++", "-O2", "-std=c++17", "-o", tool, os.path.join(here, "om_decimate.cpp"),
+                            "-lOpenMeshCore", "-lOpenMeshTools"], capture_output=True, text=True)
+        if p.returncode != 0:
+            print("\n(OpenMesh comparison skipped: libopenmesh-dev not installed)")
+            return
+    ours = src.replace(".ply", "_ours.ply")
+    rc, _, err = run(os.path.join(bindir, "tbld-simplify"), src, "-o", ours, *args)
+    m = LINE.search(err)
+    if rc != 0 or not m:
+        return
+    target = int(m.group(5))
+    off = src.replace(".ply", ".off")
+    run(os.path.join(bindir, "tbld-convert"), "-q", src, "-o", off)
+    om = src.replace(".ply", "_om.off")
+    subprocess.run([tool, off, om, str(target)], capture_output=True)
+    if not mc:
+        return
+    rows = []
+    for label, out in (("tbld-simplify " + " ".join(args), ours), ("OpenMesh Decimater (quadric)", om)):
+        h = json.loads(subprocess.run([mc, "--hausdorff", src, out, "20000"], capture_output=True, text=True).stdout)
+        rep = json.loads(re.sub(r"\b(-?inf|nan)\b", "null", subprocess.run([mc, out], capture_output=True,
+                                                                              text=True).stdout))
+        rows.append("| %s | %s | %s | %d | %.3f | %s | %s | %s |" % (
+            name, label, m.group(1), rep["faces"], h["hausdorff"], "yes" if rep["valid"] else "NO",
+            rep["self_intersections"], rep["boundary_loops"]))
+    print("\n| case | method | faces in | faces out | Hausdorff m | valid | self-intersections | border loops |")
+    print("|---|---|---|---|---|---|---|---|")
+    print("\n".join(rows))
 
 
 def row(bindir, mc, name, src, args, paper=""):
@@ -61,6 +97,7 @@ def main():
     row(bindir, mc, "Cape Town shell", shell, ["--tol", "0.5", "--angle", "2", "--min-angle", "20"])
     row(bindir, mc, "Cape Town shell", shell, ["--tol-terrain", "0.5", "--tol-buildings", "0.1", "--angle", "2"])
     row(bindir, mc, "Cape Town shell, planes only", shell, ["--tol", "0.5", "--angle", "2", "--terrain-planes"])
+    openmesh(bindir, mc, tmp, "Cape Town shell", shell, ["--tol", "0.5", "--angle", "2"])
     # (2) terrain alone
     ct = os.path.join(tmp, "capetown_dem.ply")
     run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid",

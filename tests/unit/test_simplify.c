@@ -418,6 +418,38 @@ static void terrain_tin(void **state) {
   tbld_polyset_free(ps), tbld_mesh_free(t), tbld_mesh_free(m), tbld_mesh_free(g);
 }
 
+/* Seeded random heights (a rough terrain, 0 to 2 m) on a 30 x 30 grid, labelled terrain: valid, the same border, each surface within the tolerance of the other vertically at
+ * both meshes' vertices, with and without refinement to 20 degrees. */
+static unsigned lcg = 12345;
+static double rough(double x, double y) {
+  (void)x, (void)y;
+  lcg = lcg * 1103515245u + 12345u;
+  return 2.0 * (double)((lcg >> 8) & 0xffff) / 65535.0;
+}
+static void seeded_random_terrain(void **state) {
+  tbld_context *ctx = *state;
+  lcg = 12345;
+  tbld_mesh *g = tt_grid(ctx, 30, 30, rough), *m = relabelled(ctx, g, TBLD_LABEL_TERRAIN), *t = NULL;
+  tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
+  o.dist_tol = 1.0;
+  tbld_polyset *ps = NULL;
+  assert_int_equal(tbld_mesh_cluster(ctx, m, &o, &ps), TBLD_OK);
+  for (int quality = 0; quality < 2; quality++) {
+    tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+    q.min_angle = quality ? 20 : 0;
+    tbld_simplify_report r;
+    assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, &q, &t, &r), TBLD_OK);
+    tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
+    assert_true(c.valid && c.boundary_loops == 1 && c.components == 1);
+    assert_true(r.faces_out < r.faces_in);
+    assert_true(vertical_gap(ctx, m, t) <= 1.0 + 1e-9);
+    assert_true(vertical_gap(ctx, t, m) <= 1.0 + 1e-9);
+    tbld_mesh_free(t), t = NULL;
+  }
+  tbld_polyset_free(ps), tbld_mesh_free(m), tbld_mesh_free(g);
+}
+
 /* Smallest angle (degrees, in 3D) of the faces of m. */
 static double smallest_angle(tbld_context *ctx, const tbld_mesh *m) {
   const double *v = tbld_mesh_vertices(ctx, m);
@@ -499,6 +531,6 @@ int main(void) {
   const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
                                      TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
                                      TT(triangulate_cube_grid_bumps), TT(label_tolerances),
-                                     TT(terrain_tin), TT(quality_refinement)};
+                                     TT(terrain_tin), TT(seeded_random_terrain), TT(quality_refinement)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
