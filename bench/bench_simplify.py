@@ -97,7 +97,6 @@ def main():
     row(bindir, mc, "Cape Town shell", shell, ["--tol", "0.5", "--angle", "2", "--min-angle", "20"])
     row(bindir, mc, "Cape Town shell", shell, ["--tol-terrain", "0.5", "--tol-buildings", "0.1", "--angle", "2"])
     row(bindir, mc, "Cape Town shell, planes only", shell, ["--tol", "0.5", "--angle", "2", "--terrain-planes"])
-    openmesh(bindir, mc, tmp, "Cape Town shell", shell, ["--tol", "0.5", "--angle", "2"])
     # (2) terrain alone
     ct = os.path.join(tmp, "capetown_dem.ply")
     run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid",
@@ -132,6 +131,7 @@ def main():
             "13.2 % (2983 -> 394)")
         row(bindir, mc, "Sionna Munich on bumpy terrain", joined,
             ["--tol-terrain", "0.5", "--tol-buildings", "0.1", "--min-angle", "20"])
+    openmesh(bindir, mc, tmp, "Cape Town shell", shell, ["--tol", "0.5", "--angle", "2"])
 
 
 if __name__ == "__main__":

@@ -287,24 +287,34 @@ static int cmp_u32(const void *a, const void *b) {
 tbld_mesh *tbld__mesh_subset(const tbld_mesh *m, const size_t *faces, size_t n, uint32_t **vmap) {
   uint32_t *v = tbld__malloc(3 * n + 1, sizeof(uint32_t));
   if (!v) return NULL;
-  for (size_t i = 0; i < n; i++) memcpy(v + 3 * i, m->tri + 3 * faces[i], 3 * sizeof(uint32_t));
-  qsort(v, 3 * n, sizeof *v, cmp_u32);
   size_t nv = 0;
-  for (size_t i = 0; i < 3 * n; i++)
-    if (!nv || v[i] != v[nv - 1]) v[nv++] = v[i];
+  /* a large part: a dense map over the mesh's vertices; a small one: sorted ids and binary search */
+  uint32_t *dense = 8 * n >= m->nv ? tbld__malloc(m->nv + 1, sizeof(uint32_t)) : NULL;
+  if (dense) {
+    memset(dense, 0, (m->nv + 1) * sizeof(uint32_t));
+    for (size_t i = 0; i < 3 * n; i++) dense[m->tri[3 * faces[i / 3] + i % 3]] = 1;
+    for (size_t w = 0; w < m->nv; w++)
+      if (dense[w]) dense[w] = (uint32_t)nv, v[nv++] = (uint32_t)w;
+  } else {
+    for (size_t i = 0; i < n; i++) memcpy(v + 3 * i, m->tri + 3 * faces[i], 3 * sizeof(uint32_t));
+    qsort(v, 3 * n, sizeof *v, cmp_u32);
+    for (size_t i = 0; i < 3 * n; i++)
+      if (!nv || v[i] != v[nv - 1]) v[nv++] = v[i];
+  }
   tbld_mesh *sub = tbld__mesh_alloc(nv, n);
   if (!sub) {
-    free(v);
+    free(v), free(dense);
     return NULL;
   }
   for (size_t i = 0; i < nv; i++) memcpy(sub->xyz + 3 * i, m->xyz + 3 * (size_t)v[i], 3 * sizeof(double));
   for (size_t i = 0; i < n; i++) {
     for (int k = 0; k < 3; k++) {
       uint32_t g = m->tri[3 * faces[i] + k];
-      sub->tri[3 * i + k] = (uint32_t)((uint32_t *)bsearch(&g, v, nv, sizeof *v, cmp_u32) - v);
+      sub->tri[3 * i + k] = dense ? dense[g] : (uint32_t)((uint32_t *)bsearch(&g, v, nv, sizeof *v, cmp_u32) - v);
     }
     sub->label[i] = m->label[faces[i]], sub->object[i] = m->object[faces[i]];
   }
+  free(dense);
   if (vmap) *vmap = v;
   else free(v);
   return sub;

@@ -92,19 +92,23 @@ int tbld_mesh_face_adjacency(tbld_context *ctx, const tbld_mesh *m, int64_t *out
     return tbld__error(ctx, TBLD_EBUFS, "tbld_mesh_face_adjacency: need %zu entries, got %zu", 3 * m->nt, n);
   tbld__edges e;
   if (tbld__edges_build(m, &e) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "tbld_mesh_face_adjacency: out of memory");
-  for (size_t i = 0; i < 3 * m->nt; i++) out[i] = TBLD_ADJ_BORDER; /* self-loop edges stay border */
-  for (size_t k = 0; k < e.nedges; k++) {
-    size_t s = e.start[k], c = e.start[k + 1] - s;
+  tbld__edges_adjacency(&e, m->nt, out);
+  tbld__edges_free(&e);
+  return tbld__ok(ctx);
+}
+
+void tbld__edges_adjacency(const tbld__edges *e, size_t nt, int64_t *out) {
+  for (size_t i = 0; i < 3 * nt; i++) out[i] = TBLD_ADJ_BORDER; /* self-loop edges stay border */
+  for (size_t k = 0; k < e->nedges; k++) {
+    size_t s = e->start[k], c = e->start[k + 1] - s;
     if (c == 2) {
-      uint32_t h0 = e.he[s].he, h1 = e.he[s + 1].he;
+      uint32_t h0 = e->he[s].he, h1 = e->he[s + 1].he;
       out[h0] = h1 / 3;
       out[h1] = h0 / 3;
     } else if (c > 2) {
-      for (size_t j = 0; j < c; j++) out[e.he[s + j].he] = TBLD_ADJ_NONMANIFOLD;
+      for (size_t j = 0; j < c; j++) out[e->he[s + j].he] = TBLD_ADJ_NONMANIFOLD;
     }
   }
-  tbld__edges_free(&e);
-  return tbld__ok(ctx);
 }
 
 static uint32_t uf_find(uint32_t *p, uint32_t x) {

@@ -25,6 +25,9 @@ static inline uint32_t tbld__he_to(const tbld_mesh *m, uint32_t he) {
 int tbld__edges_build(const tbld_mesh *m, tbld__edges *e);
 void tbld__edges_free(tbld__edges *e);
 
+/* The face across each half-edge 3 f + k (tbld_mesh_face_adjacency's out, 3 nt entries) from the table. */
+void tbld__edges_adjacency(const tbld__edges *e, size_t nt, int64_t *out);
+
 /* Sorts n (key, value) pairs by key (stable LSD radix sort); tmp has room for n. */
 int tbld__radix_sort(tbld__hekey *a, tbld__hekey *tmp, size_t n);
 

@@ -96,8 +96,8 @@ static size_t grow_heightfield(grower *g, size_t seed, int32_t c) {
   return n;
 }
 
-/* Refuses a non-manifold edge, naming it. */
-static int manifold_edges(tbld_context *ctx, const tbld_mesh *m) {
+/* The face adjacency (adj, 3 nt entries), refusing a non-manifold edge, naming it. */
+static int manifold_adjacency(tbld_context *ctx, const tbld_mesh *m, int64_t *adj) {
   tbld__edges e;
   if (tbld__edges_build(m, &e) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "clustering: out of memory");
   int rc = TBLD_OK;
@@ -106,6 +106,7 @@ static int manifold_edges(tbld_context *ctx, const tbld_mesh *m) {
       rc = tbld__error(ctx, TBLD_ENONMANIFOLD, "clustering: edge (%u, %u) has %zu faces: the mesh is not a 2-manifold",
                        (unsigned)(e.he[e.start[i]].key >> 32), (unsigned)(uint32_t)e.he[e.start[i]].key,
                        e.start[i + 1] - e.start[i]);
+  if (rc == TBLD_OK) tbld__edges_adjacency(&e, m->nt, adj);
   tbld__edges_free(&e);
   return rc;
 }
@@ -122,8 +123,7 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
       !isfinite(o.dist_tol) || bad_label)
     return tbld__error(ctx, TBLD_EINVAL, "cluster options: version %u (want %u), angle_tol %g (want 0 to 90 degrees), "
                        "dist_tol %g and label_tol (want >= 0)", o.version, TBLD_CLUSTER_OPTIONS_VERSION, o.angle_tol, o.dist_tol);
-  int rc = manifold_edges(ctx, mesh);
-  if (rc != TBLD_OK) return rc;
+  int rc = TBLD_OK;
   size_t nt = mesh->nt;
   double *fn = tbld__malloc(3 * nt + 1, sizeof(double));
   int64_t *adj = tbld__malloc(3 * nt + 1, sizeof(int64_t));
@@ -132,7 +132,7 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
   tbld__polyset_builder b;
   tbld__polyset_builder_init(&b, mesh);
   if (!fn || !adj || !owner || !queue) rc = tbld__error(ctx, TBLD_ENOMEM, "clustering: out of memory");
-  if (rc == TBLD_OK) rc = tbld_mesh_face_adjacency(ctx, mesh, adj, 3 * nt);
+  if (rc == TBLD_OK) rc = manifold_adjacency(ctx, mesh, adj);
   if (rc == TBLD_OK) {
     for (size_t f = 0; f < nt; f++) tbld__tri_normal(mesh, f, fn + 3 * f), owner[f] = -1;
     /* half the tolerance for the planes, half for the chains: the old and the new surface then both lie within
