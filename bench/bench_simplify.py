@@ -19,6 +19,7 @@ import sys
 import tempfile
 
 from bench_buildings import run
+from bench_ustar import munich_join
 
 LINE = re.compile(r"(\d+) triangles -> (\d+) polygons \((\d+) terrain TINs\), (\d+) contours -> (\d+) triangles "
                   r"\([0-9.]+ %; (\d+) polygons kept their faces; (\d+) points added, smallest angle ([0-9.]+) degrees, "
@@ -119,14 +120,8 @@ def main():
         solids = os.path.join(tmp, "munich_solids.ply")
         run(os.path.join(bindir, "tbld-solids"), meshes, "--exclude", "ground.ply", "--parts-sep", "-itu_",
             "--bottom", "-1", "--skip-invalid", "-q", "-o", solids)
-        sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "cli"))
-        from test_solids_cli import write_bumps  # 300 x 245 samples, 5 m
-        asc = os.path.join(tmp, "munich_terrain.asc")
-        write_bumps(asc)
-        terrain = os.path.join(tmp, "munich_terrain.ply")
-        run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid", asc, "-o", terrain)
         joined = os.path.join(tmp, "munich_joined.ply")
-        run(os.path.join(bindir, "tbld-ustar"), terrain, solids, "-q", "-o", joined)
+        munich_join(bindir, tmp, solids, joined)
         row(bindir, mc, "Sionna Munich on bumpy terrain", joined, ["--tol-terrain", "0.5", "--tol-buildings", "0.1"],
             "13.2 % (2983 -> 394)")
         row(bindir, mc, "Sionna Munich on bumpy terrain", joined,

@@ -148,6 +148,19 @@ def main():
     munich(bindir, real, tmp)
 
 
+def munich_join(bindir, tmp, solids, out):
+    """Joins solids by U* to the seeded bumpy terrain the CLI test uses (300 x 245 samples, 5 m) into out;
+    returns tbld-ustar's exit status and log."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "cli"))
+    from test_solids_cli import write_bumps
+    asc = os.path.join(tmp, "munich_terrain.asc")
+    write_bumps(asc)
+    terrain = os.path.join(tmp, "munich_terrain.ply")
+    run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid", asc, "-o", terrain)
+    rc, _, err = run(os.path.join(bindir, "tbld-ustar"), terrain, solids, "-o", out)
+    return rc, err
+
+
 def munich(bindir, real, tmp):
     """Sionna Munich: tbld-solids (solids + union), then tbld-ustar on a seeded bumpy terrain at 5 m."""
     meshes = os.path.join(real, "sionna-munich", "meshes")
@@ -162,14 +175,7 @@ def munich(bindir, real, tmp):
     if rc != 0 or not m:
         print("tbld-solids failed:", err.strip().splitlines()[-1])
         return
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "cli"))
-    from test_solids_cli import write_bumps  # the terrain the CLI test uses: 300 x 245 samples, 5 m
-    asc = os.path.join(tmp, "munich_terrain.asc")
-    write_bumps(asc)
-    terrain = os.path.join(tmp, "munich_terrain.ply")
-    run(os.path.join(bindir, "tbld-terrain"), "-q", "--grid", asc, "-o", terrain)
-    out = os.path.join(tmp, "munich_joined.ply")
-    rc2, _, err2 = run(os.path.join(bindir, "tbld-ustar"), terrain, solids, "-o", out)
+    rc2, err2 = munich_join(bindir, tmp, solids, os.path.join(tmp, "munich_joined.ply"))
     j = re.search(r"-> (\d+) triangles.*U\* ([0-9.]+) s", err2)
     b, s_, unfit, joined, groups, grown, nj, pieces, tri, us = m.groups()
     print("| bumpy terrain, 5 m | %s | %s | %s | %s (%s groups) | %s | %s | %s | %s | %d | %s | %s | %s |" % (
