@@ -28,15 +28,15 @@ int main(int argc, char **argv) {
   const char *in = NULL, *outp = NULL;
   int quiet = 0;
   tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
-  tbld_cluster_options o = so.cluster;
+  tbld_cluster_options *o = &so.cluster;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
       fputs(usage, stdout);
       return CLI_OK;
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
-    else if (!strcmp(a, "--any-object")) o.by_object = 0;
-    else if (!strcmp(a, "--terrain-planes")) o.terrain_tin = 0;
+    else if (!strcmp(a, "--any-object")) o->by_object = 0;
+    else if (!strcmp(a, "--terrain-planes")) o->terrain_tin = 0;
     else if (!strcmp(a, "-o") || !strcmp(a, "--tol") || !strcmp(a, "--angle") || !strcmp(a, "--tol-terrain") ||
              !strcmp(a, "--tol-buildings") || !strcmp(a, "--min-angle") || !strcmp(a, "--max-area") ||
              !strcmp(a, "--max-edge")) {
@@ -45,11 +45,11 @@ int main(int argc, char **argv) {
         return CLI_BAD_INPUT;
       }
       const char *v = argv[++i];
-      double *dst = !strcmp(a, "--tol") ? &o.dist_tol : !strcmp(a, "--angle") ? &o.angle_tol
-                    : !strcmp(a, "--tol-terrain") ? &o.label_tol[TBLD_LABEL_TERRAIN]
+      double *dst = !strcmp(a, "--tol") ? &o->dist_tol : !strcmp(a, "--angle") ? &o->angle_tol
+                    : !strcmp(a, "--tol-terrain") ? &o->label_tol[TBLD_LABEL_TERRAIN]
                     : !strcmp(a, "--min-angle") ? &so.quality.min_angle : !strcmp(a, "--max-area") ? &so.quality.max_area
-                    : !strcmp(a, "--max-edge") ? &so.quality.max_edge : &o.label_tol[TBLD_LABEL_WALL];
-      int label = dst == &o.label_tol[TBLD_LABEL_TERRAIN] || dst == &o.label_tol[TBLD_LABEL_WALL];
+                    : !strcmp(a, "--max-edge") ? &so.quality.max_edge : &o->label_tol[TBLD_LABEL_WALL];
+      int label = dst == &o->label_tol[TBLD_LABEL_TERRAIN] || dst == &o->label_tol[TBLD_LABEL_WALL];
       if (!strcmp(a, "-o")) outp = v;
       else if (!cli_parse_double(v, dst) || (label && *dst <= 0)) {
         fprintf(stderr, "tbld-simplify: %s wants a number (a positive one for a label's), got '%s'\n", a, v);
@@ -68,14 +68,13 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
-  o.label_tol[TBLD_LABEL_ROOF] = o.label_tol[TBLD_LABEL_BASE] = o.label_tol[TBLD_LABEL_WALL];
+  o->label_tol[TBLD_LABEL_ROOF] = o->label_tol[TBLD_LABEL_BASE] = o->label_tol[TBLD_LABEL_WALL];
   if (!cli_output_format_ok("tbld-simplify", outp)) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-simplify", quiet) != CLI_OK) return CLI_BAD_INPUT;
   tbld_mesh *m = NULL, *s = NULL;
   tbld_simplify_report sr;
   memset(&sr, 0, sizeof sr);
-  so.cluster = o;
   int rc = tbld_mesh_read(c.ctx, in, NULL, &m);
   if (rc == TBLD_OK) rc = tbld_mesh_simplify(c.ctx, m, &so, &s, &sr);
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;

@@ -324,7 +324,8 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
     size_t nring = base;
     tbld_shim::mark_nesting(cdt);
     for (Face f : cdt.all_face_handles()) f->set_in_domain(!cdt.is_infinite(f) && f->info().nesting % 2 == 1);
-    greedy g{in, nring, cdt, ring_vh, std::vector<Face>(in->npts), std::vector<double>(in->npts, 0)};
+    size_t nz = in->z ? in->npts : 0; // the greedy state: height fields only
+    greedy g{in, nring, cdt, ring_vh, std::vector<Face>(nz), std::vector<double>(nz, 0)};
     if (in->z) g.run();
     if (in->min_angle > 0 || in->max_edge > 0 || in->max_area > 0) {
       double s = std::sin(std::min(in->min_angle, 34.0) * M_PI / 180.0);

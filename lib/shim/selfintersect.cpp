@@ -111,15 +111,9 @@ extern "C" int tbld_shim_self_intersections(tbld_context *ctx, const double *xyz
 }
 
 extern "C" int tbld_shim_intersecting_faces(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
-                                            uint8_t *hit) {
+                                            const uint8_t *deg, uint8_t *hit) {
   return tbld_shim::guard(ctx, "self-intersection test", [&] {
-    std::vector<uint8_t> deg(nt, 0);
-    for (size_t f = 0; f < nt; ++f) {
-      const uint32_t *t = tri + 3 * f;
-      deg[f] = t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
-               CGAL::collinear(pt(xyz, t[0]), pt(xyz, t[1]), pt(xyz, t[2]));
-    }
-    each_pair(xyz, tri, nt, deg.data(), [&](uint32_t fa, uint32_t fb) { hit[fa] = hit[fb] = 1; });
+    each_pair(xyz, tri, nt, deg, [&](uint32_t fa, uint32_t fb) { hit[fa] = hit[fb] = 1; });
     return TBLD_OK;
   });
 }

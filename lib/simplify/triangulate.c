@@ -204,14 +204,7 @@ static uint32_t number(tri_state *s, uint32_t tag, uint32_t v, size_t *n) {
   return s->local[v];
 }
 
-/* The first point of the ring holding point e (rings of sizes[0..nr) points, one after the other). */
-static size_t ring_start(const size_t *sizes, size_t nr, size_t e) {
-  size_t base = 0;
-  for (size_t r = 0; r < nr && base + sizes[r] <= e; r++) base += sizes[r];
-  return base;
-}
-
-/* The point after e on its ring. */
+/* The point after e on its ring (so e and it are always on the same ring). */
 static size_t ring_next(const size_t *sizes, size_t nr, size_t e) {
   size_t base = 0, r = 0;
   while (r < nr && base + sizes[r] <= e) base += sizes[r++];
@@ -300,22 +293,15 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
       tbld__sub(s->X + 3 * (size_t)s->rp[q].v, org, r);
       xy[2 * q] = tbld__dot(r, u), xy[2 * q + 1] = tbld__dot(r, v), z[q] = tbld__dot(r, nrm);
     }
-    if (hf) {
+    if (hf) /* the inner vertices and the dropped contour vertices: all corners of the polygon's faces */
       for (size_t k = 0; k < nf; k++)
         for (int j = 0; j < 3; j++) {
           uint32_t w = s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j], q = s->local[w];
-          if (q < nring && s->rp[q].v == w) continue;
+          if (q < nring) continue; /* a ring point, done above */
           double r[3];
           tbld__sub(s->mesh->xyz + 3 * (size_t)w, org, r);
           xy[2 * (size_t)q] = tbld__dot(r, u), xy[2 * (size_t)q + 1] = tbld__dot(r, v), z[q] = tbld__dot(r, nrm);
         }
-      for (size_t q = ps->pt_off[c0]; q < ps->pt_off[c1]; q++) {
-        uint32_t w = ps->pts[q], l = s->local[w];
-        double r[3];
-        tbld__sub(s->mesh->xyz + 3 * (size_t)w, org, r);
-        xy[2 * (size_t)l] = tbld__dot(r, u), xy[2 * (size_t)l + 1] = tbld__dot(r, v), z[l] = tbld__dot(r, nrm);
-      }
-    }
     int q = refine && !s->norefine[i];
     /* a TIN gets the whole tolerance vertically: it is exact along its (simplified) chains */
     tbld_shim_pmesh_in in = {npts, nr, ncand, hf ? nf : 0, xy, hf ? z : NULL, sizes, in_tris, 2 * ps->tol[i],
@@ -350,10 +336,8 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
       for (size_t k = 0; k < out.nsplit && rc == TBLD_OK; k++) {
         uint32_t e1 = out.split[2 * k], e2 = out.split[2 * k + 1];
         size_t j = SIZE_MAX;
-        if (ring_start(sizes, nr, e1) == ring_start(sizes, nr, e2)) {
-          if (ring_next(sizes, nr, e1) == e2) j = e1;
-          else if (ring_next(sizes, nr, e2) == e1) j = e2;
-        }
+        if (ring_next(sizes, nr, e1) == e2) j = e1;
+        else if (ring_next(sizes, nr, e2) == e1) j = e2;
         if (j == SIZE_MAX || asked[j]) continue;
         asked[j] = 1;
         const ringpt *rj = &s->rp[j];
@@ -418,12 +402,12 @@ static size_t overlaps(tri_state *s, const uint32_t *tri, const uint32_t *poly, 
 /* Where new faces cross others (two buildings a few millimetres apart, each polygon moved within its
  * tolerance), the polygons with a new face in such a pair keep their faces; *bad counts them. */
 static int crossings(tri_state *s, const uint32_t *tri, const uint32_t *poly, size_t nt, size_t *bad) {
-  uint8_t *hit = tbld__calloc(nt + 1, 1);
-  if (!hit) return TBLD_ENOMEM;
-  int rc = tbld_shim_intersecting_faces(s->ctx, s->X, tri, nt, hit);
+  uint8_t *hit = tbld__calloc(nt + 1, 1), *deg = tbld__malloc(nt + 1, 1);
+  int rc = hit && deg ? tbld_shim_degenerate_faces(s->ctx, s->X, tri, nt, deg) : TBLD_ENOMEM;
+  if (rc == TBLD_OK) rc = tbld_shim_intersecting_faces(s->ctx, s->X, tri, nt, deg, hit);
   for (size_t f = 0; rc == TBLD_OK && f < nt; f++)
     if (hit[f] && !s->force[poly[f]]) give_up(s, poly[f]), ++*bad;
-  free(hit);
+  free(hit), free(deg);
   return rc;
 }
 
