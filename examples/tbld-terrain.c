@@ -1,4 +1,5 @@
-/* tbld-terrain --grid FILE -o OUT: an elevation grid to a terrain shell (full resolution or adaptive). */
+/* tbld-terrain --grid FILE | --contours FILE -o OUT: an elevation grid (full resolution or adaptive) or
+ * contour lines to a terrain shell. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,18 +9,71 @@
 
 static const char usage[] =
     "usage: tbld-terrain --grid FILE -o OUT [options]\n"
-    "Triangulates an elevation grid into a terrain shell (label terrain, normals up). Output format from\n"
-    "the extension of OUT: .ply, .obj, .stl, .off, .wrl.\n" CLI_GRID_HELP
+    "       tbld-terrain --contours FILE -o OUT [options]\n"
+    "Triangulates an elevation grid or contour lines into a terrain shell (label terrain, normals up). Output\n"
+    "format from the extension of OUT: .ply, .obj, .stl, .off, .wrl.\n" CLI_GRID_HELP
     "  --max-error M      adaptive: every sample within M (vertical) of the mesh; default full resolution\n"
     "  --max-triangles N  adaptive: stop at N triangles\n"
     "  --voids holes|fill holes (default): a void is a hole; fill: voids filled smoothly, one border\n"
     "  --window X0,Y0,X1,Y1  keep the samples inside this rectangle (grid CRS, after reprojection)\n"
+    "  --contours FILE    contour lines: .dxf, .txt, or any vector file GDAL reads (.shp, .gpkg, .gml, .geojson)\n"
+    "  --layer NAME       contours: only this DXF or OGR layer\n"
+    "  --elev-attr NAME   contours: the attribute holding the elevation (default: Z, else elev, elevation, ...)\n"
+    "  --bounds X0,Y0,X1,Y1  contours: the boundary rectangle (default: the contours' bounding rectangle)\n"
+    "  --snap D           contours: join ends and snap them onto the boundary within D (default 1e-9 x extent)\n"
+    "  --densify D        contours: split contour segments longer than D\n"
+    "  --keep-flat        contours: do not remove flat triangles\n"
     "  --origin X,Y,Z|auto   subtract a local origin in the output file (recorded there)\n"
     "  -o OUT             output mesh (written whole or not at all)\n"
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
     "The result is checked (2-manifold, oriented; for --max-error, the true error at every sample).\n"
     "Exit status: 0 done, 1 the result failed its check, 2 bad usage or input.\n";
+
+/* Contours to a terrain shell, checked and written. */
+static int from_contours(cli *c, const char *path, const tbld_contours_read_options *ro,
+                         const tbld_contour_terrain_options *to, const tbld_write_options *wo_in, const char *origin,
+                         const char *outp) {
+  tbld_contours *ct = NULL;
+  tbld_mesh *m = NULL;
+  tbld_write_options wo = *wo_in;
+  tbld_contour_terrain_report rep = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  tbld_check_options co = TBLD_CHECK_OPTIONS_INIT;
+  co.self_intersections = 0; /* the TIN projects one-to-one onto the plane */
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  double t0 = cli_now();
+  int rc = tbld_contours_read(c->ctx, path, ro, &ct);
+  if (rc == TBLD_OK && (rc = tbld_terrain_from_contours(c->ctx, ct, to, &m, &rep)) != TBLD_OK) {
+    cli_fail(c, "%s: %s", path, tbld_context_errmsg(c->ctx)); /* the file, then what is wrong in it */
+    tbld_contours_free(ct);
+    return CLI_BAD_INPUT;
+  }
+  double secs = cli_now() - t0;
+  if (rc == TBLD_OK) rc = tbld_mesh_check(c->ctx, m, &co, &r);
+  if (rc == TBLD_OK && origin && !strcmp(origin, "auto")) {
+    double b[6];
+    rc = tbld_mesh_bbox(c->ctx, m, b);
+    for (int k = 0; k < 3; k++) wo.origin[k] = floor(b[k] / 1000.0) * 1000.0;
+    wo.use_origin = 1;
+  }
+  if (rc == TBLD_OK && r.valid) rc = tbld_mesh_write(c->ctx, m, outp, &wo);
+  if (rc != TBLD_OK) {
+    int e = cli_fail_ctx(c);
+    tbld_mesh_free(m), tbld_contours_free(ct);
+    return e;
+  }
+  cli_info(c, "%s: %zu contours (%zu after cleaning: %zu joined, %zu closed, %zu open, %zu dangling), %zu spot "
+           "heights, interval %g -> %zu vertices, %zu triangles, %llu border loop(s); %zu flat triangles found, %zu "
+           "left, %zu points inserted; %zu regions (%zu one-level, %zu ambiguous); %.3f s -> %s", path,
+           rep.contours_in, rep.contours, rep.joined, rep.closed, rep.open, rep.dangling, rep.spots, rep.interval,
+           tbld_mesh_num_vertices(c->ctx, m), tbld_mesh_num_triangles(c->ctx, m),
+           (unsigned long long)r.boundary_loops, rep.flat_found, rep.flat_left, rep.inserted, rep.regions, rep.summits,
+           rep.ambiguous, secs, outp);
+  int status = CLI_OK;
+  if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(c, "the terrain is not a valid 2-manifold (run tbld-check); nothing written");
+  tbld_mesh_free(m), tbld_contours_free(ct);
+  return status;
+}
 
 static int parse_window(const char *s, double w[4]) {
   char *end;
@@ -34,7 +88,9 @@ static int parse_window(const char *s, double w[4]) {
 int main(int argc, char **argv) {
   cli_grid_args ga = CLI_GRID_ARGS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
-  const char *outp = NULL, *origin = NULL;
+  tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
+  tbld_contour_terrain_options cto = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  const char *outp = NULL, *origin = NULL, *contours = NULL;
   int quiet = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -49,6 +105,10 @@ int main(int argc, char **argv) {
       quiet = 1;
       continue;
     }
+    if (!strcmp(a, "--keep-flat")) {
+      cto.remove_flat = 0;
+      continue;
+    }
     if (a[0] != '-' || i + 1 >= argc) {
       fprintf(stderr, "tbld-terrain: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
       return CLI_BAD_INPUT;
@@ -57,6 +117,23 @@ int main(int argc, char **argv) {
     double d;
     if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--origin")) origin = v;
+    else if (!strcmp(a, "--contours")) contours = v;
+    else if (!strcmp(a, "--layer")) ro.layer = v;
+    else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
+    else if (!strcmp(a, "--bounds")) {
+      if (!parse_window(v, cto.bounds) || !(cto.bounds[0] < cto.bounds[2] && cto.bounds[1] < cto.bounds[3])) {
+        fprintf(stderr, "tbld-terrain: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+      cto.use_bounds = 1;
+    } else if (!strcmp(a, "--snap") || !strcmp(a, "--densify")) {
+      if (!cli_parse_double(v, &d) || !(d >= 0) || isinf(d)) {
+        fprintf(stderr, "tbld-terrain: %s wants a number >= 0, got '%s'\n", a, v);
+        return CLI_BAD_INPUT;
+      }
+      if (a[2] == 's') cto.snap = d;
+      else cto.densify = d;
+    }
     else if (!strcmp(a, "--max-error")) {
       if (!cli_parse_double(v, &d) || !(d > 0) || isinf(d)) {
         fprintf(stderr, "tbld-terrain: --max-error wants a positive number, got '%s'\n", v);
@@ -87,7 +164,7 @@ int main(int argc, char **argv) {
       return CLI_BAD_INPUT;
     }
   }
-  if (!ga.path || !outp) {
+  if ((!ga.path && !contours) || (ga.path && contours) || !outp) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
@@ -102,6 +179,11 @@ int main(int argc, char **argv) {
   }
   cli c;
   if (cli_init(&c, "tbld-terrain", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (contours) {
+    int st = from_contours(&c, contours, &ro, &cto, &wo, origin, outp);
+    cli_done(&c);
+    return st;
+  }
   tbld_grid *g = NULL;
   tbld_mesh *m = NULL;
   int rc = tbld_grid_read(c.ctx, ga.path, &ga.opts, &g);

@@ -8,7 +8,7 @@ if(NOT TBLD_PYTHON)
 endif()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
 
-foreach(module version context mesh check io grid terrain buildings ustar simplify)
+foreach(module version context mesh check io grid terrain contours buildings ustar simplify)
   tbld_add_unit_test(${module})
 endforeach()
 
@@ -64,4 +64,9 @@ set_tests_properties(cli_simplify PROPERTIES TIMEOUT 900 ENVIRONMENT
 add_test(NAME cli_buildings COMMAND ${TBLD_PYTHON} -m unittest -v test_buildings_cli
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_buildings PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
+# tbld-terrain --contours on OS Terrain 50 SK00 (DXF, Shapefile, GML), and bad contour files.
+add_test(NAME cli_contours COMMAND ${TBLD_PYTHON} -m unittest -v test_contours_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_contours PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")

@@ -1,9 +1,11 @@
-/* libterrabld: contour lines (polylines with one elevation each), mesh slicing and contour files. */
+/* libterrabld: contour lines (polylines with one elevation each, spot heights): files, mesh slicing, terrain
+ * from contours and grids from contours. */
 #ifndef TERRABLD_CONTOURS_H
 #define TERRABLD_CONTOURS_H
 
 #include "common.h"
 #include "context.h"
+#include "grid.h"
 #include "mesh.h"
 
 TBLD_BEGIN_DECLS
@@ -18,6 +20,20 @@ TBLD_API size_t tbld_contours_count(tbld_context *ctx, const tbld_contours *c);
 /** Borrowed view of polyline i: *npoints xyz triples (a closed polyline does not repeat its first point);
  *  NULL if i is out of range. Valid until the set is freed. \since 0.1 */
 TBLD_API const double *tbld_contours_points(tbld_context *ctx, const tbld_contours *c, size_t i, size_t *npoints);
+/** Creates a contour set from arrays (copied): polyline i has npoints[i] >= 2 points, given one polyline
+ *  after another as x, y pairs in xy, at elevation elev[i]; closed[i] (closed may be NULL: all open) says
+ *  whether it closes on itself (a closed polyline does not repeat its first point). nspots spot heights as
+ *  x, y, z triples (spots may be NULL when nspots is 0). Non-finite values are TBLD_EINVAL naming the
+ *  polyline and point. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_contours_new(tbld_context *ctx, size_t n, const size_t *npoints, const double *xy,
+                               const double *elev, const uint8_t *closed, size_t nspots, const double *spots,
+                               tbld_contours **out);
+/** Borrowed view of the spot heights: *nspots x, y, z triples (NULL when there are none). \since 0.1 */
+TBLD_API const double *tbld_contours_spots(tbld_context *ctx, const tbld_contours *c, size_t *nspots);
+/** The CRS (WKT) of the contours, or NULL when unknown. \since 0.1 */
+TBLD_API const char *tbld_contours_crs(tbld_context *ctx, const tbld_contours *c);
+/** Sets the CRS (EPSG:N, WKT or a PROJ string; NULL or "" clears it). \since 0.1 */
+TBLD_API int tbld_contours_set_crs(tbld_context *ctx, tbld_contours *c, const char *crs);
 /** Elevation of polyline i (NaN if out of range). \since 0.1 */
 TBLD_API double tbld_contours_elevation(tbld_context *ctx, const tbld_contours *c, size_t i);
 /** 1 if polyline i is closed, 0 if it is open (it then starts and ends on the mesh border). \since 0.1 */
@@ -36,8 +52,87 @@ enum {
   TBLD_CONTOURS_AUTO = 0,    /**< from the extension: .dxf, .txt, .geojson/.json */
   TBLD_CONTOURS_DXF = 1,     /**< DXF LWPOLYLINE entities with elevation (group 38), layer CONTOURS */
   TBLD_CONTOURS_TEXT = 2,    /**< the plain text format of docs/formats.md */
-  TBLD_CONTOURS_GEOJSON = 3  /**< GeoJSON LineStrings (x, y, z) with "elev" and "closed" (needs GDAL) */
+  TBLD_CONTOURS_GEOJSON = 3, /**< GeoJSON LineStrings (x, y, z) with "elev" and "closed" (needs GDAL) */
+  TBLD_CONTOURS_OGR = 4      /**< read only: any vector file GDAL/OGR reads (Shapefile, GeoJSON, GPKG, GML) */
 };
+
+/** Options of tbld_contours_read(). \since 0.1 */
+typedef struct tbld_contours_read_options {
+  unsigned int version;  /**< TBLD_CONTOURS_READ_OPTIONS_VERSION */
+  int format;            /**< TBLD_CONTOURS_AUTO: .dxf, .txt/.xyz built-in, anything else through OGR */
+  const char *layer;     /**< only this layer (DXF layer or OGR layer name, any case); NULL: all */
+  const char *elev_attr; /**< OGR: the attribute holding the elevation; NULL: Z, else elev, elevation,
+                              elev_m, propertyValue, contour, height, level, altitude, alt, z, value */
+} tbld_contours_read_options;
+#define TBLD_CONTOURS_READ_OPTIONS_VERSION 1
+#define TBLD_CONTOURS_READ_OPTIONS_INIT {TBLD_CONTOURS_READ_OPTIONS_VERSION, TBLD_CONTOURS_AUTO, NULL, NULL}
+/** Sets *opts to the defaults of the given version. \since 0.1 */
+TBLD_API int tbld_contours_read_options_init(tbld_contours_read_options *opts, unsigned int version);
+
+/** Reads contour lines (docs/formats.md): DXF (LWPOLYLINE with the elevation in group 38, POLYLINE/VERTEX
+ *  2D and 3D, LINE, SPLINE fit points or control polygon with a warning, POINT as spot heights; ASCII DXF
+ *  only), the plain text format (also bare "x y z" blocks separated by a blank line or END; a one-point
+ *  block is a spot height), and through GDAL every vector file with lines (polygon rings are closed
+ *  contours, points are spot heights). A 3D line whose Z varies is refused (it is not a contour). Contours
+ *  in degrees are reprojected to the UTM zone of their centre. Errors name the file and the line, entity or
+ *  feature. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_contours_read(tbld_context *ctx, const char *path, const tbld_contours_read_options *opts,
+                                tbld_contours **out);
+
+/** Options of tbld_terrain_from_contours(). \since 0.1 */
+typedef struct tbld_contour_terrain_options {
+  unsigned int version; /**< TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION */
+  int use_bounds;       /**< 1: the boundary is bounds; 0: the bounding rectangle of the contours and spots */
+  double bounds[4];     /**< xmin, ymin, xmax, ymax */
+  double snap;          /**< ends closer than this are joined, or moved onto the boundary; 0: 1e-9 x extent */
+  double densify;       /**< > 0: contour segments longer than this are split (points at the contour's level) */
+  int remove_flat;      /**< 1: flat triangles removed by inserting points (default); 0: kept */
+} tbld_contour_terrain_options;
+#define TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION 1
+#define TBLD_CONTOUR_TERRAIN_OPTIONS_INIT {TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION, 0, {0.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 1}
+/** Sets *opts to the defaults of the given version. \since 0.1 */
+TBLD_API int tbld_contour_terrain_options_init(tbld_contour_terrain_options *opts, unsigned int version);
+
+/** What tbld_terrain_from_contours() did. \since 0.1 */
+typedef struct tbld_contour_terrain_report {
+  unsigned int version;     /**< TBLD_CONTOUR_TERRAIN_REPORT_VERSION */
+  size_t contours_in;       /**< polylines given */
+  size_t contours;          /**< after cleaning */
+  size_t joined;            /**< fragments joined end to end to another */
+  size_t duplicates;        /**< repeated points and zero-length segments removed */
+  size_t closed, open;      /**< contours after cleaning that close on themselves / end on the boundary */
+  size_t dangling;          /**< open contours with an end that is not on the boundary (kept as they are) */
+  size_t spots, spots_outside; /**< spot heights used / ignored because they lie outside the boundary */
+  size_t regions;           /**< regions between contours */
+  size_t summits;           /**< regions inside one level only (summits, pits, cut hills at the border) */
+  size_t ambiguous;         /**< of these, the ones whose up or down was chosen by the rule */
+  size_t flat_found;        /**< flat triangles (three corners at one height) before removal */
+  size_t flat_left;         /**< flat triangles in the result */
+  size_t inserted;          /**< points inserted (flat removal) */
+  double interval;          /**< contour interval found (the most common step between levels) */
+  double seconds_clean, seconds_cdt, seconds_heights;
+} tbld_contour_terrain_report;
+#define TBLD_CONTOUR_TERRAIN_REPORT_VERSION 1
+#define TBLD_CONTOUR_TERRAIN_REPORT_INIT \
+  {TBLD_CONTOUR_TERRAIN_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0}
+
+/** Builds a terrain shell (label TERRAIN, object -1, normals up) from contour lines: they are cleaned
+ *  (fragments meeting end to end joined, repeated points removed, ends within snap of the boundary moved
+ *  onto it), closed against the boundary rectangle by the levels of their neighbours, and triangulated by a
+ *  constrained Delaunay triangulation of their points and segments plus the boundary (CGAL). Every point
+ *  that is not on a contour (the boundary's corners, inserted points) gets its height from the region it
+ *  lies in (the area between contours): between the region's two levels by its distances to the nearest
+ *  contour of each; in a region inside one level only (a summit or pit), from the spot heights in it, else
+ *  rising (falling) as a parabolic cap to half an interval above (below) the level. Whether such a region
+ *  is above or below follows from its neighbours; where nothing tells (all contours closed loops on a
+ *  plain), a region touching the boundary is below its level, and the choice is counted as ambiguous.
+ *  Flat triangles are removed by inserting the midpoint of an edge (or the centroid). Crossing or touching
+ *  contours are TBLD_ESELFINTERSECT naming both and a point; a contour outside the given bounds, fewer than
+ *  two levels (with spot heights counted) or NaN are TBLD_EINVAL. opts and report may be NULL; report's
+ *  version must be set. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c,
+                                        const tbld_contour_terrain_options *opts, tbld_mesh **out,
+                                        tbld_contour_terrain_report *report);
 
 /** Writes the contours (temporary file + rename). crs (EPSG:N or WKT, may be NULL) is recorded where the
  *  format has a place for it (GeoJSON). \since 0.1 */

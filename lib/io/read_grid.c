@@ -20,28 +20,6 @@ static int has_ext(const char *path, const char *ext) {
   return n > m && !strcasecmp(path + n - m, ext);
 }
 
-/* The CRS of an ASCII grid from the .prj beside it, if there is one GDAL understands. */
-static void read_prj(tbld_context *ctx, const char *path, tbld_grid *g) {
-  size_t n = strlen(path);
-  char *prj = malloc(n + 1);
-  if (!prj) return;
-  memcpy(prj, path, n - 3);
-  memcpy(prj + n - 3, "prj", 4);
-  FILE *f = fopen(prj, "rb");
-  if (f) {
-    char text[16384];
-    size_t k = fread(text, 1, sizeof text - 1, f);
-    fclose(f);
-    text[k] = 0;
-    char *wkt = NULL;
-    tbld_context *quiet = NULL; /* a .prj we cannot parse is a warning, not an error of the read */
-    if (tbld_context_new(&quiet) == TBLD_OK && tbld__crs_to_wkt(quiet, text, &wkt) == TBLD_OK) g->crs = wkt;
-    else tbld__log(ctx, TBLD_LOG_WARNING, "%s: CRS not understood, ignored", prj);
-    tbld_context_free(quiet);
-  }
-  free(prj);
-}
-
 static int looks_geographic(const tbld_grid_geometry *G) {
   double x1 = G->x0 + (double)(G->nx - 1) * G->dx, y1 = G->y0 + (double)(G->ny - 1) * G->dy;
   return G->dx < 0.5 && G->dy < 0.5 && G->x0 >= -180.5 && x1 <= 360.5 && G->y0 >= -90.5 && y1 <= 90.5;
@@ -63,7 +41,7 @@ int tbld_grid_read(tbld_context *ctx, const char *path, const tbld_grid_read_opt
   int rc;
   if (has_ext(path, ".asc") && !o.terrain_rgb && o.band == 1) {
     if ((rc = tbld_grid_read_asc(ctx, path, &g)) != TBLD_OK) return rc;
-    read_prj(ctx, path, g);
+    g->crs = tbld__read_prj(ctx, path);
   } else if ((rc = tbld__read_gdal_grid(ctx, path, o.band, o.terrain_rgb, &g)) != TBLD_OK) {
     return rc;
   }

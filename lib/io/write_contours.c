@@ -7,7 +7,7 @@
 #include <strings.h>
 #include <unistd.h>
 
-#include "../terrain/contours_internal.h"
+#include "../contours/contours_internal.h"
 #include "io_internal.h"
 #include "locale_c.h"
 
@@ -48,6 +48,15 @@ static void write_dxf(FILE *f, const tbld_contours *c) {
       fputc('\n', f);
     }
   }
+  for (size_t s = 0; s < c->nspots; s++) { /* spot heights as POINT entities */
+    fputs("0\nPOINT\n8\nSPOTS\n10\n", f);
+    put(f, c->spots[3 * s]);
+    fputs("\n20\n", f);
+    put(f, c->spots[3 * s + 1]);
+    fputs("\n30\n", f);
+    put(f, c->spots[3 * s + 2]);
+    fputc('\n', f);
+  }
   fputs("0\nENDSEC\n0\nEOF\n", f);
 }
 
@@ -68,13 +77,23 @@ static void write_text(FILE *f, const tbld_contours *c) {
   }
 }
 
+static void write_spots_text(FILE *f, const tbld_contours *c) {
+  for (size_t s = 0; s < c->nspots; s++) {
+    fputs("spot ", f);
+    for (int k = 0; k < 3; k++) {
+      put(f, c->spots[3 * s + k]);
+      fputc(k < 2 ? ' ' : '\n', f);
+    }
+  }
+}
+
 static int write_stream(tbld_context *ctx, const tbld_contours *c, const char *path, int fmt) {
   tbld__afile af;
   int rc = tbld__afile_open(ctx, &af, path);
   if (rc != TBLD_OK) return rc;
   locale_t old = tbld__use_c_locale();
   if (fmt == TBLD_CONTOURS_DXF) write_dxf(af.f, c);
-  else write_text(af.f, c);
+  else write_text(af.f, c), write_spots_text(af.f, c);
   tbld__restore_locale(old);
   if (ferror(af.f)) {
     tbld__afile_abort(&af);

@@ -5,35 +5,6 @@
 
 #include "contours_internal.h"
 
-void tbld_contours_free(tbld_contours *c) {
-  if (!c) return;
-  free(c->off), free(c->xyz), free(c->elev), free(c->closed);
-  free(c);
-}
-
-size_t tbld_contours_count(tbld_context *ctx, const tbld_contours *c) {
-  (void)ctx;
-  return c ? c->n : 0;
-}
-
-const double *tbld_contours_points(tbld_context *ctx, const tbld_contours *c, size_t i, size_t *npoints) {
-  (void)ctx;
-  if (npoints) *npoints = 0;
-  if (!c || i >= c->n) return NULL;
-  if (npoints) *npoints = c->off[i + 1] - c->off[i];
-  return c->xyz + 3 * c->off[i];
-}
-
-double tbld_contours_elevation(tbld_context *ctx, const tbld_contours *c, size_t i) {
-  (void)ctx;
-  return c && i < c->n ? c->elev[i] : NAN;
-}
-
-int tbld_contours_is_closed(tbld_context *ctx, const tbld_contours *c, size_t i) {
-  (void)ctx;
-  return c && i < c->n ? c->closed[i] : 0;
-}
-
 /* One segment: at level k, from the crossing on edge `from` to the crossing on edge `to`. */
 typedef struct {
   int64_t k;

@@ -1,0 +1,463 @@
+/* tbld_terrain_from_contours: cleaned contours and the boundary into a constrained Delaunay triangulation,
+ * heights for the points off the contours, flat triangles removed, the terrain shell out. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../shim/shim.h"
+#include "tin_internal.h"
+
+int tbld_contour_terrain_options_init(tbld_contour_terrain_options *opts, unsigned int version) {
+  if (!opts || version != TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION) return TBLD_EINVAL;
+  tbld_contour_terrain_options d = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  *opts = d;
+  return TBLD_OK;
+}
+
+static int u64_cmp(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+static int dbl_cmp(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The most common step between consecutive distinct levels (spot heights count when there is one level). */
+static int find_interval(tbld_context *ctx, const tbld__clean *K, const tbld_contours *c, double *out) {
+  double *lv = tbld__malloc(K->n + 1, sizeof(double));
+  if (!lv) return TBLD_ENOMEM;
+  memcpy(lv, K->elev, K->n * sizeof(double));
+  qsort(lv, K->n, sizeof(double), dbl_cmp);
+  size_t m = 0;
+  for (size_t i = 0; i < K->n; i++)
+    if (!m || lv[i] != lv[m - 1]) lv[m++] = lv[i];
+  double best = NAN;
+  size_t best_count = 0;
+  for (size_t i = 1; i < m; i++) { /* steps in increasing order of size; count those equal within 1e-9 */
+    double d = lv[i] - lv[i - 1];
+    size_t count = 0;
+    for (size_t j = 1; j < m; j++) count += fabs(lv[j] - lv[j - 1] - d) <= 1e-9 * fmax(1.0, d);
+    if (count > best_count || (count == best_count && d < best)) best = d, best_count = count;
+  }
+  if (m == 1)
+    for (size_t s = 0; s < c->nspots; s++) {
+      double d = fabs(c->spots[3 * s + 2] - lv[0]);
+      if (d > 0 && !(d >= best)) best = d;
+    }
+  double one = m ? lv[0] : NAN;
+  free(lv);
+  if (!(best > 0)) {
+    if (!m) return tbld__error(ctx, TBLD_EINVAL, "no contour left after cleaning");
+    return tbld__error(ctx, TBLD_EINVAL, "all %zu contours are at elevation %g and no spot height differs: a surface "
+                       "needs two levels", K->n, one);
+  }
+  *out = best;
+  return TBLD_OK;
+}
+
+static double perimeter_param(const double *box, double x, double y) {
+  double w = box[2] - box[0], h = box[3] - box[1];
+  if (y == box[1]) return x - box[0];
+  if (x == box[2]) return w + (y - box[1]);
+  if (y == box[3]) return w + h + (box[2] - x);
+  return 2 * w + h + (box[3] - y);
+}
+
+typedef struct {
+  double t;
+  uint32_t v;
+} bpt;
+
+static int bpt_cmp(const void *a, const void *b) {
+  const bpt *p = a, *q = b;
+  return p->t < q->t ? -1 : p->t > q->t ? 1 : (p->v < q->v ? -1 : p->v > q->v);
+}
+
+static int add_point(tbld__ctin *T, double x, double y, double z, int32_t kind) {
+  if (T->np == T->cap) {
+    size_t c = T->cap ? 2 * T->cap : 1024;
+    double *xy = realloc(T->xy, 2 * c * sizeof(double));
+    if (xy) T->xy = xy;
+    double *zz = xy ? realloc(T->z, c * sizeof(double)) : NULL;
+    if (zz) T->z = zz;
+    int32_t *k = zz ? realloc(T->kind, c * sizeof(int32_t)) : NULL;
+    if (k) T->kind = k;
+    uint32_t *vr = k ? realloc(T->vreg, c * sizeof(uint32_t)) : NULL;
+    if (!vr) return 0;
+    T->vreg = vr, T->cap = c;
+  }
+  T->xy[2 * T->np] = x, T->xy[2 * T->np + 1] = y, T->z[T->np] = z, T->kind[T->np] = kind;
+  T->vreg[T->np] = UINT32_MAX;
+  T->np++;
+  return 1;
+}
+
+static void ctin_free(tbld__ctin *T) {
+  free(T->xy), free(T->z), free(T->kind), free(T->vreg);
+  free(T->tri), free(T->nbr), free(T->cons);
+  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border);
+}
+
+static int take_faces(tbld_context *ctx, tbld__ctin *T, tbld_shim_cdt *cdt) {
+  free(T->tri), free(T->nbr), free(T->cons);
+  tbld_shim_cdt_faces_out F;
+  int rc = tbld_shim_cdt_faces(ctx, cdt, &F);
+  T->tri = F.tri, T->nbr = F.nbr, T->cons = F.cons, T->nt = F.nt;
+  if (rc == TBLD_OK)
+    for (size_t t = 0; t < T->nt; t++) /* the region of each point off the contours */
+      for (int k = 0; k < 3; k++)
+        if (T->kind[T->tri[3 * t + k]] < 0) T->vreg[T->tri[3 * t + k]] = (uint32_t)t;
+  return rc;
+}
+
+static int flat(const tbld__ctin *T, size_t t) {
+  const uint32_t *v = T->tri + 3 * t;
+  return T->z[v[0]] == T->z[v[1]] && T->z[v[1]] == T->z[v[2]];
+}
+
+/* Names the contours behind a crossing the triangulation refused. */
+static int crossing_error(tbld_context *ctx, const tbld__ctin *T, const tbld__clean *K, const tbld_contours *c,
+                          const uint32_t *seg_in, size_t nseg, size_t ncs, const uint32_t *kept) {
+  size_t f[2];
+  double w[2];
+  uint32_t *seg = tbld__malloc(2 * nseg + 1, sizeof(uint32_t)); /* over the points kept (equal points merged) */
+  if (!seg) return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  for (size_t k = 0; k < 2 * nseg; k++) seg[k] = kept[seg_in[k]];
+  int rc = tbld_shim_segments_cross(ctx, T->xy, seg, ncs, f, w); /* the contours among themselves first */
+  if (rc == TBLD_OK && f[0] == (size_t)-1) rc = tbld_shim_segments_cross(ctx, T->xy, seg, nseg, f, w);
+  free(seg);
+  if (rc != TBLD_OK) return rc;
+  if (f[0] == (size_t)-1)
+    return tbld__error(ctx, TBLD_ESELFINTERSECT, "a spot height or boundary point lies on a contour segment");
+  int32_t a = f[0] < ncs ? T->kind[seg_in[2 * f[0]]] : -1, b = f[1] < ncs ? T->kind[seg_in[2 * f[1]]] : -1;
+  if (a < 0 || b < 0) {
+    int32_t i = a >= 0 ? a : b;
+    if (i < 0) return tbld__error(ctx, TBLD_ESELFINTERSECT, "boundary segments meet at (%.10g, %.10g)", w[0], w[1]);
+    return tbld__error(ctx, TBLD_ESELFINTERSECT, "contour %zu (elevation %g) runs along or across the boundary at "
+                       "(%.10g, %.10g)", K->src[i], c->elev[K->src[i]], w[0], w[1]);
+  }
+  if (a == b)
+    return tbld__error(ctx, TBLD_ESELFINTERSECT, "contour %zu (elevation %g) crosses itself at (%.10g, %.10g)",
+                       K->src[a], K->elev[a], w[0], w[1]);
+  int at_end = 0; /* meeting at a point of one of them: they touch; else they cross */
+  for (int i = 0; i < 2; i++)
+    for (int e = 0; e < 2; e++) {
+      const double *p = T->xy + 2 * (size_t)seg_in[2 * f[i] + (size_t)e];
+      at_end |= p[0] == w[0] && p[1] == w[1];
+    }
+  return tbld__error(ctx, TBLD_ESELFINTERSECT, "contours %zu (elevation %g) and %zu (elevation %g) %s at (%.10g, "
+                     "%.10g)", K->src[a], K->elev[a], K->src[b], K->elev[b], at_end ? "touch" : "cross", w[0], w[1]);
+}
+
+static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *o, tbld__clean *K,
+                 tbld__ctin *T, tbld_shim_cdt **cdt, tbld__seg_index *ix, tbld_contour_terrain_report *r) {
+  double t0 = tbld__now();
+  int rc = tbld__contours_clean(ctx, c, o->use_bounds ? o->bounds : NULL, o->snap, o->densify, K, r);
+  if (rc != TBLD_OK) return rc;
+  if ((rc = find_interval(ctx, K, c, &T->interval)) != TBLD_OK) return rc;
+  r->interval = T->interval;
+  const double *box = K->box;
+  for (size_t i = 0; i < K->n; i++)
+    for (size_t k = K->off[i]; k < K->off[i + 1]; k++)
+      if (!add_point(T, K->xy[2 * k], K->xy[2 * k + 1], K->elev[i], (int32_t)i)) return TBLD_ENOMEM;
+  const double corner[4][2] = {{box[0], box[1]}, {box[2], box[1]}, {box[2], box[3]}, {box[0], box[3]}};
+  for (int q = 0; q < 4; q++)
+    if (!add_point(T, corner[q][0], corner[q][1], NAN, TBLD__PT_BOUNDARY)) return TBLD_ENOMEM;
+  for (size_t s = 0; s < c->nspots; s++) {
+    const double *p = c->spots + 3 * s;
+    if (p[0] < box[0] || p[0] > box[2] || p[1] < box[1] || p[1] > box[3]) {
+      r->spots_outside++;
+      continue;
+    }
+    if (!add_point(T, p[0], p[1], p[2], TBLD__PT_SPOT)) return TBLD_ENOMEM;
+    r->spots++;
+  }
+  if (r->spots_outside)
+    tbld__log(ctx, TBLD_LOG_WARNING, "contours: %zu spot height(s) outside the boundary ignored", r->spots_outside);
+  /* Segments: the contours, then the boundary through every point on it, in order around it. */
+  size_t nb = 0, nseg = 0;
+  bpt *B = tbld__malloc(T->np + 1, sizeof *B);
+  uint32_t *seg = tbld__malloc(2 * (K->np + T->np + 4), sizeof(uint32_t));
+  uint32_t *kept = tbld__malloc(T->np + 1, sizeof(uint32_t));
+  if (!B || !seg || !kept) {
+    free(B), free(seg), free(kept);
+    return TBLD_ENOMEM;
+  }
+  for (size_t i = 0; i < K->n; i++)
+    for (size_t k = K->off[i]; k + 1 < K->off[i + 1] || (K->closed[i] && k < K->off[i + 1]); k++) {
+      seg[2 * nseg] = (uint32_t)k;
+      seg[2 * nseg + 1] = (uint32_t)(k + 1 < K->off[i + 1] ? k + 1 : K->off[i]);
+      nseg++;
+    }
+  size_t ncs = nseg;
+  for (size_t v = 0; v < T->np; v++) {
+    double x = T->xy[2 * v], y = T->xy[2 * v + 1];
+    if (x == box[0] || x == box[2] || y == box[1] || y == box[3]) B[nb++] = (bpt){perimeter_param(box, x, y), (uint32_t)v};
+  }
+  qsort(B, nb, sizeof *B, bpt_cmp);
+  size_t nbu = 0; /* one entry per place on the boundary: a contour point before a corner at the same place */
+  for (size_t i = 0; i < nb; i++) {
+    const double *p = T->xy + 2 * (size_t)B[i].v, *q = nbu ? T->xy + 2 * (size_t)B[nbu - 1].v : NULL;
+    if (!q || p[0] != q[0] || p[1] != q[1]) B[nbu++] = B[i];
+  }
+  nb = nbu;
+  if (nb > 1 && T->xy[2 * B[0].v] == T->xy[2 * B[nb - 1].v] && T->xy[2 * B[0].v + 1] == T->xy[2 * B[nb - 1].v + 1]) nb--;
+  for (size_t i = 0; i < nb; i++) {
+    seg[2 * nseg] = B[i].v, seg[2 * nseg + 1] = B[(i + 1) % nb].v;
+    nseg++;
+  }
+  free(B);
+  double *lvl = tbld__malloc(ncs + 1, sizeof(double));
+  if (!lvl) rc = TBLD_ENOMEM;
+  for (size_t s = 0; s < ncs && lvl; s++) lvl[s] = T->z[seg[2 * s]];
+  r->seconds_clean = tbld__now() - t0;
+  t0 = tbld__now();
+  if (rc == TBLD_OK) rc = tbld_shim_cdt_build(ctx, T->xy, T->np, seg, nseg, kept, cdt);
+  if (rc == TBLD_ESELFINTERSECT) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
+  for (size_t v = 0; v < K->np && rc == TBLD_OK; v++) /* contours that meet at a point */
+    if (kept[v] != v && T->kind[kept[v]] >= 0) {
+      int32_t a = T->kind[kept[v]], b = T->kind[v];
+      if (a == b)
+        rc = tbld__error(ctx, TBLD_ESELFINTERSECT, "contour %zu (elevation %g) touches itself at (%.10g, %.10g)",
+                         K->src[a], K->elev[a], T->xy[2 * v], T->xy[2 * v + 1]);
+      else
+        rc = tbld__error(ctx, TBLD_ESELFINTERSECT, "contours %zu (elevation %g) and %zu (elevation %g) touch at "
+                         "(%.10g, %.10g)", K->src[a], K->elev[a], K->src[b], K->elev[b], T->xy[2 * v], T->xy[2 * v + 1]);
+    }
+  for (size_t v = K->np; v < T->np && rc == TBLD_OK; v++)
+    if (kept[v] != v) T->kind[v] = TBLD__PT_UNUSED; /* a corner or spot on another point */
+  if (rc == TBLD_OK) rc = take_faces(ctx, T, *cdt);
+  if (rc == TBLD_OK) { /* a point lying on another contour's segment splits it: more constrained edges */
+    size_t sides = 0, hull = 0;
+    for (size_t t = 0; t < T->nt; t++)
+      for (int k = 0; k < 3; k++) sides += T->cons[t] >> k & 1, hull += T->nbr[3 * t + k] < 0;
+    uint64_t *key = tbld__malloc(nseg + 1, sizeof(uint64_t));
+    size_t nu = 0;
+    if (!key) rc = TBLD_ENOMEM;
+    for (size_t s = 0; s < nseg && key; s++) {
+      uint64_t a = kept[seg[2 * s]], b = kept[seg[2 * s + 1]];
+      if (a != b) key[nu++] = a < b ? a << 32 | b : b << 32 | a;
+    }
+    if (key) {
+      qsort(key, nu, sizeof *key, u64_cmp);
+      size_t u = 0;
+      for (size_t i = 0; i < nu; i++) u += !i || key[i] != key[i - 1];
+      if ((sides + hull) / 2 != u) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
+    }
+    free(key);
+  }
+  r->seconds_cdt = tbld__now() - t0;
+  if (rc == TBLD_OK && tbld__seg_index_build(ix, T->xy, seg, lvl, ncs, box) != TBLD_OK) rc = TBLD_ENOMEM;
+  free(seg), free(lvl), free(kept);
+  return rc;
+}
+
+/* Twice the signed area of a, b, c and whether p is strictly inside the circle through them (CCW). */
+static int in_circle(const double *a, const double *b, const double *c, const double *p) {
+  double ax = a[0] - p[0], ay = a[1] - p[1], bx = b[0] - p[0], by = b[1] - p[1], cx = c[0] - p[0], cy = c[1] - p[1];
+  return (ax * ax + ay * ay) * (bx * cy - cx * by) - (bx * bx + by * by) * (ax * cy - cx * ay) +
+             (cx * cx + cy * cy) * (ax * by - bx * ay) > 0;
+}
+
+typedef struct {
+  double r2;
+  uint32_t t;
+} flat_face;
+
+static int flat_cmp(const void *a, const void *b) {
+  const flat_face *p = a, *q = b;
+  return p->r2 > q->r2 ? -1 : p->r2 < q->r2 ? 1 : (p->t < q->t ? -1 : p->t > q->t);
+}
+
+/* Flat faces get points, largest circumcircle first: the circumcentre when it lies inside the face, else the
+ * midpoint of its longest free edge, else its centroid. Faces whose circumcircle holds a point chosen already
+ * (found by walking out from the face across free edges) will go when it is inserted, and are skipped. */
+static size_t pick_flat_points(tbld__ctin *T, uint8_t *taken, size_t *nflat, int *oom) {
+  size_t before = T->np, nf = 0;
+  memset(taken, 0, T->nt ? T->nt : 1);
+  flat_face *F = NULL;
+  uint32_t *stack = NULL;
+  for (size_t t = 0; t < T->nt; t++) nf += (size_t)flat(T, t);
+  *nflat = nf;
+  if (!nf) return 0;
+  F = tbld__malloc(nf, sizeof *F);
+  stack = tbld__malloc(T->nt, sizeof *stack);
+  if (!F || !stack) {
+    free(F), free(stack);
+    *oom = 1;
+    return 0;
+  }
+  nf = 0;
+  for (size_t t = 0; t < T->nt; t++) {
+    if (!flat(T, t)) continue;
+    const uint32_t *v = T->tri + 3 * t;
+    const double *a = T->xy + 2 * (size_t)v[0], *b = T->xy + 2 * (size_t)v[1], *c = T->xy + 2 * (size_t)v[2];
+    double ab = hypot(b[0] - a[0], b[1] - a[1]), bc = hypot(c[0] - b[0], c[1] - b[1]), ca = hypot(a[0] - c[0], a[1] - c[1]);
+    double area2 = fabs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    double R = area2 > 0 ? ab * bc * ca / (2 * area2) : INFINITY;
+    F[nf++] = (flat_face){R * R, (uint32_t)t};
+  }
+  qsort(F, nf, sizeof *F, flat_cmp);
+  for (size_t i = 0; i < nf; i++) {
+    size_t t = F[i].t;
+    if (taken[t]) continue;
+    const uint32_t *v = T->tri + 3 * t;
+    const double *P[3] = {T->xy + 2 * (size_t)v[0], T->xy + 2 * (size_t)v[1], T->xy + 2 * (size_t)v[2]};
+    double p[2], bx = P[1][0] - P[0][0], by = P[1][1] - P[0][1], cx = P[2][0] - P[0][0], cy = P[2][1] - P[0][1];
+    double d = 2 * (bx * cy - by * cx);
+    int inside = 0;
+    if (d > 0) { /* the circumcentre, and whether it is strictly inside the face */
+      double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+      p[0] = P[0][0] + (cy * b2 - by * c2) / d, p[1] = P[0][1] + (bx * c2 - cx * b2) / d;
+      inside = 1; /* well inside: a barycentric coordinate of at least 0.1 each, so no sliver is made */
+      for (int k = 0; k < 3 && inside; k++) {
+        const double *u = P[(k + 1) % 3], *w = P[(k + 2) % 3];
+        inside = (w[0] - u[0]) * (p[1] - u[1]) - (w[1] - u[1]) * (p[0] - u[0]) > 0.1 * d / 2;
+      }
+    }
+    if (!inside) {
+      int best = -1;
+      double len = -1;
+      for (int k = 0; k < 3; k++) {
+        if (T->cons[t] >> k & 1) continue;
+        const double *u = P[(k + 1) % 3], *w = P[(k + 2) % 3];
+        double l = hypot(u[0] - w[0], u[1] - w[1]);
+        if (l > len) len = l, best = k;
+      }
+      if (best >= 0) {
+        const double *u = P[(best + 1) % 3], *w = P[(best + 2) % 3];
+        p[0] = 0.5 * (u[0] + w[0]), p[1] = 0.5 * (u[1] + w[1]);
+      } else {
+        p[0] = (P[0][0] + P[1][0] + P[2][0]) / 3.0, p[1] = (P[0][1] + P[1][1] + P[2][1]) / 3.0;
+      }
+    }
+    size_t sp = 0; /* the faces this point will remove */
+    taken[t] = 1;
+    stack[sp++] = (uint32_t)t;
+    while (sp) {
+      uint32_t f = stack[--sp];
+      for (int k = 0; k < 3; k++) {
+        int64_t n = T->nbr[3 * (size_t)f + k];
+        if (n < 0 || (T->cons[f] >> k & 1) || taken[n]) continue;
+        const uint32_t *w = T->tri + 3 * (size_t)n;
+        if (!in_circle(T->xy + 2 * (size_t)w[0], T->xy + 2 * (size_t)w[1], T->xy + 2 * (size_t)w[2], p)) continue;
+        taken[n] = 1;
+        stack[sp++] = (uint32_t)n;
+      }
+    }
+    if (!add_point(T, p[0], p[1], NAN, TBLD__PT_INSERTED)) {
+      *oom = 1;
+      break;
+    }
+    T->vreg[T->np - 1] = T->region[t];
+  }
+  free(F), free(stack);
+  return T->np - before;
+}
+
+int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *opts,
+                               tbld_mesh **out, tbld_contour_terrain_report *report) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, c, "contours is NULL");
+  if (report && report->version != TBLD_CONTOUR_TERRAIN_REPORT_VERSION)
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: report version %u is not %u", report->version,
+                       TBLD_CONTOUR_TERRAIN_REPORT_VERSION);
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  if (opts) {
+    if (opts->version != TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION)
+      return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: options version %u is not %u", opts->version,
+                         TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION);
+    o = *opts;
+  }
+  if (!(o.snap >= 0) || isinf(o.snap) || !(o.densify >= 0) || isinf(o.densify))
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: snap %g and densify %g must be finite and >= 0",
+                       o.snap, o.densify);
+  if (o.use_bounds && !(o.bounds[0] < o.bounds[2] && o.bounds[1] < o.bounds[3] && isfinite(o.bounds[0]) &&
+                        isfinite(o.bounds[1]) && isfinite(o.bounds[2]) && isfinite(o.bounds[3])))
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: bounds [%g, %g] x [%g, %g] are not a rectangle",
+                       o.bounds[0], o.bounds[2], o.bounds[1], o.bounds[3]);
+  if (!c->n) return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: no contour");
+  if (c->crs && tbld__crs_is_geographic(c->crs))
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: the contours are in degrees; reproject them");
+  tbld_contour_terrain_report r;
+  memset(&r, 0, sizeof r);
+  r.version = TBLD_CONTOUR_TERRAIN_REPORT_VERSION;
+  r.contours_in = c->n;
+  tbld__clean K;
+  tbld__ctin T;
+  memset(&K, 0, sizeof K), memset(&T, 0, sizeof T);
+  tbld_shim_cdt *cdt = NULL;
+  tbld__seg_index ix;
+  memset(&ix, 0, sizeof ix);
+  uint8_t *taken = NULL;
+  int rc = build(ctx, c, &o, &K, &T, &cdt, &ix, &r);
+  double t0 = tbld__now();
+  if (rc == TBLD_OK) rc = tbld__ctin_regions(ctx, &T, &K, &r);
+  if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, &T, &ix, K.np);
+  for (int round = 0; rc == TBLD_OK && round < 4; round++) { /* flat faces: a point in each, heights, again */
+    taken = realloc(taken, T.nt ? T.nt : 1);
+    if (!taken) {
+      rc = TBLD_ENOMEM;
+      break;
+    }
+    int oom = 0;
+    size_t nflat, first = T.np, added = o.remove_flat ? pick_flat_points(&T, taken, &nflat, &oom) : 0;
+    if (!o.remove_flat)
+      for (size_t t = 0, n = 0; t < T.nt || (nflat = n, 0); t++) n += (size_t)flat(&T, t);
+    if (oom) rc = TBLD_ENOMEM;
+    if (round == 0) r.flat_found = nflat;
+    r.flat_left = nflat;
+    if (rc != TBLD_OK || !added) break;
+    r.inserted += added;
+    if ((rc = tbld__ctin_heights(ctx, &T, &ix, first)) != TBLD_OK) break;
+    if ((rc = tbld_shim_cdt_insert(ctx, cdt, T.xy + 2 * first, added, (uint32_t)first)) != TBLD_OK) break;
+    if ((rc = take_faces(ctx, &T, cdt)) != TBLD_OK) break;
+    r.flat_left = 0;
+    for (size_t t = 0; t < T.nt; t++) r.flat_left += (size_t)flat(&T, t);
+    if (!r.flat_left) break;
+    if ((rc = tbld__ctin_regions(ctx, &T, &K, &r)) != TBLD_OK) break;
+  }
+  r.seconds_heights = tbld__now() - t0;
+  if (rc == TBLD_OK) { /* the shell: the points the faces use, in order */
+    uint32_t *map = tbld__malloc(T.np + 1, sizeof(uint32_t));
+    size_t nv = 0;
+    if (!map) rc = TBLD_ENOMEM;
+    for (size_t v = 0; map && v < T.np; v++) map[v] = UINT32_MAX;
+    for (size_t t = 0; map && t < 3 * T.nt; t++)
+      if (map[T.tri[t]] == UINT32_MAX) map[T.tri[t]] = 0;
+    for (size_t v = 0; map && v < T.np; v++)
+      if (map[v] == 0) map[v] = (uint32_t)nv++;
+    tbld_mesh *m = map ? tbld__mesh_alloc(nv, T.nt) : NULL;
+    if (map && !m) rc = TBLD_ENOMEM;
+    if (m) {
+      for (size_t v = 0; v < T.np; v++)
+        if (map[v] != UINT32_MAX) {
+          double *p = m->xyz + 3 * (size_t)map[v];
+          p[0] = T.xy[2 * v], p[1] = T.xy[2 * v + 1], p[2] = T.z[v];
+        }
+      for (size_t t = 0; t < 3 * T.nt; t++) m->tri[t] = map[T.tri[t]];
+      for (size_t t = 0; t < T.nt; t++) m->label[t] = TBLD_LABEL_TERRAIN, m->object[t] = -1;
+      *out = m;
+    }
+    free(map);
+  }
+  if (cdt) tbld_shim_cdt_free(cdt);
+  tbld__seg_index_free(&ix);
+  free(taken);
+  ctin_free(&T);
+  tbld__clean_free(&K);
+  if (rc == TBLD_ENOMEM) return tbld__error(ctx, rc, "out of memory building a terrain from %zu contours", c->n);
+  if (rc != TBLD_OK) return rc;
+  if (r.ambiguous)
+    tbld__log(ctx, TBLD_LOG_WARNING, "contours: %zu region(s) could go up or down; chosen by the rule (a region on "
+              "the boundary is below its level, one inside is above)", r.ambiguous);
+  tbld__log(ctx, TBLD_LOG_INFO, "contours: %zu in, %zu after cleaning (%zu joined, %zu closed, %zu open, %zu dangling), "
+            "interval %g, %zu regions (%zu one-level), %zu flat faces -> %zu left, %zu points inserted; %.3f + %.3f + "
+            "%.3f s", r.contours_in, r.contours, r.joined, r.closed, r.open, r.dangling, r.interval, r.regions,
+            r.summits, r.flat_found, r.flat_left, r.inserted, r.seconds_clean, r.seconds_cdt, r.seconds_heights);
+  if (report) *report = r;
+  return tbld__ok(ctx);
+}

@@ -1,0 +1,76 @@
+/* Internal interface of the contour TIN: the cleaned contours, regions between them and the distance index. */
+#ifndef TBLD_CONTOURS_TIN_INTERNAL_H
+#define TBLD_CONTOURS_TIN_INTERNAL_H
+
+#include "contours_internal.h"
+
+/* Contours after cleaning: points one polyline after another (xy), each polyline's level, closed flag and
+ * the input polyline it starts with; the boundary rectangle and the snapping distance used. */
+typedef struct {
+  size_t n, np;
+  size_t *off;
+  double *xy;
+  double *elev;
+  uint8_t *closed;
+  size_t *src;
+  double box[4];
+  double snap;
+} tbld__clean;
+
+/* Cleans c (lib/contours/clean.c): drops repeated points, joins fragments of one level meeting end to end,
+ * snaps open ends onto the boundary (bounds, or the bounding rectangle of c when NULL) and splits segments
+ * longer than densify (> 0). Counts go to r. */
+int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double *bounds, double snap, double densify,
+                         tbld__clean *out, tbld_contour_terrain_report *r);
+void tbld__clean_free(tbld__clean *k);
+
+/* Nearest contour segment of a given level (lib/contours/distance.c): per level, a bucket grid over its
+ * segments. */
+typedef struct {
+  double level, x0, y0, cell;
+  size_t nx, ny;
+  size_t first, nseg; /* its segments in the index's sorted order */
+  size_t *start;      /* nx*ny+1 offsets into items */
+  uint32_t *items;
+} tbld__level_grid;
+typedef struct {
+  double *ends;       /* 4 per segment, sorted by level: x0, y0, x1, y1 */
+  size_t nseg, nlev;
+  tbld__level_grid *lev;
+} tbld__seg_index;
+
+int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t *seg, const double *level,
+                          size_t nseg, const double box[4]);
+/* Distances from (x, y) to the nearest segment at each of nl levels (INFINITY when there is none). */
+void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl, double *d);
+void tbld__seg_index_free(tbld__seg_index *ix);
+
+/* The triangulation being built (lib/contours/tin.c) and its regions (lib/contours/regions.c). */
+enum { TBLD__PT_BOUNDARY = -1, TBLD__PT_SPOT = -2, TBLD__PT_INSERTED = -3, TBLD__PT_UNUSED = -4 };
+typedef struct {
+  size_t np, cap;
+  double *xy, *z;
+  int32_t *kind;      /* the cleaned contour a point is on, or TBLD__PT_* */
+  uint32_t *tri;      /* the faces, as tbld_shim_cdt_faces gives them */
+  int64_t *nbr;
+  uint8_t *cons;
+  size_t nt;
+  uint32_t *region;   /* per face */
+  size_t nreg;
+  double *lo, *hi;    /* per region: lowest and highest level on its contour edges (NAN: none) */
+  int8_t *dir;        /* per region with one level: +1 above it, -1 below, 0 not known */
+  double *dmax;       /* per region with one level: largest distance to the level among its points */
+  uint8_t *border;    /* per region: touches the boundary */
+  uint32_t *vreg;     /* per point not on a contour: its region (UINT32_MAX: none) */
+  double interval;
+} tbld__ctin;
+
+/* True if a and b are consecutive points of one cleaned contour (a contour segment). */
+int tbld__ctin_is_segment(const tbld__ctin *T, const tbld__clean *K, uint32_t a, uint32_t b);
+/* Labels the regions of the faces, their levels and, for one-level regions, whether they are above or below
+ * (from spot heights, neighbours, else the documented rule); counts go to r. */
+int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, tbld_contour_terrain_report *r);
+/* Heights of points [first, np) (not on contours) from their regions' rules (vreg must be set for them). */
+int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first);
+
+#endif

@@ -1,0 +1,176 @@
+// The constrained Delaunay triangulation of contour lines (kept alive so points can be added), and the exact
+// search for the first pair of crossing segments that names them when the triangulation refuses a crossing.
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/intersections.h>
+#include <CGAL/spatial_sort.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "firewall.hpp"
+#include "shim.h"
+
+namespace {
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
+typedef K::Point_2 P;
+typedef CGAL::Triangulation_vertex_base_with_info_2<uint32_t, K> Vb;
+typedef CGAL::Triangulation_face_base_with_info_2<size_t, K> Fbi;
+typedef CGAL::Constrained_triangulation_face_base_2<K, Fbi> Fb;
+typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
+typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_requiring_constructions_tag>
+    CDT;
+
+struct crossing_found {};
+
+// Spatial sorting of point indices by their coordinates.
+struct traits {
+  const double *xy;
+  struct Less_x_2 {
+    const double *xy;
+    bool operator()(uint32_t a, uint32_t b) const { return xy[2 * a] < xy[2 * b]; }
+  };
+  struct Less_y_2 {
+    const double *xy;
+    bool operator()(uint32_t a, uint32_t b) const { return xy[2 * a + 1] < xy[2 * b + 1]; }
+  };
+  Less_x_2 less_x_2_object() const { return Less_x_2{xy}; }
+  Less_y_2 less_y_2_object() const { return Less_y_2{xy}; }
+  typedef uint32_t Point_2;
+};
+
+// Inserts points in spatial order, each with a hint; map[i] gets the index kept for point i.
+void insert_sorted(CDT &cdt, const double *xy, size_t n, uint32_t first, uint32_t *map,
+                   std::vector<CDT::Vertex_handle> *handles) {
+  std::vector<uint32_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = (uint32_t)i;
+  CGAL::spatial_sort(order.begin(), order.end(), traits{xy});
+  CDT::Face_handle hint;
+  for (uint32_t i : order) {
+    size_t before = cdt.number_of_vertices();
+    CDT::Vertex_handle v = cdt.insert(P(xy[2 * i], xy[2 * i + 1]), hint);
+    if (cdt.number_of_vertices() > before) v->info() = first + i;
+    if (map) map[i] = v->info();
+    if (handles) (*handles)[i] = v;
+    hint = v->face();
+  }
+}
+
+}  // namespace
+
+struct tbld_shim_cdt {
+  CDT cdt;
+};
+
+extern "C" int tbld_shim_cdt_build(tbld_context *ctx, const double *xy, size_t npts, const uint32_t *seg, size_t nseg,
+                                   uint32_t *kept, tbld_shim_cdt **out) {
+  *out = NULL;
+  return tbld_shim::guard(ctx, "contour triangulation", [&] {
+    tbld_shim_cdt *t = new tbld_shim_cdt;
+    try {
+      std::vector<CDT::Vertex_handle> h(npts);
+      insert_sorted(t->cdt, xy, npts, 0, kept, &h);
+      for (size_t s = 0; s < nseg; ++s) {
+        CDT::Vertex_handle a = h[seg[2 * s]], b = h[seg[2 * s + 1]];
+        if (a != b) t->cdt.insert_constraint(a, b);
+      }
+    } catch (const CDT::Intersection_of_constraints_exception &) {
+      delete t;
+      return tbld__error(ctx, TBLD_ESELFINTERSECT, "contour triangulation: two constraints cross");
+    } catch (...) {
+      delete t;
+      throw;
+    }
+    *out = t;
+    return (int)TBLD_OK;
+  });
+}
+
+extern "C" int tbld_shim_cdt_insert(tbld_context *ctx, tbld_shim_cdt *t, const double *xy, size_t n, uint32_t first) {
+  return tbld_shim::guard(ctx, "contour triangulation", [&] {
+    insert_sorted(t->cdt, xy, n, first, NULL, NULL);
+    return TBLD_OK;
+  });
+}
+
+extern "C" int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, tbld_shim_cdt_faces_out *out) {
+  out->tri = NULL, out->nbr = NULL, out->cons = NULL, out->nt = 0;
+  return tbld_shim::guard(ctx, "contour triangulation", [&] {
+    CDT &cdt = t->cdt;
+    size_t nt = cdt.number_of_faces(), i = 0;
+    out->tri = (uint32_t *)tbld__malloc(3 * (nt ? nt : 1), sizeof(uint32_t));
+    out->nbr = (int64_t *)tbld__malloc(3 * (nt ? nt : 1), sizeof(int64_t));
+    out->cons = (uint8_t *)tbld__malloc(nt ? nt : 1, 1);
+    if (!out->tri || !out->nbr || !out->cons) throw std::bad_alloc();
+    for (CDT::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) f->info() = i++;
+    i = 0;
+    for (CDT::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f, ++i) {
+      uint8_t c = 0;
+      for (int k = 0; k < 3; ++k) {
+        out->tri[3 * i + k] = f->vertex(k)->info();
+        CDT::Face_handle g = f->neighbor(k);
+        out->nbr[3 * i + k] = cdt.is_infinite(g) ? -1 : (int64_t)g->info();
+        if (f->is_constrained(k)) c |= (uint8_t)(1u << k);
+      }
+      out->cons[i] = c;
+    }
+    out->nt = i;
+    return TBLD_OK;
+  });
+}
+
+extern "C" void tbld_shim_cdt_free(tbld_shim_cdt *t) { delete t; }
+
+extern "C" void tbld_shim_cdt_faces_free(tbld_shim_cdt_faces_out *o) {
+  free(o->tri), free(o->nbr), free(o->cons);
+  o->tri = NULL, o->nbr = NULL, o->cons = NULL, o->nt = 0;
+}
+
+extern "C" int tbld_shim_segments_cross(tbld_context *ctx, const double *xy, const uint32_t *seg, size_t nseg,
+                                        size_t found[2], double where[2]) {
+  return tbld_shim::guard(ctx, "contour crossing test", [&] {
+    typedef CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t, CGAL::Box_intersection_d::ID_EXPLICIT>
+        Box;
+    std::vector<Box> boxes;
+    boxes.reserve(nseg);
+    auto p = [&](uint32_t i) { return P(xy[2 * i], xy[2 * i + 1]); };
+    for (size_t s = 0; s < nseg; ++s) {
+      P a = p(seg[2 * s]), b = p(seg[2 * s + 1]);
+      double lo[2] = {std::min(a.x(), b.x()), std::min(a.y(), b.y())};
+      double hi[2] = {std::max(a.x(), b.x()), std::max(a.y(), b.y())};
+      boxes.push_back(Box(lo, hi, s));
+    }
+    found[0] = found[1] = (size_t)-1;
+    auto test = [&](const Box &x, const Box &y) {
+      size_t s = x.handle(), u = y.handle();
+      uint32_t a = seg[2 * s], b = seg[2 * s + 1], c = seg[2 * u], d = seg[2 * u + 1];
+      K::Segment_2 S(p(a), p(b)), U(p(c), p(d));
+      int shared = (a == c) + (a == d) + (b == c) + (b == d);
+      if (shared >= 2) return;
+      if (shared == 1) { /* meeting at the common end is fine; anything more is an overlap */
+        uint32_t o1 = (a == c || a == d) ? b : a, o2 = (c == a || c == b) ? d : c;
+        if (!U.has_on(p(o1)) && !S.has_on(p(o2))) return;
+      } else if (!CGAL::do_intersect(S, U)) {
+        return;
+      }
+      found[0] = std::min(s, u), found[1] = std::max(s, u);
+      auto r = CGAL::intersection(S, U);
+      P w = S.source();
+      if (r) {
+        if (const P *q = boost::get<P>(&*r)) w = *q;
+        else if (const K::Segment_2 *g = boost::get<K::Segment_2>(&*r)) w = g->source();
+      }
+      where[0] = w.x(), where[1] = w.y();
+      throw crossing_found();
+    };
+    try {
+      CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), test);
+    } catch (const crossing_found &) {
+    }
+    return TBLD_OK;
+  });
+}

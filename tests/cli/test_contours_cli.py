@@ -1,0 +1,118 @@
+"""tbld-terrain --contours: OS Terrain 50 SK00 as DXF, Shapefile and GML (valid, one border, no flat
+triangle, DXF and Shapefile the same mesh); the plain text format; bad contour files."""
+import json
+import os
+import re
+import subprocess
+import unittest
+
+from test_buildings_cli import REAL, TMP, meshcheck, run
+
+SK00 = os.path.join(REAL, "os-terrain50-sk00-contours")
+
+
+def tmp(name):
+    path = os.path.join(TMP, "tc_" + name)
+    if os.path.exists(path):
+        os.remove(path)
+    return path
+
+
+def flat_faces(ply_path):
+    """Faces with three corners at one height, counted from the binary PLY independently of the library."""
+    import struct
+    with open(ply_path, "rb") as f:
+        data = f.read()
+    head, body = data.split(b"end_header\n", 1)
+    nv = int(re.search(rb"element vertex (\d+)", head).group(1))
+    nf = int(re.search(rb"element face (\d+)", head).group(1))
+    assert b"property double x" in head and b"binary_little_endian" in head
+    z = [struct.unpack_from("<d", body, 24 * i + 16)[0] for i in range(nv)]
+    off, flat = 24 * nv, 0
+    for _ in range(nf):  # uchar count, 3 x int index, uchar label, int object
+        a, b, c = struct.unpack_from("<3i", body, off + 1)
+        flat += z[a] == z[b] == z[c]
+        off += 1 + 12 + 1 + 4
+    return flat, z
+
+
+@unittest.skipUnless(os.path.isdir(SK00), "shared data absent: " + SK00)
+class OSTerrain50(unittest.TestCase):
+    def terrain(self, src, name, *args, top=185.0):
+        out = tmp(name)
+        rc, _, err = run("tbld-terrain", "--contours", os.path.join(SK00, src), "-o", out, *args)
+        self.assertEqual(rc, 0, err)
+        rc, rep, _ = run("tbld-check", "-q", out)
+        r = json.loads(rep)
+        self.assertTrue(r["valid"], r)
+        self.assertEqual(r["boundary_loops"], 1)
+        self.assertEqual(r["components"], 1)
+        self.assertIn("0 left", err)
+        flat, z = flat_faces(out)
+        self.assertEqual(flat, 0)
+        # contour levels 90..180 m: every height within half an interval beyond them (or a spot height)
+        self.assertGreaterEqual(min(z), 85.0)
+        self.assertLessEqual(max(z), top)
+        mc = meshcheck()
+        if mc:
+            p = subprocess.run([mc, out], capture_output=True, text=True)
+            theirs = json.loads(re.sub(r"\b(-?inf|nan)\b", "null", p.stdout))
+            for key in ("valid", "boundary_loops", "components", "self_intersections"):
+                self.assertEqual(r[key], theirs[key], key)
+        return out, err
+
+    def test_dxf_and_shapefile_same_mesh(self):
+        a, err = self.terrain("SK00_contours.dxf", "sk00_dxf.ply")
+        self.assertIn("322 contours", err)
+        b, _ = self.terrain("SK00_contours.shp", "sk00_shp.ply")
+        with open(a, "rb") as f, open(b, "rb") as g:
+            self.assertEqual(f.read(), g.read())
+
+    def test_gml_with_spot_heights(self):
+        out, err = self.terrain("SK00.gml", "sk00_gml.ply", top=187.0)  # the highest spot height is 187 m
+        self.assertIn("56 spot heights", err)
+
+    def test_layer_filter(self):
+        self.terrain("SK00_contours.dxf", "sk00_a.ply", "--layer", "0")  # GDAL writes every entity on layer 0
+        rc, _, err = run("tbld-terrain", "--contours", os.path.join(SK00, "SK00_contours.dxf"), "--layer", "none",
+                         "-o", tmp("none.ply"))
+        self.assertEqual(rc, 2)
+        self.assertIn("no contour on layer 'none'", err)
+        self.assertFalse(os.path.exists(tmp("none.ply")))
+
+
+class BadContours(unittest.TestCase):
+    def fails(self, name, content, expect, *args):
+        src, out = tmp(name), tmp(name + ".ply")
+        with open(src, "wb") as f:
+            f.write(content)
+        rc, _, err = run("tbld-terrain", "--contours", src, "-o", out, *args)
+        self.assertEqual(rc, 2, err)
+        self.assertIn(os.path.basename(src), err)
+        self.assertRegex(err, expect)
+        self.assertFalse(os.path.exists(out))
+        self.assertEqual([f for f in os.listdir(TMP) if f.startswith("tc_" + name + ".ply")], [])
+
+    def test_bad_files(self):
+        square = b"polyline 4 %d closed\n0 0 0\n10 0 0\n10 10 0\n0 10 0\n"
+        self.fails("empty.dxf", b"", "empty or not a DXF")
+        self.fails("trunc.dxf", b"  0\nSECTION\n  2\nENTITIES\n  0\nLWPOLYLINE\n 90\n2\n 10\n0\n 20\n", "truncated")
+        self.fails("binary.dxf", b"AutoCAD Binary DXF\r\n\x1a\x00", "binary DXF is not supported")
+        self.fails("text.dxf", b"  0\nSECTION\n  2\nENTITIES\n  0\nTEXT\n  1\nx\n  0\nENDSEC\n  0\nEOF\n",
+                   "no contour entity .* entities seen: TEXT")
+        self.fails("nan.txt", b"0 0 10\nnan 1 10\n", "line 2: a coordinate is not a finite number")
+        self.fails("cross.txt", b"0 0 10\n10 10 10\n\n0 10 20\n10 0 20\n", r"contours 0 \(elevation 10\) and 1 "
+                   r"\(elevation 20\) cross at \(5, 5\)")
+        self.fails("single.txt", square % 100, "two levels")
+        self.fails("level.txt", square % 100 + b"polyline 3 100 closed\n2 2 0\n4 2 0\n3 4 0\n", "two levels")
+        self.fails("outside.txt", square % 100 + b"polyline 3 110 closed\n2 2 0\n4 2 0\n3 4 0\n",
+                   "outside the boundary", "--bounds", "1,1,20,20")
+        rc, _, err = run("tbld-terrain", "--contours", tmp("absent.dxf"), "-o", tmp("absent.ply"))
+        self.assertEqual(rc, 2)
+        self.assertIn("cannot open", err)
+        rc, _, err = run("tbld-terrain", "--contours", "x.dxf", "--grid", "y.asc", "-o", tmp("both.ply"))
+        self.assertEqual(rc, 2)
+
+
+if __name__ == "__main__":
+    unittest.main()

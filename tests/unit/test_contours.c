@@ -1,0 +1,368 @@
+/* Unit tests of the contour module: sets from arrays, the text and DXF readers, cleaning, the contour TIN
+ * (heights, flat triangles, summits and pits, spot heights) and its bad input. */
+#include <math.h>
+
+#include "tbld_test.h"
+
+/* A closed square ring of side 2h centred at (cx, cy), 4*k points. */
+static size_t square(double *xy, double cx, double cy, double h, int k) {
+  size_t n = 0;
+  for (int s = 0; s < 4; s++)
+    for (int i = 0; i < k; i++) {
+      double t = -h + 2 * h * i / k, x, y;
+      if (s == 0) x = t, y = -h;
+      else if (s == 1) x = h, y = t;
+      else if (s == 2) x = -t, y = h;
+      else x = -h, y = -t;
+      xy[2 * n] = cx + x, xy[2 * n + 1] = cy + y;
+      n++;
+    }
+  return n;
+}
+
+/* Nested squares at levels base + k*dz (k = 0 outermost), nested inwards; a hill if dz > 0, a pit if < 0. */
+static tbld_contours *rings(tbld_context *ctx, int nrings, double base, double dz, size_t nspots, const double *spots) {
+  double xy[2 * 4 * 16 * 8];
+  size_t np[8], off = 0;
+  double elev[8];
+  uint8_t closed[8];
+  for (int r = 0; r < nrings; r++) {
+    np[r] = square(xy + 2 * off, 0, 0, 100.0 - 20.0 * r, 16);
+    off += np[r];
+    elev[r] = base + dz * r, closed[r] = 1;
+  }
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_new(ctx, (size_t)nrings, np, xy, elev, closed, nspots, spots, &c), TBLD_OK);
+  return c;
+}
+
+static void mesh_valid_one_border(tbld_context *ctx, const tbld_mesh *m) {
+  tbld_check_options co = TBLD_CHECK_OPTIONS_INIT;
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, m, &co, &r), TBLD_OK);
+  assert_true(r.valid);
+  assert_int_equal(r.boundary_loops, 1);
+  assert_int_equal(r.self_intersections, 0);
+}
+
+static size_t count_flat(tbld_context *ctx, const tbld_mesh *m) {
+  const double *v = tbld_mesh_vertices(ctx, m);
+  const uint32_t *t = tbld_mesh_triangles(ctx, m);
+  size_t n = 0;
+  for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++) {
+    double a = v[3 * t[3 * f] + 2], b = v[3 * t[3 * f + 1] + 2], c = v[3 * t[3 * f + 2] + 2];
+    n += a == b && b == c;
+  }
+  return n;
+}
+
+static void from_arrays(void **state) {
+  tbld_context *ctx = *state;
+  double xy[] = {0, 0, 1, 0, 1, 1, 5, 5, 6, 6};
+  size_t np[] = {3, 2};
+  double elev[] = {10, 20}, spot[] = {3, 3, 15};
+  uint8_t closed[] = {1, 0};
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, closed, 1, spot, &c), TBLD_OK);
+  assert_int_equal(tbld_contours_count(ctx, c), 2);
+  size_t n;
+  const double *p = tbld_contours_points(ctx, c, 1, &n);
+  assert_int_equal(n, 2);
+  assert_true(p[0] == 5 && p[1] == 5 && p[2] == 20);
+  assert_true(tbld_contours_is_closed(ctx, c, 0) && !tbld_contours_is_closed(ctx, c, 1));
+  assert_true(tbld_contours_elevation(ctx, c, 1) == 20);
+  const double *s = tbld_contours_spots(ctx, c, &n);
+  assert_int_equal(n, 1);
+  assert_true(s[2] == 15);
+  assert_null(tbld_contours_points(ctx, c, 2, &n));
+  tbld_contours_free(c);
+  xy[3] = NAN;
+  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, closed, 0, NULL, &c), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "contour 0, point 1"));
+  assert_null(c);
+  xy[3] = 0;
+  size_t one[] = {1};
+  assert_int_equal(tbld_contours_new(ctx, 1, one, xy, elev, NULL, 0, NULL, &c), TBLD_EINVAL);
+}
+
+static tbld_contours *read_text(tbld_context *ctx, const char *text, const char *suffix, int expect) {
+  char *p = tt_write(suffix, text, strlen(text));
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_read(ctx, p, NULL, &c), expect);
+  if (expect != TBLD_OK) {
+    assert_null(c);
+    assert_non_null(strstr(tbld_context_errmsg(ctx), p));
+  }
+  unlink(p);
+  free(p);
+  return c;
+}
+
+static void text_reader(void **state) {
+  tbld_context *ctx = *state;
+  /* bare blocks: blank line or END between them; a one-point block is a spot height; CRLF */
+  tbld_contours *c = read_text(ctx, "0 0 10\r\n1 0 10\r\n1 1 10\r\n0 0 10\r\n\r\n5,5,20\n6 6 20\nEND\n7 7 33\n", ".txt", TBLD_OK);
+  assert_int_equal(tbld_contours_count(ctx, c), 2);
+  size_t n;
+  assert_non_null(tbld_contours_points(ctx, c, 0, &n));
+  assert_int_equal(n, 4); /* the repeated first point is cleaning's business */
+  assert_non_null(tbld_contours_spots(ctx, c, &n));
+  assert_int_equal(n, 1);
+  /* our own format round trip, with the writer */
+  char *p = tt_tmp(".txt");
+  assert_int_equal(tbld_contours_write(ctx, c, p, TBLD_CONTOURS_AUTO, NULL), TBLD_OK);
+  tbld_contours *d = NULL;
+  assert_int_equal(tbld_contours_read(ctx, p, NULL, &d), TBLD_OK);
+  assert_int_equal(tbld_contours_count(ctx, d), 2);
+  assert_true(tbld_contours_elevation(ctx, d, 1) == 20);
+  assert_non_null(tbld_contours_spots(ctx, d, &n));
+  assert_int_equal(n, 1);
+  tbld_contours_free(d);
+  unlink(p);
+  free(p);
+  tbld_contours_free(c);
+  read_text(ctx, "0 0 10\n1 0 11\n", ".txt", TBLD_EFORMAT);            /* z varies */
+  read_text(ctx, "polyline 3 10 open\n0 0 10\n1 0 10\n", ".txt", TBLD_EFORMAT); /* announces 3, has 2 */
+  read_text(ctx, "0 0 nan\n1 0 nan\n", ".txt", TBLD_EFORMAT);
+  read_text(ctx, "0 0\n1 0\n", ".txt", TBLD_EFORMAT);
+  read_text(ctx, "", ".txt", TBLD_EFORMAT);
+  read_text(ctx, "7 7 33\n", ".txt", TBLD_EFORMAT); /* only a spot height */
+}
+
+static void dxf_reader(void **state) {
+  tbld_context *ctx = *state;
+  const char *dxf =
+      "  0\nSECTION\n  2\nHEADER\n  9\n$ACADVER\n  1\nAC1018\n  0\nENDSEC\n"
+      "  0\nSECTION\n  2\nENTITIES\n"
+      "  0\nLWPOLYLINE\n  5\n1A\n  8\nCONT\n 90\n3\n 70\n1\n 38\n100.0\n 10\n0\n 20\n0\n 10\n10\n 20\n0\n 10\n10\n 20\n10\n"
+      "  0\nPOLYLINE\n  8\nCONT\n 66\n1\n 10\n0\n 20\n0\n 30\n110\n 70\n0\n"
+      "  0\nVERTEX\n  8\nCONT\n 10\n1\n 20\n1\n 30\n0\n  0\nVERTEX\n  8\nCONT\n 10\n2\n 20\n1\n 30\n0\n  0\nSEQEND\n"
+      "  0\nPOLYLINE\n  8\nCONT\n 66\n1\n 70\n8\n"
+      "  0\nVERTEX\n 10\n1\n 20\n3\n 30\n120\n  0\nVERTEX\n 10\n2\n 20\n3\n 30\n120\n  0\nSEQEND\n"
+      "  0\nLINE\n  8\nCONT\n 10\n5\n 20\n5\n 30\n130\n 11\n6\n 21\n5\n 31\n130\n"
+      "  0\nPOINT\n  8\nCONT\n 10\n4\n 20\n4\n 30\n140.5\n"
+      "  0\nTEXT\n  8\nCONT\n 10\n4\n 20\n4\n  1\nlabel\n"
+      "  0\nLWPOLYLINE\n  8\nOTHER\n 90\n2\n 38\n5\n 10\n0\n 20\n0\n 10\n1\n 20\n1\n"
+      "  0\nENDSEC\n  0\nEOF\n";
+  tbld_contours *c = read_text(ctx, dxf, ".dxf", TBLD_OK);
+  assert_int_equal(tbld_contours_count(ctx, c), 5);
+  double want[] = {100, 110, 120, 130, 5};
+  for (size_t i = 0; i < 5; i++) assert_true(tbld_contours_elevation(ctx, c, i) == want[i]);
+  assert_true(tbld_contours_is_closed(ctx, c, 0));
+  size_t n;
+  const double *s = tbld_contours_spots(ctx, c, &n);
+  assert_int_equal(n, 1);
+  assert_true(s[2] == 140.5);
+  tbld_contours_free(c);
+  /* layer filter */
+  char *p = tt_write(".dxf", dxf, strlen(dxf));
+  tbld_contours_read_options o = TBLD_CONTOURS_READ_OPTIONS_INIT;
+  o.layer = "other";
+  assert_int_equal(tbld_contours_read(ctx, p, &o, &c), TBLD_OK);
+  assert_int_equal(tbld_contours_count(ctx, c), 1);
+  tbld_contours_free(c);
+  o.layer = "nothing";
+  assert_int_equal(tbld_contours_read(ctx, p, &o, &c), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "no contour on layer 'nothing'"));
+  /* every truncation is an error, never a crash */
+  size_t len = strlen(dxf);
+  for (size_t cut = 0; cut + 1 < len; cut += 7) {
+    char *q = tt_write(".dxf", dxf, cut);
+    assert_int_not_equal(tbld_contours_read(ctx, q, NULL, &c), TBLD_OK);
+    assert_null(c);
+    unlink(q);
+    free(q);
+  }
+  unlink(p);
+  free(p);
+  read_text(ctx, "AutoCAD Binary DXF\r\n\x1a", ".dxf", TBLD_EUNSUPPORTED);
+  read_text(ctx, "  0\nSECTION\n  2\nENTITIES\n  0\nTEXT\n  1\nx\n  0\nCIRCLE\n 40\n1\n  0\nENDSEC\n  0\nEOF\n", ".dxf", TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "TEXT CIRCLE"));
+  read_text(ctx, "  0\nSECTION\n  2\nENTITIES\n  0\nPOLYLINE\n 70\n8\n  0\nVERTEX\n 10\n0\n 20\n0\n 30\n1\n  0\nVERTEX\n 10\n1\n"
+                 " 20\n0\n 30\n2\n  0\nSEQEND\n  0\nENDSEC\n  0\nEOF\n", ".dxf", TBLD_EFORMAT); /* z varies */
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "not a contour"));
+  read_text(ctx, "  0\nSECTION\n  2\nENTITIES\n  0\nLWPOLYLINE\n 10\nnan\n 20\n0\n  0\nENDSEC\n  0\nEOF\n", ".dxf", TBLD_EFORMAT);
+  read_text(ctx, "hello\nworld\n", ".dxf", TBLD_EFORMAT);
+}
+
+/* A hill of nested squares: valid, one border, no flat face, contour points keep their level, other
+ * points between the levels of their region, the summit within half an interval above the top. */
+static void hill_and_pit(void **state) {
+  tbld_context *ctx = *state;
+  for (int sign = -1; sign <= 1; sign += 2) {
+    tbld_contours *c = rings(ctx, 4, 100, 10 * sign, 0, NULL);
+    tbld_mesh *m = NULL;
+    tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+    tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+    o.use_bounds = 1;
+    o.bounds[0] = -150, o.bounds[1] = -150, o.bounds[2] = 150, o.bounds[3] = 150;
+    assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_OK);
+    mesh_valid_one_border(ctx, m);
+    assert_int_equal(count_flat(ctx, m), 0);
+    assert_int_equal(r.flat_left, 0);
+    assert_true(r.flat_found > 0 && r.inserted > 0);
+    assert_true(r.interval == 10);
+    assert_int_equal(r.closed, 4);
+    const double *v = tbld_mesh_vertices(ctx, m);
+    double top = 100 + 30 * sign, zmin = INFINITY, zmax = -INFINITY;
+    for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) {
+      double x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2], d = fmax(fabs(x), fabs(y));
+      zmin = fmin(zmin, z), zmax = fmax(zmax, z);
+      int ring = (int)round((100 - d) / 20);
+      if (fabs(d - (100 - 20 * ring)) < 1e-9 && ring >= 0 && ring < 4) assert_true(z == 100 + 10 * sign * ring);
+      else if (d < 40) assert_true(sign > 0 ? (z > top && z <= top + 5) : (z < top && z >= top - 5));
+      else if (d > 100) assert_true(sign > 0 ? (z < 100 && z >= 95) : (z > 100 && z <= 105));
+      else { /* between two rings */
+        double lo = 100 + 10 * sign * floor((100 - d) / 20), hi = lo + 10 * sign;
+        assert_true(z > fmin(lo, hi) && z < fmax(lo, hi));
+      }
+    }
+    assert_true(sign > 0 ? zmax > top : zmin < top);
+    tbld_mesh_free(m);
+    tbld_contours_free(c);
+  }
+}
+
+/* A spot height on the summit gives the top; open contours across the rectangle close against it. */
+static void spots_and_open_contours(void **state) {
+  tbld_context *ctx = *state;
+  double spot[] = {1, 2, 137};
+  tbld_contours *c = rings(ctx, 3, 100, 10, 1, spot);
+  tbld_mesh *m = NULL;
+  tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &m, &r), TBLD_OK);
+  mesh_valid_one_border(ctx, m);
+  assert_int_equal(r.spots, 1);
+  const double *v = tbld_mesh_vertices(ctx, m);
+  double zmax = -INFINITY;
+  for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) zmax = fmax(zmax, v[3 * i + 2]);
+  assert_true(zmax == 137);
+  tbld_mesh_free(m);
+  tbld_contours_free(c);
+  /* a slope: open lines x = 10 k at 10 k metres, split in fragments that meet end to end */
+  double xy[2 * 48];
+  size_t np[8], n = 0, k = 0;
+  double elev[8];
+  for (int i = 1; i <= 4; i++) {
+    for (int h = 0; h < 2; h++) { /* two fragments per line: y 0..50 and 50..100, the second reversed */
+      for (int j = 0; j <= 5; j++) {
+        double y = h == 0 ? 10.0 * j : 100 - 10.0 * j;
+        xy[2 * n] = 10.0 * i + (i == 2 ? 0.3 * sin(y) : 0), xy[2 * n + 1] = y;
+        n++;
+      }
+      np[k] = 6, elev[k] = 10.0 * i, k++;
+    }
+  }
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.use_bounds = 1;
+  o.bounds[0] = 0, o.bounds[1] = 0, o.bounds[2] = 50, o.bounds[3] = 100;
+  assert_int_equal(tbld_contours_new(ctx, k, np, xy, elev, NULL, 0, NULL, &c), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_OK);
+  mesh_valid_one_border(ctx, m);
+  assert_int_equal(r.joined, 4);
+  assert_int_equal(r.contours, 4);
+  assert_int_equal(r.dangling, 0);
+  v = tbld_mesh_vertices(ctx, m);
+  for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) /* the corners: below 10 at x 0, above 40 at x 50 */
+    if ((v[3 * i] == 0 || v[3 * i] == 50) && (v[3 * i + 1] == 0 || v[3 * i + 1] == 100))
+      assert_true(v[3 * i] == 0 ? (v[3 * i + 2] < 10 && v[3 * i + 2] >= 5) : (v[3 * i + 2] > 40 && v[3 * i + 2] <= 45));
+  assert_int_equal(count_flat(ctx, m), 0);
+  tbld_mesh_free(m);
+  tbld_contours_free(c);
+}
+
+static void bad_contours(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *m = NULL;
+  tbld_contours *c = NULL;
+  /* crossing: two lines across each other, at different levels */
+  double xy[] = {0, 0, 10, 10, 0, 10, 10, 0};
+  size_t np[] = {2, 2};
+  double elev[] = {10, 20};
+  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, NULL, 0, NULL, &c), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &m, NULL), TBLD_ESELFINTERSECT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "contours 0 (elevation 10) and 1 (elevation 20) cross at (5, 5)"));
+  assert_null(m);
+  tbld_contours_free(c);
+  /* a contour crossing itself (a bow tie) inside a larger one */
+  double bow[] = {-50, -50, 50, -50, 50, 50, -50, 50, 0, 0, 10, 10, 10, 0, 0, 10};
+  size_t np2[] = {4, 4};
+  uint8_t closed[] = {1, 1};
+  assert_int_equal(tbld_contours_new(ctx, 2, np2, bow, elev, closed, 0, NULL, &c), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &m, NULL), TBLD_ESELFINTERSECT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "contour 1 (elevation 20) crosses itself"));
+  tbld_contours_free(c);
+  /* touching at a vertex */
+  double touch[] = {-50, -50, 50, -50, 50, 50, -50, 50, 0, 0, 50, 0, 10, 10};
+  size_t np3[] = {4, 3};
+  assert_int_equal(tbld_contours_new(ctx, 2, np3, touch, elev, closed, 0, NULL, &c), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &m, NULL), TBLD_ESELFINTERSECT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "touch"));
+  tbld_contours_free(c);
+  /* one level only: a single contour, then two at one level */
+  c = rings(ctx, 1, 100, 10, 0, NULL);
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &m, NULL), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "two levels"));
+  tbld_contours_free(c);
+  c = rings(ctx, 2, 100, 0, 0, NULL);
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &m, NULL), TBLD_EINVAL);
+  tbld_contours_free(c);
+  /* outside the given bounds; bad options */
+  c = rings(ctx, 2, 100, 10, 0, NULL);
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.use_bounds = 1;
+  o.bounds[0] = -50, o.bounds[1] = -50, o.bounds[2] = 150, o.bounds[3] = 150;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, NULL), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "outside the boundary"));
+  o.use_bounds = 0, o.snap = NAN;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, NULL), TBLD_EINVAL);
+  o.snap = 0, o.version = 99;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, NULL), TBLD_EINVAL);
+  tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  r.version = 99;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &m, &r), TBLD_EINVAL);
+  assert_null(m);
+  tbld_contours_free(c);
+}
+
+/* Round trip: a smooth hill grid -> mesh -> contours every 5 m -> TIN; every sample within the interval,
+ * RMSE under a quarter of it. */
+static double hill(double x, double y) { return 80 * exp(-((x - 20) * (x - 20) + (y - 25) * (y - 25)) / 300.0) + 0.3 * x; }
+
+static void round_trip(void **state) {
+  tbld_context *ctx = *state;
+  size_t nx = 50, ny = 60;
+  double *z = malloc(nx * ny * sizeof(double));
+  for (size_t j = 0; j < ny; j++)
+    for (size_t i = 0; i < nx; i++) z[j * nx + i] = hill((double)i, (double)j);
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  G.nx = nx, G.ny = ny;
+  tbld_grid *g = NULL;
+  assert_int_equal(tbld_grid_new(ctx, &G, z, nx, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
+  tbld_mesh *full = NULL, *tin = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &full), TBLD_OK);
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_mesh_slice(ctx, full, 0.0, 5.0, &c), TBLD_OK);
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.use_bounds = 1;
+  o.bounds[0] = 0, o.bounds[1] = 0, o.bounds[2] = (double)nx - 1, o.bounds[3] = (double)ny - 1;
+  tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &tin, &r), TBLD_OK);
+  mesh_valid_one_border(ctx, tin);
+  assert_int_equal(r.flat_left, 0);
+  tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
+  assert_int_equal(tbld_grid_deviation_measure(ctx, g, tin, &d), TBLD_OK);
+  assert_int_equal(d.uncovered, 0);
+  assert_true(d.rms_error <= 0.25 * 5.0);
+  assert_true(d.max_error <= 5.0);
+  tbld_mesh_free(full), tbld_mesh_free(tin);
+  tbld_contours_free(c);
+  tbld_grid_free(g);
+  free(z);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(dxf_reader), TT(hill_and_pit),
+                                     TT(spots_and_open_contours), TT(bad_contours), TT(round_trip)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
