@@ -1,4 +1,4 @@
-/* tbld-scene: the whole pipeline, DEM + footprints -> terrain, buildings, U*, check, one shell. */
+/* tbld-scene: the whole pipeline, DEM or contours + footprints -> terrain, buildings, U*, check, one shell. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -14,12 +14,15 @@
 
 static const char usage[] =
     "usage: tbld-scene --dem FILE --footprints FILE [options] -o OUT\n"
+    "       tbld-scene --contours FILE --footprints FILE [options] -o OUT\n"
     "       tbld-scene --demo -o OUT\n"
-    "The whole pipeline: the terrain of the DEM, the buildings of the footprints standing on it, joined by\n"
+    "The whole pipeline: the terrain of the DEM or the contours, the buildings of the footprints standing on it, joined by\n"
     "U* into one shell (terrain outside the solids, solids above the terrain), simplified (as tbld-simplify),\n"
     "checked, written.\n"
     "  --dem FILE            elevation grid (as tbld-terrain --grid)\n"
     "  --max-error M         adaptive terrain within M (default full resolution)\n"
+    "  --contours FILE       contour lines instead of a DEM (as tbld-terrain --contours), with --layer NAME,\n"
+    "                        --elev-attr NAME, --bounds X0,Y0,X1,Y1\n"
     "  --footprints FILE     building footprints (as tbld-buildings), with --footprints-crs, --height-attr,\n"
     "                        --levels-attr, --floor-height, --default-height, --ground, --base-margin,\n"
     "                        --skip-outside, --skip-invalid\n"
@@ -33,7 +36,9 @@ static const char usage[] =
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input.\n";
 
 int main(int argc, char **argv) {
-  const char *dem = NULL, *fpath = NULL, *outp = NULL;
+  const char *dem = NULL, *fpath = NULL, *outp = NULL, *contours = NULL;
+  tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
+  tbld_contour_terrain_options cto = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
@@ -59,6 +64,17 @@ int main(int argc, char **argv) {
       double d = 0;
       int num = cli_parse_double(v, &d) && isfinite(d);
       if (!strcmp(a, "--dem")) dem = v;
+      else if (!strcmp(a, "--contours")) contours = v;
+      else if (!strcmp(a, "--layer")) ro.layer = v;
+      else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
+      else if (!strcmp(a, "--bounds")) {
+        double *b = cto.bounds;
+        if (sscanf(v, "%lf,%lf,%lf,%lf", b, b + 1, b + 2, b + 3) != 4 || !(b[0] < b[2] && b[1] < b[3])) {
+          fprintf(stderr, "tbld-scene: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
+          return CLI_BAD_INPUT;
+        }
+        cto.use_bounds = 1;
+      }
       else if (!strcmp(a, "--footprints")) fpath = v;
       else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
       else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
@@ -86,7 +102,7 @@ int main(int argc, char **argv) {
     }
   }
   if (demo) {
-    if (dem || fpath) {
+    if (dem || fpath || contours) {
       fputs("tbld-scene: --demo takes its own inputs\n", stderr);
       return CLI_BAD_INPUT;
     }
@@ -94,7 +110,7 @@ int main(int argc, char **argv) {
     fpath = TBLD_DEMO_DIR "/fp_proj_z-ue.geojson";
     fo.crs = "EPSG:32734"; /* the file's coordinates are UTM 34S, it has no crs member */
   }
-  if (!dem || !fpath || !outp) {
+  if ((!dem) == (!contours) || !fpath || !outp) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
@@ -102,14 +118,27 @@ int main(int argc, char **argv) {
   cli c;
   if (cli_init(&c, "tbld-scene", quiet) != CLI_OK) return CLI_BAD_INPUT;
   tbld_grid *g = NULL;
+  tbld_contours *ct = NULL;
   tbld_mesh *terrain = NULL, *solids = NULL, *scene = NULL;
   tbld_footprints *fp = NULL;
   double t[7];
   t[0] = cli_now();
-  int rc = tbld_grid_read(c.ctx, dem, NULL, &g);
-  if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
+  int rc;
+  if (contours) {
+    rc = tbld_contours_read(c.ctx, contours, &ro, &ct);
+    if (rc == TBLD_OK && (rc = tbld_terrain_from_contours(c.ctx, ct, &cto, &terrain, NULL)) != TBLD_OK) {
+      cli_fail(&c, "%s: %s", contours, tbld_context_errmsg(c.ctx));
+      tbld_contours_free(ct);
+      cli_done(&c);
+      return CLI_BAD_INPUT;
+    }
+    if (rc == TBLD_OK && tbld_contours_crs(c.ctx, ct)) fo.target_crs = tbld_contours_crs(c.ctx, ct);
+  } else {
+    rc = tbld_grid_read(c.ctx, dem, NULL, &g);
+    if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
+    if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
+  }
   t[1] = cli_now();
-  if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
   if (rc == TBLD_OK) rc = tbld_footprints_read(c.ctx, fpath, &fo, &fp);
   /* the buildings stand on the terrain mesh itself, so every base is below the surface U* cuts */
   if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);
@@ -142,7 +171,8 @@ int main(int argc, char **argv) {
       int k = tbld_footprints_height_rule(c.ctx, fp, i);
       rules[k >= 0 && k < 6 ? k : 0]++;
     }
-    cli_info(&c, "terrain   %s: %zu triangles (%.2f s)", dem, tbld_mesh_num_triangles(c.ctx, terrain), t[1] - t[0]);
+    cli_info(&c, "terrain   %s: %zu triangles (%.2f s)", contours ? contours : dem, tbld_mesh_num_triangles(c.ctx, terrain),
+             t[1] - t[0]);
     cli_info(&c, "buildings %s: %zu footprints (heights: attribute %zu, levels %zu, default %zu), %zu triangles "
              "(%.2f s)", fpath, tbld_footprints_count(c.ctx, fp), rules[TBLD_HEIGHT_ATTRIBUTE], rules[TBLD_HEIGHT_LEVELS],
              rules[TBLD_HEIGHT_DEFAULT], tbld_mesh_num_triangles(c.ctx, solids), t[2] - t[1]);
@@ -157,6 +187,7 @@ int main(int argc, char **argv) {
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the joined shell is not valid (run tbld-check)");
   }
   tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);
+  tbld_contours_free(ct);
   cli_done(&c);
   return status;
 }

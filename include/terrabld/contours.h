@@ -42,7 +42,7 @@ TBLD_API int tbld_contours_is_closed(tbld_context *ctx, const tbld_contours *c, 
 /** Slices a mesh at every level z0 + k*dz (k any integer) between its lowest and highest vertex: each
  *  triangle crossing a level gives a segment, and segments are joined through the shared edges into
  *  polylines, closed where the surface allows and otherwise ending on the border. A vertex exactly at a
- *  level counts as above it, so every crossing is on an edge and polylines never branch. On a mesh with
+ *  level counts as above it (by 1e-4 dz), so every crossing is inside an edge, just off such a vertex, and polylines never branch or meet. On a mesh with
  *  normals up, higher ground is on the left of each polyline. Points lie on the mesh edges. dz > 0.
  *  The caller frees *out. \since 0.1 */
 TBLD_API int tbld_mesh_slice(tbld_context *ctx, const tbld_mesh *mesh, double z0, double dz, tbld_contours **out);
@@ -138,6 +138,60 @@ TBLD_API int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *
  *  format has a place for it (GeoJSON). \since 0.1 */
 TBLD_API int tbld_contours_write(tbld_context *ctx, const tbld_contours *c, const char *path, int format,
                                  const char *crs);
+
+/** How tbld_contours_to_grid() interpolates. \since 0.1 */
+enum {
+  TBLD_GRID_BY_TIN = 0,     /**< the contour TIN (tbld_terrain_from_contours) sampled at each grid point */
+  TBLD_GRID_BY_KRIGING = 1  /**< ordinary kriging of the contour points and spot heights, fitted variogram */
+};
+
+/** Variogram models fitted for kriging (no Gaussian: with the small nuggets contour data give, its systems are
+ *  ill-conditioned; measured on Fuji at 5 m it doubled the RMSE). \since 0.1 */
+enum {
+  TBLD_VARIOGRAM_SPHERICAL = 0,   /**< nugget + sill * (1.5 u - 0.5 u^3), u = h / range (sill beyond) */
+  TBLD_VARIOGRAM_EXPONENTIAL = 1, /**< nugget + sill * (1 - exp(-3 u)) */
+  TBLD_VARIOGRAM_POWER = 2        /**< nugget + sill * u^exponent, unbounded */
+};
+
+/** Options of tbld_contours_to_grid(). \since 0.1 */
+typedef struct tbld_contours_grid_options {
+  unsigned int version;  /**< TBLD_CONTOURS_GRID_OPTIONS_VERSION */
+  int method;            /**< TBLD_GRID_BY_TIN or TBLD_GRID_BY_KRIGING */
+  double cell;           /**< sample spacing, > 0 */
+  int use_bounds;        /**< 1: samples from (bounds[0], bounds[1]) every cell up to bounds[2], bounds[3];
+                              0: over the bounding rectangle of the contours */
+  double bounds[4];      /**< xmin, ymin, xmax, ymax */
+  size_t neighbours;     /**< kriging: points taken per quadrant around each sample (default 4, so 16) */
+  tbld_contour_terrain_options terrain; /**< the TIN (both methods use its cleaning and checks) */
+} tbld_contours_grid_options;
+#define TBLD_CONTOURS_GRID_OPTIONS_VERSION 1
+#define TBLD_CONTOURS_GRID_OPTIONS_INIT \
+  {TBLD_CONTOURS_GRID_OPTIONS_VERSION, TBLD_GRID_BY_TIN, 0.0, 0, {0.0, 0.0, 0.0, 0.0}, 4, TBLD_CONTOUR_TERRAIN_OPTIONS_INIT}
+/** Sets *opts to the defaults of the given version. \since 0.1 */
+TBLD_API int tbld_contours_grid_options_init(tbld_contours_grid_options *opts, unsigned int version);
+
+/** What tbld_contours_to_grid() did; for kriging, the variogram fitted. \since 0.1 */
+typedef struct tbld_contours_grid_report {
+  unsigned int version;  /**< TBLD_CONTOURS_GRID_REPORT_VERSION */
+  size_t nx, ny;         /**< samples */
+  size_t points;         /**< data points (contour points and spot heights) */
+  int model;             /**< TBLD_VARIOGRAM_* */
+  double nugget, sill, range, exponent; /**< gamma(h) = nugget + sill * f(h / range) (exponent: power model) */
+  double fit_rms;        /**< RMS misfit of the model to the empirical semivariogram */
+  double seconds;
+} tbld_contours_grid_report;
+#define TBLD_CONTOURS_GRID_REPORT_VERSION 1
+#define TBLD_CONTOURS_GRID_REPORT_INIT {TBLD_CONTOURS_GRID_REPORT_VERSION, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}
+
+/** A grid from contours (the paper's contours-to-grid conversion). TIN: the contour TIN interpolated at every
+ *  sample (linear in its triangle). Kriging (the paper's "stochastic prediction"): the empirical semivariogram
+ *  of the contour points at the scale of the neighbourhoods, the best of the spherical, exponential
+ *  and power models fitted to it (weighted least squares), then at every sample an ordinary kriging
+ *  system over the nearest `neighbours` points in each quadrant. Samples at (x0 + i cell, y0 + j cell); the CRS
+ *  is the contours'. Bad input as for tbld_terrain_from_contours(); report may be NULL (its version must be
+ *  set). The caller frees *out. \since 0.1 */
+TBLD_API int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_contours_grid_options *opts,
+                                   tbld_grid **out, tbld_contours_grid_report *report);
 
 TBLD_END_DECLS
 

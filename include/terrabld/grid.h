@@ -84,6 +84,11 @@ TBLD_API int tbld_grid_read(tbld_context *ctx, const char *path, const tbld_grid
  *  samples outside the source become voids. Needs GDAL (else TBLD_EUNSUPPORTED). \since 0.1 */
 TBLD_API int tbld_grid_reproject(tbld_context *ctx, const tbld_grid *grid, const char *target_crs, tbld_grid **out);
 
+/** Writes a grid (temporary file + rename), the format from the extension: .asc (ESRI ASCII grid, built in,
+ *  `xllcorner` at the south-west cell corner, voids as NODATA_value -9999, square cells only) or .tif/.tiff
+ *  (GeoTIFF through GDAL, Float64, with the CRS and nodata). \since 0.1 */
+TBLD_API int tbld_grid_write(tbld_context *ctx, const tbld_grid *grid, const char *path);
+
 TBLD_END_DECLS
 
 #endif /* TERRABLD_GRID_H */

@@ -17,11 +17,6 @@ typedef struct {
   double level;
 } link;
 
-static int link_cmp(const void *x, const void *y) {
-  const link *p = x, *q = y;
-  return p->a < q->a ? -1 : p->a > q->a;
-}
-
 /* The direction region a must have, given neighbour b across level L; 0 if b tells nothing yet. */
 static int implied(const tbld__ctin *T, uint32_t b, double L) {
   if (T->lo[b] < T->hi[b]) return T->lo[b] == L ? -1 : T->hi[b] == L ? +1 : 0;
@@ -99,15 +94,18 @@ int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, t
     if (T->kind[v] != TBLD__PT_SPOT || g == UINT32_MAX || !(T->lo[g] == T->hi[g])) continue;
     if (!T->dir[g] && T->z[v] != T->lo[g]) T->dir[g] = T->z[v] > T->lo[g] ? 1 : -1;
   }
-  qsort(L, nl, sizeof *L, link_cmp);
-  size_t *first = tbld__calloc(nreg + 1, sizeof(size_t));
+  size_t *first = tbld__calloc(nreg + 2, sizeof(size_t));
   uint32_t *queue = tbld__malloc(nreg + 1, sizeof(uint32_t));
-  if (!first || !queue) {
-    free(L), free(first), free(queue);
+  link *S = tbld__malloc(nl + 1, sizeof *S);
+  if (!first || !queue || !S) {
+    free(L), free(first), free(queue), free(S);
     return TBLD_ENOMEM;
   }
-  for (size_t i = 0; i < nl; i++) first[L[i].a + 1]++;
-  for (size_t g = 0; g < nreg; g++) first[g + 1] += first[g];
+  for (size_t i = 0; i < nl; i++) first[L[i].a + 2]++; /* grouped by region (a counting sort) */
+  for (size_t g = 0; g < nreg; g++) first[g + 2] += first[g + 1];
+  for (size_t i = 0; i < nl; i++) S[first[L[i].a + 1]++] = L[i];
+  free(L);
+  L = S;
   size_t conflicts = 0, summits = 0, ambiguous = 0;
   for (size_t g = 0; g < nreg; g++) summits += T->lo[g] == T->hi[g];
   for (;;) {
@@ -142,8 +140,40 @@ int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, t
   return TBLD_OK;
 }
 
+typedef struct {
+  tbld__ctin *T;
+  const tbld__seg_index *ix;
+  size_t first, n;
+  double *dl;
+} heights_job;
+
+#define HEIGHTS_CHUNK 4096
+
+/* Points of two-level regions get their height; one-level regions' points their distance to the level. */
+static int distances(tbld_context *wctx, size_t job, void *user) {
+  (void)wctx;
+  heights_job *H = user;
+  tbld__ctin *T = H->T;
+  size_t end = (job + 1) * HEIGHTS_CHUNK < H->n ? (job + 1) * HEIGHTS_CHUNK : H->n;
+  for (size_t i = job * HEIGHTS_CHUNK; i < end; i++) {
+    size_t v = H->first + i;
+    uint32_t g = T->vreg[v];
+    double x = T->xy[2 * v], y = T->xy[2 * v + 1];
+    H->dl[i] = 0;
+    if (T->kind[v] == TBLD__PT_SPOT || g == UINT32_MAX || isnan(T->lo[g])) continue;
+    if (T->lo[g] < T->hi[g]) {
+      double lv[2] = {T->lo[g], T->hi[g]}, d[2];
+      tbld__seg_index_nearest(H->ix, x, y, lv, 2, d);
+      double s = d[0] + d[1];
+      T->z[v] = s > 0 && isfinite(s) ? lv[0] + (lv[1] - lv[0]) * d[0] / s : 0.5 * (lv[0] + lv[1]);
+    } else {
+      tbld__seg_index_nearest(H->ix, x, y, &T->lo[g], 1, &H->dl[i]);
+    }
+  }
+  return TBLD_OK;
+}
+
 int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first) {
-  (void)ctx;
   size_t n = T->np - first, ns = 0;
   double *dl = tbld__malloc(n ? n : 1, sizeof(double));
   uint32_t *spot = tbld__malloc(T->np + 1, sizeof(uint32_t));
@@ -153,31 +183,26 @@ int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *
   }
   for (size_t w = 0; w < T->np; w++)
     if (T->kind[w] == TBLD__PT_SPOT) spot[ns++] = (uint32_t)w;
-  for (size_t i = 0; i < n; i++) { /* one-level regions: the distance to the level, for the cap's extent */
-    size_t v = first + i;
-    uint32_t g = T->vreg[v];
-    dl[i] = 0;
-    if (g == UINT32_MAX || !(T->lo[g] == T->hi[g])) continue;
-    tbld__seg_index_nearest(ix, T->xy[2 * v], T->xy[2 * v + 1], &T->lo[g], 1, &dl[i]);
-    if (isfinite(dl[i]) && dl[i] > T->dmax[g]) T->dmax[g] = dl[i];
+  heights_job H = {T, ix, first, n, dl};
+  int rc = tbld__parallel(ctx, (n + HEIGHTS_CHUNK - 1) / HEIGHTS_CHUNK, distances, &H);
+  if (rc != TBLD_OK) {
+    free(dl), free(spot);
+    return rc;
+  }
+  for (size_t i = 0; i < n; i++) { /* one-level regions: the cap's extent */
+    uint32_t g = T->vreg[first + i];
+    if (g != UINT32_MAX && T->lo[g] == T->hi[g] && isfinite(dl[i]) && dl[i] > T->dmax[g]) T->dmax[g] = dl[i];
   }
   for (size_t i = 0; i < n; i++) {
     size_t v = first + i;
     uint32_t g = T->vreg[v];
-    double x = T->xy[2 * v], y = T->xy[2 * v + 1];
     if (T->kind[v] == TBLD__PT_SPOT) continue;
-    if (g == UINT32_MAX || isnan(T->lo[g])) { /* no contour around: the middle of the levels */
+    if (g == UINT32_MAX || isnan(T->lo[g])) { /* no contour around it (cannot happen with a contour inside) */
       T->z[v] = 0;
       continue;
     }
-    if (T->lo[g] < T->hi[g]) {
-      double lv[2] = {T->lo[g], T->hi[g]}, d[2];
-      tbld__seg_index_nearest(ix, x, y, lv, 2, d);
-      double s = d[0] + d[1];
-      T->z[v] = s > 0 && isfinite(s) ? lv[0] + (lv[1] - lv[0]) * d[0] / s : 0.5 * (lv[0] + lv[1]);
-      continue;
-    }
-    double L = T->lo[g], best = INFINITY, zs = NAN;
+    if (T->lo[g] < T->hi[g]) continue;
+    double x = T->xy[2 * v], y = T->xy[2 * v + 1], L = T->lo[g], best = INFINITY, zs = NAN;
     for (size_t q = 0; q < ns; q++) /* the nearest spot height in the region */
       if (T->vreg[spot[q]] == g) {
         size_t w = spot[q];

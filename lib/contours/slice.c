@@ -25,13 +25,16 @@ static inline uint64_t edge_key(uint32_t a, uint32_t b) {
 
 /* Crossing of level L on edge a-b (one end below, the other at or above), computed from the lower index
  * so both faces of the edge get the same point. */
-static void crossing(const double *xyz, uint32_t a, uint32_t b, double L, double out[2]) {
+/* Where the level crosses edge a-b. A corner exactly at the level counts as above by eps (1e-4 of the
+ * interval), so the crossing sits just off it: polylines never meet at a corner. */
+static void crossing(const double *xyz, uint32_t a, uint32_t b, double L, double eps, double out[2]) {
   if (a > b) {
     uint32_t t = a;
     a = b, b = t;
   }
   const double *A = xyz + 3 * (size_t)a, *B = xyz + 3 * (size_t)b;
-  double t = (L - A[2]) / (B[2] - A[2]);
+  double za = A[2] == L ? L + eps : A[2], zb = B[2] == L ? L + eps : B[2];
+  double t = (L - za) / (zb - za);
   out[0] = A[0] + t * (B[0] - A[0]);
   out[1] = A[1] + t * (B[1] - A[1]);
 }
@@ -90,8 +93,8 @@ int tbld_mesh_slice(tbld_context *ctx, const tbld_mesh *m, double z0, double dz,
       g->k = (int64_t)k;
       g->from = edge_key(v[outp], v[(outp + 1) % 3]);
       g->to = edge_key(v[in], v[(in + 1) % 3]);
-      crossing(m->xyz, v[outp], v[(outp + 1) % 3], L, g->p);
-      crossing(m->xyz, v[in], v[(in + 1) % 3], L, g->q);
+      crossing(m->xyz, v[outp], v[(outp + 1) % 3], L, 1e-4 * dz, g->p);
+      crossing(m->xyz, v[in], v[(in + 1) % 3], L, 1e-4 * dz, g->q);
     }
   }
   nseg = ns;

@@ -14,11 +14,6 @@ int tbld_contour_terrain_options_init(tbld_contour_terrain_options *opts, unsign
   return TBLD_OK;
 }
 
-static int u64_cmp(const void *a, const void *b) {
-  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-  return x < y ? -1 : x > y;
-}
-
 static int dbl_cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return x < y ? -1 : x > y;
@@ -204,9 +199,13 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   }
   nb = nbu;
   if (nb > 1 && T->xy[2 * B[0].v] == T->xy[2 * B[nb - 1].v] && T->xy[2 * B[0].v + 1] == T->xy[2 * B[nb - 1].v + 1]) nb--;
+  uint32_t *bpos = tbld__malloc(T->np + 1, sizeof(uint32_t)); /* place of a point around the boundary */
+  if (!bpos) rc = TBLD_ENOMEM;
+  for (size_t v = 0; bpos && v < T->np; v++) bpos[v] = UINT32_MAX;
   for (size_t i = 0; i < nb; i++) {
     seg[2 * nseg] = B[i].v, seg[2 * nseg + 1] = B[(i + 1) % nb].v;
     nseg++;
+    if (bpos) bpos[B[i].v] = (uint32_t)i;
   }
   free(B);
   double *lvl = tbld__malloc(ncs + 1, sizeof(double));
@@ -233,24 +232,16 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     size_t sides = 0, hull = 0;
     for (size_t t = 0; t < T->nt; t++)
       for (int k = 0; k < 3; k++) sides += T->cons[t] >> k & 1, hull += T->nbr[3 * t + k] < 0;
-    uint64_t *key = tbld__malloc(nseg + 1, sizeof(uint64_t));
-    size_t nu = 0;
-    if (!key) rc = TBLD_ENOMEM;
-    for (size_t s = 0; s < nseg && key; s++) {
-      uint64_t a = kept[seg[2 * s]], b = kept[seg[2 * s + 1]];
-      if (a != b) key[nu++] = a < b ? a << 32 | b : b << 32 | a;
+    size_t u = nseg; /* distinct segments: a contour segment between neighbours on the boundary is a boundary one */
+    for (size_t s = 0; s < ncs; s++) {
+      uint32_t pa = bpos[seg[2 * s]], pb = bpos[seg[2 * s + 1]];
+      u -= pa != UINT32_MAX && pb != UINT32_MAX && (pb == (pa + 1) % nb || pa == (pb + 1) % nb);
     }
-    if (key) {
-      qsort(key, nu, sizeof *key, u64_cmp);
-      size_t u = 0;
-      for (size_t i = 0; i < nu; i++) u += !i || key[i] != key[i - 1];
-      if ((sides + hull) / 2 != u) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
-    }
-    free(key);
+    if ((sides + hull) / 2 != u) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
   }
   r->seconds_cdt = tbld__now() - t0;
   if (rc == TBLD_OK && tbld__seg_index_build(ix, T->xy, seg, lvl, ncs, box) != TBLD_OK) rc = TBLD_ENOMEM;
-  free(seg), free(lvl), free(kept);
+  free(seg), free(lvl), free(kept), free(bpos);
   return rc;
 }
 

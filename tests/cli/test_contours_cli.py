@@ -81,6 +81,82 @@ class OSTerrain50(unittest.TestCase):
         self.assertFalse(os.path.exists(tmp("none.ply")))
 
 
+@unittest.skipUnless(os.path.isdir(SK00), "shared data absent: " + SK00)
+class GridFromContours(unittest.TestCase):
+    def test_tin_and_kriging_grids(self):
+        # SK00 on a 100 m grid by both methods: the tile's 101 x 101 samples, no void, heights within the levels
+        # (the TIN's summits at most half an interval beyond); the two methods agree to within an interval (RMS)
+        grids = {}
+        for method, ext in (("tin", "asc"), ("kriging", "tif")):
+            out = tmp("sk00_%s.%s" % (method, ext))
+            rc, _, err = run("tbld-grid", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--cell", "100",
+                             "--method", method, "-o", out)
+            self.assertEqual(rc, 0, err)
+            self.assertIn("101 x 101 samples", err)
+            self.assertIn("0 voids", err)
+            # the grid read back (GDAL for the GeoTIFF) and triangulated: 2 x 100 x 100 triangles, heights kept
+            ply = tmp("sk00_%s.ply" % method)
+            rc, _, err = run("tbld-terrain", "--grid", out, "-o", ply)
+            self.assertEqual(rc, 0, err)
+            self.assertIn("101 x 101 samples (0 voids)", err)
+            _, z = flat_faces(ply)
+            grids[method] = z
+            self.assertEqual(len(grids[method]), 101 * 101)
+            self.assertGreaterEqual(min(grids[method]), 80.0)
+            self.assertLessEqual(max(grids[method]), 190.0)
+        d = [a - b for a, b in zip(grids["tin"], grids["kriging"])]
+        self.assertLess((sum(x * x for x in d) / len(d)) ** 0.5, 10.0)
+
+    def test_bad_usage(self):
+        rc, _, err = run("tbld-grid", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--cell", "0",
+                         "-o", tmp("x.asc"))
+        self.assertEqual(rc, 2)
+        rc, _, err = run("tbld-grid", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--cell", "100",
+                         "-o", tmp("x.png"))
+        self.assertEqual(rc, 2)
+        self.assertIn("unknown grid format", err)
+        self.assertFalse(os.path.exists(tmp("x.png")))
+
+
+@unittest.skipUnless(os.path.isdir(SK00), "shared data absent: " + SK00)
+class SceneOnContours(unittest.TestCase):
+    def test_scene_on_contour_terrain(self):
+        # the whole pipeline on contour terrain: 30 houses (EPSG:27700) on SK00 -> one valid shell, one border
+        feats = []
+        for i in range(6):
+            for j in range(5):
+                x0, y0 = 404000 + 30 * i + (i * j) % 3, 305000 + 25 * j
+                ring = [[x0, y0], [x0 + 10, y0], [x0 + 10, y0 + 8], [x0, y0 + 8], [x0, y0]]
+                feats.append({"type": "Feature", "properties": {"id": 5 * i + j, "height": 6 + 3 * ((i + j) % 3)},
+                              "geometry": {"type": "Polygon", "coordinates": [ring]}})
+        fp, out = tmp("estate.geojson"), tmp("scene.ply")
+        with open(fp, "w") as f:
+            json.dump({"type": "FeatureCollection", "features": feats}, f)
+        rc, _, err = run("tbld-scene", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--footprints", fp,
+                         "--footprints-crs", "EPSG:27700", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("30 footprints", err)
+        rc, rep, _ = run("tbld-check", "-q", out)
+        r = json.loads(rep)
+        self.assertTrue(r["valid"], r)
+        self.assertEqual((r["boundary_loops"], r["components"]), (1, 1))
+        labels = set()
+        import struct
+        with open(out, "rb") as f:
+            data = f.read()
+        head, body = data.split(b"end_header\n", 1)
+        nv = int(re.search(rb"element vertex (\d+)", head).group(1))
+        nf = int(re.search(rb"element face (\d+)", head).group(1))
+        off = 24 * nv
+        for _ in range(nf):
+            labels.add(body[off + 13])
+            off += 18
+        self.assertEqual(labels, {1, 2, 3})  # terrain, walls, roofs
+        rc, _, err = run("tbld-scene", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--dem", "x.tif",
+                         "--footprints", fp, "-o", tmp("both.ply"))
+        self.assertEqual(rc, 2)
+
+
 class BadContours(unittest.TestCase):
     def fails(self, name, content, expect, *args):
         src, out = tmp(name), tmp(name + ".ply")

@@ -361,8 +361,74 @@ static void round_trip(void **state) {
   free(z);
 }
 
+/* Grids from contours: TIN and kriging on the same hill within a quarter interval (RMSE); written as .asc
+ * and .tif and read back the same; bad options refused. */
+static void contours_to_grid(void **state) {
+  tbld_context *ctx = *state;
+  size_t nx = 50, ny = 60;
+  double *z = malloc(nx * ny * sizeof(double));
+  for (size_t j = 0; j < ny; j++)
+    for (size_t i = 0; i < nx; i++) z[j * nx + i] = hill((double)i, (double)j);
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  G.nx = nx, G.ny = ny;
+  tbld_grid *g = NULL;
+  assert_int_equal(tbld_grid_new(ctx, &G, z, nx, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
+  tbld_mesh *full = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &full), TBLD_OK);
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_mesh_slice(ctx, full, 0.0, 5.0, &c), TBLD_OK);
+  for (int method = 0; method < 2; method++) {
+    tbld_contours_grid_options o = TBLD_CONTOURS_GRID_OPTIONS_INIT;
+    o.method = method, o.cell = 1, o.use_bounds = 1;
+    o.bounds[0] = 0, o.bounds[1] = 0, o.bounds[2] = (double)nx - 1, o.bounds[3] = (double)ny - 1;
+    tbld_contours_grid_report r = TBLD_CONTOURS_GRID_REPORT_INIT;
+    tbld_grid *out = NULL;
+    assert_int_equal(tbld_contours_to_grid(ctx, c, &o, &out, &r), TBLD_OK);
+    assert_int_equal(r.nx, nx);
+    assert_int_equal(r.ny, ny);
+    assert_int_equal(tbld_grid_num_voids(ctx, out), 0);
+    const double *v = tbld_grid_values(ctx, out);
+    double se = 0, mx = 0;
+    for (size_t i = 0; i < nx * ny; i++) se += (v[i] - z[i]) * (v[i] - z[i]), mx = fmax(mx, fabs(v[i] - z[i]));
+    assert_true(sqrt(se / (double)(nx * ny)) <= 0.25 * 5.0);
+    assert_true(mx <= 2 * 5.0);
+    if (method == TBLD_GRID_BY_KRIGING) assert_true(r.sill > 0 && r.range > 0 && r.model <= TBLD_VARIOGRAM_POWER);
+    const char *ext[2] = {".asc", ".tif"};
+    for (int e = 0; e < 2; e++) {
+      char *p = tt_tmp(ext[e]);
+      assert_int_equal(tbld_grid_write(ctx, out, p), TBLD_OK);
+      tbld_grid *back = NULL;
+      assert_int_equal(tbld_grid_read(ctx, p, NULL, &back), TBLD_OK);
+      tbld_grid_geometry B = TBLD_GRID_GEOMETRY_INIT;
+      tbld_grid_get_geometry(ctx, back, &B);
+      assert_int_equal(B.nx, nx);
+      assert_true(B.x0 == 0 && B.y0 == 0 && B.dx == 1);
+      const double *w = tbld_grid_values(ctx, back);
+      for (size_t i = 0; i < nx * ny; i++) assert_true(w[i] == v[i]);
+      tbld_grid_free(back);
+      unlink(p);
+      free(p);
+    }
+    tbld_grid_free(out);
+  }
+  tbld_contours_grid_options o = TBLD_CONTOURS_GRID_OPTIONS_INIT;
+  tbld_grid *out = NULL;
+  assert_int_equal(tbld_contours_to_grid(ctx, c, &o, &out, NULL), TBLD_EINVAL); /* no cell size */
+  o.cell = 1, o.method = 7;
+  assert_int_equal(tbld_contours_to_grid(ctx, c, &o, &out, NULL), TBLD_EINVAL);
+  o.method = TBLD_GRID_BY_KRIGING, o.neighbours = 0;
+  assert_int_equal(tbld_contours_to_grid(ctx, c, &o, &out, NULL), TBLD_EINVAL);
+  assert_null(out);
+  assert_int_equal(tbld_grid_write(ctx, g, "/tmp/x.unknown"), TBLD_EUNSUPPORTED);
+  tbld_mesh_free(full);
+  tbld_contours_free(c);
+  tbld_grid_free(g);
+  free(z);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(dxf_reader), TT(hill_and_pit),
-                                     TT(spots_and_open_contours), TT(bad_contours), TT(round_trip)};
+                                     TT(spots_and_open_contours), TT(bad_contours), TT(round_trip),
+                                     TT(contours_to_grid)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

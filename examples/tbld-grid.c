@@ -1,0 +1,123 @@
+/* tbld-grid --contours FILE --cell SIZE -o OUT.asc|.tif: contour lines to an elevation grid (TIN or kriging). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char usage[] =
+    "usage: tbld-grid --contours FILE --cell SIZE -o OUT.asc|OUT.tif [options]\n"
+    "An elevation grid from contour lines: samples every SIZE from the south-west corner of the boundary.\n"
+    "  --contours FILE    contour lines: .dxf, .txt, or any vector file GDAL reads (.shp, .gpkg, .gml, .geojson)\n"
+    "  --method tin|kriging  tin (default): the contour TIN at each sample; kriging: ordinary kriging with a\n"
+    "                     fitted variogram over the TIN's points\n"
+    "  --neighbours N     kriging: points per quadrant (1 to 8, default 4)\n"
+    "  --layer NAME       only this DXF or OGR layer\n"
+    "  --elev-attr NAME   the attribute holding the elevation (default: Z, else elev, elevation, ...)\n"
+    "  --bounds X0,Y0,X1,Y1  the boundary and the grid's extent (default: the contours' bounding rectangle)\n"
+    "  -o OUT             .asc (ESRI ASCII grid) or .tif (GeoTIFF, needs GDAL); written whole or not at all\n"
+    "  -q, --quiet        only errors on stderr\n"
+    "  -h, --help         this text\n"
+    "Exit status: 0 done, 2 bad usage or input.\n";
+
+static int parse4(const char *s, double w[4]) {
+  char *end;
+  for (int k = 0; k < 4; k++) {
+    w[k] = strtod(s, &end);
+    if (end == s || (k < 3 && *end != ',') || (k == 3 && *end)) return 0;
+    s = end + 1;
+  }
+  return w[0] < w[2] && w[1] < w[3];
+}
+
+int main(int argc, char **argv) {
+  tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
+  tbld_contours_grid_options go = TBLD_CONTOURS_GRID_OPTIONS_INIT;
+  const char *src = NULL, *outp = NULL;
+  int quiet = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+      fputs(usage, stdout);
+      return CLI_OK;
+    }
+    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+      quiet = 1;
+      continue;
+    }
+    if (a[0] != '-' || i + 1 >= argc) {
+      fprintf(stderr, "tbld-grid: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
+      return CLI_BAD_INPUT;
+    }
+    const char *v = argv[++i];
+    double d;
+    if (!strcmp(a, "-o")) outp = v;
+    else if (!strcmp(a, "--contours")) src = v;
+    else if (!strcmp(a, "--layer")) ro.layer = v;
+    else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
+    else if (!strcmp(a, "--method")) {
+      if (!strcmp(v, "tin")) go.method = TBLD_GRID_BY_TIN;
+      else if (!strcmp(v, "kriging")) go.method = TBLD_GRID_BY_KRIGING;
+      else {
+        fprintf(stderr, "tbld-grid: --method wants tin or kriging, got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+    } else if (!strcmp(a, "--cell")) {
+      if (!cli_parse_double(v, &d) || !(d > 0) || isinf(d)) {
+        fprintf(stderr, "tbld-grid: --cell wants a positive number, got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+      go.cell = d;
+    } else if (!strcmp(a, "--neighbours")) {
+      if (!cli_parse_double(v, &d) || !(d >= 1 && d <= 8) || d != floor(d)) {
+        fprintf(stderr, "tbld-grid: --neighbours wants a whole number from 1 to 8, got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+      go.neighbours = (size_t)d;
+    } else if (!strcmp(a, "--bounds")) {
+      if (!parse4(v, go.bounds)) {
+        fprintf(stderr, "tbld-grid: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+      go.use_bounds = 1;
+    } else {
+      fprintf(stderr, "tbld-grid: unknown option '%s' (see --help)\n", a);
+      return CLI_BAD_INPUT;
+    }
+  }
+  if (!src || !outp || !(go.cell > 0)) {
+    fputs(usage, stderr);
+    return CLI_BAD_INPUT;
+  }
+  cli c;
+  if (cli_init(&c, "tbld-grid", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  tbld_contours *ct = NULL;
+  tbld_grid *g = NULL;
+  tbld_contours_grid_report rep = TBLD_CONTOURS_GRID_REPORT_INIT;
+  int rc = tbld_contours_read(c.ctx, src, &ro, &ct);
+  if (rc == TBLD_OK && (rc = tbld_contours_to_grid(c.ctx, ct, &go, &g, &rep)) != TBLD_OK) {
+    cli_fail(&c, "%s: %s", src, tbld_context_errmsg(c.ctx));
+    tbld_contours_free(ct);
+    cli_done(&c);
+    return CLI_BAD_INPUT;
+  }
+  if (rc == TBLD_OK) rc = tbld_grid_write(c.ctx, g, outp);
+  if (rc != TBLD_OK) {
+    int e = cli_fail_ctx(&c);
+    tbld_grid_free(g), tbld_contours_free(ct);
+    cli_done(&c);
+    return e;
+  }
+  static const char *const models[] = {"spherical", "exponential", "power"};
+  if (go.method == TBLD_GRID_BY_KRIGING)
+    cli_info(&c, "%s: %zu x %zu samples by kriging %zu points (%s variogram: nugget %.4g, sill %.4g, range %.4g, "
+             "exponent %.3g), %zu voids, %.3f s -> %s", src, rep.nx, rep.ny, rep.points, models[rep.model % 3],
+             rep.nugget, rep.sill, rep.range, rep.exponent, tbld_grid_num_voids(c.ctx, g), rep.seconds, outp);
+  else
+    cli_info(&c, "%s: %zu x %zu samples from the contour TIN (%zu points), %zu voids, %.3f s -> %s", src, rep.nx,
+             rep.ny, rep.points, tbld_grid_num_voids(c.ctx, g), rep.seconds, outp);
+  tbld_grid_free(g), tbld_contours_free(ct);
+  cli_done(&c);
+  return CLI_OK;
+}
