@@ -43,10 +43,20 @@ static double tin(tbld_context *ctx, const tbld_contours *c, const tbld_contour_
   return best;
 }
 
+/* One table row; the same contours are also timed without flat removal (cleaning, CDT, checks, heights). */
 static void row(const char *name, size_t pts, double secs, const tbld_contour_terrain_report *r, const tbld_mesh *m,
-                tbld_context *ctx, const char *txt, const double *b) {
-  printf("TIN %s|%zu|%zu|%.3f|%zu|%zu|%zu|%s|%.17g,%.17g,%.17g,%.17g\n", name, pts, tbld_mesh_num_triangles(ctx, m),
-         secs, r->flat_found, r->flat_left, r->inserted, txt, b[0], b[1], b[2], b[3]);
+                tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *o, const char *txt,
+                const double *b) {
+  tbld_contour_terrain_options k = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  if (o) k = *o;
+  k.remove_flat = 0;
+  tbld_mesh *m2 = NULL;
+  tbld_contour_terrain_report r2 = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  double keep = tin(ctx, c, &k, &m2, &r2);
+  tbld_mesh_free(m2);
+  printf("TIN %s|%zu|%zu|%.3f|%.3f|%zu|%zu|%zu|%s|%.17g,%.17g,%.17g,%.17g\n", name, pts,
+         tbld_mesh_num_triangles(ctx, m), secs, keep, r->flat_found, r->flat_left, r->inserted, txt, b[0], b[1], b[2],
+         b[3]);
 }
 
 int main(int argc, char **argv) {
@@ -71,7 +81,7 @@ int main(int argc, char **argv) {
   snprintf(path, sizeof path, "%s/sk00.txt", argv[3]);
   if (tbld_contours_write(ctx, c, path, TBLD_CONTOURS_TEXT, NULL) != TBLD_OK) die(ctx, path);
   printf("READ SK00 DXF %.3f s\n", tread);
-  row("SK00 (DXF)", npoints(ctx, c), secs, &r, m, ctx, path, b4);
+  row("SK00 (DXF)", npoints(ctx, c), secs, &r, m, ctx, c, NULL, path, b4);
   tbld_mesh_free(m), m = NULL;
   tbld_contours_free(c);
   /* 2. Fuji round trip */
@@ -95,7 +105,7 @@ int main(int argc, char **argv) {
     secs = tin(ctx, c, &o, &m, &r);
     char name[64];
     snprintf(name, sizeof name, "Fuji %g m contours", dz);
-    row(name, npoints(ctx, c), secs, &r, m, ctx, path, bounds);
+    row(name, npoints(ctx, c), secs, &r, m, ctx, c, &o, path, bounds);
     tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
     if (tbld_grid_deviation_measure(ctx, g, m, &d) != TBLD_OK) die(ctx, "deviation");
     printf("RT %g|TIN|%.3f|%.3f|%.3f|%zu|%.3f\n", dz, d.rms_error, d.max_error, d.rms_error / dz, d.uncovered, secs);

@@ -20,17 +20,19 @@ def main():
                           os.path.join(real, "os-terrain50-sk00-contours", "SK00_contours.dxf"),
                           os.path.join(real, "fuji", "fuji_512x512.asc"), tmp],
                          capture_output=True, text=True, check=True).stdout
-    print("| contours | points | triangles | ours (s) | bare CDT (s) | ratio | flat found | flat left | inserted |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| contours | points | triangles | ours (s) | bare CDT (s) | ratio | ours, flat kept (s) | ratio | flat found "
+          "| flat left | inserted |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     rt = []
     for line in out.splitlines():
         if line.startswith("TIN "):
-            name, pts, tris, secs, found, left, ins, txt, b = line[4:].split("|")
+            name, pts, tris, secs, keep, found, left, ins, txt, b = line[4:].split("|")
             b = b.split(",")
             p = subprocess.run([bare, txt] + b, capture_output=True, text=True, check=True).stdout.split()
             tb = float(p[3])
             print(f"| {name} | {int(pts):,} | {int(tris):,} | {float(secs):.3f} | {tb:.3f} | "
-                  f"{float(secs) / tb:.2f} | {int(found):,} | {int(left)} | {int(ins):,} |")
+                  f"{float(secs) / tb:.2f} | {float(keep):.3f} | {float(keep) / tb:.2f} | {int(found):,} | {int(left)} | "
+                  f"{int(ins):,} |")
         elif line.startswith("RT "):
             rt.append(line[3:].split("|"))
         elif line.startswith("READ"):

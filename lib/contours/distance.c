@@ -65,8 +65,24 @@ int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t 
     free(L);
     return TBLD_ENOMEM;
   }
-  for (size_t s = 0; s < nseg; s++) L[s] = (lseg){level[s], (uint32_t)s};
-  qsort(L, nseg, sizeof *L, lseg_cmp);
+  /* by level: runs of one level (the contours) sorted, then copied run by run */
+  size_t nrun = 0;
+  for (size_t s = 0; s < nseg; s++)
+    if (!s || level[s] != level[s - 1]) L[nrun++] = (lseg){level[s], (uint32_t)s};
+  qsort(L, nrun, sizeof *L, lseg_cmp);
+  lseg *R = tbld__malloc(nseg + 1, sizeof *R);
+  if (!R) {
+    free(L);
+    return TBLD_ENOMEM;
+  }
+  size_t k = 0;
+  for (size_t r = 0; r < nrun; r++) {
+    size_t s = L[r].s;
+    do R[k++] = (lseg){level[s], (uint32_t)s};
+    while (++s < nseg && level[s] == level[s - 1]);
+  }
+  free(L);
+  L = R;
   ix->nseg = nseg;
   for (size_t i = 0; i < nseg; i++) {
     memcpy(ix->ends + 4 * i, xy + 2 * (size_t)seg[2 * L[i].s], 2 * sizeof(double));

@@ -74,18 +74,28 @@ int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, t
       double lv = T->z[a];
       if (isnan(T->lo[g]) || lv < T->lo[g]) T->lo[g] = lv;
       if (isnan(T->hi[g]) || lv > T->hi[g]) T->hi[g] = lv;
-      if (n >= 0 && T->region[n] != g) {
-        if (nl == capl) {
-          capl = capl ? 2 * capl : 256;
-          link *q = realloc(L, capl * sizeof *L);
-          if (!q) {
-            free(L);
-            return TBLD_ENOMEM;
-          }
-          L = q;
+    }
+  }
+  /* Links across contours into one-level regions (the only ones whose side is to be found). */
+  for (size_t t = 0; t < nt; t++) {
+    uint32_t g = T->region[t];
+    for (int k = 0; k < 3; k++) {
+      int64_t n = T->nbr[3 * t + k];
+      if (n < 0 || !(T->cons[t] >> k & 1)) continue;
+      uint32_t h = T->region[n];
+      if (h == g || !(T->lo[h] == T->hi[h]) || (nl && L[nl - 1].a == g && L[nl - 1].b == h)) continue;
+      uint32_t a = T->tri[3 * t + (k + 1) % 3], b = T->tri[3 * t + (k + 2) % 3];
+      if (!tbld__ctin_is_segment(T, K, a, b)) continue;
+      if (nl == capl) {
+        capl = capl ? 2 * capl : 256;
+        link *q = realloc(L, capl * sizeof *L);
+        if (!q) {
+          free(L);
+          return TBLD_ENOMEM;
         }
-        L[nl++] = (link){g, T->region[n], lv};
+        L = q;
       }
+      L[nl++] = (link){g, h, T->z[a]};
     }
   }
   /* Spot heights decide their region; other one-level regions follow their neighbours. */

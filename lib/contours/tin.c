@@ -95,12 +95,13 @@ static void ctin_free(tbld__ctin *T) {
   free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border);
 }
 
-static int take_faces(tbld_context *ctx, tbld__ctin *T, tbld_shim_cdt *cdt) {
+/* The faces of the triangulation; corners_only: the final ones, without neighbours or point regions. */
+static int take_faces(tbld_context *ctx, tbld__ctin *T, tbld_shim_cdt *cdt, int corners_only) {
   free(T->tri), free(T->nbr), free(T->cons);
   tbld_shim_cdt_faces_out F;
-  int rc = tbld_shim_cdt_faces(ctx, cdt, &F);
+  int rc = tbld_shim_cdt_faces(ctx, cdt, corners_only, &F);
   T->tri = F.tri, T->nbr = F.nbr, T->cons = F.cons, T->nt = F.nt;
-  if (rc == TBLD_OK)
+  if (rc == TBLD_OK && !corners_only)
     for (size_t t = 0; t < T->nt; t++) /* the region of each point off the contours */
       for (int k = 0; k < 3; k++)
         if (T->kind[T->tri[3 * t + k]] < 0) T->vreg[T->tri[3 * t + k]] = (uint32_t)t;
@@ -227,7 +228,7 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     }
   for (size_t v = K->np; v < T->np && rc == TBLD_OK; v++)
     if (kept[v] != v) T->kind[v] = TBLD__PT_UNUSED; /* a corner or spot on another point */
-  if (rc == TBLD_OK) rc = take_faces(ctx, T, *cdt);
+  if (rc == TBLD_OK) rc = take_faces(ctx, T, *cdt, 0);
   if (rc == TBLD_OK) { /* a point lying on another contour's segment splits it: more constrained edges */
     size_t sides = 0, hull = 0;
     for (size_t t = 0; t < T->nt; t++)
@@ -239,8 +240,8 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     }
     if ((sides + hull) / 2 != u) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
   }
-  r->seconds_cdt = tbld__now() - t0;
   if (rc == TBLD_OK && tbld__seg_index_build(ix, T->xy, seg, lvl, ncs, box) != TBLD_OK) rc = TBLD_ENOMEM;
+  r->seconds_cdt = tbld__now() - t0; /* with the checks and the distance index */
   free(seg), free(lvl), free(kept), free(bpos);
   return rc;
 }
@@ -405,11 +406,11 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
     r.inserted += added;
     if ((rc = tbld__ctin_heights(ctx, &T, &ix, first)) != TBLD_OK) break;
     if ((rc = tbld_shim_cdt_insert(ctx, cdt, T.xy + 2 * first, added, (uint32_t)first)) != TBLD_OK) break;
-    if ((rc = take_faces(ctx, &T, cdt)) != TBLD_OK) break;
+    if ((rc = take_faces(ctx, &T, cdt, 1)) != TBLD_OK) break;
     r.flat_left = 0;
     for (size_t t = 0; t < T.nt; t++) r.flat_left += (size_t)flat(&T, t);
-    if (!r.flat_left) break;
-    if ((rc = tbld__ctin_regions(ctx, &T, &K, &r)) != TBLD_OK) break;
+    if (!r.flat_left) break; /* else (it does not happen: every new face has a corner off the levels) again */
+    if ((rc = take_faces(ctx, &T, cdt, 0)) != TBLD_OK || (rc = tbld__ctin_regions(ctx, &T, &K, &r)) != TBLD_OK) break;
   }
   r.seconds_heights = tbld__now() - t0;
   if (rc == TBLD_OK) { /* the shell: the points the faces use, in order */

@@ -6,6 +6,8 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
 
 #include <algorithm>
@@ -27,35 +29,22 @@ typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_i
 
 struct crossing_found {};
 
-// Spatial sorting of point indices by their coordinates.
-struct traits {
-  const double *xy;
-  struct Less_x_2 {
-    const double *xy;
-    bool operator()(uint32_t a, uint32_t b) const { return xy[2 * a] < xy[2 * b]; }
-  };
-  struct Less_y_2 {
-    const double *xy;
-    bool operator()(uint32_t a, uint32_t b) const { return xy[2 * a + 1] < xy[2 * b + 1]; }
-  };
-  Less_x_2 less_x_2_object() const { return Less_x_2{xy}; }
-  Less_y_2 less_y_2_object() const { return Less_y_2{xy}; }
-  typedef uint32_t Point_2;
-};
-
-// Inserts points in spatial order, each with a hint; map[i] gets the index kept for point i.
+// Inserts points in spatial order (CGAL's Hilbert sort on (point, index) pairs), each with the last vertex's
+// face as the hint; map[i] gets the index kept for point i (an earlier equal point's, or first + i).
 void insert_sorted(CDT &cdt, const double *xy, size_t n, uint32_t first, uint32_t *map,
                    std::vector<CDT::Vertex_handle> *handles) {
-  std::vector<uint32_t> order(n);
-  for (size_t i = 0; i < n; ++i) order[i] = (uint32_t)i;
-  CGAL::spatial_sort(order.begin(), order.end(), traits{xy});
+  typedef std::pair<P, uint32_t> PI;
+  std::vector<PI> pts(n);
+  for (size_t i = 0; i < n; ++i) pts[i] = PI(P(xy[2 * i], xy[2 * i + 1]), (uint32_t)i);
+  typedef CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<PI>> Traits;
+  CGAL::spatial_sort(pts.begin(), pts.end(), Traits());
   CDT::Face_handle hint;
-  for (uint32_t i : order) {
+  for (const PI &q : pts) {
     size_t before = cdt.number_of_vertices();
-    CDT::Vertex_handle v = cdt.insert(P(xy[2 * i], xy[2 * i + 1]), hint);
-    if (cdt.number_of_vertices() > before) v->info() = first + i;
-    if (map) map[i] = v->info();
-    if (handles) (*handles)[i] = v;
+    CDT::Vertex_handle v = cdt.insert(q.first, hint);
+    if (cdt.number_of_vertices() > before) v->info() = first + q.second;
+    if (map) map[q.second] = v->info();
+    if (handles) (*handles)[q.second] = v;
     hint = v->face();
   }
 }
@@ -97,15 +86,22 @@ extern "C" int tbld_shim_cdt_insert(tbld_context *ctx, tbld_shim_cdt *t, const d
   });
 }
 
-extern "C" int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, tbld_shim_cdt_faces_out *out) {
+extern "C" int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, int corners_only, tbld_shim_cdt_faces_out *out) {
   out->tri = NULL, out->nbr = NULL, out->cons = NULL, out->nt = 0;
   return tbld_shim::guard(ctx, "contour triangulation", [&] {
     CDT &cdt = t->cdt;
     size_t nt = cdt.number_of_faces(), i = 0;
     out->tri = (uint32_t *)tbld__malloc(3 * (nt ? nt : 1), sizeof(uint32_t));
+    if (!out->tri) throw std::bad_alloc();
+    if (corners_only) {
+      for (CDT::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f, ++i)
+        for (int k = 0; k < 3; ++k) out->tri[3 * i + k] = f->vertex(k)->info();
+      out->nt = i;
+      return (int)TBLD_OK;
+    }
     out->nbr = (int64_t *)tbld__malloc(3 * (nt ? nt : 1), sizeof(int64_t));
     out->cons = (uint8_t *)tbld__malloc(nt ? nt : 1, 1);
-    if (!out->tri || !out->nbr || !out->cons) throw std::bad_alloc();
+    if (!out->nbr || !out->cons) throw std::bad_alloc();
     for (CDT::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) f->info() = i++;
     i = 0;
     for (CDT::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f, ++i) {
@@ -119,7 +115,7 @@ extern "C" int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, tbld_shi
       out->cons[i] = c;
     }
     out->nt = i;
-    return TBLD_OK;
+    return (int)TBLD_OK;
   });
 }
 

@@ -125,14 +125,15 @@ int tbld_shim_cdt_build(tbld_context *ctx, const double *xy, size_t npts, const 
 /* Inserts n free points, numbered first, first+1, ... */
 int tbld_shim_cdt_insert(tbld_context *ctx, tbld_shim_cdt *t, const double *xy, size_t n, uint32_t first);
 /* The finite faces: corners (counter-clockwise), the face across the edge opposite each corner (-1: none), and
- * a bit per corner k set when that edge is a constraint. Free with tbld_shim_cdt_faces_free. */
+ * a bit per corner k set when that edge is a constraint; corners_only: the corners alone (nbr, cons NULL).
+ * Free with tbld_shim_cdt_faces_free. */
 typedef struct {
   uint32_t *tri;
   int64_t *nbr;
   uint8_t *cons;
   size_t nt;
 } tbld_shim_cdt_faces_out;
-int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, tbld_shim_cdt_faces_out *out);
+int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, int corners_only, tbld_shim_cdt_faces_out *out);
 void tbld_shim_cdt_faces_free(tbld_shim_cdt_faces_out *o);
 void tbld_shim_cdt_free(tbld_shim_cdt *t);
 /* The first pair of segments (exact test) that meet other than at one shared end point: found[0] < found[1]
