@@ -239,7 +239,8 @@ def read_mesh(path, weld=False, apply_origin=True):
     return Mesh(out)
 
 
-from ._terrain import Grid, read_grid, terrain_from_grid, Contours, slice_mesh  # noqa: E402,F401
+from ._terrain import (Grid, read_grid, terrain_from_grid, Contours, slice_mesh, read_contours,  # noqa: E402,F401
+                       terrain_from_contours, contours_to_grid)
 from ._buildings import Footprints, read_footprints, extrude_buildings  # noqa: E402,F401
 from ._ustar import ustar, solid_from_mesh, solids_union  # noqa: E402,F401
 from ._simplify import simplify  # noqa: E402,F401

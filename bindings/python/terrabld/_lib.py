@@ -52,6 +52,36 @@ class GridDeviation(ctypes.Structure):
                 ("worst_sample", ctypes.c_size_t), ("covered", ctypes.c_size_t), ("uncovered", ctypes.c_size_t)]
 
 
+class ContoursReadOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("format", ctypes.c_int), ("layer", ctypes.c_char_p),
+                ("elev_attr", ctypes.c_char_p)]
+
+
+class ContourTerrainOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("use_bounds", ctypes.c_int), ("bounds", ctypes.c_double * 4),
+                ("snap", ctypes.c_double), ("densify", ctypes.c_double), ("remove_flat", ctypes.c_int)]
+
+
+class ContourTerrainReport(ctypes.Structure):
+    _fields_ = ([("version", ctypes.c_uint)] +
+                [(n, ctypes.c_size_t) for n in ("contours_in", "contours", "joined", "duplicates", "closed", "open",
+                                                "dangling", "spots", "spots_outside", "regions", "summits",
+                                                "ambiguous", "flat_found", "flat_left", "inserted")] +
+                [(n, ctypes.c_double) for n in ("interval", "seconds_clean", "seconds_cdt", "seconds_heights")])
+
+
+class ContoursGridOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("method", ctypes.c_int), ("cell", ctypes.c_double),
+                ("use_bounds", ctypes.c_int), ("bounds", ctypes.c_double * 4), ("neighbours", ctypes.c_size_t),
+                ("terrain", ContourTerrainOptions)]
+
+
+class ContoursGridReport(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("nx", ctypes.c_size_t), ("ny", ctypes.c_size_t),
+                ("points", ctypes.c_size_t), ("model", ctypes.c_int)] + \
+               [(n, ctypes.c_double) for n in ("nugget", "sill", "range", "exponent", "fit_rms", "seconds")]
+
+
 class FootprintsReadOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("height_attr", ctypes.c_char_p), ("levels_attr", ctypes.c_char_p),
                 ("floor_height", ctypes.c_double), ("min_height_attr", ctypes.c_char_p),
@@ -169,6 +199,14 @@ PROTOTYPES = {
     "tbld_contours_elevation": ([P, P, SZ], D),
     "tbld_contours_is_closed": ([P, P, SZ], I),
     "tbld_contours_write": ([P, P, CHARP, I, CHARP], I),
+    "tbld_contours_new": ([P, SZ, P, P, P, P, SZ, P, PP], I),
+    "tbld_contours_spots": ([P, P, ctypes.POINTER(SZ)], P),
+    "tbld_contours_crs": ([P, P], CHARP),
+    "tbld_contours_read": ([P, CHARP, ctypes.POINTER(ContoursReadOptions), PP], I),
+    "tbld_terrain_from_contours": ([P, P, ctypes.POINTER(ContourTerrainOptions), PP,
+                                    ctypes.POINTER(ContourTerrainReport)], I),
+    "tbld_contours_to_grid": ([P, P, ctypes.POINTER(ContoursGridOptions), PP, ctypes.POINTER(ContoursGridReport)], I),
+    "tbld_grid_write": ([P, P, CHARP], I),
     "tbld_footprints_new": ([P, CHARP, PP], I),
     "tbld_footprints_free": ([P], None),
     "tbld_footprints_add": ([P, P, CHARP, P, P, SZ, D, D], I),

@@ -1,8 +1,10 @@
-"""Grids, terrain shells and contour lines (wraps tbld_grid, tbld_terrain_from_grid, tbld_mesh_slice)."""
+"""Grids, terrain shells and contour lines (wraps tbld_grid, tbld_terrain_from_grid, tbld_mesh_slice,
+tbld_contours_read, tbld_terrain_from_contours, tbld_contours_to_grid)."""
 import ctypes
 
 from . import Mesh, _call, _ctx, _flat, _Handle
-from ._lib import GridDeviation, GridGeometry, GridReadOptions, TerrainOptions, lib
+from ._lib import (ContoursGridOptions, ContoursGridReport, ContoursReadOptions, ContourTerrainOptions,
+                   ContourTerrainReport, GridDeviation, GridGeometry, GridReadOptions, TerrainOptions, lib)
 
 VOIDS = {"holes": 0, "fill": 1}
 CONTOUR_FORMATS = {None: 0, "dxf": 1, "txt": 2, "geojson": 3}
@@ -65,6 +67,10 @@ class Grid:
         _call(lib.tbld_grid_reproject(_ctx(), self._h.ptr, crs.encode() if crs else None, ctypes.byref(out)))
         return Grid(out)
 
+    def write(self, path):
+        """.asc (built in) or .tif (GeoTIFF, needs GDAL), written whole or not at all."""
+        _call(lib.tbld_grid_write(_ctx(), self._h.ptr, str(path).encode()))
+
     def deviation(self, mesh):
         """(max, rms, uncovered): vertical distance from every sample to the mesh above/below it."""
         d = GridDeviation(version=1)
@@ -112,6 +118,38 @@ class Contours:
         return (lib.tbld_contours_elevation(_ctx(), self._h.ptr, i),
                 bool(lib.tbld_contours_is_closed(_ctx(), self._h.ptr, i)), pts)
 
+    @classmethod
+    def from_lines(cls, lines, spots=()):
+        """lines: (elevation, closed, [(x, y), ...]) each; spots: (x, y, z) spot heights."""
+        lines = list(lines)
+        n = len(lines)
+        npts = (ctypes.c_size_t * max(n, 1))(*[len(p) for _, _, p in lines])
+        flat = [c for _, _, p in lines for q in p for c in (float(q[0]), float(q[1]))]
+        xy = (ctypes.c_double * max(len(flat), 1))(*flat)
+        elev = (ctypes.c_double * max(n, 1))(*[float(e) for e, _, _ in lines])
+        closed = (ctypes.c_uint8 * max(n, 1))(*[1 if c else 0 for _, c, _ in lines])
+        sp = [float(c) for q in spots for c in q[:3]]
+        spa = (ctypes.c_double * max(len(sp), 1))(*sp)
+        out = ctypes.c_void_p()
+        _call(lib.tbld_contours_new(_ctx(), n, npts, xy, elev, closed, len(sp) // 3, spa, ctypes.byref(out)))
+        return cls(out)
+
+    @property
+    def spots(self):
+        """The spot heights, an (n, 3) numpy array."""
+        import numpy as np
+        n = ctypes.c_size_t()
+        p = lib.tbld_contours_spots(_ctx(), self._h.ptr, ctypes.byref(n))
+        if not n.value:
+            return np.zeros((0, 3))
+        return np.array(np.ctypeslib.as_array((ctypes.c_double * (3 * n.value)).from_address(p))).reshape(-1, 3)
+
+    @property
+    def crs(self):
+        """WKT, or '' when unknown."""
+        c = lib.tbld_contours_crs(_ctx(), self._h.ptr)
+        return c.decode() if c else ""
+
     def write(self, path, crs=None):
         """DXF, plain text or GeoJSON by extension (.dxf, .txt, .geojson)."""
         _call(lib.tbld_contours_write(_ctx(), self._h.ptr, str(path).encode(), 0, crs.encode() if crs else None))
@@ -122,3 +160,47 @@ def slice_mesh(mesh, interval, base=0.0):
     out = ctypes.c_void_p()
     _call(lib.tbld_mesh_slice(_ctx(), mesh._ptr, base, interval, ctypes.byref(out)))
     return Contours(out)
+
+
+def read_contours(path, layer=None, elev_attr=None):
+    """Contour lines from DXF, the text format or any vector file GDAL reads (Shapefile, GeoJSON, GPKG, GML)."""
+    o = ContoursReadOptions(version=1, format=0, layer=layer.encode() if layer else None,
+                            elev_attr=elev_attr.encode() if elev_attr else None)
+    out = ctypes.c_void_p()
+    _call(lib.tbld_contours_read(_ctx(), str(path).encode(), ctypes.byref(o), ctypes.byref(out)))
+    return Contours(out)
+
+
+def _terrain_options(bounds, snap, densify, remove_flat):
+    o = ContourTerrainOptions(version=1, use_bounds=int(bounds is not None), snap=snap, densify=densify,
+                              remove_flat=int(bool(remove_flat)))
+    if bounds is not None:
+        o.bounds[:] = [float(x) for x in bounds]
+    return o
+
+
+def terrain_from_contours(contours, bounds=None, snap=0.0, densify=0.0, remove_flat=True):
+    """(mesh, report dict): the terrain shell of contour lines, closed against the bounds rectangle."""
+    o = _terrain_options(bounds, snap, densify, remove_flat)
+    r = ContourTerrainReport(version=1)
+    out = ctypes.c_void_p()
+    _call(lib.tbld_terrain_from_contours(_ctx(), contours._h.ptr, ctypes.byref(o), ctypes.byref(out), ctypes.byref(r)))
+    return Mesh(out), {name: getattr(r, name) for name, _ in r._fields_ if name != "version"}
+
+
+GRID_METHODS = {"tin": 0, "kriging": 1}
+VARIOGRAMS = {0: "spherical", 1: "exponential", 2: "power"}
+
+
+def contours_to_grid(contours, cell, method="tin", bounds=None, neighbours=4):
+    """(grid, report dict): a grid sampled every cell from the contour TIN or by ordinary kriging."""
+    o = ContoursGridOptions(version=1, method=GRID_METHODS[method], cell=cell, use_bounds=int(bounds is not None),
+                            neighbours=neighbours, terrain=_terrain_options(None, 0.0, 0.0, True))
+    if bounds is not None:
+        o.bounds[:] = [float(x) for x in bounds]
+    r = ContoursGridReport(version=1)
+    out = ctypes.c_void_p()
+    _call(lib.tbld_contours_to_grid(_ctx(), contours._h.ptr, ctypes.byref(o), ctypes.byref(out), ctypes.byref(r)))
+    rep = {name: getattr(r, name) for name, _ in r._fields_ if name != "version"}
+    rep["model"] = VARIOGRAMS.get(rep["model"], rep["model"])
+    return Grid(out), rep

@@ -128,6 +128,42 @@ class TestTerrain(unittest.TestCase):
             terrabld.read_grid("/nonexistent/dem.tif")
 
 
+class TestContours(unittest.TestCase):
+    def test_terrain_and_grid_from_contours(self):
+        # nested squares (a hill) with a spot height on top: a valid shell, no flat face, the summit the spot
+        rings = [(100 + 10 * k, True, [(-h, -h), (h, -h), (h, h), (-h, h)]) for k, h in enumerate((50, 35, 20))]
+        c = terrabld.Contours.from_lines(rings, spots=[(1.0, 2.0, 127.0)])
+        self.assertEqual(len(c), 3)
+        self.assertEqual(c.spots.shape, (1, 3))
+        m, rep = terrabld.terrain_from_contours(c, bounds=(-60, -60, 60, 60))
+        self.assertEqual(rep["flat_left"], 0)
+        self.assertEqual(rep["interval"], 10.0)
+        self.assertEqual(rep["spots"], 1)
+        r = m.check()
+        self.assertTrue(r["valid"] and r["boundary_loops"] == 1)
+        self.assertEqual(m.vertices[:, 2].max(), 127.0)
+        g, grep = terrabld.contours_to_grid(c, 5.0, method="kriging", bounds=(-60, -60, 60, 60))
+        self.assertEqual(g.geometry[:2], (25, 25))
+        self.assertEqual(g.num_voids, 0)
+        self.assertIn(grep["model"], ("spherical", "exponential", "power"))
+        path = os.path.join(TMP, "py_grid.asc")
+        g.write(path)
+        back = terrabld.read_grid(path)
+        self.assertEqual(back.geometry[:2], (25, 25))
+        path = os.path.join(TMP, "py_hill.txt")
+        c.write(path)
+        self.assertEqual(len(terrabld.read_contours(path)), 3)
+        with self.assertRaises(terrabld.Error) as e:  # crossing contours
+            terrabld.terrain_from_contours(terrabld.Contours.from_lines([(1, False, [(0, 0), (1, 1)]),
+                                                                         (2, False, [(0, 1), (1, 0)])]))
+        self.assertIn("cross", str(e.exception))
+        bad = os.path.join(TMP, "py_bad.dxf")
+        with open(bad, "w") as f:
+            f.write("not a dxf\n")
+        with self.assertRaises(terrabld.FormatError):
+            terrabld.read_contours(bad)
+
+
 class TestBuildings(unittest.TestCase):
     def test_footprints_and_blocks(self):
         fp = terrabld.Footprints.new("EPSG:32633")
