@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <stdarg.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -162,4 +163,27 @@ int cli_output_format_ok(const char *prog, const char *path) {
   if (tbld_format_from_path(path) != TBLD_FORMAT_AUTO) return 1;
   fprintf(stderr, "%s: %s: unknown output format (use .ply, .obj, .stl, .off or .wrl)\n", prog, path);
   return 0;
+}
+
+int cli_boundary_option(const char *prog, const char *v, tbld_contour_terrain_options *o, double **poly) {
+  size_t n = 1;
+  for (const char *p = v; *p; p++) n += *p == ',';
+  double *xy = malloc((n + 1) * sizeof *xy);
+  const char *s = v;
+  char *end;
+  int ok = xy != NULL && n % 2 == 0 && n >= 6;
+  for (size_t k = 0; ok && k < n; k++) {
+    xy[k] = strtod(s, &end);
+    ok = end != s && (k + 1 < n ? *end == ',' : !*end) && isfinite(xy[k]);
+    s = end + 1;
+  }
+  if (!ok) {
+    free(xy);
+    fprintf(stderr, "%s: --boundary wants X0,Y0,X1,Y1,X2,Y2,... (3 or more points), got '%s'\n", prog, v);
+    return 0;
+  }
+  free(*poly);
+  *poly = xy;
+  o->boundary = xy, o->boundary_points = n / 2;
+  return 1;
 }

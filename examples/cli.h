@@ -57,6 +57,13 @@ double cli_now(void);
 /* Whether the extension of an output path names a mesh format; if not, says so on stderr. */
 int cli_output_format_ok(const char *prog, const char *path);
 
+/* --boundary X0,Y0,X1,Y1,X2,Y2,...: the polygon (3 or more points) into o, its array in *poly (malloc'd,
+ * replacing a previous one; the caller frees it); 0 and a message on stderr if malformed. */
+int cli_boundary_option(const char *prog, const char *v, tbld_contour_terrain_options *o, double **poly);
+#define CLI_BOUNDARY_HELP \
+  "  --boundary X0,Y0,X1,Y1,X2,Y2,...  contours: a boundary polygon instead of the rectangle (simple, any\n" \
+  "                     orientation); nothing is kept outside it\n"
+
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);
 

@@ -16,6 +16,7 @@ static const char usage[] =
     "  --layer NAME       only this DXF or OGR layer\n"
     "  --elev-attr NAME   the attribute holding the elevation (default: Z, else elev, elevation, ...)\n"
     "  --bounds X0,Y0,X1,Y1  the boundary and the grid's extent (default: the contours' bounding rectangle)\n"
+    CLI_BOUNDARY_HELP
     "  -o OUT             .asc (ESRI ASCII grid) or .tif (GeoTIFF, needs GDAL); written whole or not at all\n"
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
@@ -35,6 +36,7 @@ int main(int argc, char **argv) {
   tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
   tbld_contours_grid_options go = TBLD_CONTOURS_GRID_OPTIONS_INIT;
   const char *src = NULL, *outp = NULL;
+  double *polygon = NULL;
   int quiet = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -75,6 +77,8 @@ int main(int argc, char **argv) {
         return CLI_BAD_INPUT;
       }
       go.neighbours = (size_t)d;
+    } else if (!strcmp(a, "--boundary")) {
+      if (!cli_boundary_option("tbld-grid", v, &go.terrain, &polygon)) return CLI_BAD_INPUT;
     } else if (!strcmp(a, "--bounds")) {
       if (!parse4(v, go.bounds)) {
         fprintf(stderr, "tbld-grid: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
@@ -118,6 +122,7 @@ int main(int argc, char **argv) {
     cli_info(&c, "%s: %zu x %zu samples from the contour TIN (%zu points), %zu voids, %.3f s -> %s", src, rep.nx,
              rep.ny, rep.points, tbld_grid_num_voids(c.ctx, g), rep.seconds, outp);
   tbld_grid_free(g), tbld_contours_free(ct);
+  free(polygon);
   cli_done(&c);
   return CLI_OK;
 }

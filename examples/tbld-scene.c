@@ -22,7 +22,7 @@ static const char usage[] =
     "  --dem FILE            elevation grid (as tbld-terrain --grid)\n"
     "  --max-error M         adaptive terrain within M (default full resolution)\n"
     "  --contours FILE       contour lines instead of a DEM (as tbld-terrain --contours), with --layer NAME,\n"
-    "                        --elev-attr NAME, --bounds X0,Y0,X1,Y1\n"
+    "                        --elev-attr NAME, --bounds X0,Y0,X1,Y1, --boundary X0,Y0,X1,Y1,X2,Y2,...\n"
     "  --footprints FILE     building footprints (as tbld-buildings), with --footprints-crs, --height-attr,\n"
     "                        --levels-attr, --floor-height, --default-height, --ground, --base-margin,\n"
     "                        --skip-outside, --skip-invalid\n"
@@ -37,6 +37,7 @@ static const char usage[] =
 
 int main(int argc, char **argv) {
   const char *dem = NULL, *fpath = NULL, *outp = NULL, *contours = NULL;
+  double *polygon = NULL;
   tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
   tbld_contour_terrain_options cto = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
@@ -67,7 +68,9 @@ int main(int argc, char **argv) {
       else if (!strcmp(a, "--contours")) contours = v;
       else if (!strcmp(a, "--layer")) ro.layer = v;
       else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
-      else if (!strcmp(a, "--bounds")) {
+      else if (!strcmp(a, "--boundary")) {
+        if (!cli_boundary_option("tbld-scene", v, &cto, &polygon)) return CLI_BAD_INPUT;
+      } else if (!strcmp(a, "--bounds")) {
         double *b = cto.bounds;
         if (sscanf(v, "%lf,%lf,%lf,%lf", b, b + 1, b + 2, b + 3) != 4 || !(b[0] < b[2] && b[1] < b[3])) {
           fprintf(stderr, "tbld-scene: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
@@ -188,6 +191,7 @@ int main(int argc, char **argv) {
   }
   tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);
   tbld_contours_free(ct);
+  free(polygon);
   cli_done(&c);
   return status;
 }

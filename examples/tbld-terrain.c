@@ -20,6 +20,7 @@ static const char usage[] =
     "  --layer NAME       contours: only this DXF or OGR layer\n"
     "  --elev-attr NAME   contours: the attribute holding the elevation (default: Z, else elev, elevation, ...)\n"
     "  --bounds X0,Y0,X1,Y1  contours: the boundary rectangle (default: the contours' bounding rectangle)\n"
+    CLI_BOUNDARY_HELP
     "  --snap D           contours: join ends and snap them onto the boundary within D (default 1e-9 x extent)\n"
     "  --densify D        contours: split contour segments longer than D\n"
     "  --keep-flat        contours: do not remove flat triangles\n"
@@ -91,6 +92,7 @@ int main(int argc, char **argv) {
   tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
   tbld_contour_terrain_options cto = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
   const char *outp = NULL, *origin = NULL, *contours = NULL;
+  double *polygon = NULL;
   int quiet = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -120,7 +122,9 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--contours")) contours = v;
     else if (!strcmp(a, "--layer")) ro.layer = v;
     else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
-    else if (!strcmp(a, "--bounds")) {
+    else if (!strcmp(a, "--boundary")) {
+      if (!cli_boundary_option("tbld-terrain", v, &cto, &polygon)) return CLI_BAD_INPUT;
+    } else if (!strcmp(a, "--bounds")) {
       if (!parse_window(v, cto.bounds) || !(cto.bounds[0] < cto.bounds[2] && cto.bounds[1] < cto.bounds[3])) {
         fprintf(stderr, "tbld-terrain: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
         return CLI_BAD_INPUT;
@@ -181,6 +185,7 @@ int main(int argc, char **argv) {
   if (cli_init(&c, "tbld-terrain", quiet) != CLI_OK) return CLI_BAD_INPUT;
   if (contours) {
     int st = from_contours(&c, contours, &ro, &cto, &wo, origin, outp);
+    free(polygon);
     cli_done(&c);
     return st;
   }

@@ -87,9 +87,13 @@ typedef struct tbld_contour_terrain_options {
   double snap;          /**< ends closer than this are joined, or moved onto the boundary; 0: 1e-9 x extent */
   double densify;       /**< > 0: contour segments longer than this are split (points at the contour's level) */
   int remove_flat;      /**< 1: flat triangles removed by inserting points (default); 0: kept */
+  const double *boundary; /**< a boundary polygon instead (x, y pairs, either orientation, not repeating its first
+                               point; simple), or NULL; borrowed for the call */
+  size_t boundary_points; /**< its points (0: no polygon) */
 } tbld_contour_terrain_options;
 #define TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION 1
-#define TBLD_CONTOUR_TERRAIN_OPTIONS_INIT {TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION, 0, {0.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 1}
+#define TBLD_CONTOUR_TERRAIN_OPTIONS_INIT \
+  {TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION, 0, {0.0, 0.0, 0.0, 0.0}, 0.0, 0.0, 1, NULL, 0}
 /** Sets *opts to the defaults of the given version. \since 0.1 */
 TBLD_API int tbld_contour_terrain_options_init(tbld_contour_terrain_options *opts, unsigned int version);
 
@@ -118,7 +122,8 @@ typedef struct tbld_contour_terrain_report {
 
 /** Builds a terrain shell (label TERRAIN, object -1, normals up) from contour lines: they are cleaned
  *  (fragments meeting end to end joined, repeated points removed, ends within snap of the boundary moved
- *  onto it), closed against the boundary rectangle by the levels of their neighbours, and triangulated by a
+ *  onto it), closed against the boundary (the rectangle, or the polygon) by the levels of their neighbours, and
+ *  triangulated by a
  *  constrained Delaunay triangulation of their points and segments plus the boundary (CGAL). Every point
  *  that is not on a contour (the boundary's corners, inserted points) gets its height from the region it
  *  lies in (the area between contours): between the region's two levels by its distances to the nearest

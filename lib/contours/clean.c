@@ -7,8 +7,37 @@
 #include "tin_internal.h"
 
 void tbld__clean_free(tbld__clean *k) {
-  free(k->off), free(k->xy), free(k->elev), free(k->closed), free(k->src);
+  free(k->off), free(k->xy), free(k->elev), free(k->closed), free(k->src), free(k->poly), free(k->on);
   memset(k, 0, sizeof *k);
+}
+
+int tbld__poly_inside(const double *poly, size_t n, double x, double y) {
+  int in = 0;
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double *a = poly + 2 * i, *b = poly + 2 * j;
+    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
+  }
+  return in;
+}
+
+double tbld__poly_nearest(const double *poly, size_t n, double x, double y, size_t *edge, double *t) {
+  double best = INFINITY;
+  for (size_t i = 0; i < n; i++) {
+    const double *a = poly + 2 * i, *b = poly + 2 * ((i + 1) % n);
+    double ux = b[0] - a[0], uy = b[1] - a[1], l2 = ux * ux + uy * uy;
+    double s = l2 > 0 ? ((x - a[0]) * ux + (y - a[1]) * uy) / l2 : 0.0;
+    s = s < 0 ? 0 : s > 1 ? 1 : s;
+    double d = hypot(a[0] + s * ux - x, a[1] + s * uy - y);
+    if (d < best) best = d, *edge = i, *t = s;
+  }
+  return best;
+}
+
+/* Moves p onto edge e at t (exactly on an axis-parallel edge) and records it; t == 1 is the next corner. */
+static void put_on_edge(const double *poly, size_t n, size_t e, double t, double *p) {
+  const double *a = poly + 2 * e, *b = poly + 2 * ((e + 1) % n);
+  p[0] = a[0] == b[0] ? a[0] : a[0] + t * (b[0] - a[0]);
+  p[1] = a[1] == b[1] ? a[1] : a[1] + t * (b[1] - a[1]);
 }
 
 /* One polyline being assembled. */
@@ -43,8 +72,8 @@ static int endp_cmp(const void *a, const void *b) {
   return p->x < q->x ? -1 : p->x > q->x ? 1 : (p->line < q->line ? -1 : p->line > q->line);
 }
 
-int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double *bounds, double snap, double densify,
-                         tbld__clean *out, tbld_contour_terrain_report *r) {
+int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double *bounds, const double *poly,
+                         size_t npoly, double snap, double densify, tbld__clean *out, tbld_contour_terrain_report *r) {
   memset(out, 0, sizeof *out);
   size_t n = c->n;
   line *L = tbld__calloc(n ? n : 1, sizeof *L);
@@ -71,6 +100,32 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
     box[0] = fmin(box[0], p[0]), box[1] = fmin(box[1], p[1]), box[2] = fmax(box[2], p[0]), box[3] = fmax(box[3], p[1]);
   }
   if (bounds) memcpy(box, bounds, sizeof box);
+  size_t m_poly = npoly >= 3 ? npoly : 4;
+  out->poly = tbld__malloc(2 * m_poly, sizeof(double));
+  if (!out->poly) {
+    free(L), free(closed);
+    return tbld__error(ctx, TBLD_ENOMEM, "out of memory for the boundary");
+  }
+  out->npoly = m_poly, out->user_poly = npoly >= 3;
+  if (npoly >= 3) { /* counter-clockwise, and its bounding rectangle */
+    double area2 = 0;
+    for (size_t i = 0; i < npoly; i++)
+      area2 += poly[2 * i] * poly[2 * ((i + 1) % npoly) + 1] - poly[2 * ((i + 1) % npoly)] * poly[2 * i + 1];
+    for (size_t i = 0; i < npoly; i++) {
+      size_t j = area2 > 0 ? i : npoly - 1 - i;
+      out->poly[2 * i] = poly[2 * j], out->poly[2 * i + 1] = poly[2 * j + 1];
+    }
+    box[0] = box[1] = INFINITY, box[2] = box[3] = -INFINITY;
+    for (size_t i = 0; i < npoly; i++) {
+      const double *p = poly + 2 * i;
+      box[0] = fmin(box[0], p[0]), box[1] = fmin(box[1], p[1]), box[2] = fmax(box[2], p[0]), box[3] = fmax(box[3], p[1]);
+    }
+  } else {
+    const double rect[8] = {box[0], box[1], box[2], box[1], box[2], box[3], box[0], box[3]};
+    memcpy(out->poly, rect, sizeof rect);
+  }
+  const double *P = out->poly;
+  size_t on_cap = 0;
   double extent = hypot(box[2] - box[0], box[3] - box[1]);
   if (!(snap > 0)) snap = 1e-9 * extent;
   /* 1. repeated points and closing points */
@@ -168,33 +223,56 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
   if (out->off) out->off[0] = 0;
   for (size_t i = 0; i < m && rc == TBLD_OK; i++) {
     line *o = M + i;
-    for (size_t k = 0; k < o->n; k++) {
-      double *p = o->xy + 2 * k;
-      if (p[0] < box[0] - snap || p[0] > box[2] + snap || p[1] < box[1] - snap || p[1] > box[3] + snap) {
+    uint8_t *at = tbld__calloc(o->n + 1, 1); /* points put on the boundary, with their edge and parameter */
+    size_t *at_edge = tbld__calloc(o->n + 1, sizeof(size_t));
+    double *at_t = tbld__calloc(o->n + 1, sizeof(double));
+    if (!at || !at_edge || !at_t) rc = TBLD_ENOMEM;
+    for (size_t k = 0; k < o->n && rc == TBLD_OK; k++) {
+      double *p = o->xy + 2 * k, t;
+      size_t e;
+      int ext = k == 0 || k + 1 == o->n;
+      if (!ext && m_poly > 8 && tbld__poly_inside(P, m_poly, p[0], p[1])) continue; /* the common case, quickly */
+      double d = tbld__poly_nearest(P, m_poly, p[0], p[1], &e, &t);
+      int inside = tbld__poly_inside(P, m_poly, p[0], p[1]);
+      if (!inside && d > snap) {
         rc = tbld__error(ctx, TBLD_EINVAL, "contour %zu (elevation %g): point (%.17g, %.17g) lies outside the boundary "
-                         "[%g, %g] x [%g, %g]", msrc[i], c->elev[msrc[i]], p[0], p[1], box[0], box[2], box[1], box[3]);
+                         "(bounding rectangle [%g, %g] x [%g, %g])", msrc[i], c->elev[msrc[i]], p[0], p[1], box[0],
+                         box[2], box[1], box[3]);
         break;
       }
-      p[0] = fmin(fmax(p[0], box[0]), box[2]), p[1] = fmin(fmax(p[1], box[1]), box[3]);
+      /* onto the boundary: a point outside within snap, an open end within snap, a point exactly on it */
+      int onto = (!inside && d > 0) || (!mclosed[i] && ext && d <= snap) || d == 0;
+      if (!onto) continue;
+      put_on_edge(P, m_poly, e, t, p);
+      at[k] = 1, at_edge[k] = e, at_t[k] = t;
     }
-    if (rc != TBLD_OK) break;
     if (!mclosed[i])
-      for (int e = 0; e < 2; e++) { /* an open end onto the nearest side when it is within snap */
-        double *p = o->xy + (e ? 2 * (o->n - 1) : 0);
-        double d[4] = {p[0] - box[0], p[1] - box[1], box[2] - p[0], box[3] - p[1]};
-        int s = 0;
-        for (int k = 1; k < 4; k++)
-          if (d[k] < d[s]) s = k;
-        if (d[s] <= snap) p[s & 1] = box[s];
-        else {
-          if (r->dangling < 5)
-            tbld__log(ctx, TBLD_LOG_WARNING, "contour %zu (elevation %g) ends at (%.10g, %.10g), away from the "
-                      "boundary; kept open", msrc[i], c->elev[msrc[i]], p[0], p[1]);
-          r->dangling++;
-        }
+      for (int e = 0; e < 2 && rc == TBLD_OK; e++) {
+        size_t k = e ? o->n - 1 : 0;
+        if (at[k]) continue;
+        const double *p = o->xy + 2 * k;
+        if (r->dangling < 5)
+          tbld__log(ctx, TBLD_LOG_WARNING, "contour %zu (elevation %g) ends at (%.10g, %.10g), away from the "
+                    "boundary; kept open", msrc[i], c->elev[msrc[i]], p[0], p[1]);
+        r->dangling++;
       }
     for (size_t k = 0; k < o->n && rc == TBLD_OK; k++) {
       const double *p = o->xy + 2 * k;
+      if (at[k]) { /* recorded with its place on the boundary */
+        if (out->non == on_cap) {
+          on_cap = on_cap ? 2 * on_cap : 64;
+          tbld__on_edge *q = realloc(out->on, on_cap * sizeof *q);
+          if (!q) {
+            rc = TBLD_ENOMEM;
+            break;
+          }
+          out->on = q;
+        }
+        size_t e = at_edge[k];
+        double t = at_t[k];
+        if (t >= 1) e = (e + 1) % m_poly, t = 0;
+        out->on[out->non++] = (tbld__on_edge){(uint32_t)all.n, (uint32_t)e, t};
+      }
       if (!line_push(&all, p[0], p[1])) rc = TBLD_ENOMEM;
       size_t nk = k + 1 < o->n ? k + 1 : (mclosed[i] ? 0 : SIZE_MAX);
       if (densify > 0 && nk != SIZE_MAX) {
@@ -207,6 +285,8 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
         }
       }
     }
+    free(at), free(at_edge), free(at_t);
+    if (rc != TBLD_OK) break;
     out->elev[i] = c->elev[msrc[i]], out->closed[i] = mclosed[i], out->src[i] = msrc[i];
     out->off[i + 1] = all.n;
     if (mclosed[i]) r->closed++;
@@ -218,7 +298,7 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
   free(L), free(closed), free(E), free(mate), free(M), free(mclosed), free(used), free(msrc);
   if (rc != TBLD_OK) {
     free(all.xy);
-    tbld__clean_free(out);
+    tbld__clean_free(out); /* frees the polygon and the boundary records too */
     return rc == TBLD_ENOMEM ? tbld__error(ctx, rc, "out of memory cleaning %zu contours", n) : rc;
   }
   out->n = m, out->np = all.n, out->xy = all.xy ? all.xy : tbld__malloc(2, sizeof(double));

@@ -52,14 +52,6 @@ static int find_interval(tbld_context *ctx, const tbld__clean *K, const tbld_con
   return TBLD_OK;
 }
 
-static double perimeter_param(const double *box, double x, double y) {
-  double w = box[2] - box[0], h = box[3] - box[1];
-  if (y == box[1]) return x - box[0];
-  if (x == box[2]) return w + (y - box[1]);
-  if (y == box[3]) return w + h + (box[2] - x);
-  return 2 * w + h + (box[3] - y);
-}
-
 typedef struct {
   double t;
   uint32_t v;
@@ -92,7 +84,53 @@ static int add_point(tbld__ctin *T, double x, double y, double z, int32_t kind) 
 static void ctin_free(tbld__ctin *T) {
   free(T->xy), free(T->z), free(T->kind), free(T->vreg);
   free(T->tri), free(T->nbr), free(T->cons);
-  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border);
+  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border), free(T->bpos);
+}
+
+/* True if a-b is a boundary segment (neighbours around the boundary). */
+static int boundary_edge(const tbld__ctin *T, uint32_t a, uint32_t b) {
+  uint32_t pa = T->bpos[a], pb = T->bpos[b];
+  return pa != UINT32_MAX && pb != UINT32_MAX && (pb == (pa + 1) % T->nb || pa == (pb + 1) % T->nb);
+}
+
+/* Drops the faces outside the caller's boundary polygon (the triangulation covers its convex hull): those
+ * reached from the hull without crossing a boundary segment. */
+static int drop_outside(tbld__ctin *T) {
+  size_t nt = T->nt, sp = 0, kept = 0;
+  uint8_t *out = tbld__calloc(nt + 1, 1);
+  uint32_t *stack = tbld__malloc(nt + 1, sizeof(uint32_t));
+  int64_t *idx = tbld__malloc(nt + 1, sizeof(int64_t));
+  if (!out || !stack || !idx) {
+    free(out), free(stack), free(idx);
+    return TBLD_ENOMEM;
+  }
+  for (size_t t = 0; t < nt; t++)
+    for (int k = 0; k < 3 && !out[t]; k++)
+      if (T->nbr[3 * t + k] < 0 && !boundary_edge(T, T->tri[3 * t + (k + 1) % 3], T->tri[3 * t + (k + 2) % 3]))
+        out[t] = 1, stack[sp++] = (uint32_t)t;
+  while (sp) {
+    uint32_t t = stack[--sp];
+    for (int k = 0; k < 3; k++) {
+      int64_t n = T->nbr[3 * (size_t)t + k];
+      if (n < 0 || out[n] || boundary_edge(T, T->tri[3 * (size_t)t + (k + 1) % 3], T->tri[3 * (size_t)t + (k + 2) % 3]))
+        continue;
+      out[n] = 1, stack[sp++] = (uint32_t)n;
+    }
+  }
+  for (size_t t = 0; t < nt; t++) idx[t] = out[t] ? -1 : (int64_t)kept++;
+  for (size_t t = 0; t < nt; t++) {
+    if (out[t]) continue;
+    size_t u = (size_t)idx[t];
+    for (int k = 0; k < 3; k++) {
+      int64_t n = T->nbr[3 * t + k];
+      T->tri[3 * u + k] = T->tri[3 * t + k];
+      T->nbr[3 * u + k] = n < 0 ? -1 : idx[n];
+    }
+    T->cons[u] = T->cons[t];
+  }
+  T->nt = kept;
+  free(out), free(stack), free(idx);
+  return TBLD_OK;
 }
 
 /* The faces of the triangulation; corners_only: the final ones, without neighbours or point regions. */
@@ -101,6 +139,7 @@ static int take_faces(tbld_context *ctx, tbld__ctin *T, tbld_shim_cdt *cdt, int 
   tbld_shim_cdt_faces_out F;
   int rc = tbld_shim_cdt_faces(ctx, cdt, corners_only, &F);
   T->tri = F.tri, T->nbr = F.nbr, T->cons = F.cons, T->nt = F.nt;
+  if (rc == TBLD_OK && !corners_only && T->drop_outside) rc = drop_outside(T);
   if (rc == TBLD_OK && !corners_only)
     for (size_t t = 0; t < T->nt; t++) /* the region of each point off the contours */
       for (int k = 0; k < 3; k++)
@@ -150,7 +189,8 @@ static int crossing_error(tbld_context *ctx, const tbld__ctin *T, const tbld__cl
 static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *o, tbld__clean *K,
                  tbld__ctin *T, tbld_shim_cdt **cdt, tbld__seg_index *ix, tbld_contour_terrain_report *r) {
   double t0 = tbld__now();
-  int rc = tbld__contours_clean(ctx, c, o->use_bounds ? o->bounds : NULL, o->snap, o->densify, K, r);
+  int rc = tbld__contours_clean(ctx, c, o->use_bounds ? o->bounds : NULL, o->boundary, o->boundary_points, o->snap,
+                                o->densify, K, r);
   if (rc != TBLD_OK) return rc;
   if ((rc = find_interval(ctx, K, c, &T->interval)) != TBLD_OK) return rc;
   r->interval = T->interval;
@@ -158,12 +198,14 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   for (size_t i = 0; i < K->n; i++)
     for (size_t k = K->off[i]; k < K->off[i + 1]; k++)
       if (!add_point(T, K->xy[2 * k], K->xy[2 * k + 1], K->elev[i], (int32_t)i)) return TBLD_ENOMEM;
-  const double corner[4][2] = {{box[0], box[1]}, {box[2], box[1]}, {box[2], box[3]}, {box[0], box[3]}};
-  for (int q = 0; q < 4; q++)
-    if (!add_point(T, corner[q][0], corner[q][1], NAN, TBLD__PT_BOUNDARY)) return TBLD_ENOMEM;
+  size_t corner0 = T->np;
+  for (size_t q = 0; q < K->npoly; q++)
+    if (!add_point(T, K->poly[2 * q], K->poly[2 * q + 1], NAN, TBLD__PT_BOUNDARY)) return TBLD_ENOMEM;
   for (size_t s = 0; s < c->nspots; s++) {
     const double *p = c->spots + 3 * s;
-    if (p[0] < box[0] || p[0] > box[2] || p[1] < box[1] || p[1] > box[3]) {
+    size_t e;
+    double t;
+    if (!tbld__poly_inside(K->poly, K->npoly, p[0], p[1]) || tbld__poly_nearest(K->poly, K->npoly, p[0], p[1], &e, &t) <= K->snap) {
       r->spots_outside++;
       continue;
     }
@@ -172,9 +214,9 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   }
   if (r->spots_outside)
     tbld__log(ctx, TBLD_LOG_WARNING, "contours: %zu spot height(s) outside the boundary ignored", r->spots_outside);
-  /* Segments: the contours, then the boundary through every point on it, in order around it. */
+  /* Segments: the contours, then the boundary through its corners and every contour point on it, in order. */
   size_t nb = 0, nseg = 0;
-  bpt *B = tbld__malloc(T->np + 1, sizeof *B);
+  bpt *B = tbld__malloc(K->npoly + K->non + 1, sizeof *B);
   uint32_t *seg = tbld__malloc(2 * (K->np + T->np + 4), sizeof(uint32_t));
   uint32_t *kept = tbld__malloc(T->np + 1, sizeof(uint32_t));
   if (!B || !seg || !kept) {
@@ -188,10 +230,8 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
       nseg++;
     }
   size_t ncs = nseg;
-  for (size_t v = 0; v < T->np; v++) {
-    double x = T->xy[2 * v], y = T->xy[2 * v + 1];
-    if (x == box[0] || x == box[2] || y == box[1] || y == box[3]) B[nb++] = (bpt){perimeter_param(box, x, y), (uint32_t)v};
-  }
+  for (size_t q = 0; q < K->npoly; q++) B[nb++] = (bpt){(double)q, (uint32_t)(corner0 + q)};
+  for (size_t i = 0; i < K->non; i++) B[nb++] = (bpt){(double)K->on[i].edge + K->on[i].t, K->on[i].point};
   qsort(B, nb, sizeof *B, bpt_cmp);
   size_t nbu = 0; /* one entry per place on the boundary: a contour point before a corner at the same place */
   for (size_t i = 0; i < nb; i++) {
@@ -209,6 +249,7 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     if (bpos) bpos[B[i].v] = (uint32_t)i;
   }
   free(B);
+  T->bpos = bpos, T->nb = nb, T->drop_outside = K->user_poly;
   double *lvl = tbld__malloc(ncs + 1, sizeof(double));
   if (!lvl) rc = TBLD_ENOMEM;
   for (size_t s = 0; s < ncs && lvl; s++) lvl[s] = T->z[seg[2 * s]];
@@ -234,15 +275,12 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     for (size_t t = 0; t < T->nt; t++)
       for (int k = 0; k < 3; k++) sides += T->cons[t] >> k & 1, hull += T->nbr[3 * t + k] < 0;
     size_t u = nseg; /* distinct segments: a contour segment between neighbours on the boundary is a boundary one */
-    for (size_t s = 0; s < ncs; s++) {
-      uint32_t pa = bpos[seg[2 * s]], pb = bpos[seg[2 * s + 1]];
-      u -= pa != UINT32_MAX && pb != UINT32_MAX && (pb == (pa + 1) % nb || pa == (pb + 1) % nb);
-    }
+    for (size_t s = 0; s < ncs; s++) u -= boundary_edge(T, seg[2 * s], seg[2 * s + 1]);
     if ((sides + hull) / 2 != u) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
   }
   if (rc == TBLD_OK && tbld__seg_index_build(ix, T->xy, seg, lvl, ncs, box) != TBLD_OK) rc = TBLD_ENOMEM;
   r->seconds_cdt = tbld__now() - t0; /* with the checks and the distance index */
-  free(seg), free(lvl), free(kept), free(bpos);
+  free(seg), free(lvl), free(kept);
   return rc;
 }
 
@@ -349,6 +387,28 @@ static size_t pick_flat_points(tbld__ctin *T, uint8_t *taken, size_t *nflat, int
   return T->np - before;
 }
 
+/* A boundary polygon: 3 or more finite points, an area, edges that meet only at their shared corners. */
+static int check_polygon(tbld_context *ctx, const double *p, size_t n) {
+  if (!p || n < 3) return tbld__error(ctx, TBLD_EINVAL, "boundary polygon: %zu points (3 or more wanted)", n);
+  double area2 = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (!isfinite(p[2 * i]) || !isfinite(p[2 * i + 1]))
+      return tbld__error(ctx, TBLD_EINVAL, "boundary polygon: point %zu is not finite", i);
+    area2 += p[2 * i] * p[2 * ((i + 1) % n) + 1] - p[2 * ((i + 1) % n)] * p[2 * i + 1];
+  }
+  if (!(fabs(area2) > 0)) return tbld__error(ctx, TBLD_EINVAL, "boundary polygon: no area");
+  uint32_t *seg = tbld__malloc(2 * n, sizeof(uint32_t));
+  if (!seg) return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  for (size_t i = 0; i < n; i++) seg[2 * i] = (uint32_t)i, seg[2 * i + 1] = (uint32_t)((i + 1) % n);
+  size_t f[2];
+  double w[2];
+  int rc = tbld_shim_segments_cross(ctx, p, seg, n, f, w);
+  free(seg);
+  if (rc == TBLD_OK && f[0] != (size_t)-1)
+    rc = tbld__error(ctx, TBLD_EINVAL, "boundary polygon: edges %zu and %zu meet at (%.10g, %.10g)", f[0], f[1], w[0], w[1]);
+  return rc;
+}
+
 int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *opts,
                                tbld_mesh **out, tbld_contour_terrain_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
@@ -371,6 +431,10 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
                         isfinite(o.bounds[1]) && isfinite(o.bounds[2]) && isfinite(o.bounds[3])))
     return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: bounds [%g, %g] x [%g, %g] are not a rectangle",
                        o.bounds[0], o.bounds[2], o.bounds[1], o.bounds[3]);
+  if (o.boundary_points) {
+    int rc = check_polygon(ctx, o.boundary, o.boundary_points);
+    if (rc != TBLD_OK) return rc;
+  }
   if (!c->n) return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: no contour");
   if (c->crs && tbld__crs_is_geographic(c->crs))
     return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: the contours are in degrees; reproject them");
@@ -406,7 +470,7 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
     r.inserted += added;
     if ((rc = tbld__ctin_heights(ctx, &T, &ix, first)) != TBLD_OK) break;
     if ((rc = tbld_shim_cdt_insert(ctx, cdt, T.xy + 2 * first, added, (uint32_t)first)) != TBLD_OK) break;
-    if ((rc = take_faces(ctx, &T, cdt, 1)) != TBLD_OK) break;
+    if ((rc = take_faces(ctx, &T, cdt, !T.drop_outside)) != TBLD_OK) break;
     r.flat_left = 0;
     for (size_t t = 0; t < T.nt; t++) r.flat_left += (size_t)flat(&T, t);
     if (!r.flat_left) break; /* else (it does not happen: every new face has a corner off the levels) again */

@@ -6,6 +6,12 @@
 
 /* Contours after cleaning: points one polyline after another (xy), each polyline's level, closed flag and
  * the input polyline it starts with; the boundary rectangle and the snapping distance used. */
+/* A point of a cleaned contour that lies on the boundary: on edge `edge` at parameter t in [0, 1). */
+typedef struct {
+  uint32_t point, edge;
+  double t;
+} tbld__on_edge;
+
 typedef struct {
   size_t n, np;
   size_t *off;
@@ -13,16 +19,25 @@ typedef struct {
   double *elev;
   uint8_t *closed;
   size_t *src;
-  double box[4];
+  double *poly;       /* the boundary polygon, counter-clockwise, npoly x, y pairs */
+  size_t npoly;
+  int user_poly;      /* 1: a polygon given by the caller (maybe not convex), 0: a rectangle */
+  tbld__on_edge *on;  /* contour points on the boundary */
+  size_t non;
+  double box[4];      /* the polygon's bounding rectangle */
   double snap;
 } tbld__clean;
 
 /* Cleans c (lib/contours/clean.c): drops repeated points, joins fragments of one level meeting end to end,
- * snaps open ends onto the boundary (bounds, or the bounding rectangle of c when NULL) and splits segments
- * longer than densify (> 0). Counts go to r. */
-int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double *bounds, double snap, double densify,
-                         tbld__clean *out, tbld_contour_terrain_report *r);
+ * snaps open ends onto the boundary (poly when npoly >= 3, else the rectangle bounds, else the bounding
+ * rectangle of c) and splits segments longer than densify (> 0). Counts go to r. */
+int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double *bounds, const double *poly,
+                         size_t npoly, double snap, double densify, tbld__clean *out, tbld_contour_terrain_report *r);
 void tbld__clean_free(tbld__clean *k);
+/* Whether (x, y) is inside the polygon (crossing number; the boundary itself is either). */
+int tbld__poly_inside(const double *poly, size_t n, double x, double y);
+/* The nearest point of the polygon's boundary: its edge, parameter and distance. */
+double tbld__poly_nearest(const double *poly, size_t n, double x, double y, size_t *edge, double *t);
 
 /* Nearest contour segment of a given level (lib/contours/distance.c): per level, a bucket grid over its
  * segments. */
@@ -62,6 +77,9 @@ typedef struct {
   double *dmax;       /* per region with one level: largest distance to the level among its points */
   uint8_t *border;    /* per region: touches the boundary */
   uint32_t *vreg;     /* per point not on a contour: its region (UINT32_MAX: none) */
+  uint32_t *bpos;     /* per point: its place around the boundary (UINT32_MAX: not on it) */
+  size_t nb;          /* points around the boundary */
+  int drop_outside;   /* the boundary is the caller's polygon: faces outside it are dropped */
   double interval;
 } tbld__ctin;
 

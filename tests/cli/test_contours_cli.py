@@ -72,6 +72,24 @@ class OSTerrain50(unittest.TestCase):
         out, err = self.terrain("SK00.gml", "sk00_gml.ply", top=187.0)  # the highest spot height is 187 m
         self.assertIn("56 spot heights", err)
 
+    def test_boundary_polygon(self):
+        # a hexagon around the tile: the contours' ends are inside it (dangling), the TIN fills the hexagon
+        hexagon = "399000,299000,411000,299000,412000,305000,411000,311000,399000,311000,398000,305000"
+        out = tmp("sk00_hex.ply")
+        rc, _, err = run("tbld-terrain", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--boundary", hexagon,
+                         "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("108 dangling", err)
+        r = json.loads(run("tbld-check", "-q", out)[1])
+        self.assertTrue(r["valid"] and r["boundary_loops"] == 1, r)
+        flat, _ = flat_faces(out)
+        self.assertEqual(flat, 0)
+        # cutting through contours is refused, naming one
+        rc, _, err = run("tbld-terrain", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--boundary",
+                         "400000,300000,410000,300000,405000,306000", "-o", tmp("cut.ply"))
+        self.assertEqual(rc, 2)
+        self.assertIn("lies outside the boundary", err)
+
     def test_layer_filter(self):
         self.terrain("SK00_contours.dxf", "sk00_a.ply", "--layer", "0")  # GDAL writes every entity on layer 0
         rc, _, err = run("tbld-terrain", "--contours", os.path.join(SK00, "SK00_contours.dxf"), "--layer", "none",

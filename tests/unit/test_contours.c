@@ -271,6 +271,52 @@ static void spots_and_open_contours(void **state) {
   tbld_contours_free(c);
 }
 
+/* A boundary polygon, not convex (an L): the open lines end on it, nothing is kept outside it, and its
+ * area is the mesh's plan area; a self-crossing polygon is refused. */
+static void polygon_boundary(void **state) {
+  tbld_context *ctx = *state;
+  const double L[] = {0, 0, 100, 0, 100, 50, 50, 50, 50, 100, 0, 100};
+  double xy[2 * 64];
+  size_t np[8], n = 0, k = 0;
+  double elev[8];
+  for (int i = 1; i <= 7; i++) { /* x = 10 i, up to the top of the L (y 100 left of x 50, else 50) */
+    double x = 10.0 * i, top = x < 50 ? 100 : 50;
+    for (int j = 0; j <= 4; j++) xy[2 * n] = x + (j % 2) * 0.5 * (j > 0 && j < 4), xy[2 * n + 1] = top * j / 4.0, n++;
+    if (i == 5) { /* x = 50 runs along the inner corner's edge: use 55 instead */
+      for (size_t q = n - 5; q < n; q++) xy[2 * q] += 5;
+    }
+    np[k] = 5, elev[k] = 10.0 * i, k++;
+  }
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_new(ctx, k, np, xy, elev, NULL, 0, NULL, &c), TBLD_OK);
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.boundary = L, o.boundary_points = 6;
+  tbld_mesh *m = NULL;
+  tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_OK);
+  mesh_valid_one_border(ctx, m);
+  assert_int_equal(r.dangling, 0);
+  assert_int_equal(count_flat(ctx, m), 0);
+  const double *v = tbld_mesh_vertices(ctx, m);
+  const uint32_t *t = tbld_mesh_triangles(ctx, m);
+  double area = 0;
+  for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++) {
+    const double *a = v + 3 * t[3 * f], *b = v + 3 * t[3 * f + 1], *d = v + 3 * t[3 * f + 2];
+    double cx = (a[0] + b[0] + d[0]) / 3, cy = (a[1] + b[1] + d[1]) / 3;
+    assert_false(cx > 50 && cy > 50); /* nothing in the L's missing corner */
+    area += 0.5 * ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]));
+  }
+  assert_true(fabs(area - 7500) < 1e-6);
+  tbld_mesh_free(m);
+  const double bow[] = {0, 0, 100, 100, 100, 0, 0, 50};
+  o.boundary = bow, o.boundary_points = 4;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "boundary polygon: edges"));
+  o.boundary_points = 2;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_EINVAL);
+  tbld_contours_free(c);
+}
+
 static void bad_contours(void **state) {
   tbld_context *ctx = *state;
   tbld_mesh *m = NULL;
@@ -428,7 +474,7 @@ static void contours_to_grid(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(dxf_reader), TT(hill_and_pit),
-                                     TT(spots_and_open_contours), TT(bad_contours), TT(round_trip),
+                                     TT(spots_and_open_contours), TT(polygon_boundary), TT(bad_contours), TT(round_trip),
                                      TT(contours_to_grid)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -59,7 +59,8 @@ class ContoursReadOptions(ctypes.Structure):
 
 class ContourTerrainOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("use_bounds", ctypes.c_int), ("bounds", ctypes.c_double * 4),
-                ("snap", ctypes.c_double), ("densify", ctypes.c_double), ("remove_flat", ctypes.c_int)]
+                ("snap", ctypes.c_double), ("densify", ctypes.c_double), ("remove_flat", ctypes.c_int),
+                ("boundary", ctypes.c_void_p), ("boundary_points", ctypes.c_size_t)]
 
 
 class ContourTerrainReport(ctypes.Structure):
