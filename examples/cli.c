@@ -165,25 +165,77 @@ int cli_output_format_ok(const char *prog, const char *path) {
   return 0;
 }
 
-int cli_boundary_option(const char *prog, const char *v, tbld_contour_terrain_options *o, double **poly) {
-  size_t n = 1;
-  for (const char *p = v; *p; p++) n += *p == ',';
-  double *xy = malloc((n + 1) * sizeof *xy);
-  const char *s = v;
+/* "a,b,c,..." into n doubles (malloc'd); NULL if malformed. */
+static double *parse_list(const char *s, size_t *n) {
+  *n = 1;
+  for (const char *p = s; *p; p++) *n += *p == ',';
+  double *v = malloc((*n + 1) * sizeof *v);
   char *end;
-  int ok = xy != NULL && n % 2 == 0 && n >= 6;
-  for (size_t k = 0; ok && k < n; k++) {
-    xy[k] = strtod(s, &end);
-    ok = end != s && (k + 1 < n ? *end == ',' : !*end) && isfinite(xy[k]);
+  for (size_t k = 0; v && k < *n; k++) {
+    v[k] = strtod(s, &end);
+    if (end == s || (k + 1 < *n ? *end != ',' : *end != 0) || !isfinite(v[k])) {
+      free(v);
+      return NULL;
+    }
     s = end + 1;
   }
-  if (!ok) {
-    free(xy);
-    fprintf(stderr, "%s: --boundary wants X0,Y0,X1,Y1,X2,Y2,... (3 or more points), got '%s'\n", prog, v);
-    return 0;
+  return v;
+}
+
+int cli_contour_option(int argc, char **argv, int *i, cli_contour_args *c, const char *prog) {
+  const char *a = argv[*i];
+  if (!strcmp(a, "--keep-flat")) {
+    c->terrain.remove_flat = 0;
+    return 1;
   }
-  free(*poly);
-  *poly = xy;
-  o->boundary = xy, o->boundary_points = n / 2;
-  return 1;
+  static const char *const with_value[] = {"--contours", "--layer", "--elev-attr", "--bounds", "--boundary",
+                                           "--snap", "--densify"};
+  size_t k = 0;
+  while (k < sizeof with_value / sizeof *with_value && strcmp(a, with_value[k])) k++;
+  if (k == sizeof with_value / sizeof *with_value) return 0;
+  if (*i + 1 >= argc) {
+    fprintf(stderr, "%s: %s needs a value\n", prog, a);
+    return -1;
+  }
+  const char *v = argv[++*i];
+  size_t n = 0;
+  double *list = NULL, d;
+  switch (k) {
+    case 0: c->path = v; return 1;
+    case 1: c->read.layer = v; return 1;
+    case 2: c->read.elev_attr = v; return 1;
+    case 3:
+      list = parse_list(v, &n);
+      if (!list || n != 4 || !(list[0] < list[2] && list[1] < list[3])) {
+        free(list);
+        fprintf(stderr, "%s: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", prog, v);
+        return -1;
+      }
+      memcpy(c->terrain.bounds, list, 4 * sizeof(double));
+      c->terrain.use_bounds = 1;
+      free(list);
+      return 1;
+    case 4:
+      list = parse_list(v, &n);
+      if (!list || n % 2 || n < 6) {
+        free(list);
+        fprintf(stderr, "%s: --boundary wants X0,Y0,X1,Y1,X2,Y2,... (3 or more points), got '%s'\n", prog, v);
+        return -1;
+      }
+      free(c->polygon);
+      c->polygon = list, c->terrain.boundary = list, c->terrain.boundary_points = n / 2;
+      return 1;
+    default:
+      if (!cli_parse_double(v, &d) || !(d >= 0) || isinf(d)) {
+        fprintf(stderr, "%s: %s wants a number >= 0, got '%s'\n", prog, a, v);
+        return -1;
+      }
+      *(k == 5 ? &c->terrain.snap : &c->terrain.densify) = d;
+      return 1;
+  }
+}
+
+void cli_contour_args_free(cli_contour_args *c) {
+  free(c->polygon);
+  c->polygon = NULL;
 }

@@ -57,12 +57,28 @@ double cli_now(void);
 /* Whether the extension of an output path names a mesh format; if not, says so on stderr. */
 int cli_output_format_ok(const char *prog, const char *path);
 
-/* --boundary X0,Y0,X1,Y1,X2,Y2,...: the polygon (3 or more points) into o, its array in *poly (malloc'd,
- * replacing a previous one; the caller frees it); 0 and a message on stderr if malformed. */
-int cli_boundary_option(const char *prog, const char *v, tbld_contour_terrain_options *o, double **poly);
-#define CLI_BOUNDARY_HELP \
-  "  --boundary X0,Y0,X1,Y1,X2,Y2,...  contours: a boundary polygon instead of the rectangle (simple, any\n" \
-  "                     orientation); nothing is kept outside it\n"
+/* The contour input flags shared by the drivers: --contours FILE, --layer NAME, --elev-attr NAME, --bounds
+ * X0,Y0,X1,Y1, --boundary X0,Y0,X1,Y1,X2,Y2,..., --snap D, --densify D, --keep-flat. */
+typedef struct {
+  const char *path;
+  tbld_contours_read_options read;
+  tbld_contour_terrain_options terrain;
+  double *polygon; /* malloc'd for --boundary: free with cli_contour_args_free */
+} cli_contour_args;
+#define CLI_CONTOUR_ARGS_INIT {NULL, TBLD_CONTOURS_READ_OPTIONS_INIT, TBLD_CONTOUR_TERRAIN_OPTIONS_INIT, NULL}
+#define CLI_CONTOUR_HELP                                                                                          \
+  "  --contours FILE    contour lines: .dxf, .txt, or any vector file GDAL reads (.shp, .gpkg, .gml, .geojson)\n"  \
+  "  --layer NAME       contours: only this DXF or OGR layer\n"                                                  \
+  "  --elev-attr NAME   contours: the attribute holding the elevation (default: Z, else elev, elevation, ...)\n"  \
+  "  --bounds X0,Y0,X1,Y1  contours: the boundary rectangle (default: the contours' bounding rectangle)\n"        \
+  "  --boundary X0,Y0,X1,Y1,X2,Y2,...  contours: a boundary polygon instead (simple, any orientation);\n"         \
+  "                     nothing outside it is kept\n"                                                           \
+  "  --snap D           contours: join ends and snap them onto the boundary within D (default 1e-9 x extent)\n" \
+  "  --densify D        contours: split contour segments longer than D\n"                                      \
+  "  --keep-flat        contours: do not remove flat triangles\n"
+/* Consumes argv[*i] (and its value) if it is a contour flag: 1 consumed, 0 not one, -1 bad value (said). */
+int cli_contour_option(int argc, char **argv, int *i, cli_contour_args *c, const char *prog);
+void cli_contour_args_free(cli_contour_args *c);
 
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);

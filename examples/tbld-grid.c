@@ -9,34 +9,19 @@
 static const char usage[] =
     "usage: tbld-grid --contours FILE --cell SIZE -o OUT.asc|OUT.tif [options]\n"
     "An elevation grid from contour lines: samples every SIZE from the south-west corner of the boundary.\n"
-    "  --contours FILE    contour lines: .dxf, .txt, or any vector file GDAL reads (.shp, .gpkg, .gml, .geojson)\n"
     "  --method tin|kriging  tin (default): the contour TIN at each sample; kriging: ordinary kriging with a\n"
     "                     fitted variogram over the TIN's points\n"
     "  --neighbours N     kriging: points per quadrant (1 to 8, default 4)\n"
-    "  --layer NAME       only this DXF or OGR layer\n"
-    "  --elev-attr NAME   the attribute holding the elevation (default: Z, else elev, elevation, ...)\n"
-    "  --bounds X0,Y0,X1,Y1  the boundary and the grid's extent (default: the contours' bounding rectangle)\n"
-    CLI_BOUNDARY_HELP
+    CLI_CONTOUR_HELP "                     (--bounds is also the grid's extent; outside --boundary the samples are voids)\n"
     "  -o OUT             .asc (ESRI ASCII grid) or .tif (GeoTIFF, needs GDAL); written whole or not at all\n"
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
     "Exit status: 0 done, 2 bad usage or input.\n";
 
-static int parse4(const char *s, double w[4]) {
-  char *end;
-  for (int k = 0; k < 4; k++) {
-    w[k] = strtod(s, &end);
-    if (end == s || (k < 3 && *end != ',') || (k == 3 && *end)) return 0;
-    s = end + 1;
-  }
-  return w[0] < w[2] && w[1] < w[3];
-}
-
 int main(int argc, char **argv) {
-  tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
+  cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
   tbld_contours_grid_options go = TBLD_CONTOURS_GRID_OPTIONS_INIT;
-  const char *src = NULL, *outp = NULL;
-  double *polygon = NULL;
+  const char *outp = NULL;
   int quiet = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -48,6 +33,9 @@ int main(int argc, char **argv) {
       quiet = 1;
       continue;
     }
+    int k = cli_contour_option(argc, argv, &i, &ca, "tbld-grid");
+    if (k < 0) return CLI_BAD_INPUT;
+    if (k) continue;
     if (a[0] != '-' || i + 1 >= argc) {
       fprintf(stderr, "tbld-grid: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
       return CLI_BAD_INPUT;
@@ -55,9 +43,6 @@ int main(int argc, char **argv) {
     const char *v = argv[++i];
     double d;
     if (!strcmp(a, "-o")) outp = v;
-    else if (!strcmp(a, "--contours")) src = v;
-    else if (!strcmp(a, "--layer")) ro.layer = v;
-    else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
     else if (!strcmp(a, "--method")) {
       if (!strcmp(v, "tin")) go.method = TBLD_GRID_BY_TIN;
       else if (!strcmp(v, "kriging")) go.method = TBLD_GRID_BY_KRIGING;
@@ -77,19 +62,14 @@ int main(int argc, char **argv) {
         return CLI_BAD_INPUT;
       }
       go.neighbours = (size_t)d;
-    } else if (!strcmp(a, "--boundary")) {
-      if (!cli_boundary_option("tbld-grid", v, &go.terrain, &polygon)) return CLI_BAD_INPUT;
-    } else if (!strcmp(a, "--bounds")) {
-      if (!parse4(v, go.bounds)) {
-        fprintf(stderr, "tbld-grid: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
-        return CLI_BAD_INPUT;
-      }
-      go.use_bounds = 1;
     } else {
       fprintf(stderr, "tbld-grid: unknown option '%s' (see --help)\n", a);
       return CLI_BAD_INPUT;
     }
   }
+  const char *src = ca.path;
+  go.terrain = ca.terrain;
+  if (ca.terrain.use_bounds) go.use_bounds = 1, memcpy(go.bounds, ca.terrain.bounds, sizeof go.bounds);
   if (!src || !outp || !(go.cell > 0)) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
@@ -99,10 +79,11 @@ int main(int argc, char **argv) {
   tbld_contours *ct = NULL;
   tbld_grid *g = NULL;
   tbld_contours_grid_report rep = TBLD_CONTOURS_GRID_REPORT_INIT;
-  int rc = tbld_contours_read(c.ctx, src, &ro, &ct);
+  int rc = tbld_contours_read(c.ctx, src, &ca.read, &ct);
   if (rc == TBLD_OK && (rc = tbld_contours_to_grid(c.ctx, ct, &go, &g, &rep)) != TBLD_OK) {
     cli_fail(&c, "%s: %s", src, tbld_context_errmsg(c.ctx));
     tbld_contours_free(ct);
+    cli_contour_args_free(&ca);
     cli_done(&c);
     return CLI_BAD_INPUT;
   }
@@ -110,6 +91,7 @@ int main(int argc, char **argv) {
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(&c);
     tbld_grid_free(g), tbld_contours_free(ct);
+    cli_contour_args_free(&ca);
     cli_done(&c);
     return e;
   }
@@ -122,7 +104,7 @@ int main(int argc, char **argv) {
     cli_info(&c, "%s: %zu x %zu samples from the contour TIN (%zu points), %zu voids, %.3f s -> %s", src, rep.nx,
              rep.ny, rep.points, tbld_grid_num_voids(c.ctx, g), rep.seconds, outp);
   tbld_grid_free(g), tbld_contours_free(ct);
-  free(polygon);
+  cli_contour_args_free(&ca);
   cli_done(&c);
   return CLI_OK;
 }

@@ -16,13 +16,13 @@ static const char usage[] =
     "usage: tbld-scene --dem FILE --footprints FILE [options] -o OUT\n"
     "       tbld-scene --contours FILE --footprints FILE [options] -o OUT\n"
     "       tbld-scene --demo -o OUT\n"
-    "The whole pipeline: the terrain of the DEM or the contours, the buildings of the footprints standing on it, joined by\n"
-    "U* into one shell (terrain outside the solids, solids above the terrain), simplified (as tbld-simplify),\n"
+    "The whole pipeline: the terrain of the DEM or the contours, the buildings of the footprints standing on\n"
+    "it, joined by U* into one shell (terrain outside the solids, solids above the terrain), simplified (as tbld-simplify),\n"
     "checked, written.\n"
     "  --dem FILE            elevation grid (as tbld-terrain --grid)\n"
     "  --max-error M         adaptive terrain within M (default full resolution)\n"
-    "  --contours FILE       contour lines instead of a DEM (as tbld-terrain --contours), with --layer NAME,\n"
-    "                        --elev-attr NAME, --bounds X0,Y0,X1,Y1, --boundary X0,Y0,X1,Y1,X2,Y2,...\n"
+    "  --contours FILE       contour lines instead of a DEM (as tbld-terrain --contours), with --layer,\n"
+    "                        --elev-attr, --bounds, --boundary, --snap, --densify, --keep-flat\n"
     "  --footprints FILE     building footprints (as tbld-buildings), with --footprints-crs, --height-attr,\n"
     "                        --levels-attr, --floor-height, --default-height, --ground, --base-margin,\n"
     "                        --skip-outside, --skip-invalid\n"
@@ -36,10 +36,8 @@ static const char usage[] =
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input.\n";
 
 int main(int argc, char **argv) {
-  const char *dem = NULL, *fpath = NULL, *outp = NULL, *contours = NULL;
-  double *polygon = NULL;
-  tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
-  tbld_contour_terrain_options cto = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  const char *dem = NULL, *fpath = NULL, *outp = NULL;
+  cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
@@ -52,6 +50,9 @@ int main(int argc, char **argv) {
       fputs(usage, stdout);
       return CLI_OK;
     }
+    int k = cli_contour_option(argc, argv, &i, &ca, "tbld-scene");
+    if (k < 0) return CLI_BAD_INPUT;
+    if (k) continue;
     if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--demo")) demo = 1;
     else if (!strcmp(a, "--skip-outside")) eo.skip_outside = 1;
@@ -65,19 +66,6 @@ int main(int argc, char **argv) {
       double d = 0;
       int num = cli_parse_double(v, &d) && isfinite(d);
       if (!strcmp(a, "--dem")) dem = v;
-      else if (!strcmp(a, "--contours")) contours = v;
-      else if (!strcmp(a, "--layer")) ro.layer = v;
-      else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
-      else if (!strcmp(a, "--boundary")) {
-        if (!cli_boundary_option("tbld-scene", v, &cto, &polygon)) return CLI_BAD_INPUT;
-      } else if (!strcmp(a, "--bounds")) {
-        double *b = cto.bounds;
-        if (sscanf(v, "%lf,%lf,%lf,%lf", b, b + 1, b + 2, b + 3) != 4 || !(b[0] < b[2] && b[1] < b[3])) {
-          fprintf(stderr, "tbld-scene: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
-          return CLI_BAD_INPUT;
-        }
-        cto.use_bounds = 1;
-      }
       else if (!strcmp(a, "--footprints")) fpath = v;
       else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
       else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
@@ -105,7 +93,7 @@ int main(int argc, char **argv) {
     }
   }
   if (demo) {
-    if (dem || fpath || contours) {
+    if (dem || fpath || ca.path) {
       fputs("tbld-scene: --demo takes its own inputs\n", stderr);
       return CLI_BAD_INPUT;
     }
@@ -113,6 +101,7 @@ int main(int argc, char **argv) {
     fpath = TBLD_DEMO_DIR "/fp_proj_z-ue.geojson";
     fo.crs = "EPSG:32734"; /* the file's coordinates are UTM 34S, it has no crs member */
   }
+  const char *contours = ca.path;
   if ((!dem) == (!contours) || !fpath || !outp) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
@@ -128,10 +117,11 @@ int main(int argc, char **argv) {
   t[0] = cli_now();
   int rc;
   if (contours) {
-    rc = tbld_contours_read(c.ctx, contours, &ro, &ct);
-    if (rc == TBLD_OK && (rc = tbld_terrain_from_contours(c.ctx, ct, &cto, &terrain, NULL)) != TBLD_OK) {
+    rc = tbld_contours_read(c.ctx, contours, &ca.read, &ct);
+    if (rc == TBLD_OK && (rc = tbld_terrain_from_contours(c.ctx, ct, &ca.terrain, &terrain, NULL)) != TBLD_OK) {
       cli_fail(&c, "%s: %s", contours, tbld_context_errmsg(c.ctx));
       tbld_contours_free(ct);
+      cli_contour_args_free(&ca);
       cli_done(&c);
       return CLI_BAD_INPUT;
     }
@@ -191,7 +181,7 @@ int main(int argc, char **argv) {
   }
   tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);
   tbld_contours_free(ct);
-  free(polygon);
+  cli_contour_args_free(&ca);
   cli_done(&c);
   return status;
 }

@@ -16,14 +16,7 @@ static const char usage[] =
     "  --max-triangles N  adaptive: stop at N triangles\n"
     "  --voids holes|fill holes (default): a void is a hole; fill: voids filled smoothly, one border\n"
     "  --window X0,Y0,X1,Y1  keep the samples inside this rectangle (grid CRS, after reprojection)\n"
-    "  --contours FILE    contour lines: .dxf, .txt, or any vector file GDAL reads (.shp, .gpkg, .gml, .geojson)\n"
-    "  --layer NAME       contours: only this DXF or OGR layer\n"
-    "  --elev-attr NAME   contours: the attribute holding the elevation (default: Z, else elev, elevation, ...)\n"
-    "  --bounds X0,Y0,X1,Y1  contours: the boundary rectangle (default: the contours' bounding rectangle)\n"
-    CLI_BOUNDARY_HELP
-    "  --snap D           contours: join ends and snap them onto the boundary within D (default 1e-9 x extent)\n"
-    "  --densify D        contours: split contour segments longer than D\n"
-    "  --keep-flat        contours: do not remove flat triangles\n"
+    CLI_CONTOUR_HELP
     "  --origin X,Y,Z|auto   subtract a local origin in the output file (recorded there)\n"
     "  -o OUT             output mesh (written whole or not at all)\n"
     "  -q, --quiet        only errors on stderr\n"
@@ -89,14 +82,13 @@ static int parse_window(const char *s, double w[4]) {
 int main(int argc, char **argv) {
   cli_grid_args ga = CLI_GRID_ARGS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
-  tbld_contours_read_options ro = TBLD_CONTOURS_READ_OPTIONS_INIT;
-  tbld_contour_terrain_options cto = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
-  const char *outp = NULL, *origin = NULL, *contours = NULL;
-  double *polygon = NULL;
+  cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
+  const char *outp = NULL, *origin = NULL;
   int quiet = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     int g = cli_grid_option(argc, argv, &i, &ga, "tbld-terrain");
+    if (g == 0) g = cli_contour_option(argc, argv, &i, &ca, "tbld-terrain");
     if (g < 0) return CLI_BAD_INPUT;
     if (g) continue;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -107,10 +99,6 @@ int main(int argc, char **argv) {
       quiet = 1;
       continue;
     }
-    if (!strcmp(a, "--keep-flat")) {
-      cto.remove_flat = 0;
-      continue;
-    }
     if (a[0] != '-' || i + 1 >= argc) {
       fprintf(stderr, "tbld-terrain: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
       return CLI_BAD_INPUT;
@@ -119,25 +107,6 @@ int main(int argc, char **argv) {
     double d;
     if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--origin")) origin = v;
-    else if (!strcmp(a, "--contours")) contours = v;
-    else if (!strcmp(a, "--layer")) ro.layer = v;
-    else if (!strcmp(a, "--elev-attr")) ro.elev_attr = v;
-    else if (!strcmp(a, "--boundary")) {
-      if (!cli_boundary_option("tbld-terrain", v, &cto, &polygon)) return CLI_BAD_INPUT;
-    } else if (!strcmp(a, "--bounds")) {
-      if (!parse_window(v, cto.bounds) || !(cto.bounds[0] < cto.bounds[2] && cto.bounds[1] < cto.bounds[3])) {
-        fprintf(stderr, "tbld-terrain: --bounds wants X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1, got '%s'\n", v);
-        return CLI_BAD_INPUT;
-      }
-      cto.use_bounds = 1;
-    } else if (!strcmp(a, "--snap") || !strcmp(a, "--densify")) {
-      if (!cli_parse_double(v, &d) || !(d >= 0) || isinf(d)) {
-        fprintf(stderr, "tbld-terrain: %s wants a number >= 0, got '%s'\n", a, v);
-        return CLI_BAD_INPUT;
-      }
-      if (a[2] == 's') cto.snap = d;
-      else cto.densify = d;
-    }
     else if (!strcmp(a, "--max-error")) {
       if (!cli_parse_double(v, &d) || !(d > 0) || isinf(d)) {
         fprintf(stderr, "tbld-terrain: --max-error wants a positive number, got '%s'\n", v);
@@ -168,7 +137,7 @@ int main(int argc, char **argv) {
       return CLI_BAD_INPUT;
     }
   }
-  if ((!ga.path && !contours) || (ga.path && contours) || !outp) {
+  if (!ga.path == !ca.path || !outp) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
@@ -183,9 +152,9 @@ int main(int argc, char **argv) {
   }
   cli c;
   if (cli_init(&c, "tbld-terrain", quiet) != CLI_OK) return CLI_BAD_INPUT;
-  if (contours) {
-    int st = from_contours(&c, contours, &ro, &cto, &wo, origin, outp);
-    free(polygon);
+  if (ca.path) {
+    int st = from_contours(&c, ca.path, &ca.read, &ca.terrain, &wo, origin, outp);
+    cli_contour_args_free(&ca);
     cli_done(&c);
     return st;
   }

@@ -186,6 +186,41 @@ static int crossing_error(tbld_context *ctx, const tbld__ctin *T, const tbld__cl
                      "%.10g)", K->src[a], K->elev[a], K->src[b], K->elev[b], at_end ? "touch" : "cross", w[0], w[1]);
 }
 
+/* Two independent pieces of work on two threads (one after the other with one thread). */
+typedef struct {
+  int (*fn[2])(tbld_context *ctx, void *user);
+  void *user[2];
+} pair_job;
+
+static int pair_run(tbld_context *wctx, size_t i, void *u) {
+  pair_job *p = u;
+  return p->fn[i](wctx, p->user[i]);
+}
+
+typedef struct {
+  const tbld__ctin *T;
+  const uint32_t *seg;
+  size_t nseg;
+  uint32_t *kept;
+  tbld_shim_cdt **cdt;
+  tbld__seg_index *ix;
+  const double *lvl;
+  size_t ncs;
+  const double *box;
+} build_job;
+
+static int job_cdt(tbld_context *ctx, void *u) {
+  build_job *b = u;
+  return tbld_shim_cdt_build(ctx, b->T->xy, b->T->np, b->seg, b->nseg, b->kept, b->cdt);
+}
+
+static int job_index(tbld_context *ctx, void *u) {
+  build_job *b = u;
+  if (tbld__seg_index_build(b->ix, b->T->xy, b->seg, b->lvl, b->ncs, b->box) != TBLD_OK)
+    return tbld__error(ctx, TBLD_ENOMEM, "out of memory for the contour distance index");
+  return TBLD_OK;
+}
+
 static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *o, tbld__clean *K,
                  tbld__ctin *T, tbld_shim_cdt **cdt, tbld__seg_index *ix, tbld_contour_terrain_report *r) {
   double t0 = tbld__now();
@@ -255,7 +290,9 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   for (size_t s = 0; s < ncs && lvl; s++) lvl[s] = T->z[seg[2 * s]];
   r->seconds_clean = tbld__now() - t0;
   t0 = tbld__now();
-  if (rc == TBLD_OK) rc = tbld_shim_cdt_build(ctx, T->xy, T->np, seg, nseg, kept, cdt);
+  build_job bj = {T, seg, nseg, kept, cdt, ix, lvl, ncs, box}; /* the CDT and the distance index side by side */
+  pair_job pj = {{job_cdt, job_index}, {&bj, &bj}};
+  if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &pj);
   if (rc == TBLD_ESELFINTERSECT) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
   for (size_t v = 0; v < K->np && rc == TBLD_OK; v++) /* contours that meet at a point */
     if (kept[v] != v && T->kind[kept[v]] >= 0) {
@@ -278,7 +315,6 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     for (size_t s = 0; s < ncs; s++) u -= boundary_edge(T, seg[2 * s], seg[2 * s + 1]);
     if ((sides + hull) / 2 != u) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
   }
-  if (rc == TBLD_OK && tbld__seg_index_build(ix, T->xy, seg, lvl, ncs, box) != TBLD_OK) rc = TBLD_ENOMEM;
   r->seconds_cdt = tbld__now() - t0; /* with the checks and the distance index */
   free(seg), free(lvl), free(kept);
   return rc;
@@ -409,6 +445,23 @@ static int check_polygon(tbld_context *ctx, const double *p, size_t n) {
   return rc;
 }
 
+typedef struct {
+  tbld__ctin *T;
+  const tbld__seg_index *ix;
+  tbld_shim_cdt *cdt;
+  size_t first, added;
+} insert_job;
+
+static int job_heights(tbld_context *ctx, void *u) {
+  insert_job *j = u;
+  return tbld__ctin_heights(ctx, j->T, j->ix, j->first);
+}
+
+static int job_insert(tbld_context *ctx, void *u) {
+  insert_job *j = u;
+  return tbld_shim_cdt_insert(ctx, j->cdt, j->T->xy + 2 * j->first, j->added, (uint32_t)j->first);
+}
+
 int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *opts,
                                tbld_mesh **out, tbld_contour_terrain_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
@@ -468,8 +521,9 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
     r.flat_left = nflat;
     if (rc != TBLD_OK || !added) break;
     r.inserted += added;
-    if ((rc = tbld__ctin_heights(ctx, &T, &ix, first)) != TBLD_OK) break;
-    if ((rc = tbld_shim_cdt_insert(ctx, cdt, T.xy + 2 * first, added, (uint32_t)first)) != TBLD_OK) break;
+    insert_job ij = {&T, &ix, cdt, first, added}; /* heights and insertion side by side (plan only) */
+    pair_job pj = {{job_heights, job_insert}, {&ij, &ij}};
+    if ((rc = tbld__parallel(ctx, 2, pair_run, &pj)) != TBLD_OK) break;
     if ((rc = take_faces(ctx, &T, cdt, !T.drop_outside)) != TBLD_OK) break;
     r.flat_left = 0;
     for (size_t t = 0; t < T.nt; t++) r.flat_left += (size_t)flat(&T, t);

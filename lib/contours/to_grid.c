@@ -5,8 +5,8 @@
 #include <string.h>
 
 #include "../terrain/grid_internal.h"
-#include "contours_internal.h"
 #include "kriging.h"
+#include "tin_internal.h"
 
 int tbld_contours_grid_options_init(tbld_contours_grid_options *opts, unsigned int version) {
   if (!opts || version != TBLD_CONTOURS_GRID_OPTIONS_VERSION) return TBLD_EINVAL;
@@ -88,6 +88,11 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
       xy[2 * v] = tin->xyz[3 * v], xy[2 * v + 1] = tin->xyz[3 * v + 1], z[v] = tin->xyz[3 * v + 2];
     if (rc == TBLD_OK) rc = tbld__krige(ctx, xy, z, tin->nv, &G, opts->neighbours, g->z, &vm);
     free(xy), free(z);
+    const double *P = to.boundary;
+    for (size_t j = 0; rc == TBLD_OK && P && j < G.ny; j++) /* outside the boundary polygon: voids */
+      for (size_t i = 0; i < G.nx; i++)
+        if (!tbld__poly_inside(P, to.boundary_points, G.x0 + (double)i * G.dx, G.y0 + (double)j * G.dy))
+          g->z[j * G.nx + i] = NAN;
   }
   size_t voids = 0;
   for (size_t i = 0; i < n; i++) voids += isnan(g->z[i]);

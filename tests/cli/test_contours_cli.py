@@ -125,6 +125,22 @@ class GridFromContours(unittest.TestCase):
         d = [a - b for a, b in zip(grids["tin"], grids["kriging"])]
         self.assertLess((sum(x * x for x in d) / len(d)) ** 0.5, 10.0)
 
+    def test_boundary_polygon_voids(self):
+        # a triangle around the tile: kriged samples outside it are voids, the others are not
+        tri = "390000,290000,430000,290000,405000,330000"
+        for method in ("tin", "kriging"):
+            out = tmp("sk00_tri_%s.asc" % method)
+            rc, _, err = run("tbld-grid", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--cell", "500",
+                             "--method", method, "--boundary", tri, "--bounds", "390000,290000,430000,330000",
+                             "-o", out)
+            self.assertEqual(rc, 0, err)
+            with open(out) as f:
+                vals = [float(v) for r in f.read().split("\n")[6:] for v in r.split()]
+            self.assertEqual(len(vals), 81 * 81)
+            voids = sum(v == -9999 for v in vals)
+            self.assertGreater(voids, 81 * 81 // 3)  # the triangle covers half the square
+            self.assertLess(voids, 81 * 81 * 2 // 3)
+
     def test_bad_usage(self):
         rc, _, err = run("tbld-grid", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--cell", "0",
                          "-o", tmp("x.asc"))

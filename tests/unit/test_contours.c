@@ -375,20 +375,28 @@ static void bad_contours(void **state) {
  * RMSE under a quarter of it. */
 static double hill(double x, double y) { return 80 * exp(-((x - 20) * (x - 20) + (y - 25) * (y - 25)) / 300.0) + 0.3 * x; }
 
+/* The hill sampled on a 50 x 60 grid (*z, *g), and its contours every 5 m sliced from the full TIN (*full). */
+enum { HILL_NX = 50, HILL_NY = 60 };
+static tbld_contours *hill_contours(tbld_context *ctx, double **z, tbld_grid **g, tbld_mesh **full) {
+  *z = malloc(HILL_NX * HILL_NY * sizeof(double));
+  for (size_t j = 0; j < HILL_NY; j++)
+    for (size_t i = 0; i < HILL_NX; i++) (*z)[j * HILL_NX + i] = hill((double)i, (double)j);
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  G.nx = HILL_NX, G.ny = HILL_NY;
+  assert_int_equal(tbld_grid_new(ctx, &G, *z, HILL_NX, TBLD_ROWS_SOUTH_FIRST, NULL, g), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_grid(ctx, *g, NULL, full), TBLD_OK);
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_mesh_slice(ctx, *full, 0.0, 5.0, &c), TBLD_OK);
+  return c;
+}
+
 static void round_trip(void **state) {
   tbld_context *ctx = *state;
-  size_t nx = 50, ny = 60;
-  double *z = malloc(nx * ny * sizeof(double));
-  for (size_t j = 0; j < ny; j++)
-    for (size_t i = 0; i < nx; i++) z[j * nx + i] = hill((double)i, (double)j);
-  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
-  G.nx = nx, G.ny = ny;
-  tbld_grid *g = NULL;
-  assert_int_equal(tbld_grid_new(ctx, &G, z, nx, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
-  tbld_mesh *full = NULL, *tin = NULL;
-  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &full), TBLD_OK);
-  tbld_contours *c = NULL;
-  assert_int_equal(tbld_mesh_slice(ctx, full, 0.0, 5.0, &c), TBLD_OK);
+  size_t nx = HILL_NX, ny = HILL_NY;
+  double *z;
+  tbld_grid *g;
+  tbld_mesh *full, *tin = NULL;
+  tbld_contours *c = hill_contours(ctx, &z, &g, &full);
   tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
   o.use_bounds = 1;
   o.bounds[0] = 0, o.bounds[1] = 0, o.bounds[2] = (double)nx - 1, o.bounds[3] = (double)ny - 1;
@@ -411,18 +419,11 @@ static void round_trip(void **state) {
  * and .tif and read back the same; bad options refused. */
 static void contours_to_grid(void **state) {
   tbld_context *ctx = *state;
-  size_t nx = 50, ny = 60;
-  double *z = malloc(nx * ny * sizeof(double));
-  for (size_t j = 0; j < ny; j++)
-    for (size_t i = 0; i < nx; i++) z[j * nx + i] = hill((double)i, (double)j);
-  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
-  G.nx = nx, G.ny = ny;
-  tbld_grid *g = NULL;
-  assert_int_equal(tbld_grid_new(ctx, &G, z, nx, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
-  tbld_mesh *full = NULL;
-  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &full), TBLD_OK);
-  tbld_contours *c = NULL;
-  assert_int_equal(tbld_mesh_slice(ctx, full, 0.0, 5.0, &c), TBLD_OK);
+  size_t nx = HILL_NX, ny = HILL_NY;
+  double *z;
+  tbld_grid *g;
+  tbld_mesh *full;
+  tbld_contours *c = hill_contours(ctx, &z, &g, &full);
   for (int method = 0; method < 2; method++) {
     tbld_contours_grid_options o = TBLD_CONTOURS_GRID_OPTIONS_INIT;
     o.method = method, o.cell = 1, o.use_bounds = 1;
