@@ -129,6 +129,38 @@ static void text_reader(void **state) {
   read_text(ctx, "7 7 33\n", ".txt", TBLD_EFORMAT); /* only a spot height */
 }
 
+/* GeoJSON through OGR: our writer's file reads back to the same contours (elevation from the "elev" field,
+ * which the reader finds by name), and as the same terrain. */
+static void geojson_round_trip(void **state) {
+  tbld_context *ctx = *state;
+  tbld_contours *c = rings(ctx, 3, 100, 10, 0, NULL), *d = NULL;
+  char *p = tt_tmp(".geojson");
+  assert_int_equal(tbld_contours_write(ctx, c, p, TBLD_CONTOURS_AUTO, "EPSG:32633"), TBLD_OK);
+  assert_int_equal(tbld_contours_read(ctx, p, NULL, &d), TBLD_OK);
+  assert_int_equal(tbld_contours_count(ctx, d), 3);
+  assert_non_null(strstr(tbld_contours_crs(ctx, d), "UTM zone 33N"));
+  for (size_t i = 0; i < 3; i++) {
+    size_t n, m;
+    const double *a = tbld_contours_points(ctx, c, i, &n), *b = tbld_contours_points(ctx, d, i, &m);
+    assert_true(tbld_contours_elevation(ctx, d, i) == tbld_contours_elevation(ctx, c, i));
+    assert_int_equal(m, n + 1); /* GeoJSON repeats the first point; cleaning drops it */
+    for (size_t k = 0; k < 3 * n; k++) assert_true(fabs(a[k] - b[k]) < 1e-9);
+  }
+  tbld_mesh *ma = NULL, *mb = NULL;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, NULL, &ma, NULL), TBLD_OK);
+  assert_int_equal(tbld_terrain_from_contours(ctx, d, NULL, &mb, NULL), TBLD_OK);
+  assert_int_equal(tbld_mesh_num_triangles(ctx, ma), tbld_mesh_num_triangles(ctx, mb));
+  tbld_contours_read_options o = TBLD_CONTOURS_READ_OPTIONS_INIT;
+  o.elev_attr = "nothing";
+  tbld_contours *e = NULL;
+  assert_int_equal(tbld_contours_read(ctx, p, &o, &e), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "has no attribute 'nothing' (it has: elev, closed)"));
+  tbld_mesh_free(ma), tbld_mesh_free(mb);
+  tbld_contours_free(c), tbld_contours_free(d);
+  unlink(p);
+  free(p);
+}
+
 static void dxf_reader(void **state) {
   tbld_context *ctx = *state;
   const char *dxf =
@@ -474,7 +506,7 @@ static void contours_to_grid(void **state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(dxf_reader), TT(hill_and_pit),
+  const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(geojson_round_trip), TT(dxf_reader), TT(hill_and_pit),
                                      TT(spots_and_open_contours), TT(polygon_boundary), TT(bad_contours), TT(round_trip),
                                      TT(contours_to_grid)};
   return cmocka_run_group_tests(tests, NULL, NULL);
