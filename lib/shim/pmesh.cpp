@@ -30,6 +30,7 @@ struct finfo {
   int nesting = -1;
   double err = 0;                // greedy pass: the worst candidate in the face and its error
   uint32_t cand = UINT32_MAX;
+  uint32_t head = UINT32_MAX;    // greedy pass: the candidates inside the face (a list through greedy::next)
 };
 typedef CGAL::Triangulation_vertex_base_with_info_2<vinfo, K> Vb;
 typedef CGAL::Triangulation_face_base_with_info_2<finfo, K> Fbi;
@@ -126,6 +127,39 @@ struct greedy {
 
   P2 pt(uint32_t i) const { return P2(in->xy[2 * i], in->xy[2 * i + 1]); }
 
+  // Where the TIN changed since the input edges were last checked: a coarse grid over the points (all of it
+  // at the start of a run), so the edges found within tol are checked again only there.
+  static const int GN = 256;
+  double gx0 = 0, gy0 = 0, gcell = 1;
+  std::vector<uint8_t> dirty = {};
+  bool all_dirty = true;
+
+  void dirty_init() {
+    double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+    for (size_t i = 0; i < in->npts; ++i)
+      for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], in->xy[2 * i + a]), hi[a] = std::max(hi[a], in->xy[2 * i + a]);
+    gx0 = lo[0], gy0 = lo[1], gcell = std::max(std::max(hi[0] - lo[0], hi[1] - lo[1]) / GN, 1e-300);
+    dirty.assign(GN * GN, 0);
+    all_dirty = true;
+  }
+  int cell(double v, double v0) const {
+    double c = std::floor((v - v0) / gcell);
+    return c < 0 ? 0 : c >= GN ? GN - 1 : (int)c;
+  }
+  // Marks (touch = 0) or tests (touch = 1) the cells under a rectangle.
+  bool cells(const double *b, bool touch) {
+    if (all_dirty) return true;
+    for (int j = cell(b[1], gy0); j <= cell(b[3], gy0); ++j)
+      for (int i = cell(b[0], gx0); i <= cell(b[2], gx0); ++i) {
+        if (touch && dirty[j * GN + i]) return true;
+        if (!touch) dirty[j * GN + i] = 1;
+      }
+    return false;
+  }
+  static void grow(double *b, const P2 &p) {
+    b[0] = std::min(b[0], p.x()), b[1] = std::min(b[1], p.y()), b[2] = std::max(b[2], p.x()), b[3] = std::max(b[3], p.y());
+  }
+
   void insert(uint32_t c) {
     CDT::Locate_type lt;
     int li;
@@ -196,9 +230,11 @@ struct greedy {
     const P2 &p = va->point(), &q = vb->point();
     CDT::Line_face_circulator lfc = cdt.line_walk(p, q, va->face()), done(lfc);
     if (lfc == nullptr) return false;
+    double box[4] = {HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL}; // the faces the new edge will remake
     for (int steps = 0; steps < 100000; ++steps) {
       Face f = lfc;
       if (cdt.is_infinite(f) || !f->is_in_domain()) return false;
+      for (int i = 0; i < 3; ++i) grow(box, f->vertex(i)->point());
       bool has_q = false;
       for (int i = 0; i < 3; ++i) {
         Vertex w = f->vertex(i);
@@ -213,6 +249,7 @@ struct greedy {
       }
       if (has_q || ++lfc == done) break;
     }
+    cells(box, false);
     cdt.insert_constraint(va, vb);
     if (!cdt.is_edge(va, vb, f0, i0)) return false;
     // the faces made again around the new edge are inside the polygon: mark them, up to the old ones
@@ -229,6 +266,70 @@ struct greedy {
     return true;
   }
 
+  std::vector<uint32_t> next = {}; // the candidate lists of the faces
+
+  // Puts candidate c (not in the TIN) into the face holding it, found from hint; its error and the face's worst.
+  void place(uint32_t c, Face hint) {
+    if (vh[c] != Vertex()) return;
+    Face f = loc[c] = cdt.locate(pt(c), hint);
+    err[c] = 0;
+    if (cdt.is_infinite(f)) return;
+    next[c] = f->info().head, f->info().head = c;
+    if (!f->is_in_domain()) return;
+    double e = err[c] = std::fabs(in->z[c] - plane_z(f, in->xy[2 * c], in->xy[2 * c + 1]));
+    if (e > in->tol && e > f->info().err) f->info().err = e, f->info().cand = c;
+  }
+
+  // Every candidate located again (at the start, and after the TIN changed other than by insertions).
+  void place_all(const std::vector<uint32_t> &order) {
+    for (Face f : cdt.all_face_handles()) f->info().err = 0, f->info().cand = UINT32_MAX, f->info().head = UINT32_MAX;
+    Face hint;
+    for (uint32_t c : order)
+      if (vh[c] == Vertex()) place(c, hint), hint = loc[c];
+  }
+
+  // Inserts candidate c; the candidates of the faces it destroys go into the new ones (the conflict zone).
+  void insert_and_move(uint32_t c, std::vector<Face> &conf, std::vector<uint32_t> &moved) {
+    conf.clear(), moved.clear();
+    CDT::Locate_type lt;
+    int li;
+    Face f = cdt.locate(pt(c), lt, li, loc[c]);
+    bool plain = !cdt.is_infinite(f) && f->is_in_domain() && lt != CDT::VERTEX &&
+                 !(lt == CDT::EDGE && cdt.is_constrained(CDT::Edge(f, li)));
+    if (!plain) { // left out (a vertex there, on a ring, outside): never again; its face's worst anew
+      insert(c);
+      if (vh[c] == Vertex()) vh[c] = cdt.infinite_vertex();
+      if (cdt.is_infinite(loc[c])) return;
+      Face g = loc[c];
+      uint32_t list = g->info().head;
+      g->info().err = 0, g->info().cand = UINT32_MAX, g->info().head = UINT32_MAX;
+      for (uint32_t k = list, n; k != UINT32_MAX; k = n) {
+        n = next[k];
+        if (vh[k] != Vertex()) continue;
+        next[k] = g->info().head, g->info().head = k;
+        if (g->is_in_domain() && err[k] > in->tol && err[k] > g->info().err) g->info().err = err[k], g->info().cand = k;
+      }
+      return;
+    }
+    // the faces of the conflict zone go (CGAL reuses some of their records for the new faces: cleared first)
+    cdt.get_conflicts(pt(c), std::back_inserter(conf), f);
+    for (Face g : conf) {
+      for (uint32_t k = g->info().head; k != UINT32_MAX; k = next[k])
+        if (k != c && vh[k] == Vertex()) moved.push_back(k);
+      g->info().err = 0, g->info().cand = UINT32_MAX, g->info().head = UINT32_MAX;
+    }
+    insert(c);
+    double box[4] = {HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL}; // the new faces: where the TIN changed
+    CDT::Face_circulator fc = cdt.incident_faces(vh[c]), done(fc);
+    do
+      for (int i = 0; i < 3; ++i)
+        if (!cdt.is_infinite(fc->vertex(i))) grow(box, fc->vertex(i)->point());
+    while (++fc != done);
+    cells(box, false);
+    Face hint = vh[c]->face();
+    for (uint32_t k : moved) place(k, hint), hint = loc[k];
+  }
+
   void run() {
     std::vector<P2> pts;
     for (size_t i = 0; i < in->npts; ++i) pts.push_back(pt((uint32_t)i));
@@ -237,36 +338,44 @@ struct greedy {
     for (size_t c = nring; c < in->npts; ++c) active.push_back((uint32_t)c); // the dropped contour points too
     CGAL::spatial_sort(active.begin(), active.end(),
                        sort_traits(point_map{&pts}));
+    next.assign(in->npts, UINT32_MAX);
+    dirty_init();
+    std::vector<uint8_t> ok(3 * in->nin, 0); // input edges found within tol at the last check
     std::vector<forced> edges;
+    std::vector<Face> conf;
+    std::vector<uint32_t> moved;
+    bool stale = true; // the lists must be built again
     for (;;) {
-      for (Face f : cdt.all_face_handles()) f->info().err = 0, f->info().cand = UINT32_MAX;
-      Face hint;
-      size_t keep = 0;
-      for (uint32_t c : active) {
-        if (vh[c] != Vertex()) continue;
-        active[keep++] = c;
-        Face f = loc[c] = cdt.locate(pt(c), hint);
-        hint = f;
-        err[c] = 0;
-        if (cdt.is_infinite(f) || !f->is_in_domain()) continue;
-        double e = err[c] = std::fabs(in->z[c] - plane_z(f, in->xy[2 * c], in->xy[2 * c + 1]));
-        if (e > in->tol && e > f->info().err) f->info().err = e, f->info().cand = c;
+      if (stale) {
+        size_t keep = 0;
+        for (uint32_t c : active)
+          if (vh[c] == Vertex()) active[keep++] = c;
+        active.resize(keep);
+        place_all(active);
+        stale = false;
       }
-      active.resize(keep);
       // close to one-at-a-time greedy, in batches: the faces' worst points within a factor of the worst of all
       double worst = 0, factor = 0.3;
-      for (Face f : cdt.finite_face_handles()) worst = std::max(worst, f->info().err);
-      std::vector<uint32_t> pick;
+      std::vector<std::pair<double, uint32_t>> cands; // one pass over the faces, then over their candidates
       for (Face f : cdt.finite_face_handles())
-        if (f->info().cand != UINT32_MAX && f->info().err >= factor * worst) pick.push_back(f->info().cand);
-      if (pick.empty()) { // the points are within tol: now where input edges cross the TIN's edges
+        if (f->info().cand != UINT32_MAX) cands.emplace_back(f->info().err, f->info().cand), worst = std::max(worst, f->info().err);
+      std::vector<uint32_t> pick;
+      for (const auto &c : cands)
+        if (c.first >= factor * worst) pick.push_back(c.second);
+      bool by_edges = pick.empty();
+      if (by_edges) { // the points are within tol: now where input edges cross the TIN's edges
         std::vector<char> picked(in->npts, 0);
         max_err = 0;
-        for (uint32_t c : active) max_err = std::max(max_err, err[c]);
+        for (uint32_t c : active)
+          if (vh[c] == Vertex()) max_err = std::max(max_err, err[c]);
         for (size_t t = 0; t < in->nin; ++t)
           for (int k = 0; k < 3; ++k) {
             uint32_t a = in->in_tris[3 * t + k], b = in->in_tris[3 * t + (k + 1) % 3], o = in->in_tris[3 * t + (k + 2) % 3];
+            double eb[4] = {std::min(in->xy[2 * a], in->xy[2 * b]), std::min(in->xy[2 * a + 1], in->xy[2 * b + 1]),
+                            std::max(in->xy[2 * a], in->xy[2 * b]), std::max(in->xy[2 * a + 1], in->xy[2 * b + 1])};
+            if (ok[3 * t + k] && !cells(eb, true)) continue; // nothing changed near it since
             double e = along(a, b);
+            ok[3 * t + k] = e <= in->tol;
             if (e <= in->tol) continue;
             uint32_t c = UINT32_MAX; // the endpoint (else the opposite corner) still out of the TIN, worse first
             auto cand = [&](uint32_t x) { return x >= nring && vh[x] == Vertex(); };
@@ -280,17 +389,15 @@ struct greedy {
               edges.push_back({a, b, e}); // all corners in: the TIN took the other diagonal, take this one
             } else max_err = std::max(max_err, e); // left: reported
           }
+        std::fill(dirty.begin(), dirty.end(), 0), all_dirty = false;
         if (pick.empty() && edges.empty()) break;
       }
       CGAL::spatial_sort(pick.begin(), pick.end(),
                          sort_traits(point_map{&pts}));
-      for (uint32_t c : pick) {
-        size_t before = inserted;
-        insert(c);
-        if (inserted == before && vh[c] == Vertex()) vh[c] = cdt.infinite_vertex(); // left out: never again
-      }
+      for (uint32_t c : pick) insert_and_move(c, conf, moved);
       for (const forced &e : edges)
         if (!force(e.a, e.b)) max_err = std::max(max_err, e.err);
+      if (!edges.empty()) stale = true; // constraints remake faces outside any conflict zone
       edges.clear();
     }
   }

@@ -111,10 +111,26 @@ extern "C" int tbld_shim_self_intersections(tbld_context *ctx, const double *xyz
 }
 
 extern "C" int tbld_shim_intersecting_faces(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
-                                            const uint8_t *deg, uint8_t *hit) {
+                                            const uint8_t *deg, const uint8_t *focus, uint8_t *hit) {
   return tbld_shim::guard(ctx, "self-intersection test", [&] {
-    each_pair(xyz, tri, nt, deg, [&](uint32_t fa, uint32_t fb) { hit[fa] = hit[fb] = 1; });
-    return TBLD_OK;
+    if (!focus) {
+      each_pair(xyz, tri, nt, deg, [&](uint32_t fa, uint32_t fb) { hit[fa] = hit[fb] = 1; });
+      return (int)TBLD_OK;
+    }
+    std::vector<Box> all, some; // the focus faces against all: pairs of faces outside it are not looked at
+    all.reserve(nt);
+    for (size_t f = 0; f < nt; ++f) {
+      if (deg && deg[f]) continue;
+      const uint32_t *t = tri + 3 * f;
+      all.push_back(Box(pt(xyz, t[0]).bbox() + pt(xyz, t[1]).bbox() + pt(xyz, t[2]).bbox(), f));
+      if (focus[f]) some.push_back(all.back());
+    }
+    auto report = [&](const Box &x, const Box &y) {
+      uint32_t fa = (uint32_t)x.handle(), fb = (uint32_t)y.handle();
+      if (fa != fb && faces_meet(xyz, tri + 3 * (size_t)fa, tri + 3 * (size_t)fb)) hit[fa] = hit[fb] = 1;
+    };
+    CGAL::box_intersection_d(some.begin(), some.end(), all.begin(), all.end(), report);
+    return (int)TBLD_OK;
   });
 }
 

@@ -24,9 +24,10 @@ typedef struct {
 int tbld_shim_self_intersections(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
                                  const uint8_t *deg, uint64_t max_pairs, tbld_shim_si *out);
 
-/* Sets hit[f] = 1 for each face of a pair found as above (faces with deg[f] set skipped); hit has nt entries. */
+/* Sets hit[f] = 1 for each face of a pair found as above (faces with deg[f] set skipped); hit has nt entries.
+ * focus (NULL: all faces): only pairs with at least one face f where focus[f] is set are looked at. */
 int tbld_shim_intersecting_faces(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
-                                 const uint8_t *deg, uint8_t *hit);
+                                 const uint8_t *deg, const uint8_t *focus, uint8_t *hit);
 
 /* Counts boundary vertices lying strictly inside a boundary edge they are not an end of (T-junctions).
  * bedges holds 2 vertex indices per edge; example: vertex, edge start, edge end. */

@@ -400,14 +400,21 @@ static size_t overlaps(tri_state *s, const uint32_t *tri, const uint32_t *poly, 
 }
 
 /* Where new faces cross others (two buildings a few millimetres apart, each polygon moved within its
- * tolerance), the polygons with a new face in such a pair keep their faces; *bad counts them. */
+ * tolerance), the polygons with a new face in such a pair keep their faces; *bad counts them. The faces of a
+ * height field inside its rings (no corner on a contour) are not tested against each other: a TIN is one
+ * sheet over its plan, and the terrain's TINs do not overlap in plan. */
 static int crossings(tri_state *s, const uint32_t *tri, const uint32_t *poly, size_t nt, size_t *bad) {
-  uint8_t *hit = tbld__calloc(nt + 1, 1), *deg = tbld__malloc(nt + 1, 1);
-  int rc = hit && deg ? tbld_shim_degenerate_faces(s->ctx, s->X, tri, nt, deg) : TBLD_ENOMEM;
-  if (rc == TBLD_OK) rc = tbld_shim_intersecting_faces(s->ctx, s->X, tri, nt, deg, hit);
+  const tbld_polyset *ps = s->ps;
+  uint8_t *hit = tbld__calloc(nt + 1, 1), *deg = tbld__malloc(nt + 1, 1), *focus = tbld__malloc(nt + 1, 1);
+  uint8_t *ring = tbld__calloc(s->nX + 1, 1);
+  int rc = hit && deg && focus && ring ? tbld_shim_degenerate_faces(s->ctx, s->X, tri, nt, deg) : TBLD_ENOMEM;
+  for (size_t q = 0; ring && q < ps->pt_off[ps->contour_off[ps->n]]; q++) ring[ps->pts[q]] = 1;
+  for (size_t f = 0; rc == TBLD_OK && f < nt; f++)
+    focus[f] = !ps->hf[poly[f]] || ring[tri[3 * f]] || ring[tri[3 * f + 1]] || ring[tri[3 * f + 2]];
+  if (rc == TBLD_OK) rc = tbld_shim_intersecting_faces(s->ctx, s->X, tri, nt, deg, focus, hit);
   for (size_t f = 0; rc == TBLD_OK && f < nt; f++)
     if (hit[f] && !s->force[poly[f]]) give_up(s, poly[f]), ++*bad;
-  free(hit), free(deg);
+  free(hit), free(deg), free(focus), free(ring);
   return rc;
 }
 
