@@ -279,9 +279,26 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
         const double *q = o->xy + 2 * nk;
         double len = dist(p, q);
         size_t parts = (size_t)ceil(len / densify);
+        /* a segment along a boundary edge: its new points are on it too, and recorded so */
+        int along = at[k] && at[nk];
         for (size_t j = 1; j < parts && rc == TBLD_OK; j++) {
-          double t = (double)j / (double)parts;
-          if (!line_push(&all, p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))) rc = TBLD_ENOMEM;
+          double t = (double)j / (double)parts, np[2] = {p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])}, te;
+          size_t e;
+          if (along && tbld__poly_nearest(P, m_poly, np[0], np[1], &e, &te) <= snap) {
+            put_on_edge(P, m_poly, e, te, np);
+            if (te >= 1) e = (e + 1) % m_poly, te = 0;
+            if (out->non == on_cap) {
+              on_cap = on_cap ? 2 * on_cap : 64;
+              tbld__on_edge *w = realloc(out->on, on_cap * sizeof *w);
+              if (!w) {
+                rc = TBLD_ENOMEM;
+                break;
+              }
+              out->on = w;
+            }
+            out->on[out->non++] = (tbld__on_edge){(uint32_t)all.n, (uint32_t)e, te};
+          }
+          if (!line_push(&all, np[0], np[1])) rc = TBLD_ENOMEM;
         }
       }
     }

@@ -207,6 +207,14 @@ static void dxf_reader(void **state) {
   }
   unlink(p);
   free(p);
+  /* R12 style: no HEADER, POLYLINE/VERTEX/SEQEND only, CRLF line ends */
+  c = read_text(ctx, "0\r\nSECTION\r\n2\r\nENTITIES\r\n0\r\nPOLYLINE\r\n8\r\nC\r\n66\r\n1\r\n70\r\n1\r\n"
+                     "10\r\n0\r\n20\r\n0\r\n30\r\n55\r\n0\r\nVERTEX\r\n10\r\n0\r\n20\r\n0\r\n0\r\nVERTEX\r\n10\r\n5\r\n"
+                     "20\r\n0\r\n0\r\nVERTEX\r\n10\r\n5\r\n20\r\n5\r\n0\r\nSEQEND\r\n0\r\nENDSEC\r\n0\r\nEOF\r\n", ".dxf",
+                TBLD_OK);
+  assert_int_equal(tbld_contours_count(ctx, c), 1);
+  assert_true(tbld_contours_elevation(ctx, c, 0) == 55 && tbld_contours_is_closed(ctx, c, 0));
+  tbld_contours_free(c);
   read_text(ctx, "AutoCAD Binary DXF\r\n\x1a", ".dxf", TBLD_EUNSUPPORTED);
   read_text(ctx, "  0\nSECTION\n  2\nENTITIES\n  0\nTEXT\n  1\nx\n  0\nCIRCLE\n 40\n1\n  0\nENDSEC\n  0\nEOF\n", ".dxf", TBLD_EFORMAT);
   assert_non_null(strstr(tbld_context_errmsg(ctx), "TEXT CIRCLE"));
@@ -269,6 +277,18 @@ static void spots_and_open_contours(void **state) {
   double zmax = -INFINITY;
   for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) zmax = fmax(zmax, v[3 * i + 2]);
   assert_true(zmax == 137);
+  tbld_mesh_free(m);
+  /* densification: segments longer than 2 m split, points at the contour's level, still valid */
+  tbld_contour_terrain_options dens = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  dens.densify = 2;
+  size_t before = r.contours;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &dens, &m, &r), TBLD_OK);
+  mesh_valid_one_border(ctx, m);
+  assert_int_equal(r.contours, before);
+  size_t on_levels = 0;
+  const double *dv = tbld_mesh_vertices(ctx, m);
+  for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) on_levels += fmod(dv[3 * i + 2], 10.0) == 0;
+  assert_true(on_levels >= (800 + 640 + 480) / 2); /* rings of 800, 640, 480 m: a point every 2 m at least */
   tbld_mesh_free(m);
   tbld_contours_free(c);
   /* a slope: open lines x = 10 k at 10 k metres, split in fragments that meet end to end */
