@@ -93,6 +93,8 @@ int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t 
   free(L);
   for (size_t k = 0; k < ix->nlev; k++)
     if (grid_build(ix->lev + k, ix->ends) != TBLD_OK) return TBLD_ENOMEM;
+  ix->all = (tbld__level_grid){0, 0, 0, 0, 0, 0, 0, nseg, NULL, NULL};
+  if (nseg && grid_build(&ix->all, ix->ends) != TBLD_OK) return TBLD_ENOMEM;
   return TBLD_OK;
 }
 
@@ -104,8 +106,10 @@ static double seg_dist2(const double *a, double x, double y) {
   return dx * dx + dy * dy;
 }
 
-static double nearest_in(const tbld__level_grid *g, const double *ends, double x, double y) {
+/* The nearest segment of grid g to (x, y): its distance, and its index in *which (SIZE_MAX if none). */
+static double nearest_seg(const tbld__level_grid *g, const double *ends, double x, double y, size_t *which) {
   double best = INFINITY; /* squared */
+  *which = SIZE_MAX;
   long nx = (long)g->nx, ny = (long)g->ny;
   double fx = (x - g->x0) / g->cell, fy = (y - g->y0) / g->cell;
   long ci = (long)floor(fx), cj = (long)floor(fy);
@@ -123,12 +127,32 @@ static double nearest_in(const tbld__level_grid *g, const double *ends, double x
         size_t c = (size_t)j * g->nx + (size_t)i;
         for (size_t q = g->start[c]; q < g->start[c + 1]; q++) {
           double e = seg_dist2(ends + 4 * (size_t)g->items[q], x, y);
-          if (e < best) best = e;
+          if (e < best) best = e, *which = g->items[q];
         }
       }
     }
   }
   return sqrt(best);
+}
+
+static double nearest_in(const tbld__level_grid *g, const double *ends, double x, double y) {
+  size_t which;
+  return nearest_seg(g, ends, x, y, &which);
+}
+
+double tbld__seg_index_nearest_any(const tbld__seg_index *ix, double x, double y, double *level) {
+  size_t s;
+  double d = ix->nseg ? nearest_seg(&ix->all, ix->ends, x, y, &s) : INFINITY;
+  *level = NAN;
+  if (!ix->nseg || s == SIZE_MAX) return INFINITY;
+  size_t lo = 0, hi = ix->nlev; /* the level whose run holds segment s */
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (ix->lev[mid].first <= s) lo = mid;
+    else hi = mid;
+  }
+  *level = ix->lev[lo].level;
+  return d;
 }
 
 void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl, double *d) {
@@ -146,6 +170,7 @@ void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, cons
 
 void tbld__seg_index_free(tbld__seg_index *ix) {
   for (size_t k = 0; ix->lev && k < ix->nlev; k++) free(ix->lev[k].start), free(ix->lev[k].items);
+  free(ix->all.start), free(ix->all.items);
   free(ix->lev), free(ix->ends);
   memset(ix, 0, sizeof *ix);
 }

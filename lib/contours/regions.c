@@ -25,7 +25,7 @@ static int implied(const tbld__ctin *T, uint32_t b, double L) {
 
 int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, tbld_contour_terrain_report *r) {
   size_t nt = T->nt;
-  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border);
+  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border), free(T->multi);
   T->region = tbld__malloc(nt ? nt : 1, sizeof(uint32_t));
   uint32_t *stack = tbld__malloc(nt ? nt : 1, sizeof(uint32_t));
   if (!T->region || !stack) {
@@ -59,9 +59,10 @@ int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, t
   T->dir = tbld__calloc(nreg + 1, 1);
   T->dmax = tbld__calloc(nreg + 1, sizeof(double));
   T->border = tbld__calloc(nreg + 1, 1);
+  T->multi = tbld__calloc(nreg + 1, 1);
   size_t nl = 0, capl = 0;
   link *L = NULL;
-  if (!T->lo || !T->hi || !T->dir || !T->dmax || !T->border) return TBLD_ENOMEM;
+  if (!T->lo || !T->hi || !T->dir || !T->dmax || !T->border || !T->multi) return TBLD_ENOMEM;
   for (size_t g = 0; g < nreg; g++) T->lo[g] = T->hi[g] = NAN;
   for (size_t t = 0; t < nt; t++) {
     uint32_t g = T->region[t];
@@ -72,6 +73,7 @@ int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, t
       uint32_t a = T->tri[3 * t + (k + 1) % 3], b = T->tri[3 * t + (k + 2) % 3];
       if (!tbld__ctin_is_segment(T, K, a, b)) continue;
       double lv = T->z[a];
+      if (T->lo[g] < T->hi[g] && lv != T->lo[g] && lv != T->hi[g]) T->multi[g] = 1; /* a third level */
       if (isnan(T->lo[g]) || lv < T->lo[g]) T->lo[g] = lv;
       if (isnan(T->hi[g]) || lv > T->hi[g]) T->hi[g] = lv;
     }
@@ -173,6 +175,17 @@ static int distances(tbld_context *wctx, size_t job, void *user) {
     if (T->kind[v] == TBLD__PT_SPOT || g == UINT32_MAX || isnan(T->lo[g])) continue;
     if (T->lo[g] < T->hi[g]) {
       double lv[2] = {T->lo[g], T->hi[g]}, d[2];
+      if (T->multi[g]) { /* many levels (open contours end inside): the nearest contour and the nearer of
+                            the levels next to it */
+        double L1, d1 = tbld__seg_index_nearest_any(H->ix, x, y, &L1);
+        double nb[2] = {L1 - T->interval, L1 + T->interval}, dn[2];
+        tbld__seg_index_nearest(H->ix, x, y, nb, 2, dn);
+        int k = dn[1] < dn[0];
+        if (isfinite(d1) && isfinite(dn[k]) && d1 + dn[k] > 0) {
+          T->z[v] = L1 + (nb[k] - L1) * d1 / (d1 + dn[k]);
+          continue;
+        }
+      }
       tbld__seg_index_nearest(H->ix, x, y, lv, 2, d);
       double s = d[0] + d[1];
       T->z[v] = s > 0 && isfinite(s) ? lv[0] + (lv[1] - lv[0]) * d[0] / s : 0.5 * (lv[0] + lv[1]);

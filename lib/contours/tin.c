@@ -84,7 +84,7 @@ static int add_point(tbld__ctin *T, double x, double y, double z, int32_t kind) 
 static void ctin_free(tbld__ctin *T) {
   free(T->xy), free(T->z), free(T->kind), free(T->vreg);
   free(T->tri), free(T->nbr), free(T->cons);
-  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border), free(T->bpos);
+  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border), free(T->bpos), free(T->multi);
 }
 
 /* True if a-b is a boundary segment (neighbours around the boundary). */

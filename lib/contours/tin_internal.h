@@ -52,6 +52,7 @@ typedef struct {
   double *ends;       /* 4 per segment, sorted by level: x0, y0, x1, y1 */
   size_t nseg, nlev;
   tbld__level_grid *lev;
+  tbld__level_grid all; /* every segment, whatever its level */
 } tbld__seg_index;
 
 int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t *seg, const double *level,
@@ -59,6 +60,8 @@ int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t 
 /* Distances from (x, y) to the nearest segment at each of nl levels (INFINITY when there is none). */
 void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl, double *d);
 void tbld__seg_index_free(tbld__seg_index *ix);
+/* Distance from (x, y) to the nearest segment of any level, and that level (NAN when there is none). */
+double tbld__seg_index_nearest_any(const tbld__seg_index *ix, double x, double y, double *level);
 
 /* The triangulation being built (lib/contours/tin.c) and its regions (lib/contours/regions.c). */
 enum { TBLD__PT_BOUNDARY = -1, TBLD__PT_SPOT = -2, TBLD__PT_INSERTED = -3, TBLD__PT_UNUSED = -4 };
@@ -73,6 +76,7 @@ typedef struct {
   uint32_t *region;   /* per face */
   size_t nreg;
   double *lo, *hi;    /* per region: lowest and highest level on its contour edges (NAN: none) */
+  uint8_t *multi;     /* per region: more than two levels (contours ending inside it do not split it) */
   int8_t *dir;        /* per region with one level: +1 above it, -1 below, 0 not known */
   double *dmax;       /* per region with one level: largest distance to the level among its points */
   uint8_t *border;    /* per region: touches the boundary */

@@ -467,6 +467,54 @@ static void round_trip(void **state) {
   free(z);
 }
 
+/* Contours that end inside (a ridge of wavy lines x = 30 .. 240 at 10 20 30 40 50 40 30 20, each cut by a gap at
+ * y 40..60): they do not split the region, whose points take the nearest contour and the nearer level next to
+ * it: away from the gap, the heights of the points between two lines are within a quarter interval (RMS) of the
+ * ramp between them. */
+static void dangling_contours(void **state) {
+  tbld_context *ctx = *state;
+  static const double level[8] = {10, 20, 30, 40, 50, 40, 30, 20};
+  double xy[2 * 16 * 41];
+  size_t np[16], n = 0;
+  double elev[16];
+  for (int i = 0; i < 8; i++)
+    for (int h = 0; h < 2; h++) {
+      for (int j = 0; j <= 40; j++) { /* wavy, so that faces with three corners on one line appear */
+        double y = h ? 60.0 + j : (double)j;
+        xy[2 * n] = 30.0 * (i + 1) + 10 * sin(y / 8), xy[2 * n + 1] = y, n++;
+      }
+      np[2 * i + h] = 41, elev[2 * i + h] = level[i];
+    }
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_new(ctx, 16, np, xy, elev, NULL, 0, NULL, &c), TBLD_OK);
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.use_bounds = 1;
+  o.bounds[0] = 0, o.bounds[1] = 0, o.bounds[2] = 270, o.bounds[3] = 100;
+  tbld_mesh *m = NULL;
+  tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_OK);
+  mesh_valid_one_border(ctx, m);
+  assert_int_equal(r.dangling, 16);
+  assert_int_equal(r.flat_left, 0);
+  const double *v = tbld_mesh_vertices(ctx, m);
+  size_t checked = 0;
+  double se = 0;
+  for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) {
+    double x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
+    double u = x - 10 * sin(y / 8); /* 30 (k + 1) on line k */
+    int k = (int)floor(u / 30.0) - 1; /* between line k and line k + 1 */
+    if (k < 0 || k > 6 || fabs(u - 30.0 * (k + 1)) < 1e-6 || fabs(u - 30.0 * (k + 2)) < 1e-6 || (y > 35 && y < 65))
+      continue; /* on a line, outside them, or by the gap */
+    double t = (u - 30.0 * (k + 1)) / 30.0, zt = level[k] + t * (level[k + 1] - level[k]); /* the ramp's own height */
+    se += (z - zt) * (z - zt);
+    checked++;
+  }
+  assert_true(checked > 20);
+  assert_true(sqrt(se / (double)checked) <= 0.25 * 10);
+  tbld_mesh_free(m);
+  tbld_contours_free(c);
+}
+
 /* Grids from contours: TIN and kriging on the same hill within a quarter interval (RMSE); written as .asc
  * and .tif and read back the same; bad options refused. */
 static void contours_to_grid(void **state) {
@@ -527,7 +575,7 @@ static void contours_to_grid(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(geojson_round_trip), TT(dxf_reader), TT(hill_and_pit),
-                                     TT(spots_and_open_contours), TT(polygon_boundary), TT(bad_contours), TT(round_trip),
+                                     TT(spots_and_open_contours), TT(polygon_boundary), TT(bad_contours), TT(round_trip), TT(dangling_contours),
                                      TT(contours_to_grid)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
