@@ -58,6 +58,19 @@ static int line_push(line *l, double x, double y) {
   return 1;
 }
 
+/* Records cleaned point `point` as lying on boundary edge e at t (t == 1 is the next edge's corner); 0 on OOM. */
+static int record_on(tbld__clean *out, size_t *cap, size_t point, size_t e, double t) {
+  if (out->non == *cap) {
+    size_t c = *cap ? 2 * *cap : 64;
+    tbld__on_edge *q = realloc(out->on, c * sizeof *q);
+    if (!q) return 0;
+    out->on = q, *cap = c;
+  }
+  if (t >= 1) e = (e + 1) % out->npoly, t = 0;
+  out->on[out->non++] = (tbld__on_edge){(uint32_t)point, (uint32_t)e, t};
+  return 1;
+}
+
 static double dist(const double *a, const double *b) { return hypot(a[0] - b[0], a[1] - b[1]); }
 
 /* An end of an open polyline, for joining. */
@@ -258,20 +271,9 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
       }
     for (size_t k = 0; k < o->n && rc == TBLD_OK; k++) {
       const double *p = o->xy + 2 * k;
-      if (at[k]) { /* recorded with its place on the boundary */
-        if (out->non == on_cap) {
-          on_cap = on_cap ? 2 * on_cap : 64;
-          tbld__on_edge *q = realloc(out->on, on_cap * sizeof *q);
-          if (!q) {
-            rc = TBLD_ENOMEM;
-            break;
-          }
-          out->on = q;
-        }
-        size_t e = at_edge[k];
-        double t = at_t[k];
-        if (t >= 1) e = (e + 1) % m_poly, t = 0;
-        out->on[out->non++] = (tbld__on_edge){(uint32_t)all.n, (uint32_t)e, t};
+      if (at[k] && !record_on(out, &on_cap, all.n, at_edge[k], at_t[k])) { /* with its place on the boundary */
+        rc = TBLD_ENOMEM;
+        break;
       }
       if (!line_push(&all, p[0], p[1])) rc = TBLD_ENOMEM;
       size_t nk = k + 1 < o->n ? k + 1 : (mclosed[i] ? 0 : SIZE_MAX);
@@ -286,17 +288,10 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
           size_t e;
           if (along && tbld__poly_nearest(P, m_poly, np[0], np[1], &e, &te) <= snap) {
             put_on_edge(P, m_poly, e, te, np);
-            if (te >= 1) e = (e + 1) % m_poly, te = 0;
-            if (out->non == on_cap) {
-              on_cap = on_cap ? 2 * on_cap : 64;
-              tbld__on_edge *w = realloc(out->on, on_cap * sizeof *w);
-              if (!w) {
-                rc = TBLD_ENOMEM;
-                break;
-              }
-              out->on = w;
+            if (!record_on(out, &on_cap, all.n, e, te)) {
+              rc = TBLD_ENOMEM;
+              break;
             }
-            out->on[out->non++] = (tbld__on_edge){(uint32_t)all.n, (uint32_t)e, te};
           }
           if (!line_push(&all, np[0], np[1])) rc = TBLD_ENOMEM;
         }
