@@ -244,7 +244,10 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
       double *p = o->xy + 2 * k, t;
       size_t e;
       int ext = k == 0 || k + 1 == o->n;
-      if (!ext && m_poly > 8 && tbld__poly_inside(P, m_poly, p[0], p[1])) continue; /* the common case, quickly */
+      if (!out->user_poly && p[0] > box[0] + snap && p[0] < box[2] - snap && p[1] > box[1] + snap &&
+          p[1] < box[3] - snap)
+        continue; /* well inside the rectangle: the common case, quickly */
+      if (!ext && m_poly > 8 && tbld__poly_inside(P, m_poly, p[0], p[1])) continue;
       double d = tbld__poly_nearest(P, m_poly, p[0], p[1], &e, &t);
       int inside = tbld__poly_inside(P, m_poly, p[0], p[1]);
       if (!inside && d > snap) {

@@ -27,30 +27,29 @@ int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, t
   size_t nt = T->nt;
   free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border), free(T->multi);
   T->region = tbld__malloc(nt ? nt : 1, sizeof(uint32_t));
-  uint32_t *stack = tbld__malloc(nt ? nt : 1, sizeof(uint32_t));
-  if (!T->region || !stack) {
-    free(stack);
+  uint32_t *up = tbld__malloc(nt ? nt : 1, sizeof(uint32_t)); /* union-find: each component's smallest face */
+  if (!T->region || !up) {
+    free(up);
     return TBLD_ENOMEM;
   }
-  for (size_t t = 0; t < nt; t++) T->region[t] = UINT32_MAX;
-  size_t nreg = 0;
-  for (size_t t0 = 0; t0 < nt; t0++) { /* flood fill across edges that are not constraints */
-    if (T->region[t0] != UINT32_MAX) continue;
-    size_t sp = 0;
-    stack[sp++] = (uint32_t)t0;
-    T->region[t0] = (uint32_t)nreg;
-    while (sp) {
-      uint32_t t = stack[--sp];
-      for (int k = 0; k < 3; k++) {
-        int64_t n = T->nbr[3 * (size_t)t + k];
-        if (n < 0 || (T->cons[t] >> k & 1) || T->region[n] != UINT32_MAX) continue;
-        T->region[n] = (uint32_t)nreg;
-        stack[sp++] = (uint32_t)n;
-      }
+  for (size_t t = 0; t < nt; t++) up[t] = (uint32_t)t;
+  for (size_t t = 0; t < nt; t++) /* faces joined across edges that are not constraints, in one sweep */
+    for (int k = 0; k < 3; k++) {
+      int64_t n = T->nbr[3 * t + k];
+      if (n <= (int64_t)t || (T->cons[t] >> k & 1)) continue;
+      uint32_t a = (uint32_t)t, b = (uint32_t)n;
+      while (up[a] != a) a = up[a] = up[up[a]];
+      while (up[b] != b) b = up[b] = up[up[b]];
+      if (a < b) up[b] = a;
+      else if (b < a) up[a] = b;
     }
-    nreg++;
+  size_t nreg = 0; /* numbered by their smallest face */
+  for (size_t t = 0; t < nt; t++) {
+    uint32_t a = up[t];
+    while (up[a] != a) a = up[a];
+    T->region[t] = a == t ? (uint32_t)nreg++ : T->region[a];
   }
-  free(stack);
+  free(up);
   T->nreg = nreg;
   for (size_t v = K->np; v < T->np; v++) /* take_faces left a face per point off the contours: its region */
     if (T->vreg[v] != UINT32_MAX) T->vreg[v] = T->region[T->vreg[v]];
