@@ -55,8 +55,7 @@ static int grid_build(tbld__level_grid *g, const double *ends) {
 }
 
 int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t *seg, const double *level,
-                          size_t nseg, const double box[4]) {
-  (void)box;
+                          size_t nseg) {
   memset(ix, 0, sizeof *ix);
   lseg *L = tbld__malloc(nseg + 1, sizeof *L);
   ix->ends = tbld__malloc(4 * (nseg + 1), sizeof(double));

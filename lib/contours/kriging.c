@@ -117,13 +117,12 @@ static uint64_t lcg(uint64_t *s) {
 
 #define NBINS 20
 
-int tbld__variogram_fit(tbld_context *ctx, const double *xy, const double *z, size_t n, double max_lag,
-                        tbld__variogram_model *out) {
-  buckets b;
-  if (buckets_build(&b, xy, z, n) != TBLD_OK) {
-    buckets_free(&b);
-    return tbld__error(ctx, TBLD_ENOMEM, "out of memory for the variogram");
-  }
+/* The empirical semivariogram of the points up to max_lag (a deterministic sample of pairs), and the model
+ * of the three kinds that fits it best (weighted least squares over nugget, sill and range or exponent). */
+static void variogram_fit(const buckets *B, double max_lag, tbld__variogram_model *out) {
+  const buckets b = *B;
+  const double *xy = b.xy, *z = b.z;
+  size_t n = b.n;
   double sum[NBINS] = {0}, hs[NBINS] = {0}, cnt[NBINS] = {0};
   uint64_t seed = 12345;
   size_t samples = n < 1500 ? n : 1500;
@@ -153,7 +152,6 @@ int tbld__variogram_fit(tbld_context *ctx, const double *xy, const double *z, si
         }
       }
   }
-  buckets_free(&b);
   double g[NBINS], h[NBINS], w[NBINS];
   int nb = 0;
   for (int k = 0; k < NBINS; k++)
@@ -187,7 +185,6 @@ int tbld__variogram_fit(tbld_context *ctx, const double *xy, const double *z, si
   if (!(best.sill > 0)) best.sill = 1.0, best.fit_rms = NAN; /* no spread (or no pairs): any model will do */
   if (best.nugget < 1e-6 * best.sill) best.nugget = 1e-6 * best.sill; /* keeps the systems regular */
   *out = best;
-  return TBLD_OK;
 }
 
 /* Solves the (n+1) x (n+1) system in place (A row-major, b overwritten by x); 0 if it is singular. */
@@ -319,9 +316,9 @@ int tbld__krige(tbld_context *ctx, const double *xy, const double *z, size_t n, 
     }
   double near95 = isfinite(d[486]) ? d[486] : diag;
   double rmax = 4.0 * near95 + 2.0 * b.cell;
-  int rc = tbld__variogram_fit(ctx, xy, z, n, rmax, model);
+  variogram_fit(&b, rmax, model);
   krige_job J = {&b, model, G, out, (int)per_quadrant, rmax, diag};
-  if (rc == TBLD_OK) rc = tbld__parallel(ctx, (G->ny + ROWS_PER_JOB - 1) / ROWS_PER_JOB, krige_rows, &J);
+  int rc = tbld__parallel(ctx, (G->ny + ROWS_PER_JOB - 1) / ROWS_PER_JOB, krige_rows, &J);
   buckets_free(&b);
   return rc;
 }

@@ -12,13 +12,10 @@ typedef struct {
 
 /* gamma(h) of the model. */
 double tbld__variogram(const tbld__variogram_model *v, double h);
-/* The empirical semivariogram of the points up to max_lag (a deterministic sample of pairs), and the model
- * of the three kinds that fits it best (weighted least squares over nugget, sill and range or exponent). */
-int tbld__variogram_fit(tbld_context *ctx, const double *xy, const double *z, size_t n, double max_lag,
-                        tbld__variogram_model *out);
 /* Kriges the n points (xy, z) at every sample of G into out (row-major, southern row first): per sample the
  * nearest per_quadrant points in each quadrant within 4x the usual nearest-point distance; *model gets the
- * variogram fitted. Samples with no point near are NaN. */
+ * variogram fitted (the best of spherical, exponential and power to the empirical semivariogram at the
+ * neighbourhood scale). Samples with no point near are NaN. */
 int tbld__krige(tbld_context *ctx, const double *xy, const double *z, size_t n, const tbld_grid_geometry *G,
                 size_t per_quadrant, double *out, tbld__variogram_model *model);
 

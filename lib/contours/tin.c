@@ -206,7 +206,6 @@ typedef struct {
   tbld__seg_index *ix;
   const double *lvl;
   size_t ncs;
-  const double *box;
 } build_job;
 
 static int job_cdt(tbld_context *ctx, void *u) {
@@ -216,7 +215,7 @@ static int job_cdt(tbld_context *ctx, void *u) {
 
 static int job_index(tbld_context *ctx, void *u) {
   build_job *b = u;
-  if (tbld__seg_index_build(b->ix, b->T->xy, b->seg, b->lvl, b->ncs, b->box) != TBLD_OK)
+  if (tbld__seg_index_build(b->ix, b->T->xy, b->seg, b->lvl, b->ncs) != TBLD_OK)
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory for the contour distance index");
   return TBLD_OK;
 }
@@ -229,7 +228,6 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   if (rc != TBLD_OK) return rc;
   if ((rc = find_interval(ctx, K, c, &T->interval)) != TBLD_OK) return rc;
   r->interval = T->interval;
-  const double *box = K->box;
   for (size_t i = 0; i < K->n; i++)
     for (size_t k = K->off[i]; k < K->off[i + 1]; k++)
       if (!add_point(T, K->xy[2 * k], K->xy[2 * k + 1], K->elev[i], (int32_t)i)) return TBLD_ENOMEM;
@@ -290,7 +288,7 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   for (size_t s = 0; s < ncs && lvl; s++) lvl[s] = T->z[seg[2 * s]];
   r->seconds_clean = tbld__now() - t0;
   t0 = tbld__now();
-  build_job bj = {T, seg, nseg, kept, cdt, ix, lvl, ncs, box}; /* the CDT and the distance index side by side */
+  build_job bj = {T, seg, nseg, kept, cdt, ix, lvl, ncs}; /* the CDT and the distance index side by side */
   pair_job pj = {{job_cdt, job_index}, {&bj, &bj}};
   if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &pj);
   if (rc == TBLD_ESELFINTERSECT) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);

@@ -56,7 +56,7 @@ typedef struct {
 } tbld__seg_index;
 
 int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t *seg, const double *level,
-                          size_t nseg, const double box[4]);
+                          size_t nseg);
 /* Distances from (x, y) to the nearest segment at each of nl levels (INFINITY when there is none). */
 void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl, double *d);
 void tbld__seg_index_free(tbld__seg_index *ix);
