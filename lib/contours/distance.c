@@ -22,7 +22,7 @@ static int grid_build(tbld__level_grid *g, const double *ends) {
     for (int e = 0; e < 2; e++)
       for (int a = 0; a < 2; a++) lo[a] = fmin(lo[a], ends[4 * s + 2 * e + a]), hi[a] = fmax(hi[a], ends[4 * s + 2 * e + a]);
   double w = fmax(hi[0] - lo[0], 1e-300), h = fmax(hi[1] - lo[1], 1e-300);
-  double cell = fmax(sqrt(w * h / (double)g->nseg) * 2.0, fmax(w, h) / 1024.0);
+  double cell = fmax(sqrt(w * h / (double)g->nseg), fmax(w, h) / 1024.0); /* a few segments per cell */
   g->cell = cell, g->x0 = lo[0], g->y0 = lo[1];
   g->nx = (size_t)(w / cell) + 1, g->ny = (size_t)(h / cell) + 1;
   size_t nc = g->nx * g->ny;

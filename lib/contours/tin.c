@@ -62,7 +62,7 @@ static int bpt_cmp(const void *a, const void *b) {
   return p->t < q->t ? -1 : p->t > q->t ? 1 : (p->v < q->v ? -1 : p->v > q->v);
 }
 
-static int add_point(tbld__ctin *T, double x, double y, double z, int32_t kind) {
+int tbld__ctin_add_point(tbld__ctin *T, double x, double y, double z, int32_t kind) {
   if (T->np == T->cap) {
     size_t c = T->cap ? 2 * T->cap : 1024;
     double *xy = realloc(T->xy, 2 * c * sizeof(double));
@@ -133,24 +133,21 @@ static int drop_outside(tbld__ctin *T) {
   return TBLD_OK;
 }
 
-/* The faces of the triangulation; corners_only: the final ones, without neighbours or point regions. */
-static int take_faces(tbld_context *ctx, tbld__ctin *T, tbld_shim_cdt *cdt, int corners_only) {
+/* The faces of the triangulation, with their neighbours and constrained edges, and the face of each point
+ * off the contours. */
+static int take_faces(tbld_context *ctx, tbld__ctin *T, tbld_shim_cdt *cdt) {
   free(T->tri), free(T->nbr), free(T->cons);
   tbld_shim_cdt_faces_out F;
-  int rc = tbld_shim_cdt_faces(ctx, cdt, corners_only, &F);
+  int rc = tbld_shim_cdt_faces(ctx, cdt, &F);
   T->tri = F.tri, T->nbr = F.nbr, T->cons = F.cons, T->nt = F.nt;
-  if (rc == TBLD_OK && !corners_only && T->drop_outside) rc = drop_outside(T);
-  if (rc == TBLD_OK && !corners_only)
+  if (rc == TBLD_OK && T->drop_outside) rc = drop_outside(T);
+  if (rc == TBLD_OK)
     for (size_t t = 0; t < T->nt; t++) /* the region of each point off the contours */
       for (int k = 0; k < 3; k++)
         if (T->kind[T->tri[3 * t + k]] < 0) T->vreg[T->tri[3 * t + k]] = (uint32_t)t;
   return rc;
 }
 
-static int flat(const tbld__ctin *T, size_t t) {
-  const uint32_t *v = T->tri + 3 * t;
-  return T->z[v[0]] == T->z[v[1]] && T->z[v[1]] == T->z[v[2]];
-}
 
 /* Names the contours behind a crossing the triangulation refused. */
 static int crossing_error(tbld_context *ctx, const tbld__ctin *T, const tbld__clean *K, const tbld_contours *c,
@@ -220,9 +217,12 @@ static int job_index(tbld_context *ctx, void *u) {
   return TBLD_OK;
 }
 
+/* Cleans the contours and triangulates them with the boundary into T (the CGAL triangulation is freed once
+ * its faces are taken); builds the distance index beside it. */
 static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *o, tbld__clean *K,
-                 tbld__ctin *T, tbld_shim_cdt **cdt, tbld__seg_index *ix, tbld_contour_terrain_report *r) {
+                 tbld__ctin *T, tbld__seg_index *ix, tbld_contour_terrain_report *r) {
   double t0 = tbld__now();
+  tbld_shim_cdt *cdt = NULL;
   int rc = tbld__contours_clean(ctx, c, o->use_bounds ? o->bounds : NULL, o->boundary, o->boundary_points, o->snap,
                                 o->densify, K, r);
   if (rc != TBLD_OK) return rc;
@@ -230,10 +230,10 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   r->interval = T->interval;
   for (size_t i = 0; i < K->n; i++)
     for (size_t k = K->off[i]; k < K->off[i + 1]; k++)
-      if (!add_point(T, K->xy[2 * k], K->xy[2 * k + 1], K->elev[i], (int32_t)i)) return TBLD_ENOMEM;
+      if (!tbld__ctin_add_point(T, K->xy[2 * k], K->xy[2 * k + 1], K->elev[i], (int32_t)i)) return TBLD_ENOMEM;
   size_t corner0 = T->np;
   for (size_t q = 0; q < K->npoly; q++)
-    if (!add_point(T, K->poly[2 * q], K->poly[2 * q + 1], NAN, TBLD__PT_BOUNDARY)) return TBLD_ENOMEM;
+    if (!tbld__ctin_add_point(T, K->poly[2 * q], K->poly[2 * q + 1], NAN, TBLD__PT_BOUNDARY)) return TBLD_ENOMEM;
   for (size_t s = 0; s < c->nspots; s++) {
     const double *p = c->spots + 3 * s;
     size_t e;
@@ -242,7 +242,7 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
       r->spots_outside++;
       continue;
     }
-    if (!add_point(T, p[0], p[1], p[2], TBLD__PT_SPOT)) return TBLD_ENOMEM;
+    if (!tbld__ctin_add_point(T, p[0], p[1], p[2], TBLD__PT_SPOT)) return TBLD_ENOMEM;
     r->spots++;
   }
   if (r->spots_outside)
@@ -288,7 +288,7 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   for (size_t s = 0; s < ncs && lvl; s++) lvl[s] = T->z[seg[2 * s]];
   r->seconds_clean = tbld__now() - t0;
   t0 = tbld__now();
-  build_job bj = {T, seg, nseg, kept, cdt, ix, lvl, ncs}; /* the CDT and the distance index side by side */
+  build_job bj = {T, seg, nseg, kept, &cdt, ix, lvl, ncs}; /* the CDT and the distance index side by side */
   pair_job pj = {{job_cdt, job_index}, {&bj, &bj}};
   if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &pj);
   if (rc == TBLD_ESELFINTERSECT) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
@@ -304,7 +304,8 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     }
   for (size_t v = K->np; v < T->np && rc == TBLD_OK; v++)
     if (kept[v] != v) T->kind[v] = TBLD__PT_UNUSED; /* a corner or spot on another point */
-  if (rc == TBLD_OK) rc = take_faces(ctx, T, *cdt, 0);
+  if (rc == TBLD_OK) rc = take_faces(ctx, T, cdt);
+  if (cdt) tbld_shim_cdt_free(cdt);
   if (rc == TBLD_OK) { /* a point lying on another contour's segment splits it: more constrained edges */
     size_t sides = 0, hull = 0;
     for (size_t t = 0; t < T->nt; t++)
@@ -316,109 +317,6 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   r->seconds_cdt = tbld__now() - t0; /* with the checks and the distance index */
   free(seg), free(lvl), free(kept);
   return rc;
-}
-
-/* Twice the signed area of a, b, c and whether p is strictly inside the circle through them (CCW). */
-static int in_circle(const double *a, const double *b, const double *c, const double *p) {
-  double ax = a[0] - p[0], ay = a[1] - p[1], bx = b[0] - p[0], by = b[1] - p[1], cx = c[0] - p[0], cy = c[1] - p[1];
-  return (ax * ax + ay * ay) * (bx * cy - cx * by) - (bx * bx + by * by) * (ax * cy - cx * ay) +
-             (cx * cx + cy * cy) * (ax * by - bx * ay) > 0;
-}
-
-typedef struct {
-  double r2;
-  uint32_t t;
-} flat_face;
-
-static int flat_cmp(const void *a, const void *b) {
-  const flat_face *p = a, *q = b;
-  return p->r2 > q->r2 ? -1 : p->r2 < q->r2 ? 1 : (p->t < q->t ? -1 : p->t > q->t);
-}
-
-/* Flat faces get points, largest circumcircle first: the circumcentre when it lies inside the face, else the
- * midpoint of its longest free edge, else its centroid. Faces whose circumcircle holds a point chosen already
- * (found by walking out from the face across free edges) will go when it is inserted, and are skipped. */
-static size_t pick_flat_points(tbld__ctin *T, uint8_t *taken, size_t *nflat, int *oom) {
-  size_t before = T->np, nf = 0;
-  memset(taken, 0, T->nt ? T->nt : 1);
-  flat_face *F = NULL;
-  uint32_t *stack = NULL;
-  for (size_t t = 0; t < T->nt; t++) nf += (size_t)flat(T, t);
-  *nflat = nf;
-  if (!nf) return 0;
-  F = tbld__malloc(nf, sizeof *F);
-  stack = tbld__malloc(T->nt, sizeof *stack);
-  if (!F || !stack) {
-    free(F), free(stack);
-    *oom = 1;
-    return 0;
-  }
-  nf = 0;
-  for (size_t t = 0; t < T->nt; t++) {
-    if (!flat(T, t)) continue;
-    const uint32_t *v = T->tri + 3 * t;
-    const double *a = T->xy + 2 * (size_t)v[0], *b = T->xy + 2 * (size_t)v[1], *c = T->xy + 2 * (size_t)v[2];
-    double ab = hypot(b[0] - a[0], b[1] - a[1]), bc = hypot(c[0] - b[0], c[1] - b[1]), ca = hypot(a[0] - c[0], a[1] - c[1]);
-    double area2 = fabs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-    double R = area2 > 0 ? ab * bc * ca / (2 * area2) : INFINITY;
-    F[nf++] = (flat_face){R * R, (uint32_t)t};
-  }
-  qsort(F, nf, sizeof *F, flat_cmp);
-  for (size_t i = 0; i < nf; i++) {
-    size_t t = F[i].t;
-    if (taken[t]) continue;
-    const uint32_t *v = T->tri + 3 * t;
-    const double *P[3] = {T->xy + 2 * (size_t)v[0], T->xy + 2 * (size_t)v[1], T->xy + 2 * (size_t)v[2]};
-    double p[2], bx = P[1][0] - P[0][0], by = P[1][1] - P[0][1], cx = P[2][0] - P[0][0], cy = P[2][1] - P[0][1];
-    double d = 2 * (bx * cy - by * cx);
-    int inside = 0;
-    if (d > 0) { /* the circumcentre, and whether it is strictly inside the face */
-      double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
-      p[0] = P[0][0] + (cy * b2 - by * c2) / d, p[1] = P[0][1] + (bx * c2 - cx * b2) / d;
-      inside = 1; /* well inside: a barycentric coordinate of at least 0.1 each, so no sliver is made */
-      for (int k = 0; k < 3 && inside; k++) {
-        const double *u = P[(k + 1) % 3], *w = P[(k + 2) % 3];
-        inside = (w[0] - u[0]) * (p[1] - u[1]) - (w[1] - u[1]) * (p[0] - u[0]) > 0.1 * d / 2;
-      }
-    }
-    if (!inside) {
-      int best = -1;
-      double len = -1;
-      for (int k = 0; k < 3; k++) {
-        if (T->cons[t] >> k & 1) continue;
-        const double *u = P[(k + 1) % 3], *w = P[(k + 2) % 3];
-        double l = hypot(u[0] - w[0], u[1] - w[1]);
-        if (l > len) len = l, best = k;
-      }
-      if (best >= 0) {
-        const double *u = P[(best + 1) % 3], *w = P[(best + 2) % 3];
-        p[0] = 0.5 * (u[0] + w[0]), p[1] = 0.5 * (u[1] + w[1]);
-      } else {
-        p[0] = (P[0][0] + P[1][0] + P[2][0]) / 3.0, p[1] = (P[0][1] + P[1][1] + P[2][1]) / 3.0;
-      }
-    }
-    size_t sp = 0; /* the faces this point will remove */
-    taken[t] = 1;
-    stack[sp++] = (uint32_t)t;
-    while (sp) {
-      uint32_t f = stack[--sp];
-      for (int k = 0; k < 3; k++) {
-        int64_t n = T->nbr[3 * (size_t)f + k];
-        if (n < 0 || (T->cons[f] >> k & 1) || taken[n]) continue;
-        const uint32_t *w = T->tri + 3 * (size_t)n;
-        if (!in_circle(T->xy + 2 * (size_t)w[0], T->xy + 2 * (size_t)w[1], T->xy + 2 * (size_t)w[2], p)) continue;
-        taken[n] = 1;
-        stack[sp++] = (uint32_t)n;
-      }
-    }
-    if (!add_point(T, p[0], p[1], NAN, TBLD__PT_INSERTED)) {
-      *oom = 1;
-      break;
-    }
-    T->vreg[T->np - 1] = T->region[t];
-  }
-  free(F), free(stack);
-  return T->np - before;
 }
 
 /* A boundary polygon: 3 or more finite points, an area, edges that meet only at their shared corners. */
@@ -441,23 +339,6 @@ static int check_polygon(tbld_context *ctx, const double *p, size_t n) {
   if (rc == TBLD_OK && f[0] != (size_t)-1)
     rc = tbld__error(ctx, TBLD_EINVAL, "boundary polygon: edges %zu and %zu meet at (%.10g, %.10g)", f[0], f[1], w[0], w[1]);
   return rc;
-}
-
-typedef struct {
-  tbld__ctin *T;
-  const tbld__seg_index *ix;
-  tbld_shim_cdt *cdt;
-  size_t first, added;
-} insert_job;
-
-static int job_heights(tbld_context *ctx, void *u) {
-  insert_job *j = u;
-  return tbld__ctin_heights(ctx, j->T, j->ix, j->first);
-}
-
-static int job_insert(tbld_context *ctx, void *u) {
-  insert_job *j = u;
-  return tbld_shim_cdt_insert(ctx, j->cdt, j->T->xy + 2 * j->first, j->added, (uint32_t)j->first);
 }
 
 int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *opts,
@@ -496,38 +377,13 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
   tbld__clean K;
   tbld__ctin T;
   memset(&K, 0, sizeof K), memset(&T, 0, sizeof T);
-  tbld_shim_cdt *cdt = NULL;
   tbld__seg_index ix;
   memset(&ix, 0, sizeof ix);
-  uint8_t *taken = NULL;
-  int rc = build(ctx, c, &o, &K, &T, &cdt, &ix, &r);
+  int rc = build(ctx, c, &o, &K, &T, &ix, &r);
   double t0 = tbld__now();
   if (rc == TBLD_OK) rc = tbld__ctin_regions(ctx, &T, &K, &r);
   if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, &T, &ix, K.np);
-  for (int round = 0; rc == TBLD_OK && round < 4; round++) { /* flat faces: a point in each, heights, again */
-    taken = realloc(taken, T.nt ? T.nt : 1);
-    if (!taken) {
-      rc = TBLD_ENOMEM;
-      break;
-    }
-    int oom = 0;
-    size_t nflat, first = T.np, added = o.remove_flat ? pick_flat_points(&T, taken, &nflat, &oom) : 0;
-    if (!o.remove_flat)
-      for (size_t t = 0, n = 0; t < T.nt || (nflat = n, 0); t++) n += (size_t)flat(&T, t);
-    if (oom) rc = TBLD_ENOMEM;
-    if (round == 0) r.flat_found = nflat;
-    r.flat_left = nflat;
-    if (rc != TBLD_OK || !added) break;
-    r.inserted += added;
-    insert_job ij = {&T, &ix, cdt, first, added}; /* heights and insertion side by side (plan only) */
-    pair_job pj = {{job_heights, job_insert}, {&ij, &ij}};
-    if ((rc = tbld__parallel(ctx, 2, pair_run, &pj)) != TBLD_OK) break;
-    if ((rc = take_faces(ctx, &T, cdt, !T.drop_outside)) != TBLD_OK) break;
-    r.flat_left = 0;
-    for (size_t t = 0; t < T.nt; t++) r.flat_left += (size_t)flat(&T, t);
-    if (!r.flat_left) break; /* else (it does not happen: every new face has a corner off the levels) again */
-    if ((rc = take_faces(ctx, &T, cdt, 0)) != TBLD_OK || (rc = tbld__ctin_regions(ctx, &T, &K, &r)) != TBLD_OK) break;
-  }
+  if (rc == TBLD_OK) rc = tbld__ctin_remove_flat(ctx, &T, &ix, o.remove_flat, &r);
   r.seconds_heights = tbld__now() - t0;
   if (rc == TBLD_OK) { /* the shell: the points the faces use, in order */
     uint32_t *map = tbld__malloc(T.np + 1, sizeof(uint32_t));
@@ -552,9 +408,7 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
     }
     free(map);
   }
-  if (cdt) tbld_shim_cdt_free(cdt);
   tbld__seg_index_free(&ix);
-  free(taken);
   ctin_free(&T);
   tbld__clean_free(&K);
   if (rc == TBLD_ENOMEM) return tbld__error(ctx, rc, "out of memory building a terrain from %zu contours", c->n);

@@ -92,6 +92,19 @@ int tbld__ctin_is_segment(const tbld__ctin *T, const tbld__clean *K, uint32_t a,
 /* Labels the regions of the faces, their levels and, for one-level regions, whether they are above or below
  * (from spot heights, neighbours, else the documented rule); counts go to r. */
 int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, tbld_contour_terrain_report *r);
+/* Adds a point (tin.c); 0: out of memory. */
+int tbld__ctin_add_point(tbld__ctin *T, double x, double y, double z, int32_t kind);
+/* Inserts points [first, np) into the faces in place (lib/contours/insert.c), point first + i into face[i]:
+ * constrained Delaunay insertion (Bowyer-Watson), the new faces in the cavity's region; touched (zeroed, room
+ * for nt + 2 per point) gets a 1 for every face slot written. A point whose face an earlier one took, or that
+ * would land on a constraint, is left out (kind TBLD__PT_UNUSED) and counted in *skipped. */
+int tbld__ctin_insert(tbld__ctin *T, size_t first, const uint32_t *face, uint8_t *touched, size_t *skipped);
+/* Removes the flat faces (lib/contours/flat.c) when remove is set, else counts them: points inserted, their
+ * heights, up to four rounds; flat_found, flat_left and inserted go to r. */
+int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, int remove,
+                           tbld_contour_terrain_report *r);
+/* Whether p is strictly inside the circle through a, b, c (counter-clockwise). */
+int tbld__in_circle(const double *a, const double *b, const double *c, const double *p);
 /* Heights of points [first, np) (not on contours) from their regions' rules (vreg must be set for them). */
 int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first);
 

@@ -1,4 +1,4 @@
-// The constrained Delaunay triangulation of contour lines (kept alive so points can be added), and the exact
+// The constrained Delaunay triangulation of contour lines (its faces are read once, then it is freed), and the exact
 // search for the first pair of crossing segments that names them when the triangulation refuses a crossing.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -79,26 +79,13 @@ extern "C" int tbld_shim_cdt_build(tbld_context *ctx, const double *xy, size_t n
   });
 }
 
-extern "C" int tbld_shim_cdt_insert(tbld_context *ctx, tbld_shim_cdt *t, const double *xy, size_t n, uint32_t first) {
-  return tbld_shim::guard(ctx, "contour triangulation", [&] {
-    insert_sorted(t->cdt, xy, n, first, NULL, NULL);
-    return TBLD_OK;
-  });
-}
-
-extern "C" int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, int corners_only, tbld_shim_cdt_faces_out *out) {
+extern "C" int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, tbld_shim_cdt_faces_out *out) {
   out->tri = NULL, out->nbr = NULL, out->cons = NULL, out->nt = 0;
   return tbld_shim::guard(ctx, "contour triangulation", [&] {
     CDT &cdt = t->cdt;
     size_t nt = cdt.number_of_faces(), i = 0;
     out->tri = (uint32_t *)tbld__malloc(3 * (nt ? nt : 1), sizeof(uint32_t));
     if (!out->tri) throw std::bad_alloc();
-    if (corners_only) {
-      for (CDT::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f, ++i)
-        for (int k = 0; k < 3; ++k) out->tri[3 * i + k] = f->vertex(k)->info();
-      out->nt = i;
-      return (int)TBLD_OK;
-    }
     out->nbr = (int64_t *)tbld__malloc(3 * (nt ? nt : 1), sizeof(int64_t));
     out->cons = (uint8_t *)tbld__malloc(nt ? nt : 1, 1);
     if (!out->nbr || !out->cons) throw std::bad_alloc();

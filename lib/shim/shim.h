@@ -117,24 +117,21 @@ typedef struct {
 int tbld_shim_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, tbld_shim_corefined out[2]);
 void tbld_shim_corefined_free(tbld_shim_corefined *c);
 
-/* The constrained Delaunay triangulation of contours (lib/shim/contour_cdt.cpp), kept so points can be added.
+/* The constrained Delaunay triangulation of contours (lib/shim/contour_cdt.cpp).
  * Build: npts points (xy) and nseg segments (point index pairs) as constraints; kept[i] is the index of the point
  * kept for point i (an earlier equal point, or i). Constraints that cross are TBLD_ESELFINTERSECT. */
 typedef struct tbld_shim_cdt tbld_shim_cdt;
 int tbld_shim_cdt_build(tbld_context *ctx, const double *xy, size_t npts, const uint32_t *seg, size_t nseg,
                         uint32_t *kept, tbld_shim_cdt **out);
-/* Inserts n free points, numbered first, first+1, ... */
-int tbld_shim_cdt_insert(tbld_context *ctx, tbld_shim_cdt *t, const double *xy, size_t n, uint32_t first);
 /* The finite faces: corners (counter-clockwise), the face across the edge opposite each corner (-1: none), and
- * a bit per corner k set when that edge is a constraint; corners_only: the corners alone (nbr, cons NULL).
- * Free with tbld_shim_cdt_faces_free. */
+ * a bit per corner k set when that edge is a constraint. Free with tbld_shim_cdt_faces_free. */
 typedef struct {
   uint32_t *tri;
   int64_t *nbr;
   uint8_t *cons;
   size_t nt;
 } tbld_shim_cdt_faces_out;
-int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, int corners_only, tbld_shim_cdt_faces_out *out);
+int tbld_shim_cdt_faces(tbld_context *ctx, tbld_shim_cdt *t, tbld_shim_cdt_faces_out *out);
 void tbld_shim_cdt_faces_free(tbld_shim_cdt_faces_out *o);
 void tbld_shim_cdt_free(tbld_shim_cdt *t);
 /* The first pair of segments (exact test) that meet other than at one shared end point: found[0] < found[1]

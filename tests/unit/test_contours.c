@@ -56,6 +56,49 @@ static size_t count_flat(tbld_context *ctx, const tbld_mesh *m) {
   return n;
 }
 
+/* Edge of a face: its ends (smaller first), the face and the corner opposite the edge. */
+typedef struct {
+  uint32_t a, b, f, opp;
+} fedge;
+
+static int fedge_cmp(const void *p, const void *q) {
+  const fedge *x = p, *y = q;
+  return x->a != y->a ? (x->a < y->a ? -1 : 1) : x->b != y->b ? (x->b < y->b ? -1 : 1) : 0;
+}
+
+/* The plan triangulation is Delaunay across every inner edge that cannot be a contour (its ends at different
+ * heights): the corner across it is not inside the face's circumcircle. Returns how many edges were tested. */
+static size_t expect_delaunay(tbld_context *ctx, const tbld_mesh *m) {
+  const double *v = tbld_mesh_vertices(ctx, m);
+  const uint32_t *t = tbld_mesh_triangles(ctx, m);
+  size_t nt = tbld_mesh_num_triangles(ctx, m), ne = 0, tested = 0;
+  fedge *E = malloc(3 * nt * sizeof *E);
+  assert_non_null(E);
+  for (size_t f = 0; f < nt; f++)
+    for (int k = 0; k < 3; k++) {
+      uint32_t a = t[3 * f + (k + 1) % 3], b = t[3 * f + (k + 2) % 3];
+      E[ne++] = (fedge){a < b ? a : b, a < b ? b : a, (uint32_t)f, t[3 * f + k]};
+    }
+  qsort(E, ne, sizeof *E, fedge_cmp);
+  for (size_t i = 0; i + 1 < ne; i++) {
+    if (E[i].a != E[i + 1].a || E[i].b != E[i + 1].b || v[3 * E[i].a + 2] == v[3 * E[i].b + 2]) continue;
+    const uint32_t *w = t + 3 * (size_t)E[i].f;
+    const double *d = v + 3 * (size_t)E[i + 1].opp;
+    double M[3][3], scale = 0;
+    for (int r = 0; r < 3; r++) {
+      double x = v[3 * w[r]] - d[0], y = v[3 * w[r] + 1] - d[1];
+      M[r][0] = x, M[r][1] = y, M[r][2] = x * x + y * y;
+      scale = fmax(scale, fabs(x) + fabs(y));
+    }
+    double det = M[0][0] * (M[1][1] * M[2][2] - M[2][1] * M[1][2]) - M[1][0] * (M[0][1] * M[2][2] - M[2][1] * M[0][2]) +
+                 M[2][0] * (M[0][1] * M[1][2] - M[1][1] * M[0][2]);
+    assert_true(det <= 1e-9 * scale * scale * scale * scale); /* faces are counter-clockwise */
+    tested++;
+  }
+  free(E);
+  return tested;
+}
+
 static void from_arrays(void **state) {
   tbld_context *ctx = *state;
   double xy[] = {0, 0, 1, 0, 1, 1, 5, 5, 6, 6};
@@ -241,6 +284,7 @@ static void hill_and_pit(void **state) {
     assert_int_equal(count_flat(ctx, m), 0);
     assert_int_equal(r.flat_left, 0);
     assert_true(r.flat_found > 0 && r.inserted > 0);
+    assert_true(expect_delaunay(ctx, m) > tbld_mesh_num_triangles(ctx, m) / 2); /* the points went in as Delaunay */
     assert_true(r.interval == 10);
     assert_int_equal(r.closed, 4);
     const double *v = tbld_mesh_vertices(ctx, m);
@@ -456,6 +500,8 @@ static void round_trip(void **state) {
   assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &tin, &r), TBLD_OK);
   mesh_valid_one_border(ctx, tin);
   assert_int_equal(r.flat_left, 0);
+  assert_true(r.inserted > 0 && count_flat(ctx, tin) == 0);
+  assert_true(expect_delaunay(ctx, tin) > tbld_mesh_num_triangles(ctx, tin) / 2);
   tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
   assert_int_equal(tbld_grid_deviation_measure(ctx, g, tin, &d), TBLD_OK);
   assert_int_equal(d.uncovered, 0);
