@@ -10,7 +10,7 @@
 
 #include <terrabld.h>
 
-enum { REPEAT = 3 };
+enum { REPEAT = 7 }; /* the machine is shared: the best of several runs */
 
 static double now(void) {
   struct timespec t;

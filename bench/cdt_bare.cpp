@@ -1,6 +1,6 @@
 // The bare CGAL constrained Delaunay triangulation of contour lines (points, segments and the bounding
 // rectangle through every point on it), timed: the anchor of bench_contours.py. Reads the text contour
-// format (docs/formats.md); prints "points segments seconds" (best of 3).
+// format (docs/formats.md); prints "points segments seconds" (best of 7).
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -61,7 +61,7 @@ int main(int argc, char **argv) {
     if (pts[b[i].second] != pts[b[(i + 1) % b.size()].second]) seg.emplace_back(b[i].second, b[(i + 1) % b.size()].second);
   double best = 1e300;
   std::size_t faces = 0;
-  for (int run = 0; run < 3; ++run) {
+  for (int run = 0; run < 7; ++run) {
     auto t0 = std::chrono::steady_clock::now();
     CDT cdt;
     cdt.insert_constraints(pts.begin(), pts.end(), seg.begin(), seg.end());

@@ -148,11 +148,23 @@ static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face
   return ok ? m : SIZE_MAX;
 }
 
+typedef struct {
+  tbld__ctin *T;
+  size_t first;
+  const uint32_t *face;
+  uint8_t *touched, *left;
+} insert_job;
+
+static int run_insert(void *u) {
+  insert_job *j = u;
+  return tbld__ctin_insert(j->T, j->first, j->face, j->touched, j->left);
+}
+
 int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, int remove,
                            tbld_contour_terrain_report *r) {
   size_t n = 0, cap = 1024;
   uint32_t *cand = tbld__malloc(cap, sizeof *cand), *face = NULL;
-  uint8_t *touched = NULL;
+  uint8_t *touched = NULL, *left = NULL;
   int rc = cand ? TBLD_OK : TBLD_ENOMEM;
   for (size_t t = 0; rc == TBLD_OK && t < T->nt; t++) { /* the flat faces */
     if (!flat(T, t)) continue;
@@ -174,11 +186,14 @@ int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_ind
     size_t first = T->np, added = pick(T, cand, n, face), skipped = 0;
     if (added == SIZE_MAX) rc = TBLD_ENOMEM;
     if (rc != TBLD_OK || !added) break;
-    free(touched);
-    if (!(touched = tbld__calloc(T->nt + 2 * added + 1, 1))) rc = TBLD_ENOMEM;
-    if (rc == TBLD_OK) rc = tbld__ctin_insert(T, first, face, touched, &skipped);
-    if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, T, ix, first);
+    free(touched), free(left);
+    touched = tbld__calloc(T->nt + 2 * added + 1, 1), left = tbld__calloc(added + 1, 1);
+    if (!touched || !left) rc = TBLD_ENOMEM;
+    insert_job ij = {T, first, face, touched, left};
+    if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, T, ix, first, run_insert, &ij); /* side by side */
     if (rc != TBLD_OK) break;
+    for (size_t i = 0; i < added; i++)
+      if (left[i]) T->kind[first + i] = TBLD__PT_UNUSED, T->vreg[first + i] = UINT32_MAX, skipped++;
     r->inserted += added - skipped;
     size_t m = 0; /* flat now: old ones no point reached, and new ones (rounding, or points left out) */
     for (size_t i = 0; i < n; i++)
@@ -194,6 +209,6 @@ int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_ind
     }
     r->flat_left = n = m;
   }
-  free(cand), free(face), free(touched);
+  free(cand), free(face), free(touched), free(left);
   return rc;
 }

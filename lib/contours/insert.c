@@ -124,9 +124,8 @@ static int fan(inserter *s, uint32_t v) {
   return 1;
 }
 
-int tbld__ctin_insert(tbld__ctin *T, size_t first, const uint32_t *face, uint8_t *touched, size_t *skipped) {
+int tbld__ctin_insert(tbld__ctin *T, size_t first, const uint32_t *face, uint8_t *touched, uint8_t *left) {
   size_t n = T->np - first, cap = T->nt + 2 * n;
-  *skipped = 0;
   uint32_t *tri = realloc(T->tri, 3 * (cap + 1) * sizeof *tri);
   if (tri) T->tri = tri;
   int64_t *nbr = tri ? realloc(T->nbr, 3 * (cap + 1) * sizeof *nbr) : NULL;
@@ -144,7 +143,7 @@ int tbld__ctin_insert(tbld__ctin *T, size_t first, const uint32_t *face, uint8_t
     const double *p = T->xy + 2 * (size_t)v;
     int found = s.touched[t0] ? 0 : cavity(&s, p, t0, v); /* a face an earlier point took: next round */
     if (found < 0) rc = TBLD_ENOMEM;
-    if (found == 0) T->kind[v] = TBLD__PT_UNUSED, T->vreg[v] = UINT32_MAX, ++*skipped;
+    left[i] = found == 0;
     if (found <= 0) continue;
     if (!fan(&s, v)) rc = TBLD_ENOMEM;
   }

@@ -156,6 +156,8 @@ typedef struct {
   const tbld__seg_index *ix;
   size_t first, n;
   double *dl;
+  int (*beside)(void *);
+  void *user;
 } heights_job;
 
 #define HEIGHTS_CHUNK 4096
@@ -164,6 +166,7 @@ typedef struct {
 static int distances(tbld_context *wctx, size_t job, void *user) {
   (void)wctx;
   heights_job *H = user;
+  if (H->beside && job-- == 0) return H->beside(H->user); /* job 0: the caller's work beside */
   tbld__ctin *T = H->T;
   size_t end = (job + 1) * HEIGHTS_CHUNK < H->n ? (job + 1) * HEIGHTS_CHUNK : H->n;
   for (size_t i = job * HEIGHTS_CHUNK; i < end; i++) {
@@ -195,7 +198,8 @@ static int distances(tbld_context *wctx, size_t job, void *user) {
   return TBLD_OK;
 }
 
-int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first) {
+int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first,
+                       int (*beside)(void *), void *user) {
   size_t n = T->np - first, ns = 0;
   double *dl = tbld__malloc(n ? n : 1, sizeof(double));
   uint32_t *spot = tbld__malloc(T->np + 1, sizeof(uint32_t));
@@ -205,8 +209,8 @@ int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *
   }
   for (size_t w = 0; w < T->np; w++)
     if (T->kind[w] == TBLD__PT_SPOT) spot[ns++] = (uint32_t)w;
-  heights_job H = {T, ix, first, n, dl};
-  int rc = tbld__parallel(ctx, (n + HEIGHTS_CHUNK - 1) / HEIGHTS_CHUNK, distances, &H);
+  heights_job H = {T, ix, first, n, dl, beside, user};
+  int rc = tbld__parallel(ctx, (n + HEIGHTS_CHUNK - 1) / HEIGHTS_CHUNK + (beside != NULL), distances, &H);
   if (rc != TBLD_OK) {
     free(dl), free(spot);
     return rc;

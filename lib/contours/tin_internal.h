@@ -97,15 +97,18 @@ int tbld__ctin_add_point(tbld__ctin *T, double x, double y, double z, int32_t ki
 /* Inserts points [first, np) into the faces in place (lib/contours/insert.c), point first + i into face[i]:
  * constrained Delaunay insertion (Bowyer-Watson), the new faces in the cavity's region; touched (zeroed, room
  * for nt + 2 per point) gets a 1 for every face slot written. A point whose face an earlier one took, or that
- * would land on a constraint, is left out (kind TBLD__PT_UNUSED) and counted in *skipped. */
-int tbld__ctin_insert(tbld__ctin *T, size_t first, const uint32_t *face, uint8_t *touched, size_t *skipped);
+ * would land on a constraint, is left out: left[i] = 1 (else 0). Reads only the points' places, so heights
+ * can be found beside it. */
+int tbld__ctin_insert(tbld__ctin *T, size_t first, const uint32_t *face, uint8_t *touched, uint8_t *left);
 /* Removes the flat faces (lib/contours/flat.c) when remove is set, else counts them: points inserted, their
  * heights, up to four rounds; flat_found, flat_left and inserted go to r. */
 int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, int remove,
                            tbld_contour_terrain_report *r);
 /* Whether p is strictly inside the circle through a, b, c (counter-clockwise). */
 int tbld__in_circle(const double *a, const double *b, const double *c, const double *p);
-/* Heights of points [first, np) (not on contours) from their regions' rules (vreg must be set for them). */
-int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first);
+/* Heights of points [first, np) (not on contours) from their regions' rules (vreg must be set for them);
+ * beside (when not NULL) runs on one of the threads meanwhile, on user. */
+int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first,
+                       int (*beside)(void *), void *user);
 
 #endif
