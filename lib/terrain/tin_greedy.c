@@ -1,5 +1,7 @@
 /* Adaptive grid TIN: greedy insertion of the worst sample into a Delaunay triangulation (a true bound). */
 #include <math.h>
+#include <pthread.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -424,17 +426,209 @@ static int prepare_errors(const tbld__lattice *L, double *ze, size_t *nforced) {
   return TBLD_OK;
 }
 
+/* Two halves side by side share the middle column: its vertices are chosen first, by splitting it until
+ * each of its samples is within the bound of the segment over it, and are the only ones the halves put on
+ * it; each half is then triangulated greedily on its own thread. A grid narrower than this is one piece. */
+#define TILE_MIN_COLUMNS 256
+
+/* What the halves share while they run: whether to stop, and how far each is. */
+typedef struct {
+  pthread_mutex_t lock;
+  int stop;
+  double done[2];
+} tile_sync;
+
+/* One piece: columns c0 .. c0 + nx - 1 of the lattice, its own heights and errors, its triangulation. */
+typedef struct {
+  greedy g;
+  size_t c0;
+  double *zf, *ze;
+  size_t max_triangles;
+  tbld_context *ctx; /* the caller's, for progress; NULL on a helper thread */
+  tile_sync *sync;
+  int me, rc;
+} tile;
+
+/* The first two triangles over the piece's corners, rasterised. */
+static int greedy_start(greedy *g) {
+  size_t nx = g->nx, ny = g->ny;
+  if (!grow_tris(g, 1024)) return 0;
+  uint32_t corner[4] = {0, (uint32_t)(nx - 1), (uint32_t)((ny - 1) * nx), (uint32_t)(ny * nx - 1)};
+  uint32_t q[4];
+  for (int k = 0; k < 4; k++) {
+    if (!grow_points(g)) return 0;
+    q[k] = add_point(g, corner[k]);
+  }
+  int32_t t0 = new_slot(g), t1 = new_slot(g);
+  set_tri(g, t0, q[0], q[1], q[2]); /* the NW-SE diagonal first */
+  set_tri(g, t1, q[1], q[3], q[2]);
+  g->H[0] = g->H[2] = g->H[3] = g->H[4] = -1;
+  link(g, 1, 5);
+  for (size_t i = 0; i < g->npend; i++)
+    if (!rasterise(g, g->pend[i])) return 0;
+  return 1;
+}
+
+/* Progress of a piece; with the caller's context, the mean of both pieces goes to its callback, and a
+ * cancellation there (or an error on either side) stops both. */
+static int tile_progress(tile *T, double f) {
+  tile_sync *S = T->sync;
+  if (!S) return tbld__progress(T->ctx, f, "adaptive terrain");
+  pthread_mutex_lock(&S->lock);
+  S->done[T->me] = f;
+  double mean = 0.5 * (S->done[0] + S->done[1]);
+  int stop = S->stop;
+  pthread_mutex_unlock(&S->lock);
+  if (stop) return TBLD_ECANCELED;
+  int rc = T->ctx ? tbld__progress(T->ctx, mean, "adaptive terrain") : TBLD_OK;
+  if (rc != TBLD_OK) {
+    pthread_mutex_lock(&S->lock);
+    S->stop = 1;
+    pthread_mutex_unlock(&S->lock);
+  }
+  return rc;
+}
+
+/* Greedy insertion over one piece until its worst sample is within the bound (or the budget is spent). */
+static void *tile_run(void *u) {
+  tile *T = u;
+  greedy *g = &T->g;
+  T->rc = TBLD_ENOMEM;
+  if (!greedy_start(g)) goto out;
+  size_t steps = 0;
+  while (heap_top(g)) {
+    int32_t t = g->heap[0].t;
+    if (T->max_triangles && g->nslot >= T->max_triangles && !isinf(g->heap[0].err)) break;
+    heap_pop(g);
+    if (!grow_points(g) || !grow_tris(g, g->nslot + 4) || !insert(g, t)) goto out;
+    if ((++steps & 8191) == 0) {
+      double top = heap_top(g) ? g->heap[0].err : g->thr;
+      if ((T->rc = tile_progress(T, isinf(top) ? 0.0 : fmin(1.0, g->thr / top))) != TBLD_OK) return NULL;
+    }
+  }
+  T->rc = TBLD_OK;
+out:
+  if (T->rc != TBLD_OK && T->sync) { /* the other side need not go on */
+    pthread_mutex_lock(&T->sync->lock);
+    T->sync->stop = 1;
+    pthread_mutex_unlock(&T->sync->lock);
+  }
+  return NULL;
+}
+
+/* The vertices of the middle column c: its ends and forced samples, then splits at the worst sample of each
+ * segment until every measured sample is within thr of the segment over it. Marks them +INF in ze (inserted
+ * first by both halves) and the other samples of the column NaN (never candidates). */
+static int seam(size_t nx, size_t ny, size_t c, const double *zf, double *ze, double thr) {
+  uint8_t *keep = tbld__calloc(ny, 1);
+  size_t *stk = tbld__malloc(2 * ny + 2, sizeof(size_t));
+  if (!keep || !stk) {
+    free(keep), free(stk);
+    return 0;
+  }
+  keep[0] = keep[ny - 1] = 1;
+  for (size_t j = 0; j < ny; j++) keep[j] |= isinf(ze[j * nx + c]);
+  size_t sp = 0;
+  for (size_t j = 0, last = 0; j < ny; j++)
+    if (keep[j] && j > last) stk[sp++] = last, stk[sp++] = j, last = j;
+  while (sp) {
+    size_t b = stk[--sp], a = stk[--sp], worst = a;
+    double za = zf[a * nx + c], zb = zf[b * nx + c], e = thr;
+    for (size_t j = a + 1; j < b; j++) {
+      double m = fabs(ze[j * nx + c] - (za + (zb - za) * (double)(j - a) / (double)(b - a)));
+      if (m > e) e = m, worst = j; /* NaN (not measured) never is */
+    }
+    if (worst == a) continue;
+    keep[worst] = 1;
+    stk[sp++] = a, stk[sp++] = worst, stk[sp++] = worst, stk[sp++] = b;
+  }
+  for (size_t j = 0; j < ny; j++) ze[j * nx + c] = keep[j] ? INFINITY : NAN;
+  free(keep), free(stk);
+  return 1;
+}
+
+/* Copies columns c0 .. c0 + w - 1 of an nx-wide array. */
+static double *columns(const double *z, size_t nx, size_t ny, size_t c0, size_t w) {
+  double *q = tbld__malloc(w * ny, sizeof(double));
+  for (size_t j = 0; q && j < ny; j++) memcpy(q + j * w, z + j * nx + c0, w * sizeof(double));
+  return q;
+}
+
+/* The column that splits the work in two: where the summed curvature (second differences), which the
+ * density of a TIN within a bound follows, reaches half; within the middle half of the grid. */
+static size_t seam_column(const double *z, size_t nx, size_t ny) {
+  double *r = tbld__calloc(nx, sizeof(double));
+  if (!r) return nx / 2;
+  for (size_t j = 1; j + 1 < ny; j++)
+    for (size_t i = 1; i + 1 < nx; i++) {
+      const double *q = z + j * nx + i;
+      r[i] += fabs(q[-1] - 2 * q[0] + q[1]) + fabs(q[-(ptrdiff_t)nx] - 2 * q[0] + q[nx]);
+    }
+  double total = 0, acc = 0;
+  for (size_t i = 0; i < nx; i++) total += r[i];
+  size_t c = nx / 2;
+  if (total > 0 && isfinite(total))
+    for (size_t i = 0; i < nx; i++)
+      if ((acc += r[i]) >= 0.5 * total) {
+        c = i;
+        break;
+      }
+  free(r);
+  return c < nx / 4 ? nx / 4 : c > 3 * nx / 4 ? 3 * nx / 4 : c;
+}
+
+/* The triangles inside valid cells of the pieces (each lies entirely on one side of the void borders), over
+ * the points of the first piece and then those of the second not on the shared column. */
+static int collect(const tbld__lattice *L, const tile *P, int npiece, tbld__lattice_tin *out) {
+  size_t nx = L->nx, np0 = P[0].g.np, w0 = P[0].g.nx;
+  uint32_t *seam_pt = NULL, *rm = NULL; /* per row: the first piece's point on the shared column; per point
+                                           of the second: its number */
+  if (npiece == 2) {
+    seam_pt = tbld__malloc(L->ny, sizeof(uint32_t));
+    rm = tbld__malloc(P[1].g.np + 1, sizeof(uint32_t));
+    if (!seam_pt || !rm) {
+      free(seam_pt), free(rm);
+      return 0;
+    }
+  }
+  out->npt = 0;
+  for (size_t p = 0; p < np0; p++) {
+    const gpoint *q = P[0].g.P + p;
+    if (seam_pt && (size_t)q->x == w0 - 1) seam_pt[q->y] = (uint32_t)p;
+    out->pt[out->npt++] = (uint32_t)((size_t)q->y * nx + (size_t)q->x);
+  }
+  for (size_t p = 0; npiece == 2 && p < P[1].g.np; p++) {
+    const gpoint *q = P[1].g.P + p;
+    if (q->x == 0) rm[p] = seam_pt[q->y];
+    else rm[p] = (uint32_t)out->npt, out->pt[out->npt++] = (uint32_t)((size_t)q->y * nx + P[1].c0 + (size_t)q->x);
+  }
+  for (int k = 0; k < npiece; k++) {
+    const greedy *g = &P[k].g;
+    for (size_t t = 0; t < g->nslot; t++) {
+      const uint32_t *v = g->V + 3 * t;
+      if (L->cell_ok) {
+        size_t cx = P[k].c0 + (size_t)(g->P[v[0]].x + g->P[v[1]].x + g->P[v[2]].x) / 3;
+        size_t cy = (size_t)(g->P[v[0]].y + g->P[v[1]].y + g->P[v[2]].y) / 3;
+        if (!L->cell_ok[cy * (nx - 1) + cx]) continue;
+      }
+      uint32_t *o = out->tri + 3 * out->ntri++;
+      for (int c = 0; c < 3; c++) o[c] = k ? rm[v[c]] : v[c];
+    }
+  }
+  free(seam_pt), free(rm);
+  return 1;
+}
+
 int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error, size_t max_triangles,
                      tbld__lattice_tin *out) {
   memset(out, 0, sizeof *out);
   size_t nx = L->nx, ny = L->ny, n = nx * ny;
-  greedy g;
-  memset(&g, 0, sizeof g);
-  g.nx = nx;
-  g.ny = ny;
-  g.wide = nx > 29000 || ny > 29000;
+  tile P[2];
+  memset(P, 0, sizeof P);
+  tile_sync S;
+  memset(&S, 0, sizeof S);
   double *zf = tbld__malloc(n, sizeof(double)), *ze = tbld__malloc(n, sizeof(double));
-  int rc = TBLD_ENOMEM;
+  int rc = TBLD_ENOMEM, npiece = 1, sync = 0;
   if (!zf || !ze) goto done;
   memcpy(zf, L->z, n * sizeof(double));
   double zlo = INFINITY, zhi = -INFINITY;
@@ -445,54 +639,47 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
   if (L->nvoid && (rc = tbld__fill_voids(ctx, zf, nx, ny)) != TBLD_OK) goto done;
   size_t nforced;
   prepare_errors(L, ze, &nforced);
-  g.zf = zf;
-  g.ze = ze;
   /* A sample exactly at max_error is within the bound; the floor keeps rounding noise from being refined. */
-  double floor_err = 1e-9 * (zhi - zlo > 1.0 ? zhi - zlo : 1.0);
-  g.thr = fmax(max_error, floor_err);
-  if (!grow_tris(&g, 1024)) goto nomem;
-  uint32_t corner[4] = {0, (uint32_t)(nx - 1), (uint32_t)((ny - 1) * nx), (uint32_t)(ny * nx - 1)};
-  uint32_t q[4];
-  for (int k = 0; k < 4; k++) {
-    if (!grow_points(&g)) goto nomem;
-    q[k] = add_point(&g, corner[k]);
+  double floor_err = 1e-9 * (zhi - zlo > 1.0 ? zhi - zlo : 1.0), thr = fmax(max_error, floor_err);
+  /* two halves unless a budget is set (it is one greedy order over the whole grid) or the grid is narrow */
+  if (!max_triangles && nx >= TILE_MIN_COLUMNS && ny >= 2) npiece = 2;
+  size_t mid = npiece == 2 ? seam_column(zf, nx, ny) : 0;
+  if (npiece == 2 && !seam(nx, ny, mid, zf, ze, thr)) goto nomem;
+  for (int k = 0; k < npiece; k++) {
+    tile *T = P + k;
+    T->c0 = k ? mid : 0;
+    size_t w = npiece == 1 ? nx : k ? nx - mid : mid + 1;
+    T->zf = npiece == 1 ? zf : columns(zf, nx, ny, T->c0, w);
+    T->ze = npiece == 1 ? ze : columns(ze, nx, ny, T->c0, w);
+    if (!T->zf || !T->ze) goto nomem;
+    T->g.nx = w, T->g.ny = ny, T->g.zf = T->zf, T->g.ze = T->ze, T->g.thr = thr;
+    T->g.wide = w > 29000 || ny > 29000;
+    T->max_triangles = max_triangles, T->me = k;
+    T->ctx = k == 0 ? ctx : NULL, T->sync = npiece == 2 ? &S : NULL;
   }
-  int32_t t0 = new_slot(&g), t1 = new_slot(&g);
-  set_tri(&g, t0, q[0], q[1], q[2]); /* the NW-SE diagonal first */
-  set_tri(&g, t1, q[1], q[3], q[2]);
-  g.H[0] = g.H[2] = g.H[3] = g.H[4] = -1;
-  link(&g, 1, 5);
-  for (size_t i = 0; i < g.npend; i++)
-    if (!rasterise(&g, g.pend[i])) goto nomem;
-  size_t steps = 0;
-  while (heap_top(&g)) {
-    int32_t t = g.heap[0].t;
-    if (max_triangles && g.nslot >= max_triangles && !isinf(g.heap[0].err)) break;
-    heap_pop(&g);
-    if (!grow_points(&g) || !grow_tris(&g, g.nslot + 4) || !insert(&g, t)) goto nomem;
-    if ((++steps & 8191) == 0) {
-      double top = heap_top(&g) ? g.heap[0].err : g.thr;
-      if ((rc = tbld__progress(ctx, isinf(top) ? 0.0 : fmin(1.0, g.thr / top), "adaptive terrain")) != TBLD_OK)
-        goto done;
+  if (npiece == 2) {
+    if (pthread_mutex_init(&S.lock, NULL) != 0) goto nomem;
+    sync = 1;
+  }
+  pthread_t helper;
+  int threads = tbld_context_threads(ctx), helped = npiece == 2 && threads != 1 &&
+                                                    pthread_create(&helper, NULL, tile_run, P + 1) == 0;
+  tile_run(P); /* the first piece here, with the caller's progress */
+  if (helped) pthread_join(helper, NULL);
+  else if (npiece == 2 && P[0].rc == TBLD_OK) P[1].ctx = ctx, tile_run(P + 1); /* one thread: one after the other */
+  for (int k = 0; k < npiece; k++) /* out of memory on either side; else a cancellation (ctx has it) */
+    if (P[k].rc == TBLD_ENOMEM) goto nomem;
+  for (int k = 0; k < npiece; k++)
+    if (P[k].rc != TBLD_OK) {
+      rc = P[k].rc;
+      goto done;
     }
-  }
-  /* Keep the triangles inside valid cells (each lies entirely on one side of the void borders). */
-  out->tri = tbld__malloc(3 * g.nslot, sizeof(uint32_t));
-  out->pt = tbld__malloc(g.np, sizeof(uint32_t));
-  if (!out->tri || !out->pt) goto nomem;
-  memcpy(out->pt, g.ps, g.np * sizeof(uint32_t));
-  out->npt = g.np;
-  for (size_t t = 0; t < g.nslot; t++) {
-    const uint32_t *v = g.V + 3 * t;
-    if (L->cell_ok) {
-      size_t cx = (size_t)(g.P[v[0]].x + g.P[v[1]].x + g.P[v[2]].x) / 3;
-      size_t cy = (size_t)(g.P[v[0]].y + g.P[v[1]].y + g.P[v[2]].y) / 3;
-      if (!L->cell_ok[cy * (nx - 1) + cx]) continue;
-    }
-    memcpy(out->tri + 3 * out->ntri++, v, 3 * sizeof(uint32_t));
-  }
-  tbld__log(ctx, TBLD_LOG_DEBUG, "adaptive terrain: %zu points (%zu on void borders), %zu triangles kept of %zu",
-            g.np, nforced, out->ntri, g.nslot);
+  size_t nslot = P[0].g.nslot + P[1].g.nslot, np = P[0].g.np + P[1].g.np;
+  out->tri = tbld__malloc(3 * nslot + 1, sizeof(uint32_t));
+  out->pt = tbld__malloc(np + 1, sizeof(uint32_t));
+  if (!out->tri || !out->pt || !collect(L, P, npiece, out)) goto nomem;
+  tbld__log(ctx, TBLD_LOG_DEBUG, "adaptive terrain: %zu points (%zu on void borders), %zu triangles kept of %zu, "
+            "%d piece(s)", out->npt, nforced, out->ntri, nslot, npiece);
   rc = TBLD_OK;
   goto done;
 nomem:
@@ -502,7 +689,12 @@ done:
     free(out->tri), free(out->pt);
     memset(out, 0, sizeof *out);
   }
-  greedy_free(&g);
+  for (int k = 0; k < 2; k++) {
+    greedy_free(&P[k].g);
+    if (P[k].zf != zf) free(P[k].zf);
+    if (P[k].ze != ze) free(P[k].ze);
+  }
+  if (sync) pthread_mutex_destroy(&S.lock);
   free(zf);
   free(ze);
   return rc;
