@@ -4,44 +4,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/topo.h"
 #include "tin_internal.h"
 
 static int flat(const tbld__ctin *T, size_t t) {
   const uint32_t *v = T->tri + 3 * t;
   return T->z[v[0]] == T->z[v[1]] && T->z[v[1]] == T->z[v[2]];
-}
-
-/* A flat face and its sort key: the bits of its squared circumradius, inverted (largest first). */
-typedef struct {
-  uint64_t key;
-  uint32_t t;
-} flat_face;
-
-/* Sorts F by key, keeping the order of equal keys (least significant 16 bits first); 0: out of memory. */
-static int radix_sort(flat_face *F, size_t n) {
-  if (n < 2) return 1;
-  flat_face *tmp = tbld__malloc(n + 1, sizeof *tmp);
-  size_t *count = tbld__malloc(65536, sizeof *count);
-  if (!tmp || !count) {
-    free(tmp), free(count);
-    return 0;
-  }
-  flat_face *a = F, *b = tmp;
-  for (int shift = 0; shift < 64; shift += 16) {
-    memset(count, 0, 65536 * sizeof *count);
-    for (size_t i = 0; i < n; i++) count[a[i].key >> shift & 0xffff]++;
-    if (count[a[0].key >> shift & 0xffff] == n) continue; /* one digit for all: nothing moves */
-    for (size_t d = 0, sum = 0; d < 65536; d++) {
-      size_t c = count[d];
-      count[d] = sum, sum += c;
-    }
-    for (size_t i = 0; i < n; i++) b[count[a[i].key >> shift & 0xffff]++] = a[i];
-    flat_face *s = a;
-    a = b, b = s;
-  }
-  if (a != F) memcpy(F, a, n * sizeof *F);
-  free(tmp), free(count);
-  return 1;
 }
 
 /* Where the point for flat face t goes: its circumcentre when that is well inside it, else the midpoint of its
@@ -83,10 +51,11 @@ static void flat_point(const tbld__ctin *T, size_t t, double *p) {
  * Returns how many were added, SIZE_MAX on OOM. */
 static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face) {
   size_t before = T->np;
-  flat_face *F = tbld__malloc(n + 1, sizeof *F);
+  tbld__hekey *F = tbld__malloc(n + 1, sizeof *F), *tmp = tbld__malloc(n + 1, sizeof *tmp); /* key: the bits of
+                                                           the squared circumradius, inverted (largest first) */
   uint32_t *stack = tbld__malloc(T->nt + 1, sizeof *stack);
   uint8_t *taken = tbld__calloc(T->nt + 1, 1);
-  int ok = F && stack && taken;
+  int ok = F && tmp && stack && taken;
   for (size_t i = 0; ok && i < n; i++) {
     const uint32_t *v = T->tri + 3 * (size_t)cand[i];
     const double *a = T->xy + 2 * (size_t)v[0], *b = T->xy + 2 * (size_t)v[1], *c = T->xy + 2 * (size_t)v[2];
@@ -97,11 +66,11 @@ static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face
     double r2 = area2 != 0 ? ab * bc * ca / (4 * area2 * area2) : INFINITY; /* >= 0: its bits sort as it does */
     uint64_t bits;
     memcpy(&bits, &r2, sizeof bits);
-    F[i] = (flat_face){~bits, cand[i]};
+    F[i] = (tbld__hekey){~bits, cand[i]};
   }
-  ok = ok && radix_sort(F, n);
+  ok = ok && tbld__radix_sort(F, tmp, n) == TBLD_OK;
   for (size_t i = 0; ok && i < n; i++) {
-    size_t t = F[i].t;
+    size_t t = F[i].he;
     if (taken[t]) continue;
     double p[2];
     flat_point(T, t, p);
@@ -128,23 +97,23 @@ static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face
   }
   size_t m = T->np - before; /* in face order (near in the plane, near in memory) for the insertion */
   if (ok && m > 1) {
-    flat_face *O = tbld__malloc(m, sizeof *O);
+    tbld__hekey *O = F; /* room for n >= m */
     double *xy = tbld__malloc(2 * m, sizeof *xy);
     uint32_t *vr = tbld__malloc(m, sizeof *vr);
-    ok = O && xy && vr;
-    for (size_t i = 0; ok && i < m; i++) O[i] = (flat_face){face[i], (uint32_t)i};
-    ok = ok && radix_sort(O, m);
+    ok = xy && vr;
+    for (size_t i = 0; ok && i < m; i++) O[i] = (tbld__hekey){face[i], (uint32_t)i};
+    ok = ok && tbld__radix_sort(O, tmp, m) == TBLD_OK;
     if (ok) {
       memcpy(xy, T->xy + 2 * before, 2 * m * sizeof *xy), memcpy(vr, T->vreg + before, m * sizeof *vr);
       for (size_t i = 0; i < m; i++) {
-        uint32_t j = O[i].t;
+        uint32_t j = O[i].he;
         face[i] = (uint32_t)O[i].key;
         T->xy[2 * (before + i)] = xy[2 * j], T->xy[2 * (before + i) + 1] = xy[2 * j + 1], T->vreg[before + i] = vr[j];
       }
     }
-    free(O), free(xy), free(vr);
+    free(xy), free(vr);
   }
-  free(F), free(stack), free(taken);
+  free(F), free(tmp), free(stack), free(taken);
   return ok ? m : SIZE_MAX;
 }
 
