@@ -426,20 +426,28 @@ static int prepare_errors(const tbld__lattice *L, double *ze, size_t *nforced) {
   return TBLD_OK;
 }
 
-/* Two halves side by side share the middle column: its vertices are chosen first, by splitting it until
- * each of its samples is within the bound of the segment over it, and are the only ones the halves put on
- * it; each half is then triangulated greedily on its own thread. A grid narrower than this is one piece. */
-#define TILE_MIN_COLUMNS 256
+/* Strips side by side share their border columns: those columns' vertices are chosen first, by splitting
+ * each until its samples are within the bound of the segment over them, and are the only ones the strips put
+ * there; each strip is then triangulated greedily on its own, the strips shared out between the threads. A
+ * grid is cut into strips at least PIECE_COLUMNS wide, MAX_PIECES at most (on two cores, 4 or 8 strips were
+ * slower than 2 on Fuji and no faster on Rainier). */
+#define PIECE_COLUMNS 256
+#define MAX_PIECES 2
 
-/* What the halves share while they run: whether to stop, and how far each is. */
+typedef struct tile tile;
+
+/* What the strips share while they run: the next one to take, whether to stop, and how far each is. */
 typedef struct {
   pthread_mutex_t lock;
   int stop;
-  double done[2];
+  size_t next, n;
+  double done[MAX_PIECES];
+  tile *P;
+  tbld_context *ctx; /* the caller's: progress goes there from the caller's thread only */
 } tile_sync;
 
-/* One piece: columns c0 .. c0 + nx - 1 of the lattice, its own heights and errors, its triangulation. */
-typedef struct {
+/* One strip: columns c0 .. c0 + nx - 1 of the lattice, its own heights and errors, its triangulation. */
+struct tile {
   greedy g;
   size_t c0;
   double *zf, *ze;
@@ -447,7 +455,7 @@ typedef struct {
   tbld_context *ctx; /* the caller's, for progress; NULL on a helper thread */
   tile_sync *sync;
   int me, rc;
-} tile;
+};
 
 /* The first two triangles over the piece's corners, rasterised. */
 static int greedy_start(greedy *g) {
@@ -469,14 +477,15 @@ static int greedy_start(greedy *g) {
   return 1;
 }
 
-/* Progress of a piece; with the caller's context, the mean of both pieces goes to its callback, and a
- * cancellation there (or an error on either side) stops both. */
+/* Progress of a strip; with the caller's context, the mean over the strips goes to its callback, and a
+ * cancellation there (or an error in any strip) stops them all. */
 static int tile_progress(tile *T, double f) {
   tile_sync *S = T->sync;
   if (!S) return tbld__progress(T->ctx, f, "adaptive terrain");
   pthread_mutex_lock(&S->lock);
   S->done[T->me] = f;
-  double mean = 0.5 * (S->done[0] + S->done[1]);
+  double mean = 0;
+  for (size_t k = 0; k < S->n; k++) mean += S->done[k] / (double)S->n;
   int stop = S->stop;
   pthread_mutex_unlock(&S->lock);
   if (stop) return TBLD_ECANCELED;
@@ -489,9 +498,8 @@ static int tile_progress(tile *T, double f) {
   return rc;
 }
 
-/* Greedy insertion over one piece until its worst sample is within the bound (or the budget is spent). */
-static void *tile_run(void *u) {
-  tile *T = u;
+/* Greedy insertion over one strip until its worst sample is within the bound (or the budget is spent). */
+static void tile_run(tile *T) {
   greedy *g = &T->g;
   T->rc = TBLD_ENOMEM;
   if (!greedy_start(g)) goto out;
@@ -503,20 +511,38 @@ static void *tile_run(void *u) {
     if (!grow_points(g) || !grow_tris(g, g->nslot + 4) || !insert(g, t)) goto out;
     if ((++steps & 8191) == 0) {
       double top = heap_top(g) ? g->heap[0].err : g->thr;
-      if ((T->rc = tile_progress(T, isinf(top) ? 0.0 : fmin(1.0, g->thr / top))) != TBLD_OK) return NULL;
+      if ((T->rc = tile_progress(T, isinf(top) ? 0.0 : fmin(1.0, g->thr / top))) != TBLD_OK) return;
     }
   }
   T->rc = TBLD_OK;
 out:
-  if (T->rc != TBLD_OK && T->sync) { /* the other side need not go on */
+  if (T->rc == TBLD_OK) T->rc = tile_progress(T, 1.0); /* done: a cancellation now still counts */
+  if (T->rc != TBLD_OK && T->sync) { /* the others need not go on */
     pthread_mutex_lock(&T->sync->lock);
     T->sync->stop = 1;
     pthread_mutex_unlock(&T->sync->lock);
   }
+}
+
+/* A thread's share: the next strip not taken, until none is left or they stop. caller: this is the caller's
+ * thread, which reports progress. */
+static void strips(tile_sync *S, int caller) {
+  for (;;) {
+    pthread_mutex_lock(&S->lock);
+    size_t k = !S->stop && S->next < S->n ? S->next++ : SIZE_MAX;
+    pthread_mutex_unlock(&S->lock);
+    if (k == SIZE_MAX) return;
+    S->P[k].ctx = caller ? S->ctx : NULL;
+    tile_run(S->P + k);
+  }
+}
+
+static void *helper_strips(void *u) {
+  strips(u, 0);
   return NULL;
 }
 
-/* The vertices of the middle column c: its ends and forced samples, then splits at the worst sample of each
+/* The vertices of the shared column c: its ends and forced samples, then splits at the worst sample of each
  * segment until every measured sample is within thr of the segment over it. Marks them +INF in ze (inserted
  * first by both halves) and the other samples of the column NaN (never candidates). */
 static int seam(size_t nx, size_t ny, size_t c, const double *zf, double *ze, double thr) {
@@ -554,56 +580,52 @@ static double *columns(const double *z, size_t nx, size_t ny, size_t c0, size_t 
   return q;
 }
 
-/* The column that splits the work in two: where the summed curvature (second differences), which the
- * density of a TIN within a bound follows, reaches half; within the middle half of the grid. */
-static size_t seam_column(const double *z, size_t nx, size_t ny) {
-  double *r = tbld__calloc(nx, sizeof(double));
-  if (!r) return nx / 2;
-  for (size_t j = 1; j + 1 < ny; j++)
+/* The columns that cut the grid into n strips of equal work: where the summed curvature (second differences),
+ * which the density of a TIN within a bound follows, reaches k/n; each strip at least half the even width.
+ * cut[0] = 0, cut[n] = nx - 1. */
+static void strip_columns(const double *z, size_t nx, size_t ny, size_t n, size_t *cut) {
+  double *r = tbld__calloc(nx, sizeof(double)), total = 0, acc = 0;
+  for (size_t j = 1; r && j + 1 < ny; j++)
     for (size_t i = 1; i + 1 < nx; i++) {
       const double *q = z + j * nx + i;
       r[i] += fabs(q[-1] - 2 * q[0] + q[1]) + fabs(q[-(ptrdiff_t)nx] - 2 * q[0] + q[nx]);
     }
-  double total = 0, acc = 0;
-  for (size_t i = 0; i < nx; i++) total += r[i];
-  size_t c = nx / 2;
-  if (total > 0 && isfinite(total))
-    for (size_t i = 0; i < nx; i++)
-      if ((acc += r[i]) >= 0.5 * total) {
-        c = i;
-        break;
-      }
+  for (size_t i = 0; r && i < nx; i++) total += r[i];
+  int even = !r || !(total > 0) || !isfinite(total);
+  size_t w = (nx - 1) / n, k = 1;
+  cut[0] = 0, cut[n] = nx - 1;
+  for (size_t i = 0; i < nx && k < n; i++) {
+    if (!even) acc += r[i];
+    if (even ? i >= k * w : acc >= total * (double)k / (double)n) cut[k++] = i;
+  }
+  while (k < n) cut[k] = k * w, k++;
+  for (k = 1; k < n; k++) { /* each strip at least w / 2 wide, on both sides */
+    size_t lo = cut[k - 1] + w / 2, hi = nx - 1 - (n - k) * (w / 2);
+    cut[k] = cut[k] < lo ? lo : cut[k] > hi ? hi : cut[k];
+  }
   free(r);
-  return c < nx / 4 ? nx / 4 : c > 3 * nx / 4 ? 3 * nx / 4 : c;
 }
 
-/* The triangles inside valid cells of the pieces (each lies entirely on one side of the void borders), over
- * the points of the first piece and then those of the second not on the shared column. */
-static int collect(const tbld__lattice *L, const tile *P, int npiece, tbld__lattice_tin *out) {
-  size_t nx = L->nx, np0 = P[0].g.np, w0 = P[0].g.nx;
-  uint32_t *seam_pt = NULL, *rm = NULL; /* per row: the first piece's point on the shared column; per point
-                                           of the second: its number */
-  if (npiece == 2) {
-    seam_pt = tbld__malloc(L->ny, sizeof(uint32_t));
-    rm = tbld__malloc(P[1].g.np + 1, sizeof(uint32_t));
-    if (!seam_pt || !rm) {
-      free(seam_pt), free(rm);
-      return 0;
-    }
+/* The triangles inside valid cells of the strips (each lies entirely on one side of the void borders), over
+ * the points of each strip in turn, those on its west column being the previous strip's east ones. */
+static int collect(const tbld__lattice *L, const tile *P, size_t npiece, tbld__lattice_tin *out) {
+  size_t nx = L->nx, most = 0;
+  for (size_t k = 0; k < npiece; k++) most = P[k].g.np > most ? P[k].g.np : most;
+  uint32_t *east = tbld__malloc(L->ny, sizeof(uint32_t)), *rm = tbld__malloc(most + 1, sizeof(uint32_t));
+  if (!east || !rm) { /* per row: the point on the previous strip's east column; per point of a strip: its number */
+    free(east), free(rm);
+    return 0;
   }
-  out->npt = 0;
-  for (size_t p = 0; p < np0; p++) {
-    const gpoint *q = P[0].g.P + p;
-    if (seam_pt && (size_t)q->x == w0 - 1) seam_pt[q->y] = (uint32_t)p;
-    out->pt[out->npt++] = (uint32_t)((size_t)q->y * nx + (size_t)q->x);
-  }
-  for (size_t p = 0; npiece == 2 && p < P[1].g.np; p++) {
-    const gpoint *q = P[1].g.P + p;
-    if (q->x == 0) rm[p] = seam_pt[q->y];
-    else rm[p] = (uint32_t)out->npt, out->pt[out->npt++] = (uint32_t)((size_t)q->y * nx + P[1].c0 + (size_t)q->x);
-  }
-  for (int k = 0; k < npiece; k++) {
+  out->npt = out->ntri = 0;
+  for (size_t k = 0; k < npiece; k++) {
     const greedy *g = &P[k].g;
+    for (size_t p = 0; p < g->np; p++) {
+      const gpoint *q = g->P + p;
+      if (k && q->x == 0) rm[p] = east[q->y];
+      else rm[p] = (uint32_t)out->npt, out->pt[out->npt++] = (uint32_t)((size_t)q->y * nx + P[k].c0 + (size_t)q->x);
+    }
+    for (size_t p = 0; p < g->np; p++)
+      if ((size_t)g->P[p].x == g->nx - 1) east[g->P[p].y] = rm[p];
     for (size_t t = 0; t < g->nslot; t++) {
       const uint32_t *v = g->V + 3 * t;
       if (L->cell_ok) {
@@ -612,23 +634,23 @@ static int collect(const tbld__lattice *L, const tile *P, int npiece, tbld__latt
         if (!L->cell_ok[cy * (nx - 1) + cx]) continue;
       }
       uint32_t *o = out->tri + 3 * out->ntri++;
-      for (int c = 0; c < 3; c++) o[c] = k ? rm[v[c]] : v[c];
+      for (int c = 0; c < 3; c++) o[c] = rm[v[c]];
     }
   }
-  free(seam_pt), free(rm);
+  free(east), free(rm);
   return 1;
 }
 
 int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error, size_t max_triangles,
                      tbld__lattice_tin *out) {
   memset(out, 0, sizeof *out);
-  size_t nx = L->nx, ny = L->ny, n = nx * ny;
-  tile P[2];
+  size_t nx = L->nx, ny = L->ny, n = nx * ny, npiece = 1, cut[MAX_PIECES + 1];
+  tile P[MAX_PIECES];
   memset(P, 0, sizeof P);
   tile_sync S;
   memset(&S, 0, sizeof S);
   double *zf = tbld__malloc(n, sizeof(double)), *ze = tbld__malloc(n, sizeof(double));
-  int rc = TBLD_ENOMEM, npiece = 1, sync = 0;
+  int rc = TBLD_ENOMEM, sync = 0;
   if (!zf || !ze) goto done;
   memcpy(zf, L->z, n * sizeof(double));
   double zlo = INFINITY, zhi = -INFINITY;
@@ -641,45 +663,49 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
   prepare_errors(L, ze, &nforced);
   /* A sample exactly at max_error is within the bound; the floor keeps rounding noise from being refined. */
   double floor_err = 1e-9 * (zhi - zlo > 1.0 ? zhi - zlo : 1.0), thr = fmax(max_error, floor_err);
-  /* two halves unless a budget is set (it is one greedy order over the whole grid) or the grid is narrow */
-  if (!max_triangles && nx >= TILE_MIN_COLUMNS && ny >= 2) npiece = 2;
-  size_t mid = npiece == 2 ? seam_column(zf, nx, ny) : 0;
-  if (npiece == 2 && !seam(nx, ny, mid, zf, ze, thr)) goto nomem;
-  for (int k = 0; k < npiece; k++) {
+  /* strips unless a budget is set (it is one greedy order over the whole grid) */
+  if (!max_triangles && ny >= 2) npiece = nx / PIECE_COLUMNS;
+  npiece = npiece < 1 ? 1 : npiece > MAX_PIECES ? MAX_PIECES : npiece;
+  cut[0] = 0, cut[1] = nx - 1;
+  if (npiece > 1) strip_columns(zf, nx, ny, npiece, cut);
+  for (size_t k = 1; k < npiece; k++)
+    if (!seam(nx, ny, cut[k], zf, ze, thr)) goto nomem;
+  for (size_t k = 0; k < npiece; k++) {
     tile *T = P + k;
-    T->c0 = k ? mid : 0;
-    size_t w = npiece == 1 ? nx : k ? nx - mid : mid + 1;
+    size_t w = cut[k + 1] - cut[k] + 1;
+    T->c0 = cut[k];
     T->zf = npiece == 1 ? zf : columns(zf, nx, ny, T->c0, w);
     T->ze = npiece == 1 ? ze : columns(ze, nx, ny, T->c0, w);
     if (!T->zf || !T->ze) goto nomem;
     T->g.nx = w, T->g.ny = ny, T->g.zf = T->zf, T->g.ze = T->ze, T->g.thr = thr;
     T->g.wide = w > 29000 || ny > 29000;
-    T->max_triangles = max_triangles, T->me = k;
-    T->ctx = k == 0 ? ctx : NULL, T->sync = npiece == 2 ? &S : NULL;
+    T->max_triangles = max_triangles, T->me = (int)k, T->sync = npiece > 1 ? &S : NULL;
   }
-  if (npiece == 2) {
+  if (npiece == 1) {
+    P[0].ctx = ctx;
+    tile_run(P);
+  } else {
     if (pthread_mutex_init(&S.lock, NULL) != 0) goto nomem;
-    sync = 1;
+    sync = 1, S.n = npiece, S.P = P, S.ctx = ctx;
+    pthread_t helper; /* one helper thread with the caller's (the machines have two cores) */
+    int helped = tbld_context_threads(ctx) != 1 && pthread_create(&helper, NULL, helper_strips, &S) == 0;
+    strips(&S, 1);
+    if (helped) pthread_join(helper, NULL);
   }
-  pthread_t helper;
-  int threads = tbld_context_threads(ctx), helped = npiece == 2 && threads != 1 &&
-                                                    pthread_create(&helper, NULL, tile_run, P + 1) == 0;
-  tile_run(P); /* the first piece here, with the caller's progress */
-  if (helped) pthread_join(helper, NULL);
-  else if (npiece == 2 && P[0].rc == TBLD_OK) P[1].ctx = ctx, tile_run(P + 1); /* one thread: one after the other */
-  for (int k = 0; k < npiece; k++) /* out of memory on either side; else a cancellation (ctx has it) */
+  for (size_t k = 0; k < npiece; k++) /* out of memory in any strip; else a cancellation (ctx has it) */
     if (P[k].rc == TBLD_ENOMEM) goto nomem;
-  for (int k = 0; k < npiece; k++)
+  for (size_t k = 0; k < npiece; k++)
     if (P[k].rc != TBLD_OK) {
       rc = P[k].rc;
       goto done;
     }
-  size_t nslot = P[0].g.nslot + P[1].g.nslot, np = P[0].g.np + P[1].g.np;
+  size_t nslot = 0, np = 0;
+  for (size_t k = 0; k < npiece; k++) nslot += P[k].g.nslot, np += P[k].g.np;
   out->tri = tbld__malloc(3 * nslot + 1, sizeof(uint32_t));
   out->pt = tbld__malloc(np + 1, sizeof(uint32_t));
   if (!out->tri || !out->pt || !collect(L, P, npiece, out)) goto nomem;
   tbld__log(ctx, TBLD_LOG_DEBUG, "adaptive terrain: %zu points (%zu on void borders), %zu triangles kept of %zu, "
-            "%d piece(s)", out->npt, nforced, out->ntri, nslot, npiece);
+            "%zu strip(s)", out->npt, nforced, out->ntri, nslot, npiece);
   rc = TBLD_OK;
   goto done;
 nomem:
@@ -689,7 +715,7 @@ done:
     free(out->tri), free(out->pt);
     memset(out, 0, sizeof *out);
   }
-  for (int k = 0; k < 2; k++) {
+  for (size_t k = 0; k < MAX_PIECES; k++) {
     greedy_free(&P[k].g);
     if (P[k].zf != zf) free(P[k].zf);
     if (P[k].ze != ze) free(P[k].ze);

@@ -1,5 +1,5 @@
 /* Unit tests of grid -> terrain: full resolution, diagonals, voids (holes, pinches, fill), window,
- * adaptive bound and budget, adaptive in two halves, the deviation measure, and refused options. */
+ * adaptive bound and budget, adaptive in strips, the deviation measure, and refused options. */
 #include <math.h>
 
 #include "tbld_test.h"
@@ -216,18 +216,19 @@ static int cancel_adaptive(void *user, double f, const char *stage) {
   return strcmp(stage, "adaptive terrain") == 0 && ++*calls == 2; /* reported once, then cancelled */
 }
 
-/* A grid wide enough to be triangulated in two halves (one per thread) sharing the middle column, with a
- * void across that column and one touching the border: the same mesh with one thread or two, valid, one loop
- * per void, every sample within the bound; progress reaches the callback and a cancellation stops both. */
-static void adaptive_halves(void **state) {
+/* A grid wide enough to be triangulated in strips (shared out between the threads) sharing their border
+ * columns, with a void band across every strip and a notch on the south border: the same mesh with one
+ * thread or two, valid, one loop per void, every sample within the bound; progress reaches the callback and a
+ * cancellation stops every strip. */
+static void adaptive_strips(void **state) {
   tbld_context *ctx = *state;
-  size_t nx = 301, ny = 180;
+  size_t nx = 641, ny = 120;
   double *v = malloc(nx * ny * sizeof *v);
   for (size_t j = 0; j < ny; j++)
     for (size_t i = 0; i < nx; i++) {
       double x = (double)i, y = (double)j;
       v[j * nx + i] = wave(x, y) + 12.0 * exp(-((x - 150) * (x - 150) + (y - 90) * (y - 90)) / 200.0);
-      if (fabs(x - 150) < 6 && fabs(y - 60) < 4) v[j * nx + i] = NAN; /* across the middle column */
+      if (x > 60 && x < 580 && fabs(y - 60) < 3) v[j * nx + i] = NAN; /* across all the strips */
       if (x > 200 && x < 210 && j == 0) v[j * nx + i] = NAN;          /* a notch on the south border */
     }
   tbld_grid *g = grid_of(ctx, nx, ny, v);
@@ -245,19 +246,15 @@ static void adaptive_halves(void **state) {
   assert_int_equal(tbld_mesh_num_vertices(ctx, m[1]), nv);
   assert_memory_equal(tbld_mesh_triangles(ctx, m[0]), tbld_mesh_triangles(ctx, m[1]), 3 * nt * sizeof(uint32_t));
   assert_memory_equal(tbld_mesh_vertices(ctx, m[0]), tbld_mesh_vertices(ctx, m[1]), 3 * nv * sizeof(double));
-  assert_true(nt > 1000 && nt < 2 * 300 * 179 / 4); /* 19,524 when written */
+  assert_true(nt > 1000 && nt < 2 * 640 * 119 / 4);
   tbld_check_report r = check(ctx, m[0]);
   assert_true(r.valid);
-  assert_int_equal(r.boundary_loops, 2); /* the border with its notch, and the void */
+  assert_int_equal(r.boundary_loops, 2); /* the border with its notch, and the void band */
   assert_int_equal(r.components, 1);
   tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
   assert_int_equal(tbld_grid_deviation_measure(ctx, g, m[0], &d), TBLD_OK);
   assert_true(d.max_error <= 1.0 && d.max_error > 0.9);
   assert_terrain_faces(ctx, m[0]);
-  const double *p = tbld_mesh_vertices(ctx, m[0]);
-  size_t seam = 0; /* vertices on the middle column: the two halves' shared ones, a few */
-  for (size_t i = 0; i < nv; i++) seam += p[3 * i] == 1000.0 + 2.0 * 150;
-  assert_true(seam >= 2 && seam < ny / 2);
   tbld_mesh_free(m[0]), tbld_mesh_free(m[1]);
   int calls = 0; /* cancelled part way: an error, no mesh */
   o.max_error = 0.001;
@@ -361,7 +358,7 @@ static void slicing(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(full_resolution), TT(diagonal_rule), TT(voids_are_holes), TT(voids_filled),
-                                     TT(window_crop), TT(adaptive_bound_and_budget), TT(adaptive_halves), TT(bad_options),
+                                     TT(window_crop), TT(adaptive_bound_and_budget), TT(adaptive_strips), TT(bad_options),
                                      TT(slicing)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
