@@ -487,7 +487,12 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
         double lmax = std::max({l2[0], l2[1], l2[2]}), lmin = std::min({l2[0], l2[1], l2[2]});
         bool big = (in->max_edge > 0 && lmax > in->max_edge * in->max_edge) ||
                    (in->max_area > 0 && std::fabs(CGAL::area(a, b, c)) > in->max_area);
-        bool thin = ang[k] < in->min_angle && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k)));
+        // a face narrower than split_floor lies in a strip of the polygon thinner than its tolerance (a wall a
+        // few centimetres high where two roof heights meet): ring points would not mend it, only cut the rings
+        // (and the neighbours' faces) again and again; it is reported instead
+        bool narrow = 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
+        bool thin = ang[k] < in->min_angle && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) &&
+                    !narrow;
         if (!big && !thin) continue;
         int best = -1; // the longest ring edge: for the shape, when at least 1.2 times the face's shortest edge
         double len = big ? 0 : 1.44 * lmin;

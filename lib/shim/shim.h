@@ -65,6 +65,7 @@ typedef struct {
   double max_edge, max_area; /* 0: none */
   size_t max_steiner;     /* refinement stops after this many points */
   int split_requests;     /* 1: ask for ring edges to split where a face stays below min_angle */
+  double split_floor;     /* a face narrower than this (its smallest altitude) asks for no split */
 } tbld_shim_pmesh_in;
 typedef struct {
   uint32_t *tri;   /* 3 per triangle (counter-clockwise), point indices; >= npts: new points */

@@ -306,7 +306,7 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
     /* a TIN gets the whole tolerance vertically: it is exact along its (simplified) chains */
     tbld_shim_pmesh_in in = {npts, nr, ncand, hf ? nf : 0, xy, hf ? z : NULL, sizes, in_tris, 2 * ps->tol[i],
                              q ? s->o.min_angle : 0, q ? s->o.max_edge : 0, q ? s->o.max_area : 0, 10 * npts + 100,
-                             q && requests};
+                             q && requests, 2 * ps->tol[i]};
     tbld_shim_pmesh_out out;
     int crc = tbld_shim_polygon_mesh(s->ctx, &in, &out);
     if (crc == TBLD_ENOMEM) rc = crc;

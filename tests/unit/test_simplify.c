@@ -527,10 +527,40 @@ static void quality_refinement(void **state) {
   tbld_mesh_free(empty), tbld_polyset_free(ps), tbld_mesh_free(box), tbld_mesh_free(cube);
 }
 
+/* Slabs 10 x 10 m, refined to 20 degrees with the default tolerance (0.1 m): 2 cm thick, the sides are strips
+ * narrower than the tolerance, whose slivers are reported rather than mended (cutting their long edges again
+ * and again would cut the top and bottom too); 0.5 m thick, the sides are refined and nothing is left below. */
+static void narrow_strips_are_reported(void **state) {
+  tbld_context *ctx = *state;
+  for (int thick = 0; thick < 2; thick++) {
+    tbld_mesh *cube = unit_cube(ctx), *slab = NULL, *t = NULL;
+    double xyz[24];
+    memcpy(xyz, tbld_mesh_vertices(ctx, cube), sizeof xyz);
+    for (int k = 0; k < 8; k++) xyz[3 * k] *= 10, xyz[3 * k + 1] *= 10, xyz[3 * k + 2] *= thick ? 0.5 : 0.02;
+    assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tbld_mesh_triangles(ctx, cube), 12, NULL, NULL, &slab), TBLD_OK);
+    tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
+    so.quality.min_angle = 20;
+    tbld_simplify_report r;
+    assert_int_equal(tbld_mesh_simplify(ctx, slab, &so, &t, &r), TBLD_OK);
+    tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
+    assert_true(c.valid && c.closed && c.components == 1);
+    assert_true(fabs(c.signed_volume - 100 * (thick ? 0.5 : 0.02)) < 1e-9);
+    if (thick) {
+      assert_true(r.below_min_angle == 0 && smallest_angle(ctx, t) >= 20 - 1e-9);
+    } else { /* 12 faces in: the sides stay two slivers each, the squares barely change */
+      assert_true(r.below_min_angle >= 8 && r.min_angle < 1);
+      assert_true(tbld_mesh_num_triangles(ctx, t) <= 40);
+    }
+    tbld_mesh_free(t), tbld_mesh_free(slab), tbld_mesh_free(cube);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
                                      TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
                                      TT(triangulate_cube_grid_bumps), TT(label_tolerances),
-                                     TT(terrain_tin), TT(seeded_random_terrain), TT(quality_refinement)};
+                                     TT(terrain_tin), TT(seeded_random_terrain), TT(quality_refinement),
+                                     TT(narrow_strips_are_reported)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
