@@ -69,7 +69,7 @@ typedef struct {
   size_t np, cap;
   double *xy, *z;
   int32_t *kind;      /* the cleaned contour a point is on, or TBLD__PT_* */
-  uint32_t *tri;      /* the faces, as tbld_shim_cdt_faces gives them */
+  uint32_t *tri;      /* the faces as tbld_shim_cdt_faces gives them, then grown by tbld__ctin_insert */
   int64_t *nbr;
   uint8_t *cons;
   size_t nt;

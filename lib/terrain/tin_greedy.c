@@ -544,7 +544,7 @@ static void *helper_strips(void *u) {
 
 /* The vertices of the shared column c: its ends and forced samples, then splits at the worst sample of each
  * segment until every measured sample is within thr of the segment over it. Marks them +INF in ze (inserted
- * first by both halves) and the other samples of the column NaN (never candidates). */
+ * first by the strips on both sides) and the other samples of the column NaN (never candidates). */
 static int seam(size_t nx, size_t ny, size_t c, const double *zf, double *ze, double thr) {
   uint8_t *keep = tbld__calloc(ny, 1);
   size_t *stk = tbld__malloc(2 * ny + 2, sizeof(size_t));
