@@ -10,18 +10,11 @@
 
 #include <terrabld.h>
 
+#include "bench_util.h"
+
 enum { REPEAT = 7 }; /* the machine is shared: the best of several runs */
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static void die(tbld_context *ctx, const char *what) {
-  fprintf(stderr, "bench_contours: %s: %s\n", what, tbld_context_errmsg(ctx));
-  exit(2);
-}
+static void die(tbld_context *ctx, const char *what) { bench_die("bench_contours", ctx, what); }
 
 static size_t npoints(tbld_context *ctx, const tbld_contours *c) {
   size_t n = 0, k;

@@ -9,11 +9,7 @@
 
 #include <terrabld.h>
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+#include "bench_util.h"
 
 static void row(const char *what, size_t n, double s) {
   printf("| %-38s | %10zu | %9.1f | %9.2f |\n", what, n, 1e3 * s, n / s / 1e6);

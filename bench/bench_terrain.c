@@ -8,18 +8,11 @@
 
 #include <terrabld.h>
 
+#include "bench_util.h"
+
 enum { REPEAT = 7 };
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static void die(tbld_context *ctx, const char *what) {
-  fprintf(stderr, "bench_terrain: %s: %s\n", what, tbld_context_errmsg(ctx));
-  exit(2);
-}
+static void die(tbld_context *ctx, const char *what) { bench_die("bench_terrain", ctx, what); }
 
 /* The anchors' 513 x 513 grid: the last row and column copied once more. */
 static tbld_grid *pad_513(tbld_context *ctx, const tbld_grid *g) {
