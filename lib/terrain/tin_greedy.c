@@ -30,6 +30,7 @@ typedef struct greedy {
   double *ze;       /* heights the error is measured against: NaN = not measured, +INF = must be inserted */
   double thr;       /* a triangle whose worst sample is above this is refined */
   int wide;         /* coordinates too large for the 64-bit in-circle test */
+  int avx2;         /* the CPU has AVX2: rasterise four samples at a time */
   /* points: lattice position and plane height together, one cache line per lookup */
   gpoint *P;
   uint32_t *ps;
@@ -150,9 +151,13 @@ static inline void step(edge *e) {
   e->rem -= carry * e->E;
 }
 
-/* |z[k] - (base + A*k)| for k < n, computed the same way by span_max and span_find (vector lanes, also
- * for the last odd sample) so the maximum is found again bit for bit; NaN samples never count. */
-static inline double span_max(const double *z, int64_t n, double base, double A) {
+/* Rows of samples are read a vector at a time past their end: the error arrays have ZPAD samples (NaN) more. */
+#define ZPAD 4
+
+/* |z[k] - (base + A*k)| for k < n, computed the same way by span_over and span_find (vector lanes; the lanes
+ * past n see NaN) so the maximum is found again bit for bit; NaN samples never count. span_over returns 1 and
+ * the maximum in *m when it is above best, else 0 (the maximum is not reduced then). */
+static inline int span_over(const double *z, int64_t n, double base, double A, double best, double *m) {
 #ifdef __SSE2__
   const __m128d sign = _mm_set1_pd(-0.0), va = _mm_set1_pd(A), vb = _mm_set1_pd(base), two = _mm_set1_pd(2.0);
   __m128d vk = _mm_set_pd(1.0, 0.0), acc = _mm_setzero_pd();
@@ -161,15 +166,18 @@ static inline double span_max(const double *z, int64_t n, double base, double A)
     acc = _mm_max_pd(_mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(z + k), _mm_add_pd(vb, _mm_mul_pd(va, vk)))), acc);
   if (k < n) /* the last odd sample, with a NaN in the other lane */
     acc = _mm_max_pd(_mm_andnot_pd(sign, _mm_sub_pd(_mm_set_pd(NAN, z[k]), _mm_add_pd(vb, _mm_mul_pd(va, vk)))), acc);
+  if (!_mm_movemask_pd(_mm_cmpgt_pd(acc, _mm_set1_pd(best)))) return 0;
   acc = _mm_max_pd(acc, _mm_unpackhi_pd(acc, acc));
-  return _mm_cvtsd_f64(acc);
+  *m = _mm_cvtsd_f64(acc);
+  return 1;
 #else
-  double m = 0.0;
+  double w = 0.0;
   for (int64_t k = 0; k < n; k++) {
     double e = fabs(z[k] - (base + A * (double)k));
-    if (e > m) m = e;
+    if (e > w) w = e;
   }
-  return m;
+  *m = w;
+  return w > best;
 #endif
 }
 
@@ -192,9 +200,54 @@ static inline int64_t span_find(const double *z, int64_t n, double base, double 
 #endif
 }
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#define TBLD_GREEDY_AVX2 1
+#include <immintrin.h>
+
+/* The same four lanes at a time, on CPUs with AVX2 (chosen at run time): base + A*k is one multiply and one
+ * add in every lane as above (no fused multiply-add), so both versions find the same sample. */
+__attribute__((target("avx2"))) static inline __m256d lanes_avx2(const double *z, int64_t k, int64_t n, __m256d vk,
+                                                                 __m256d va, __m256d vb) {
+  __m256d zz = _mm256_loadu_pd(z + k);
+  if (k + 4 > n) { /* lanes past the end: NaN */
+    __m256i past = _mm256_cmpgt_epi64(_mm256_set_epi64x(3, 2, 1, 0), _mm256_set1_epi64x(n - k - 1));
+    zz = _mm256_blendv_pd(zz, _mm256_set1_pd(NAN), _mm256_castsi256_pd(past));
+  }
+  return _mm256_andnot_pd(_mm256_set1_pd(-0.0), _mm256_sub_pd(zz, _mm256_add_pd(vb, _mm256_mul_pd(va, vk))));
+}
+
+__attribute__((target("avx2"))) static inline int span_over_avx2(const double *z, int64_t n, double base, double A,
+                                                                double best, double *m) {
+  const __m256d va = _mm256_set1_pd(A), vb = _mm256_set1_pd(base), four = _mm256_set1_pd(4.0);
+  __m256d vk = _mm256_set_pd(3.0, 2.0, 1.0, 0.0), acc = _mm256_setzero_pd();
+  for (int64_t k = 0; k < n; k += 4, vk = _mm256_add_pd(vk, four))
+    acc = _mm256_max_pd(lanes_avx2(z, k, n, vk, va, vb), acc);
+  if (!_mm256_movemask_pd(_mm256_cmp_pd(acc, _mm256_set1_pd(best), _CMP_GT_OQ))) return 0;
+  __m128d h = _mm_max_pd(_mm256_castpd256_pd128(acc), _mm256_extractf128_pd(acc, 1));
+  *m = _mm_cvtsd_f64(_mm_max_pd(h, _mm_unpackhi_pd(h, h)));
+  return 1;
+}
+
+__attribute__((target("avx2"))) static inline int64_t span_find_avx2(const double *z, int64_t n, double base,
+                                                                     double A, double m) {
+  const __m256d va = _mm256_set1_pd(A), vb = _mm256_set1_pd(base), four = _mm256_set1_pd(4.0);
+  const __m256d vm = _mm256_set1_pd(m);
+  __m256d vk = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+  for (int64_t k = 0; k < n; k += 4, vk = _mm256_add_pd(vk, four)) {
+    int hit = _mm256_movemask_pd(_mm256_cmp_pd(lanes_avx2(z, k, n, vk, va, vb), vm, _CMP_EQ_OQ));
+    if (hit) return k + __builtin_ctz((unsigned)hit);
+  }
+  return n - 1;
+}
+#endif
+
+typedef int (*span_over_fn)(const double *z, int64_t n, double base, double A, double best, double *m);
+typedef int64_t (*span_find_fn)(const double *z, int64_t n, double base, double A, double m);
+
 /* Scans every sample in the closed triangle t and records its worst one; queues t if above the threshold.
- * Returns 0 when out of memory. */
-static int rasterise(greedy *g, int32_t t) {
+ * Returns 0 when out of memory. Inlined into an SSE2 and an AVX2 version, each with its own span functions. */
+static inline __attribute__((always_inline)) int rasterise_with(greedy *g, int32_t t, span_over_fn span_over_,
+                                                                span_find_fn span_find_) {
   const uint32_t *v = g->V + 3 * (size_t)t;
   int64_t X[3], Y[3];
   double Z[3];
@@ -249,17 +302,31 @@ static int rasterise(greedy *g, int32_t t) {
     step(lower), step(lower + 1), step(upper), step(upper + 1);
     if (lo > hi) continue;
     double base = Z[0] + B * (double)(y - Y[0]) + A * (double)(lo - X[0]);
-    double m = span_max(g->ze + (size_t)y * nx + lo, hi - lo + 1, base, A);
-    if (m > best) best = m, by = y, blo = lo, bhi = hi;
+    double m;
+    if (span_over_(g->ze + (size_t)y * nx + lo, hi - lo + 1, base, A, best, &m)) best = m, by = y, blo = lo, bhi = hi;
   }
   uint32_t bi = 0;
   if (by >= 0) { /* the worst sample: in the row that holds it, the one reproducing the same maximum */
     double base = Z[0] + B * (double)(by - Y[0]) + A * (double)(blo - X[0]);
-    bi = (uint32_t)((size_t)by * nx + (size_t)(blo + span_find(g->ze + (size_t)by * nx + blo, bhi - blo + 1, base, A,
+    bi = (uint32_t)((size_t)by * nx + (size_t)(blo + span_find_(g->ze + (size_t)by * nx + blo, bhi - blo + 1, base, A,
                                                                      best)));
   }
   g->cand[t] = bi;
   return best > g->thr ? heap_push(g, t, best) : 1;
+}
+
+static int rasterise_sse2(greedy *g, int32_t t) { return rasterise_with(g, t, span_over, span_find); }
+#ifdef TBLD_GREEDY_AVX2
+__attribute__((target("avx2"))) static int rasterise_avx2(greedy *g, int32_t t) {
+  return rasterise_with(g, t, span_over_avx2, span_find_avx2);
+}
+#endif
+
+static int rasterise(greedy *g, int32_t t) {
+#ifdef TBLD_GREEDY_AVX2
+  if (g->avx2) return rasterise_avx2(g, t);
+#endif
+  return rasterise_sse2(g, t);
 }
 
 /* Marks slot t as changed in this insertion: out of the heap, to be rasterised again. */
@@ -575,8 +642,9 @@ static int seam(size_t nx, size_t ny, size_t c, const double *zf, double *ze, do
 
 /* Copies columns c0 .. c0 + w - 1 of an nx-wide array. */
 static double *columns(const double *z, size_t nx, size_t ny, size_t c0, size_t w) {
-  double *q = tbld__malloc(w * ny, sizeof(double));
+  double *q = tbld__malloc(w * ny + ZPAD, sizeof(double)); /* ZPAD: for the error arrays */
   for (size_t j = 0; q && j < ny; j++) memcpy(q + j * w, z + j * nx + c0, w * sizeof(double));
+  for (size_t k = 0; q && k < ZPAD; k++) q[w * ny + k] = NAN;
   return q;
 }
 
@@ -649,7 +717,7 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
   memset(P, 0, sizeof P);
   tile_sync S;
   memset(&S, 0, sizeof S);
-  double *zf = tbld__malloc(n, sizeof(double)), *ze = tbld__malloc(n, sizeof(double));
+  double *zf = tbld__malloc(n, sizeof(double)), *ze = tbld__malloc(n + ZPAD, sizeof(double));
   int rc = TBLD_ENOMEM, sync = 0;
   if (!zf || !ze) goto done;
   memcpy(zf, L->z, n * sizeof(double));
@@ -661,6 +729,7 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
   if (L->nvoid && (rc = tbld__fill_voids(ctx, zf, nx, ny)) != TBLD_OK) goto done;
   size_t nforced;
   prepare_errors(L, ze, &nforced);
+  for (size_t k = 0; k < ZPAD; k++) ze[n + k] = NAN;
   /* A sample exactly at max_error is within the bound; the floor keeps rounding noise from being refined. */
   double floor_err = 1e-9 * (zhi - zlo > 1.0 ? zhi - zlo : 1.0), thr = fmax(max_error, floor_err);
   /* strips unless a budget is set (it is one greedy order over the whole grid) */
@@ -679,6 +748,9 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
     if (!T->zf || !T->ze) goto nomem;
     T->g.nx = w, T->g.ny = ny, T->g.zf = T->zf, T->g.ze = T->ze, T->g.thr = thr;
     T->g.wide = w > 29000 || ny > 29000;
+#ifdef TBLD_GREEDY_AVX2
+    T->g.avx2 = __builtin_cpu_supports("avx2") && !getenv("TBLD_GREEDY_SSE2"); /* the tests compare both */
+#endif
     T->max_triangles = max_triangles, T->me = (int)k, T->sync = npiece > 1 ? &S : NULL;
   }
   if (npiece == 1) {

@@ -267,6 +267,41 @@ static void adaptive_strips(void **state) {
   tbld_grid_free(g);
 }
 
+/* The rasteriser's vector versions (AVX2 where the CPU has it, SSE2 else or with TBLD_GREEDY_SSE2 set) give the
+ * same mesh, on rows of every length modulo 4 and samples equal in error (integer heights on a plane). */
+static void adaptive_vector_paths(void **state) {
+  tbld_context *ctx = *state;
+  size_t nx = 203, ny = 77;
+  double *v = malloc(nx * ny * sizeof *v);
+  for (size_t j = 0; j < ny; j++)
+    for (size_t i = 0; i < nx; i++) {
+      double x = (double)i, y = (double)j;
+      v[j * nx + i] = i < 60 ? floor(0.5 * x + 0.25 * y) : wave(x, y) + 0.01 * (double)((i * 7 + j * 13) % 17);
+      if (x > 120 && x < 130 && y > 20 && y < 33) v[j * nx + i] = NAN;
+    }
+  tbld_grid *g = grid_of(ctx, nx, ny, v);
+  free(v);
+  tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
+  tbld_mesh *m[2] = {NULL, NULL};
+  for (int e = 0; e < 3; e++) {
+    o.max_error = e == 0 ? 0.05 : e == 1 ? 0.5 : 3.0;
+    for (int k = 0; k < 2; k++) {
+      if (k) setenv("TBLD_GREEDY_SSE2", "1", 1);
+      assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m[k]), TBLD_OK);
+      unsetenv("TBLD_GREEDY_SSE2");
+    }
+    size_t nt = tbld_mesh_num_triangles(ctx, m[0]);
+    assert_int_equal(tbld_mesh_num_triangles(ctx, m[1]), nt);
+    assert_true(nt > 20);
+    assert_memory_equal(tbld_mesh_triangles(ctx, m[0]), tbld_mesh_triangles(ctx, m[1]), 3 * nt * sizeof(uint32_t));
+    tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
+    assert_int_equal(tbld_grid_deviation_measure(ctx, g, m[0], &d), TBLD_OK);
+    assert_true(d.max_error <= o.max_error * (1 + 1e-12)); /* errors equal to the bound: rounding apart */
+    tbld_mesh_free(m[0]), tbld_mesh_free(m[1]);
+  }
+  tbld_grid_free(g);
+}
+
 static void bad_options(void **state) {
   tbld_context *ctx = *state;
   tbld_grid *g = wave_grid(ctx, 5);
@@ -358,7 +393,8 @@ static void slicing(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(full_resolution), TT(diagonal_rule), TT(voids_are_holes), TT(voids_filled),
-                                     TT(window_crop), TT(adaptive_bound_and_budget), TT(adaptive_strips), TT(bad_options),
+                                     TT(window_crop), TT(adaptive_bound_and_budget), TT(adaptive_strips), TT(adaptive_vector_paths),
+                                     TT(bad_options),
                                      TT(slicing)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
