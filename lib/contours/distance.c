@@ -105,9 +105,16 @@ static double seg_dist2(const double *a, double x, double y) {
   return dx * dx + dy * dy;
 }
 
-/* The nearest segment of grid g to (x, y): its distance, and its index in *which (SIZE_MAX if none). */
-static double nearest_seg(const tbld__level_grid *g, const double *ends, double x, double y, size_t *which) {
-  double best = INFINITY; /* squared */
+static inline double min2(double a, double b) { return a < b ? a : b; }
+
+/* How far f lies outside the cell [c, c + 1] (0 inside), in cells. */
+static inline double outside(double c, double f) { return f < c ? c - f : f > c + 1 ? f - c - 1 : 0.0; }
+
+/* The nearest segment of grid g to (x, y): its distance, and its index in *which (SIZE_MAX if none nearer than
+ * bound, a known upper bound on the distance: bound is returned then). */
+static double nearest_seg(const tbld__level_grid *g, const double *ends, double x, double y, double bound,
+                          size_t *which) {
+  double best = bound * bound; /* squared */
   *which = SIZE_MAX;
   long nx = (long)g->nx, ny = (long)g->ny;
   double fx = (x - g->x0) / g->cell, fy = (y - g->y0) / g->cell;
@@ -116,13 +123,20 @@ static double nearest_seg(const tbld__level_grid *g, const double *ends, double 
   long dx = ci < 0 ? -ci : ci >= nx ? ci - nx + 1 : 0, dy = cj < 0 ? -cj : cj >= ny ? cj - ny + 1 : 0;
   long r0 = dx > dy ? dx : dy, rmax = r0 + (nx > ny ? nx : ny) + 1;
   for (long r = r0; r <= rmax; r++) {
-    double reach = (double)(r - 1) * g->cell;
-    if (r > r0 && reach > 0 && best <= reach * reach) break;
+    if (r > r0) { /* the cells left lie outside the square of rings up to r - 1: stop when none can be nearer */
+      double gap = min2(min2(fx - (double)(ci - r + 1), (double)(ci + r) - fx),
+                        min2(fy - (double)(cj - r + 1), (double)(cj + r) - fy)) * g->cell;
+      if (gap > 0 && best <= gap * gap) break;
+    }
     for (long j = cj - r; j <= cj + r; j++) {
       if (j < 0 || j >= ny) continue;
+      double ey = outside((double)j, fy) * g->cell;
+      if (ey * ey >= best) continue;
       long step = (r == 0 || j == cj - r || j == cj + r) ? 1 : 2 * r;
       for (long i = ci - r; i <= ci + r; i += step) {
         if (i < 0 || i >= nx) continue;
+        double ex = outside((double)i, fx) * g->cell;
+        if (ex * ex + ey * ey >= best) continue; /* the whole cell is farther than the best so far */
         size_t c = (size_t)j * g->nx + (size_t)i;
         for (size_t q = g->start[c]; q < g->start[c + 1]; q++) {
           double e = seg_dist2(ends + 4 * (size_t)g->items[q], x, y);
@@ -134,14 +148,9 @@ static double nearest_seg(const tbld__level_grid *g, const double *ends, double 
   return sqrt(best);
 }
 
-static double nearest_in(const tbld__level_grid *g, const double *ends, double x, double y) {
-  size_t which;
-  return nearest_seg(g, ends, x, y, &which);
-}
-
 double tbld__seg_index_nearest_any(const tbld__seg_index *ix, double x, double y, double *level) {
   size_t s;
-  double d = ix->nseg ? nearest_seg(&ix->all, ix->ends, x, y, &s) : INFINITY;
+  double d = ix->nseg ? nearest_seg(&ix->all, ix->ends, x, y, INFINITY, &s) : INFINITY;
   *level = NAN;
   if (!ix->nseg || s == SIZE_MAX) return INFINITY;
   size_t lo = 0, hi = ix->nlev; /* the level whose run holds segment s */
@@ -154,7 +163,8 @@ double tbld__seg_index_nearest_any(const tbld__seg_index *ix, double x, double y
   return d;
 }
 
-void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl, double *d) {
+void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl,
+                             const double *bound, tbld__seg_cache *cache, double *d) {
   for (int k = 0; k < nl; k++) {
     d[k] = INFINITY;
     size_t lo = 0, hi = ix->nlev; /* the level's grid by binary search */
@@ -163,7 +173,20 @@ void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, cons
       if (ix->lev[mid].level < levels[k]) lo = mid + 1;
       else hi = mid;
     }
-    if (lo < ix->nlev && ix->lev[lo].level == levels[k]) d[k] = nearest_in(ix->lev + lo, ix->ends, x, y);
+    if (lo == ix->nlev || ix->lev[lo].level != levels[k]) continue;
+    double b = bound ? bound[k] : INFINITY;
+    int c = -1; /* the segment nearest to the last point asked about at this level bounds the search too */
+    for (int q = 0; cache && q < cache->n && c < 0; q++)
+      if (cache->level[q] == levels[k]) c = q;
+    if (c >= 0) b = fmin(b, sqrt(seg_dist2(ix->ends + 4 * cache->seg[c], x, y)));
+    size_t which;
+    d[k] = nearest_seg(ix->lev + lo, ix->ends, x, y, b, &which);
+    if (!cache || which == SIZE_MAX) continue; /* none nearer than the bound: a cached segment stays */
+    if (c < 0) {
+      c = cache->n < TBLD__SEG_CACHE ? cache->n++ : cache->next;
+      cache->next = (c + 1) % TBLD__SEG_CACHE;
+    }
+    cache->level[c] = levels[k], cache->seg[c] = which;
   }
 }
 

@@ -117,6 +117,19 @@ static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face
   return ok ? m : SIZE_MAX;
 }
 
+/* For point first + i, in flat face face[i]: the face's level and the distance to its nearest corner on a
+ * contour (a point of that level), which bounds the search for the level's nearest segment. */
+static void hints(const tbld__ctin *T, size_t first, size_t n, const uint32_t *face, double *hint) {
+  for (size_t i = 0; i < n; i++) {
+    const uint32_t *v = T->tri + 3 * (size_t)face[i];
+    const double *p = T->xy + 2 * (first + i);
+    double b = INFINITY;
+    for (int k = 0; k < 3; k++)
+      if (T->kind[v[k]] >= 0) b = fmin(b, hypot(T->xy[2 * (size_t)v[k]] - p[0], T->xy[2 * (size_t)v[k] + 1] - p[1]));
+    hint[2 * i] = T->z[v[0]], hint[2 * i + 1] = b;
+  }
+}
+
 typedef struct {
   tbld__ctin *T;
   size_t first;
@@ -134,6 +147,7 @@ int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_ind
   size_t n = 0, cap = 1024;
   uint32_t *cand = tbld__malloc(cap, sizeof *cand), *face = NULL;
   uint8_t *touched = NULL, *left = NULL;
+  double *hint = NULL;
   int rc = cand ? TBLD_OK : TBLD_ENOMEM;
   for (size_t t = 0; rc == TBLD_OK && t < T->nt; t++) { /* the flat faces */
     if (!flat(T, t)) continue;
@@ -158,8 +172,11 @@ int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_ind
     free(touched), free(left);
     touched = tbld__calloc(T->nt + 2 * added + 1, 1), left = tbld__calloc(added + 1, 1);
     if (!touched || !left) rc = TBLD_ENOMEM;
+    double *h = rc == TBLD_OK ? realloc(hint, 2 * added * sizeof *h) : NULL;
+    if (!h) rc = TBLD_ENOMEM;
+    else hint = h, hints(T, first, added, face, hint); /* before the insertion changes the faces */
     insert_job ij = {T, first, face, touched, left};
-    if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, T, ix, first, run_insert, &ij); /* side by side */
+    if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, T, ix, first, hint, run_insert, &ij); /* side by side */
     if (rc != TBLD_OK) break;
     for (size_t i = 0; i < added; i++)
       if (left[i]) T->kind[first + i] = TBLD__PT_UNUSED, T->vreg[first + i] = UINT32_MAX, skipped++;
@@ -178,6 +195,6 @@ int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_ind
     }
     r->flat_left = n = m;
   }
-  free(cand), free(face), free(touched), free(left);
+  free(cand), free(face), free(touched), free(left), free(hint);
   return rc;
 }

@@ -156,9 +156,15 @@ typedef struct {
   const tbld__seg_index *ix;
   size_t first, n;
   double *dl;
+  const double *hint;
   int (*beside)(void *);
   void *user;
 } heights_job;
+
+/* Upper bounds on the distances to levels lv[0..n) of point i: the hint's, for its level. */
+static void bounds(const heights_job *H, size_t i, const double *lv, int n, double *b) {
+  for (int k = 0; k < n; k++) b[k] = H->hint && H->hint[2 * i] == lv[k] ? H->hint[2 * i + 1] : INFINITY;
+}
 
 #define HEIGHTS_CHUNK 4096
 
@@ -169,6 +175,8 @@ static int distances(tbld_context *wctx, size_t job, void *user) {
   if (H->beside && job-- == 0) return H->beside(H->user); /* job 0: the caller's work beside */
   tbld__ctin *T = H->T;
   size_t end = (job + 1) * HEIGHTS_CHUNK < H->n ? (job + 1) * HEIGHTS_CHUNK : H->n;
+  tbld__seg_cache cache; /* the points come in the order of their faces: neighbours one after the other */
+  memset(&cache, 0, sizeof cache);
   for (size_t i = job * HEIGHTS_CHUNK; i < end; i++) {
     size_t v = H->first + i;
     uint32_t g = T->vreg[v];
@@ -180,26 +188,31 @@ static int distances(tbld_context *wctx, size_t job, void *user) {
       if (T->multi[g]) { /* many levels (open contours end inside): the nearest contour and the nearer of
                             the levels next to it */
         double L1, d1 = tbld__seg_index_nearest_any(H->ix, x, y, &L1);
-        double nb[2] = {L1 - T->interval, L1 + T->interval}, dn[2];
-        tbld__seg_index_nearest(H->ix, x, y, nb, 2, dn);
+        double nb[2] = {L1 - T->interval, L1 + T->interval}, dn[2], bn[2];
+        bounds(H, i, nb, 2, bn);
+        tbld__seg_index_nearest(H->ix, x, y, nb, 2, bn, &cache, dn);
         int k = dn[1] < dn[0];
         if (isfinite(d1) && isfinite(dn[k]) && d1 + dn[k] > 0) {
           T->z[v] = L1 + (nb[k] - L1) * d1 / (d1 + dn[k]);
           continue;
         }
       }
-      tbld__seg_index_nearest(H->ix, x, y, lv, 2, d);
+      double b[2];
+      bounds(H, i, lv, 2, b);
+      tbld__seg_index_nearest(H->ix, x, y, lv, 2, b, &cache, d);
       double s = d[0] + d[1];
       T->z[v] = s > 0 && isfinite(s) ? lv[0] + (lv[1] - lv[0]) * d[0] / s : 0.5 * (lv[0] + lv[1]);
     } else {
-      tbld__seg_index_nearest(H->ix, x, y, &T->lo[g], 1, &H->dl[i]);
+      double b;
+      bounds(H, i, &T->lo[g], 1, &b);
+      tbld__seg_index_nearest(H->ix, x, y, &T->lo[g], 1, &b, &cache, &H->dl[i]);
     }
   }
   return TBLD_OK;
 }
 
 int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first,
-                       int (*beside)(void *), void *user) {
+                       const double *hint, int (*beside)(void *), void *user) {
   size_t n = T->np - first, ns = 0;
   double *dl = tbld__malloc(n ? n : 1, sizeof(double));
   uint32_t *spot = tbld__malloc(T->np + 1, sizeof(uint32_t));
@@ -209,7 +222,7 @@ int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *
   }
   for (size_t w = 0; w < T->np; w++)
     if (T->kind[w] == TBLD__PT_SPOT) spot[ns++] = (uint32_t)w;
-  heights_job H = {T, ix, first, n, dl, beside, user};
+  heights_job H = {T, ix, first, n, dl, hint, beside, user};
   int rc = tbld__parallel(ctx, (n + HEIGHTS_CHUNK - 1) / HEIGHTS_CHUNK + (beside != NULL), distances, &H);
   if (rc != TBLD_OK) {
     free(dl), free(spot);

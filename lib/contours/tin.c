@@ -382,7 +382,7 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
   int rc = build(ctx, c, &o, &K, &T, &ix, &r);
   double t0 = tbld__now();
   if (rc == TBLD_OK) rc = tbld__ctin_regions(ctx, &T, &K, &r);
-  if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, &T, &ix, K.np, NULL, NULL);
+  if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, &T, &ix, K.np, NULL, NULL, NULL);
   if (rc == TBLD_OK) rc = tbld__ctin_remove_flat(ctx, &T, &ix, o.remove_flat, &r);
   r.seconds_heights = tbld__now() - t0;
   if (rc == TBLD_OK) { /* the shell: the points the faces use, in order */

@@ -57,8 +57,19 @@ typedef struct {
 
 int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t *seg, const double *level,
                           size_t nseg);
-/* Distances from (x, y) to the nearest segment at each of nl levels (INFINITY when there is none). */
-void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl, double *d);
+/* The segments found nearest to the last points asked about, per level (queries in order along a path). */
+#define TBLD__SEG_CACHE 4
+typedef struct {
+  double level[TBLD__SEG_CACHE];
+  size_t seg[TBLD__SEG_CACHE];
+  int n, next;
+} tbld__seg_cache;
+/* Distances from (x, y) to the nearest segment at each of nl levels (INFINITY when there is none). bound (NULL:
+ * none) holds an upper bound on each, the distance to a point known to lie on that level; cache (NULL: none,
+ * else zeroed before the first query) remembers segments from one query to the next, whose distances bound
+ * the search too. Both only cut the search: the distances are the same. */
+void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, const double *levels, int nl,
+                             const double *bound, tbld__seg_cache *cache, double *d);
 void tbld__seg_index_free(tbld__seg_index *ix);
 /* Distance from (x, y) to the nearest segment of any level, and that level (NAN when there is none). */
 double tbld__seg_index_nearest_any(const tbld__seg_index *ix, double x, double y, double *level);
@@ -107,8 +118,9 @@ int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_ind
 /* Whether p is strictly inside the circle through a, b, c (counter-clockwise). */
 int tbld__in_circle(const double *a, const double *b, const double *c, const double *p);
 /* Heights of points [first, np) (not on contours) from their regions' rules (vreg must be set for them);
+ * hint (NULL: none) gives for point first + i a level and an upper bound on its distance to it (2i, 2i + 1);
  * beside (when not NULL) runs on one of the threads meanwhile, on user. */
 int tbld__ctin_heights(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, size_t first,
-                       int (*beside)(void *), void *user);
+                       const double *hint, int (*beside)(void *), void *user);
 
 #endif

@@ -619,9 +619,71 @@ static void contours_to_grid(void **state) {
   free(z);
 }
 
+/* A closed wiggly ring r(t) = r0 + a sin(f t) of n points. */
+static void wiggle(double *xy, size_t n, double r0, double a, double f) {
+  for (size_t i = 0; i < n; i++) {
+    double t = 6.283185307179586 * (double)i / (double)n, r = r0 + a * sin(f * t);
+    xy[2 * i] = r * cos(t), xy[2 * i + 1] = r * sin(t);
+  }
+}
+
+static double ring_dist(const double *xy, size_t n, double x, double y) { /* brute force over its segments */
+  double best = INFINITY;
+  for (size_t i = 0; i < n; i++) {
+    const double *a = xy + 2 * i, *b = xy + 2 * ((i + 1) % n);
+    double ux = b[0] - a[0], uy = b[1] - a[1], l2 = ux * ux + uy * uy;
+    double t = l2 > 0 ? ((x - a[0]) * ux + (y - a[1]) * uy) / l2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    best = fmin(best, hypot(a[0] + t * ux - x, a[1] + t * uy - y));
+  }
+  return best;
+}
+
+static int ring_inside(const double *xy, size_t n, double x, double y) {
+  int in = 0;
+  for (size_t i = 0, j = n - 1; i < n; j = i++)
+    if ((xy[2 * i + 1] > y) != (xy[2 * j + 1] > y) &&
+        x < xy[2 * j] + (xy[2 * i] - xy[2 * j]) * (y - xy[2 * j + 1]) / (xy[2 * i + 1] - xy[2 * j + 1]))
+      in = !in;
+  return in;
+}
+
+/* Points that remove flat faces between two wiggly levels get the height interpolated by their distances to
+ * the nearest segment of each level (the search for it is cut short by bounds: the result must not change). */
+static void flat_point_heights(void **state) {
+  tbld_context *ctx = *state;
+  enum { N1 = 600, N2 = 1000 };
+  double xy[2 * (N1 + N2)];
+  wiggle(xy, N1, 30, 10, 13);
+  wiggle(xy + 2 * N1, N2, 75, 16, 19);
+  size_t np[2] = {N1, N2};
+  double elev[2] = {20, 10};
+  uint8_t closed[2] = {1, 1};
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, closed, 0, NULL, &c), TBLD_OK);
+  tbld_mesh *m = NULL;
+  tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.use_bounds = 1, o.bounds[0] = o.bounds[1] = -100, o.bounds[2] = o.bounds[3] = 100;
+  assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_OK);
+  assert_int_equal(r.flat_left, 0);
+  const double *v = tbld_mesh_vertices(ctx, m);
+  size_t checked = 0;
+  for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) {
+    double x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
+    if (z == 10 || z == 20 || ring_inside(xy, N1, x, y) || !ring_inside(xy + 2 * N1, N2, x, y)) continue;
+    double d20 = ring_dist(xy, N1, x, y), d10 = ring_dist(xy + 2 * N1, N2, x, y);
+    assert_true(fabs(z - (10 + 10 * d10 / (d10 + d20))) <= 1e-9);
+    checked++;
+  }
+  assert_true(checked > 100); /* points between the levels were inserted and checked */
+  tbld_mesh_free(m);
+  tbld_contours_free(c);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(geojson_round_trip), TT(dxf_reader), TT(hill_and_pit),
                                      TT(spots_and_open_contours), TT(polygon_boundary), TT(bad_contours), TT(round_trip), TT(dangling_contours),
-                                     TT(contours_to_grid)};
+                                     TT(contours_to_grid), TT(flat_point_heights)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
