@@ -45,17 +45,19 @@ static void flat_point(const tbld__ctin *T, size_t t, double *p) {
   }
 }
 
-/* Points for the flat faces cand[0..n), largest circumcircle first. Faces whose circumcircle holds a point
- * chosen already (found by walking out from the face across free edges) will go when it is inserted, and are
- * skipped. face[i]: the face point i lies in (room for n); the points are in the order of their faces.
- * Returns how many were added, SIZE_MAX on OOM. */
-static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face) {
-  size_t before = T->np;
+/* Points for the flat faces cand[0..n), largest circumcircle first, into xy (room for n points) and face (the
+ * face each lies in), ordered by face (near in the plane, near in memory, for the insertion). Faces whose
+ * circumcircle holds a point chosen already (found by walking out from the face across free edges) will go when
+ * it is inserted, and are skipped. Reads the faces and the points' places only. Returns how many were chosen,
+ * SIZE_MAX on OOM. */
+static size_t choose(const tbld__ctin *T, const uint32_t *cand, size_t n, double *xy, uint32_t *face) {
   tbld__hekey *F = tbld__malloc(n + 1, sizeof *F), *tmp = tbld__malloc(n + 1, sizeof *tmp); /* key: the bits of
                                                            the squared circumradius, inverted (largest first) */
   uint32_t *stack = tbld__malloc(T->nt + 1, sizeof *stack);
   uint8_t *taken = tbld__calloc(T->nt + 1, 1);
-  int ok = F && tmp && stack && taken;
+  double *pxy = tbld__malloc(2 * n + 1, sizeof *pxy);
+  int ok = F && tmp && stack && taken && pxy;
+  size_t m = 0;
   for (size_t i = 0; ok && i < n; i++) {
     const uint32_t *v = T->tri + 3 * (size_t)cand[i];
     const double *a = T->xy + 2 * (size_t)v[0], *b = T->xy + 2 * (size_t)v[1], *c = T->xy + 2 * (size_t)v[2];
@@ -72,7 +74,7 @@ static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face
   for (size_t i = 0; ok && i < n; i++) {
     size_t t = F[i].he;
     if (taken[t]) continue;
-    double p[2];
+    double *p = pxy + 2 * m;
     flat_point(T, t, p);
     size_t sp = 0; /* the faces this point will remove */
     taken[t] = 1;
@@ -88,33 +90,27 @@ static size_t pick(tbld__ctin *T, const uint32_t *cand, size_t n, uint32_t *face
         stack[sp++] = (uint32_t)g;
       }
     }
-    if (!tbld__ctin_add_point(T, p[0], p[1], NAN, TBLD__PT_INSERTED)) {
-      ok = 0;
-      break;
-    }
-    T->vreg[T->np - 1] = T->region[t];
-    face[T->np - 1 - before] = (uint32_t)t;
+    F[m++].key = t; /* F[0..m) is read already: it holds the faces now */
   }
-  size_t m = T->np - before; /* in face order (near in the plane, near in memory) for the insertion */
-  if (ok && m > 1) {
-    tbld__hekey *O = F; /* room for n >= m */
-    double *xy = tbld__malloc(2 * m, sizeof *xy);
-    uint32_t *vr = tbld__malloc(m, sizeof *vr);
-    ok = xy && vr;
-    for (size_t i = 0; ok && i < m; i++) O[i] = (tbld__hekey){face[i], (uint32_t)i};
-    ok = ok && tbld__radix_sort(O, tmp, m) == TBLD_OK;
-    if (ok) {
-      memcpy(xy, T->xy + 2 * before, 2 * m * sizeof *xy), memcpy(vr, T->vreg + before, m * sizeof *vr);
-      for (size_t i = 0; i < m; i++) {
-        uint32_t j = O[i].he;
-        face[i] = (uint32_t)O[i].key;
-        T->xy[2 * (before + i)] = xy[2 * j], T->xy[2 * (before + i) + 1] = xy[2 * j + 1], T->vreg[before + i] = vr[j];
-      }
+  if (ok) { /* in face order */
+    for (size_t i = 0; i < m; i++) tmp[i] = (tbld__hekey){F[i].key, (uint32_t)i};
+    ok = tbld__radix_sort(tmp, F, m) == TBLD_OK;
+    for (size_t i = 0; ok && i < m; i++) {
+      uint32_t j = tmp[i].he;
+      face[i] = (uint32_t)tmp[i].key, xy[2 * i] = pxy[2 * j], xy[2 * i + 1] = pxy[2 * j + 1];
     }
-    free(xy), free(vr);
   }
-  free(F), free(tmp), free(stack), free(taken);
+  free(F), free(tmp), free(stack), free(taken), free(pxy);
   return ok ? m : SIZE_MAX;
+}
+
+/* The chosen points into the triangulation, each in its face's region. 0: out of memory. */
+static int add_chosen(tbld__ctin *T, const double *xy, const uint32_t *face, size_t m) {
+  for (size_t i = 0; i < m; i++) {
+    if (!tbld__ctin_add_point(T, xy[2 * i], xy[2 * i + 1], NAN, TBLD__PT_INSERTED)) return 0;
+    T->vreg[T->np - 1] = T->region[face[i]];
+  }
+  return 1;
 }
 
 /* For point first + i, in flat face face[i]: the face's level and the distance to its nearest corner on a
@@ -142,32 +138,65 @@ static int run_insert(void *u) {
   return tbld__ctin_insert(j->T, j->first, j->face, j->touched, j->left);
 }
 
-int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, int remove,
-                           tbld_contour_terrain_report *r) {
-  size_t n = 0, cap = 1024;
-  uint32_t *cand = tbld__malloc(cap, sizeof *cand), *face = NULL;
-  uint8_t *touched = NULL, *left = NULL;
-  double *hint = NULL;
-  int rc = cand ? TBLD_OK : TBLD_ENOMEM;
-  for (size_t t = 0; rc == TBLD_OK && t < T->nt; t++) { /* the flat faces */
-    if (!flat(T, t)) continue;
-    if (n == cap) {
-      uint32_t *q = realloc(cand, 2 * cap * sizeof *q);
-      if (!q) rc = TBLD_ENOMEM;
-      else cand = q, cap *= 2;
-    }
-    if (rc == TBLD_OK) cand[n++] = (uint32_t)t;
+/* Appends t to a growing face list. 0: out of memory. */
+static int push(uint32_t **list, size_t *n, size_t *cap, uint32_t t) {
+  if (*n == *cap) {
+    size_t c = *cap ? 2 * *cap : 1024;
+    uint32_t *q = realloc(*list, c * sizeof *q);
+    if (!q) return 0;
+    *list = q, *cap = c;
   }
+  (*list)[(*n)++] = t;
+  return 1;
+}
+
+int tbld__ctin_flat_first(const tbld__ctin *T, int remove, tbld__flat_first *F) {
+  memset(F, 0, sizeof *F);
+  size_t capo = 0;
+  for (size_t t = 0; t < T->nt; t++) {
+    const uint32_t *v = T->tri + 3 * t;
+    int open = T->kind[v[0]] == TBLD__PT_BOUNDARY || T->kind[v[1]] == TBLD__PT_BOUNDARY ||
+               T->kind[v[2]] == TBLD__PT_BOUNDARY; /* its height comes with the regions */
+    if (open ? !push(&F->open, &F->nopen, &capo, (uint32_t)t) : flat(T, t) && !push(&F->cand, &F->n, &F->cap, (uint32_t)t))
+      return TBLD_ENOMEM;
+  }
+  if (!remove || !F->n) return TBLD_OK;
+  F->xy = tbld__malloc(2 * F->n, sizeof *F->xy);
+  F->face = tbld__malloc(F->n, sizeof *F->face);
+  if (!F->xy || !F->face || (F->m = choose(T, F->cand, F->n, F->xy, F->face)) == SIZE_MAX) return TBLD_ENOMEM;
+  return TBLD_OK;
+}
+
+void tbld__flat_first_free(tbld__flat_first *F) {
+  free(F->cand), free(F->open), free(F->xy), free(F->face);
+  memset(F, 0, sizeof *F);
+}
+
+int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, int remove,
+                           tbld__flat_first *F, tbld_contour_terrain_report *r) {
+  uint32_t *cand = F->cand, *face = NULL;
+  size_t n = F->n, cap = F->cap;
+  F->cand = NULL, F->n = F->cap = 0;
+  uint8_t *touched = NULL, *left = NULL;
+  double *hint = NULL, *xy = NULL;
+  int rc = TBLD_OK;
+  for (size_t i = 0; i < F->nopen && rc == TBLD_OK; i++) /* flat with the boundary's heights: next round */
+    if (flat(T, F->open[i]) && !push(&cand, &n, &cap, F->open[i])) rc = TBLD_ENOMEM;
   r->flat_found = r->flat_left = n;
   for (int round = 0; rc == TBLD_OK && remove && n && round < 4; round++) { /* points, heights, what is left */
-    uint32_t *q = realloc(face, n * sizeof *q);
-    if (!q) {
-      rc = TBLD_ENOMEM;
-      break;
+    size_t first = T->np, added, skipped = 0;
+    if (round == 0 && F->m) { /* chosen beside the regions */
+      added = F->m;
+      free(face), free(xy);
+      face = F->face, xy = F->xy, F->face = NULL, F->xy = NULL;
+    } else {
+      uint32_t *q = realloc(face, n * sizeof *q);
+      double *w = q ? realloc(xy, 2 * n * sizeof *w) : NULL;
+      if (q) face = q;
+      if (w) xy = w;
+      added = q && w ? choose(T, cand, n, xy, face) : SIZE_MAX;
     }
-    face = q;
-    size_t first = T->np, added = pick(T, cand, n, face), skipped = 0;
-    if (added == SIZE_MAX) rc = TBLD_ENOMEM;
+    if (added == SIZE_MAX || !add_chosen(T, xy, face, added)) rc = TBLD_ENOMEM;
     if (rc != TBLD_OK || !added) break;
     free(touched), free(left);
     touched = tbld__calloc(T->nt + 2 * added + 1, 1), left = tbld__calloc(added + 1, 1);
@@ -184,17 +213,10 @@ int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_ind
     size_t m = 0; /* flat now: old ones no point reached, and new ones (rounding, or points left out) */
     for (size_t i = 0; i < n; i++)
       if (!touched[cand[i]] && flat(T, cand[i])) cand[m++] = cand[i];
-    for (size_t t = 0; t < T->nt && rc == TBLD_OK; t++) {
-      if (!touched[t] || !flat(T, t)) continue;
-      if (m == cap) {
-        uint32_t *g = realloc(cand, 2 * cap * sizeof *g);
-        if (!g) rc = TBLD_ENOMEM;
-        else cand = g, cap *= 2;
-      }
-      if (rc == TBLD_OK) cand[m++] = (uint32_t)t;
-    }
+    for (size_t t = 0; t < T->nt && rc == TBLD_OK; t++)
+      if (touched[t] && flat(T, t) && !push(&cand, &m, &cap, (uint32_t)t)) rc = TBLD_ENOMEM;
     r->flat_left = n = m;
   }
-  free(cand), free(face), free(touched), free(left), free(hint);
+  free(cand), free(face), free(xy), free(touched), free(left), free(hint);
   return rc;
 }

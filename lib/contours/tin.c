@@ -217,6 +217,28 @@ static int job_index(tbld_context *ctx, void *u) {
   return TBLD_OK;
 }
 
+typedef struct {
+  tbld__ctin *T;
+  const tbld__clean *K;
+  const tbld__seg_index *ix;
+  tbld_contour_terrain_report *r;
+  tbld__flat_first *F;
+  int remove;
+} regions_job;
+
+static int job_regions(tbld_context *ctx, void *u) { /* then the heights of the boundary's points */
+  regions_job *j = u;
+  int rc = tbld__ctin_regions(ctx, j->T, j->K, j->r);
+  return rc == TBLD_OK ? tbld__ctin_heights(ctx, j->T, j->ix, j->K->np, NULL, NULL, NULL) : rc;
+}
+
+static int job_flat_first(tbld_context *ctx, void *u) {
+  regions_job *j = u;
+  if (tbld__ctin_flat_first(j->T, j->remove, j->F) != TBLD_OK)
+    return tbld__error(ctx, TBLD_ENOMEM, "out of memory finding flat faces");
+  return TBLD_OK;
+}
+
 /* Cleans the contours and triangulates them with the boundary into T (the CGAL triangulation is freed once
  * its faces are taken); builds the distance index beside it. */
 static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *o, tbld__clean *K,
@@ -381,9 +403,13 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
   memset(&ix, 0, sizeof ix);
   int rc = build(ctx, c, &o, &K, &T, &ix, &r);
   double t0 = tbld__now();
-  if (rc == TBLD_OK) rc = tbld__ctin_regions(ctx, &T, &K, &r);
-  if (rc == TBLD_OK) rc = tbld__ctin_heights(ctx, &T, &ix, K.np, NULL, NULL, NULL);
-  if (rc == TBLD_OK) rc = tbld__ctin_remove_flat(ctx, &T, &ix, o.remove_flat, &r);
+  tbld__flat_first F;
+  memset(&F, 0, sizeof F);
+  regions_job rj = {&T, &K, &ix, &r, &F, o.remove_flat}; /* the regions and the first flat faces side by side */
+  pair_job pj = {{job_regions, job_flat_first}, {&rj, &rj}};
+  if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &pj);
+  if (rc == TBLD_OK) rc = tbld__ctin_remove_flat(ctx, &T, &ix, o.remove_flat, &F, &r);
+  tbld__flat_first_free(&F);
   r.seconds_heights = tbld__now() - t0;
   if (rc == TBLD_OK) { /* the shell: the points the faces use, in order */
     uint32_t *map = tbld__malloc(T.np + 1, sizeof(uint32_t));

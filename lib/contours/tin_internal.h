@@ -111,10 +111,24 @@ int tbld__ctin_add_point(tbld__ctin *T, double x, double y, double z, int32_t ki
  * would land on a constraint, is left out: left[i] = 1 (else 0). Reads only the points' places, so heights
  * can be found beside it. */
 int tbld__ctin_insert(tbld__ctin *T, size_t first, const uint32_t *face, uint8_t *touched, uint8_t *left);
-/* Removes the flat faces (lib/contours/flat.c) when remove is set, else counts them: points inserted, their
- * heights, up to four rounds; flat_found, flat_left and inserted go to r. */
+/* The first round of flat-face removal (lib/contours/flat.c), from the faces alone: it needs neither the regions
+ * nor the boundary's heights, so it can run beside tbld__ctin_regions (it reads what they do not write). */
+typedef struct {
+  uint32_t *cand; /* flat faces whose corners all have their heights (on contours, spot heights) */
+  size_t n, cap;
+  uint32_t *open; /* faces with a corner on the boundary: flat or not once its height is known */
+  size_t nopen;
+  double *xy;     /* the points chosen for cand (when removing), in the order of their faces */
+  uint32_t *face;
+  size_t m;
+} tbld__flat_first;
+int tbld__ctin_flat_first(const tbld__ctin *T, int remove, tbld__flat_first *F);
+void tbld__flat_first_free(tbld__flat_first *F);
+/* Removes the flat faces when remove is set, else counts them: points inserted, their heights, up to four
+ * rounds, the first from F (the open faces found flat join the next); flat_found, flat_left and inserted go
+ * to r. */
 int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, int remove,
-                           tbld_contour_terrain_report *r);
+                           tbld__flat_first *F, tbld_contour_terrain_report *r);
 /* Whether p is strictly inside the circle through a, b, c (counter-clockwise). */
 int tbld__in_circle(const double *a, const double *b, const double *c, const double *p);
 /* Heights of points [first, np) (not on contours) from their regions' rules (vreg must be set for them);
