@@ -20,7 +20,7 @@ static int grid_build(tbld__level_grid *g, const double *ends) {
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (size_t s = g->first; s < g->first + g->nseg; s++)
     for (int e = 0; e < 2; e++)
-      for (int a = 0; a < 2; a++) lo[a] = fmin(lo[a], ends[4 * s + 2 * e + a]), hi[a] = fmax(hi[a], ends[4 * s + 2 * e + a]);
+      for (int a = 0; a < 2; a++) lo[a] = fmin(lo[a], ends[TBLD__SEG_STRIDE * s + 2 * e + a]), hi[a] = fmax(hi[a], ends[TBLD__SEG_STRIDE * s + 2 * e + a]);
   double w = fmax(hi[0] - lo[0], 1e-300), h = fmax(hi[1] - lo[1], 1e-300);
   double cell = fmax(sqrt(w * h / (double)g->nseg), fmax(w, h) / 1024.0); /* a few segments per cell */
   g->cell = cell, g->x0 = lo[0], g->y0 = lo[1];
@@ -30,7 +30,7 @@ static int grid_build(tbld__level_grid *g, const double *ends) {
   if (!g->start) return TBLD_ENOMEM;
   for (int pass = 0; pass < 2; pass++) {
     for (size_t s = g->first; s < g->first + g->nseg; s++) {
-      const double *a = ends + 4 * s, *b = a + 2;
+      const double *a = ends + TBLD__SEG_STRIDE * s, *b = a + 2;
       size_t i0 = (size_t)((fmin(a[0], b[0]) - g->x0) / cell), i1 = (size_t)((fmax(a[0], b[0]) - g->x0) / cell);
       size_t j0 = (size_t)((fmin(a[1], b[1]) - g->y0) / cell), j1 = (size_t)((fmax(a[1], b[1]) - g->y0) / cell);
       if (i1 >= g->nx) i1 = g->nx - 1;
@@ -58,7 +58,7 @@ int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t 
                           size_t nseg) {
   memset(ix, 0, sizeof *ix);
   lseg *L = tbld__malloc(nseg + 1, sizeof *L);
-  ix->ends = tbld__malloc(4 * (nseg + 1), sizeof(double));
+  ix->ends = tbld__malloc(TBLD__SEG_STRIDE * (nseg + 1), sizeof(double));
   ix->lev = tbld__calloc(nseg + 1, sizeof *ix->lev);
   if (!L || !ix->ends || !ix->lev) {
     free(L);
@@ -84,8 +84,11 @@ int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t 
   L = R;
   ix->nseg = nseg;
   for (size_t i = 0; i < nseg; i++) {
-    memcpy(ix->ends + 4 * i, xy + 2 * (size_t)seg[2 * L[i].s], 2 * sizeof(double));
-    memcpy(ix->ends + 4 * i + 2, xy + 2 * (size_t)seg[2 * L[i].s + 1], 2 * sizeof(double));
+    double *e = ix->ends + TBLD__SEG_STRIDE * i;
+    memcpy(e, xy + 2 * (size_t)seg[2 * L[i].s], 2 * sizeof(double));
+    memcpy(e + 2, xy + 2 * (size_t)seg[2 * L[i].s + 1], 2 * sizeof(double));
+    double l2 = (e[2] - e[0]) * (e[2] - e[0]) + (e[3] - e[1]) * (e[3] - e[1]);
+    e[4] = l2 > 0 ? 1 / l2 : 0; /* no division per distance */
     if (!i || L[i].level != L[i - 1].level) ix->lev[ix->nlev++] = (tbld__level_grid){L[i].level, 0, 0, 0, 0, 0, i, 0, NULL, NULL};
     ix->lev[ix->nlev - 1].nseg++;
   }
@@ -98,8 +101,8 @@ int tbld__seg_index_build(tbld__seg_index *ix, const double *xy, const uint32_t 
 }
 
 static double seg_dist2(const double *a, double x, double y) {
-  double ux = a[2] - a[0], uy = a[3] - a[1], l2 = ux * ux + uy * uy;
-  double t = l2 > 0 ? ((x - a[0]) * ux + (y - a[1]) * uy) / l2 : 0.0;
+  double ux = a[2] - a[0], uy = a[3] - a[1];
+  double t = ((x - a[0]) * ux + (y - a[1]) * uy) * a[4];
   t = t < 0 ? 0 : t > 1 ? 1 : t;
   double dx = a[0] + t * ux - x, dy = a[1] + t * uy - y;
   return dx * dx + dy * dy;
@@ -139,7 +142,7 @@ static double nearest_seg(const tbld__level_grid *g, const double *ends, double 
         if (ex * ex + ey * ey >= best) continue; /* the whole cell is farther than the best so far */
         size_t c = (size_t)j * g->nx + (size_t)i;
         for (size_t q = g->start[c]; q < g->start[c + 1]; q++) {
-          double e = seg_dist2(ends + 4 * (size_t)g->items[q], x, y);
+          double e = seg_dist2(ends + TBLD__SEG_STRIDE * (size_t)g->items[q], x, y);
           if (e < best) best = e, *which = g->items[q];
         }
       }
@@ -178,7 +181,7 @@ void tbld__seg_index_nearest(const tbld__seg_index *ix, double x, double y, cons
     int c = -1; /* the segment nearest to the last point asked about at this level bounds the search too */
     for (int q = 0; cache && q < cache->n && c < 0; q++)
       if (cache->level[q] == levels[k]) c = q;
-    if (c >= 0) b = fmin(b, sqrt(seg_dist2(ix->ends + 4 * cache->seg[c], x, y)));
+    if (c >= 0) b = fmin(b, sqrt(seg_dist2(ix->ends + TBLD__SEG_STRIDE * cache->seg[c], x, y)));
     size_t which;
     d[k] = nearest_seg(ix->lev + lo, ix->ends, x, y, b, &which);
     if (!cache || which == SIZE_MAX) continue; /* none nearer than the bound: a cached segment stays */

@@ -166,7 +166,7 @@ static void bounds(const heights_job *H, size_t i, const double *lv, int n, doub
   for (int k = 0; k < n; k++) b[k] = H->hint && H->hint[2 * i] == lv[k] ? H->hint[2 * i + 1] : INFINITY;
 }
 
-#define HEIGHTS_CHUNK 4096
+#define HEIGHTS_CHUNK 1024
 
 /* Points of two-level regions get their height; one-level regions' points their distance to the level. */
 static int distances(tbld_context *wctx, size_t job, void *user) {

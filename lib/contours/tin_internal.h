@@ -48,8 +48,9 @@ typedef struct {
   size_t *start;      /* nx*ny+1 offsets into items */
   uint32_t *items;
 } tbld__level_grid;
+#define TBLD__SEG_STRIDE 5
 typedef struct {
-  double *ends;       /* 4 per segment, sorted by level: x0, y0, x1, y1 */
+  double *ends;       /* TBLD__SEG_STRIDE per segment, sorted by level: x0, y0, x1, y1, 1 / squared length */
   size_t nseg, nlev;
   tbld__level_grid *lev;
   tbld__level_grid all; /* every segment, whatever its level */
