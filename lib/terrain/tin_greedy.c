@@ -16,6 +16,12 @@ typedef struct gpoint {
   double z;
 } gpoint;
 
+/* A triangle's worst sample: its height (for the plane) and place, so inserting it reads no other array. */
+typedef struct gcand {
+  double z;
+  int32_t x, y;
+} gcand;
+
 /* A heap entry; stale when the slot's version moved on since it was pushed (lazy deletion). */
 typedef struct hentry {
   double err;
@@ -38,7 +44,7 @@ typedef struct greedy {
   /* triangle slots */
   uint32_t *V;
   int32_t *H;
-  uint32_t *cand;
+  gcand *cand;
   uint32_t *ver; /* bumped whenever the slot changes */
   size_t nslot, cap_t; /* slots are never freed: an insertion only adds triangles */
   /* max-heap by error, with stale entries skipped when popped */
@@ -61,7 +67,7 @@ static int grow_tris(greedy *g, size_t need) {
   size_t cap = g->cap_t ? g->cap_t : 1024;
   while (cap < need) cap *= 2;
   if (!grow((void **)&g->V, 3 * sizeof(uint32_t), cap) || !grow((void **)&g->H, 3 * sizeof(int32_t), cap) ||
-      !grow((void **)&g->cand, sizeof(uint32_t), cap) || !grow((void **)&g->ver, sizeof(uint32_t), cap) ||
+      !grow((void **)&g->cand, sizeof(gcand), cap) || !grow((void **)&g->ver, sizeof(uint32_t), cap) ||
       !grow((void **)&g->pend, sizeof(int32_t), cap) || !grow((void **)&g->stk, sizeof(int32_t), 3 * cap))
     return 0;
   g->cap_t = cap;
@@ -305,13 +311,14 @@ static inline __attribute__((always_inline)) int rasterise_with(greedy *g, int32
     double m;
     if (span_over_(g->ze + (size_t)y * nx + lo, hi - lo + 1, base, A, best, &m)) best = m, by = y, blo = lo, bhi = hi;
   }
-  uint32_t bi = 0;
+  gcand c = {0.0, 0, 0};
   if (by >= 0) { /* the worst sample: in the row that holds it, the one reproducing the same maximum */
     double base = Z[0] + B * (double)(by - Y[0]) + A * (double)(blo - X[0]);
-    bi = (uint32_t)((size_t)by * nx + (size_t)(blo + span_find_(g->ze + (size_t)by * nx + blo, bhi - blo + 1, base, A,
-                                                                     best)));
+    c.x = (int32_t)(blo + span_find_(g->ze + (size_t)by * nx + blo, bhi - blo + 1, base, A, best)), c.y = (int32_t)by;
+    c.z = g->ze[(size_t)by * nx + (size_t)c.x]; /* in the cache now; the same as zf but where forced (+INF) */
+    if (isinf(c.z)) c.z = g->zf[(size_t)by * nx + (size_t)c.x];
   }
-  g->cand[t] = bi;
+  g->cand[t] = c;
   return best > g->thr ? heap_push(g, t, best) : 1;
 }
 
@@ -386,12 +393,13 @@ static inline int on_line(const greedy *g, uint32_t a, uint32_t b, int64_t x, in
   return ((int64_t)B->x - A->x) * (y - A->y) == ((int64_t)B->y - A->y) * (x - A->x);
 }
 
-static uint32_t add_point(greedy *g, uint32_t s) {
+static uint32_t add_point(greedy *g, gcand c) {
   uint32_t p = (uint32_t)g->np++;
-  g->P[p].x = (int32_t)(s % g->nx);
-  g->P[p].y = (int32_t)(s / g->nx);
-  g->P[p].z = g->zf[s];
-  g->ps[p] = s;
+  size_t s = (size_t)c.y * g->nx + (size_t)c.x;
+  g->P[p].x = c.x;
+  g->P[p].y = c.y;
+  g->P[p].z = c.z;
+  g->ps[p] = (uint32_t)s;
   g->ze[s] = NAN; /* a vertex has no error and is never a candidate again */
   return p;
 }
@@ -532,7 +540,7 @@ static int greedy_start(greedy *g) {
   uint32_t q[4];
   for (int k = 0; k < 4; k++) {
     if (!grow_points(g)) return 0;
-    q[k] = add_point(g, corner[k]);
+    q[k] = add_point(g, (gcand){g->zf[corner[k]], (int32_t)(corner[k] % nx), (int32_t)(corner[k] / nx)});
   }
   int32_t t0 = new_slot(g), t1 = new_slot(g);
   set_tri(g, t0, q[0], q[1], q[2]); /* the NW-SE diagonal first */
@@ -575,6 +583,11 @@ static void tile_run(tile *T) {
     int32_t t = g->heap[0].t;
     if (T->max_triangles && g->nslot >= T->max_triangles && !isinf(g->heap[0].err)) break;
     heap_pop(g);
+    if (g->nheap) { /* most often the next to go: its slot on the way to the cache meanwhile */
+      int32_t u = g->heap[0].t;
+      __builtin_prefetch(g->ver + u), __builtin_prefetch(g->cand + u);
+      __builtin_prefetch(g->V + 3 * (size_t)u), __builtin_prefetch(g->H + 3 * (size_t)u);
+    }
     if (!grow_points(g) || !grow_tris(g, g->nslot + 4) || !insert(g, t)) goto out;
     if ((++steps & 8191) == 0) {
       double top = heap_top(g) ? g->heap[0].err : g->thr;
