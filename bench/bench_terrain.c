@@ -128,6 +128,15 @@ int main(int argc, char **argv) {
              100.0 * ((double)r.tris / (double)hmm_tris[k] - 1.0), hmm_ms[k], hmm_ms[k] / r.ms);
     line(what, r, anc);
   }
+  tbld_context_set_threads(ctx, 1); /* the same strips one after the other: the speed per core against hmm's */
+  for (int k = 0; k < 3; k++) {
+    result r = run(ctx, g, err[k]);
+    char what[48], anc[96];
+    snprintf(what, sizeof what, "one thread, max error %g m", err[k]);
+    snprintf(anc, sizeof anc, "hmm %.0f ms, one thread (%.1fx)", hmm_ms[k], hmm_ms[k] / r.ms);
+    line(what, r, anc);
+  }
+  tbld_context_set_threads(ctx, 0);
   tbld_grid_free(g);
 
   if (argc > 2) {
