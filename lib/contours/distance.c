@@ -20,7 +20,10 @@ static int grid_build(tbld__level_grid *g, const double *ends) {
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (size_t s = g->first; s < g->first + g->nseg; s++)
     for (int e = 0; e < 2; e++)
-      for (int a = 0; a < 2; a++) lo[a] = fmin(lo[a], ends[TBLD__SEG_STRIDE * s + 2 * e + a]), hi[a] = fmax(hi[a], ends[TBLD__SEG_STRIDE * s + 2 * e + a]);
+      for (int a = 0; a < 2; a++) {
+        double c = ends[TBLD__SEG_STRIDE * s + 2 * e + a];
+        lo[a] = fmin(lo[a], c), hi[a] = fmax(hi[a], c);
+      }
   double w = fmax(hi[0] - lo[0], 1e-300), h = fmax(hi[1] - lo[1], 1e-300);
   double cell = fmax(sqrt(w * h / (double)g->nseg), fmax(w, h) / 1024.0); /* a few segments per cell */
   g->cell = cell, g->x0 = lo[0], g->y0 = lo[1];

@@ -157,8 +157,10 @@ int tbld__ctin_flat_first(const tbld__ctin *T, int remove, tbld__flat_first *F) 
     const uint32_t *v = T->tri + 3 * t;
     int open = T->kind[v[0]] == TBLD__PT_BOUNDARY || T->kind[v[1]] == TBLD__PT_BOUNDARY ||
                T->kind[v[2]] == TBLD__PT_BOUNDARY; /* its height comes with the regions */
-    if (open ? !push(&F->open, &F->nopen, &capo, (uint32_t)t) : flat(T, t) && !push(&F->cand, &F->n, &F->cap, (uint32_t)t))
-      return TBLD_ENOMEM;
+    int ok = 1;
+    if (open) ok = push(&F->open, &F->nopen, &capo, (uint32_t)t);
+    else if (flat(T, t)) ok = push(&F->cand, &F->n, &F->cap, (uint32_t)t);
+    if (!ok) return TBLD_ENOMEM;
   }
   if (!remove || !F->n) return TBLD_OK;
   F->xy = tbld__malloc(2 * F->n, sizeof *F->xy);
