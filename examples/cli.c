@@ -153,6 +153,24 @@ int cli_parse_ground(const char *v, tbld_extrude_options *o) {
   return 0;
 }
 
+int cli_common_arg(int argc, char **argv, int *i, const char *prog, const char *usage, int *quiet, const char **value) {
+  const char *a = argv[*i];
+  if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+    fputs(usage, stdout);
+    return CLI_ARG_HELP;
+  }
+  if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+    *quiet = 1;
+    return CLI_ARG_TAKEN;
+  }
+  if (a[0] != '-' || *i + 1 >= argc) {
+    fprintf(stderr, "%s: %s '%s' (see --help)\n", prog, a[0] == '-' ? "missing value for" : "unexpected", a);
+    return CLI_ARG_BAD;
+  }
+  *value = argv[++*i];
+  return CLI_ARG_VALUE;
+}
+
 double cli_now(void) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);

@@ -30,6 +30,11 @@ void cli_info(const cli *c, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+/* The flags every driver reads alike, at argv[*i]: -h/--help prints usage on stdout (CLI_ARG_HELP), -q/--quiet
+ * sets *quiet (CLI_ARG_TAKEN); any other flag takes a value: *value gets it and *i moves past it (CLI_ARG_VALUE),
+ * else (a word that is no flag, or nothing after the flag) the error is said on stderr (CLI_ARG_BAD). */
+enum { CLI_ARG_HELP, CLI_ARG_TAKEN, CLI_ARG_VALUE, CLI_ARG_BAD };
+int cli_common_arg(int argc, char **argv, int *i, const char *prog, const char *usage, int *quiet, const char **value);
 /* Parses "X,Y,Z" into v; returns 1 on success. */
 int cli_parse_xyz(const char *s, double v[3]);
 /* A JSON string literal of s (static buffer is not used: the caller frees the result). */

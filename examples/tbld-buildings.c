@@ -66,61 +66,62 @@ int main(int argc, char **argv) {
   int quiet = 0, flat = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
-      return CLI_OK;
+    if (!strcmp(a, "--skip-outside")) { /* the flags without a value */
+      eo.skip_outside = 1;
+      continue;
     }
-    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
-    else if (!strcmp(a, "--skip-outside")) eo.skip_outside = 1;
-    else if (!strcmp(a, "--skip-invalid")) fo.skip_invalid = 1;
-    else if (a[0] != '-' || i + 1 >= argc) {
-      fprintf(stderr, "tbld-buildings: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
-      return CLI_BAD_INPUT;
-    } else {
-      const char *v = argv[++i];
-      double d = 0;
-      int num = cli_parse_double(v, &d) && isfinite(d);
-      if (!strcmp(a, "--footprints")) fpath = v;
-      else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
-      else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
-      else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
-      else if (!strcmp(a, "--min-height-attr")) fo.min_height_attr = v;
-      else if (!strcmp(a, "--terrain")) terrain = v;
-      else if (!strcmp(a, "--dsm")) dsm = v;
-      else if (!strcmp(a, "-o")) outp = v;
-      else if (!strcmp(a, "--objects")) objects = v;
-      else if (!strcmp(a, "--flat-ground")) {
-        if (!num) {
-          fprintf(stderr, "tbld-buildings: --flat-ground wants a number, got '%s'\n", v);
-          return CLI_BAD_INPUT;
-        }
-        eo.flat_ground = d, flat = 1;
-      } else if (!strcmp(a, "--snap")) {
-        if (!num || !(d >= 0 && d < 1)) {
-          fprintf(stderr, "tbld-buildings: --snap wants metres in [0, 1), got '%s'\n", v);
-          return CLI_BAD_INPUT;
-        }
-        eo.snap = d;
-      } else if (!strcmp(a, "--ground")) {
-        if (!cli_parse_ground(v, &eo)) {
-          fprintf(stderr, "tbld-buildings: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
-          return CLI_BAD_INPUT;
-        }
-      } else if (!strcmp(a, "--floor-height") || !strcmp(a, "--default-height") || !strcmp(a, "--base-margin") ||
-                 !strcmp(a, "--dsm-percentile")) {
-        if (!num || !(d > 0) || (a[2] == 'd' && a[3] == 's' && d > 100)) {
-          fprintf(stderr, "tbld-buildings: %s wants a positive number, got '%s'\n", a, v);
-          return CLI_BAD_INPUT;
-        }
-        if (a[2] == 'f') fo.floor_height = d;
-        else if (a[2] == 'b') eo.base_margin = d;
-        else if (a[3] == 'e') fo.default_height = d;
-        else dsm_p = d;
-      } else {
-        fprintf(stderr, "tbld-buildings: unknown option '%s' (see --help)\n", a);
+    if (!strcmp(a, "--skip-invalid")) {
+      fo.skip_invalid = 1;
+      continue;
+    }
+    const char *v = NULL;
+    int c = cli_common_arg(argc, argv, &i, "tbld-buildings", usage, &quiet, &v);
+    if (c == CLI_ARG_HELP) return CLI_OK;
+    if (c == CLI_ARG_BAD) return CLI_BAD_INPUT;
+    if (c == CLI_ARG_TAKEN) continue;
+    double d = 0;
+    int num = cli_parse_double(v, &d) && isfinite(d);
+    if (!strcmp(a, "--footprints")) fpath = v;
+    else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
+    else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
+    else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
+    else if (!strcmp(a, "--min-height-attr")) fo.min_height_attr = v;
+    else if (!strcmp(a, "--terrain")) terrain = v;
+    else if (!strcmp(a, "--dsm")) dsm = v;
+    else if (!strcmp(a, "-o")) outp = v;
+    else if (!strcmp(a, "--objects")) objects = v;
+    else if (!strcmp(a, "--flat-ground")) {
+      if (!num) {
+        fprintf(stderr, "tbld-buildings: --flat-ground wants a number, got '%s'\n", v);
         return CLI_BAD_INPUT;
       }
+      eo.flat_ground = d, flat = 1;
+    } else if (!strcmp(a, "--snap")) {
+      if (!num || !(d >= 0 && d < 1)) {
+        fprintf(stderr, "tbld-buildings: --snap wants metres in [0, 1), got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+      eo.snap = d;
+    } else if (!strcmp(a, "--ground")) {
+      if (!cli_parse_ground(v, &eo)) {
+        fprintf(stderr, "tbld-buildings: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+    } else if (!strcmp(a, "--floor-height") || !strcmp(a, "--default-height") || !strcmp(a, "--base-margin") ||
+               !strcmp(a, "--dsm-percentile")) {
+      if (!num || !(d > 0) || (a[2] == 'd' && a[3] == 's' && d > 100)) {
+        fprintf(stderr, "tbld-buildings: %s wants a positive number, got '%s'\n", a, v);
+        return CLI_BAD_INPUT;
+      }
+      if (a[2] == 'f') fo.floor_height = d;
+      else if (a[2] == 'b') eo.base_margin = d;
+      else if (a[3] == 'e') fo.default_height = d;
+      else dsm_p = d;
+    } else {
+      fprintf(stderr, "tbld-buildings: unknown option '%s' (see --help)\n", a);
+      return CLI_BAD_INPUT;
     }
+
   }
   if (!fpath || !(terrain || flat) || (terrain && flat) || !outp) {
     fputs(usage, stderr);

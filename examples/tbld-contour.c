@@ -28,19 +28,11 @@ int main(int argc, char **argv) {
     int g = cli_grid_option(argc, argv, &i, &ga, "tbld-contour");
     if (g < 0) return CLI_BAD_INPUT;
     if (g) continue;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
-      return CLI_OK;
-    }
-    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-      quiet = 1;
-      continue;
-    }
-    if (a[0] != '-' || i + 1 >= argc) {
-      fprintf(stderr, "tbld-contour: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
-      return CLI_BAD_INPUT;
-    }
-    const char *v = argv[++i];
+    const char *v = NULL;
+    int c = cli_common_arg(argc, argv, &i, "tbld-contour", usage, &quiet, &v);
+    if (c == CLI_ARG_HELP) return CLI_OK;
+    if (c == CLI_ARG_BAD) return CLI_BAD_INPUT;
+    if (c == CLI_ARG_TAKEN) continue;
     if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--interval") || !strcmp(a, "--base")) {
       double d;

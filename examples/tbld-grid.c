@@ -25,22 +25,14 @@ int main(int argc, char **argv) {
   int quiet = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
-      return CLI_OK;
-    }
-    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-      quiet = 1;
-      continue;
-    }
     int k = cli_contour_option(argc, argv, &i, &ca, "tbld-grid");
     if (k < 0) return CLI_BAD_INPUT;
     if (k) continue;
-    if (a[0] != '-' || i + 1 >= argc) {
-      fprintf(stderr, "tbld-grid: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
-      return CLI_BAD_INPUT;
-    }
-    const char *v = argv[++i];
+    const char *v = NULL;
+    int c = cli_common_arg(argc, argv, &i, "tbld-grid", usage, &quiet, &v);
+    if (c == CLI_ARG_HELP) return CLI_OK;
+    if (c == CLI_ARG_BAD) return CLI_BAD_INPUT;
+    if (c == CLI_ARG_TAKEN) continue;
     double d;
     if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--method")) {

@@ -46,51 +46,49 @@ int main(int argc, char **argv) {
   int quiet = 0, demo = 0, simplify = 1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
-      return CLI_OK;
-    }
     int k = cli_contour_option(argc, argv, &i, &ca, "tbld-scene");
     if (k < 0) return CLI_BAD_INPUT;
     if (k) continue;
-    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
-    else if (!strcmp(a, "--demo")) demo = 1;
+    int flag = 1; /* the flags without a value */
+    if (!strcmp(a, "--demo")) demo = 1;
     else if (!strcmp(a, "--skip-outside")) eo.skip_outside = 1;
     else if (!strcmp(a, "--skip-invalid")) fo.skip_invalid = 1;
     else if (!strcmp(a, "--no-simplify")) simplify = 0;
-    else if (a[0] != '-' || i + 1 >= argc) {
-      fprintf(stderr, "tbld-scene: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
-      return CLI_BAD_INPUT;
-    } else {
-      const char *v = argv[++i];
-      double d = 0;
-      int num = cli_parse_double(v, &d) && isfinite(d);
-      if (!strcmp(a, "--dem")) dem = v;
-      else if (!strcmp(a, "--footprints")) fpath = v;
-      else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
-      else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
-      else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
-      else if (!strcmp(a, "-o")) outp = v;
-      else if (!strcmp(a, "--ground")) {
-        if (!cli_parse_ground(v, &eo)) {
-          fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
-          return CLI_BAD_INPUT;
-        }
-      } else if ((!strcmp(a, "--tol-terrain") || !strcmp(a, "--tol-buildings")) && num && d > 0) {
-        *(a[6] == 't' ? &tol_terrain : &tol_buildings) = d;
-      } else if (!strcmp(a, "--min-angle") && num && d >= 0 && d <= 35) {
-        so.quality.min_angle = d;
-      } else if ((!strcmp(a, "--max-error") || !strcmp(a, "--floor-height") || !strcmp(a, "--default-height") ||
-                  !strcmp(a, "--base-margin")) && num && d > 0) {
-        if (a[2] == 'm') to.max_error = d;
-        else if (a[2] == 'f') fo.floor_height = d;
-        else if (a[2] == 'd') fo.default_height = d;
-        else eo.base_margin = d;
-      } else {
-        fprintf(stderr, "tbld-scene: bad option or value: %s %s (see --help)\n", a, v);
+    else flag = 0;
+    if (flag) continue;
+    const char *v = NULL;
+    int c = cli_common_arg(argc, argv, &i, "tbld-scene", usage, &quiet, &v);
+    if (c == CLI_ARG_HELP) return CLI_OK;
+    if (c == CLI_ARG_BAD) return CLI_BAD_INPUT;
+    if (c == CLI_ARG_TAKEN) continue;
+    double d = 0;
+    int num = cli_parse_double(v, &d) && isfinite(d);
+    if (!strcmp(a, "--dem")) dem = v;
+    else if (!strcmp(a, "--footprints")) fpath = v;
+    else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
+    else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
+    else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
+    else if (!strcmp(a, "-o")) outp = v;
+    else if (!strcmp(a, "--ground")) {
+      if (!cli_parse_ground(v, &eo)) {
+        fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
         return CLI_BAD_INPUT;
       }
+    } else if ((!strcmp(a, "--tol-terrain") || !strcmp(a, "--tol-buildings")) && num && d > 0) {
+      *(a[6] == 't' ? &tol_terrain : &tol_buildings) = d;
+    } else if (!strcmp(a, "--min-angle") && num && d >= 0 && d <= 35) {
+      so.quality.min_angle = d;
+    } else if ((!strcmp(a, "--max-error") || !strcmp(a, "--floor-height") || !strcmp(a, "--default-height") ||
+                !strcmp(a, "--base-margin")) && num && d > 0) {
+      if (a[2] == 'm') to.max_error = d;
+      else if (a[2] == 'f') fo.floor_height = d;
+      else if (a[2] == 'd') fo.default_height = d;
+      else eo.base_margin = d;
+    } else {
+      fprintf(stderr, "tbld-scene: bad option or value: %s %s (see --help)\n", a, v);
+      return CLI_BAD_INPUT;
     }
+
   }
   if (demo) {
     if (dem || fpath || ca.path) {

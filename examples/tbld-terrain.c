@@ -91,19 +91,11 @@ int main(int argc, char **argv) {
     if (g == 0) g = cli_contour_option(argc, argv, &i, &ca, "tbld-terrain");
     if (g < 0) return CLI_BAD_INPUT;
     if (g) continue;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
-      return CLI_OK;
-    }
-    if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-      quiet = 1;
-      continue;
-    }
-    if (a[0] != '-' || i + 1 >= argc) {
-      fprintf(stderr, "tbld-terrain: %s '%s' (see --help)\n", a[0] == '-' ? "missing value for" : "unexpected", a);
-      return CLI_BAD_INPUT;
-    }
-    const char *v = argv[++i];
+    const char *v = NULL;
+    int c = cli_common_arg(argc, argv, &i, "tbld-terrain", usage, &quiet, &v);
+    if (c == CLI_ARG_HELP) return CLI_OK;
+    if (c == CLI_ARG_BAD) return CLI_BAD_INPUT;
+    if (c == CLI_ARG_TAKEN) continue;
     double d;
     if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--origin")) origin = v;
