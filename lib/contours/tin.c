@@ -203,11 +203,12 @@ typedef struct {
   tbld__seg_index *ix;
   const double *lvl;
   size_t ncs;
+  int two_threads; /* the caller's: the workers' contexts have one each */
 } build_job;
 
 static int job_cdt(tbld_context *ctx, void *u) {
   build_job *b = u;
-  return tbld_shim_cdt_build(ctx, b->T->xy, b->T->np, b->seg, b->nseg, b->kept, b->cdt);
+  return tbld_shim_cdt_build(ctx, b->two_threads, b->T->xy, b->T->np, b->seg, b->nseg, b->kept, b->cdt);
 }
 
 static int job_index(tbld_context *ctx, void *u) {
@@ -310,7 +311,8 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   for (size_t s = 0; s < ncs && lvl; s++) lvl[s] = T->z[seg[2 * s]];
   r->seconds_clean = tbld__now() - t0;
   t0 = tbld__now();
-  build_job bj = {T, seg, nseg, kept, &cdt, ix, lvl, ncs}; /* the CDT and the distance index side by side */
+  /* the CDT and the distance index side by side */
+  build_job bj = {T, seg, nseg, kept, &cdt, ix, lvl, ncs, tbld_context_threads(ctx) != 1};
   pair_job pj = {{job_cdt, job_index}, {&bj, &bj}};
   if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &pj);
   if (rc == TBLD_ESELFINTERSECT) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);

@@ -11,6 +11,7 @@
 #include <CGAL/spatial_sort.h>
 
 #include <algorithm>
+#include <thread>
 #include <vector>
 
 #include "firewall.hpp"
@@ -29,22 +30,39 @@ typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_i
 
 struct crossing_found {};
 
-// Inserts points in spatial order (CGAL's Hilbert sort on (point, index) pairs), each with the last vertex's
-// face as the hint; map[i] gets the index kept for point i (an earlier equal point's, or first + i).
+// Inserts points in spatial order, each with the last vertex's face as the hint; map[i] gets the index kept for
+// point i (an earlier equal point's, or first + i). The order is CGAL's spatial_sort (a fixed shuffle, then
+// Hilbert sorts at growing scales: the first quarter recursively, the rest as one). With two threads the rest is
+// sorted on the other one while the first quarter goes in: the same order, the same triangulation.
 void insert_sorted(CDT &cdt, const double *xy, size_t n, uint32_t first, uint32_t *map,
-                   std::vector<CDT::Vertex_handle> *handles) {
+                   std::vector<CDT::Vertex_handle> *handles, bool parallel) {
   typedef std::pair<P, uint32_t> PI;
+  typedef CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<PI>> Traits;
+  typedef CGAL::Hilbert_sort_2<Traits, CGAL::Hilbert_sort_median_policy, CGAL::Sequential_tag> Sort;
   std::vector<PI> pts(n);
   for (size_t i = 0; i < n; ++i) pts[i] = PI(P(xy[2 * i], xy[2 * i + 1]), (uint32_t)i);
-  typedef CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<PI>> Traits;
-  CGAL::spatial_sort(pts.begin(), pts.end(), Traits());
+  boost::rand48 random; // as CGAL::spatial_sort shuffles (its default thresholds and ratio below too)
+  boost::random_number_generator<boost::rand48, std::ptrdiff_t> rng(random);
+  CGAL::cpp98::random_shuffle(pts.begin(), pts.end(), rng);
+  Sort sort(Traits(), 4);
+  auto middle = pts.begin();
+  if (pts.size() >= 16) middle = pts.begin() + std::ptrdiff_t(double(pts.size()) * 0.25);
+  std::thread helper;
+  if (parallel && pts.end() - middle > 4096) helper = std::thread([&] { sort(middle, pts.end()); });
+  else sort(middle, pts.end());
+  struct joiner { // the helper is joined on every way out, exceptions included
+    std::thread &t;
+    ~joiner() { if (t.joinable()) t.join(); }
+  } join_helper{helper};
+  CGAL::Multiscale_sort<Sort>(sort, 16, 0.25)(pts.begin(), middle);
   CDT::Face_handle hint;
-  for (const PI &q : pts) {
+  for (auto q = pts.begin(); q != pts.end(); ++q) {
+    if (q == middle && helper.joinable()) helper.join();
     size_t before = cdt.number_of_vertices();
-    CDT::Vertex_handle v = cdt.insert(q.first, hint);
-    if (cdt.number_of_vertices() > before) v->info() = first + q.second;
-    if (map) map[q.second] = v->info();
-    if (handles) (*handles)[q.second] = v;
+    CDT::Vertex_handle v = cdt.insert(q->first, hint);
+    if (cdt.number_of_vertices() > before) v->info() = first + q->second;
+    if (map) map[q->second] = v->info();
+    if (handles) (*handles)[q->second] = v;
     hint = v->face();
   }
 }
@@ -55,14 +73,14 @@ struct tbld_shim_cdt {
   CDT cdt;
 };
 
-extern "C" int tbld_shim_cdt_build(tbld_context *ctx, const double *xy, size_t npts, const uint32_t *seg, size_t nseg,
-                                   uint32_t *kept, tbld_shim_cdt **out) {
+extern "C" int tbld_shim_cdt_build(tbld_context *ctx, int two_threads, const double *xy, size_t npts, const uint32_t *seg,
+                                   size_t nseg, uint32_t *kept, tbld_shim_cdt **out) {
   *out = NULL;
   return tbld_shim::guard(ctx, "contour triangulation", [&] {
     tbld_shim_cdt *t = new tbld_shim_cdt;
     try {
       std::vector<CDT::Vertex_handle> h(npts);
-      insert_sorted(t->cdt, xy, npts, 0, kept, &h);
+      insert_sorted(t->cdt, xy, npts, 0, kept, &h, two_threads != 0);
       for (size_t s = 0; s < nseg; ++s) {
         CDT::Vertex_handle a = h[seg[2 * s]], b = h[seg[2 * s + 1]];
         if (a != b) t->cdt.insert_constraint(a, b);

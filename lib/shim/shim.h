@@ -120,10 +120,11 @@ void tbld_shim_corefined_free(tbld_shim_corefined *c);
 
 /* The constrained Delaunay triangulation of contours (lib/shim/contour_cdt.cpp).
  * Build: npts points (xy) and nseg segments (point index pairs) as constraints; kept[i] is the index of the point
- * kept for point i (an earlier equal point, or i). Constraints that cross are TBLD_ESELFINTERSECT. */
+ * kept for point i (an earlier equal point, or i). Constraints that cross are TBLD_ESELFINTERSECT. two_threads:
+ * the spatial sort of the later points runs on a thread of its own while the first ones go in. */
 typedef struct tbld_shim_cdt tbld_shim_cdt;
-int tbld_shim_cdt_build(tbld_context *ctx, const double *xy, size_t npts, const uint32_t *seg, size_t nseg,
-                        uint32_t *kept, tbld_shim_cdt **out);
+int tbld_shim_cdt_build(tbld_context *ctx, int two_threads, const double *xy, size_t npts, const uint32_t *seg,
+                        size_t nseg, uint32_t *kept, tbld_shim_cdt **out);
 /* The finite faces: corners (counter-clockwise), the face across the edge opposite each corner (-1: none), and
  * a bit per corner k set when that edge is a constraint. Free with tbld_shim_cdt_faces_free. */
 typedef struct {

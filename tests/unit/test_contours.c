@@ -681,9 +681,44 @@ static void flat_point_heights(void **state) {
   tbld_contours_free(c);
 }
 
+/* One thread or two give the same mesh (the sort of the CDT's later points and the first flat points run beside
+ * other work with two: enough points here for both). */
+static void threads_same_mesh(void **state) {
+  tbld_context *ctx = *state;
+  enum { N1 = 3000, N2 = 5000 };
+  double *xy = malloc(2 * (N1 + N2) * sizeof *xy);
+  assert_non_null(xy);
+  wiggle(xy, N1, 30, 10, 13);
+  wiggle(xy + 2 * N1, N2, 75, 16, 19);
+  size_t np[2] = {N1, N2};
+  double elev[2] = {20, 10};
+  uint8_t closed[2] = {1, 1};
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, closed, 0, NULL, &c), TBLD_OK);
+  free(xy);
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.use_bounds = 1, o.bounds[0] = o.bounds[1] = -100, o.bounds[2] = o.bounds[3] = 100;
+  tbld_mesh *m[2] = {NULL, NULL};
+  for (int k = 0; k < 2; k++) {
+    assert_int_equal(tbld_context_set_threads(ctx, k ? 2 : 1), TBLD_OK);
+    assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m[k], NULL), TBLD_OK);
+  }
+  assert_int_equal(tbld_context_set_threads(ctx, 0), TBLD_OK);
+  size_t nt = tbld_mesh_num_triangles(ctx, m[0]), nv = tbld_mesh_num_vertices(ctx, m[0]);
+  assert_true(nt > 2 * (N1 + N2));
+  assert_int_equal(tbld_mesh_num_triangles(ctx, m[1]), nt);
+  assert_int_equal(tbld_mesh_num_vertices(ctx, m[1]), nv);
+  assert_memory_equal(tbld_mesh_triangles(ctx, m[0]), tbld_mesh_triangles(ctx, m[1]), 3 * nt * sizeof(uint32_t));
+  assert_memory_equal(tbld_mesh_vertices(ctx, m[0]), tbld_mesh_vertices(ctx, m[1]), 3 * nv * sizeof(double));
+  mesh_valid_one_border(ctx, m[0]);
+  tbld_mesh_free(m[0]), tbld_mesh_free(m[1]);
+  tbld_contours_free(c);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(from_arrays), TT(text_reader), TT(geojson_round_trip), TT(dxf_reader), TT(hill_and_pit),
                                      TT(spots_and_open_contours), TT(polygon_boundary), TT(bad_contours), TT(round_trip), TT(dangling_contours),
-                                     TT(contours_to_grid), TT(flat_point_heights)};
+                                     TT(contours_to_grid), TT(flat_point_heights),
+                                     TT(threads_same_mesh)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
