@@ -648,23 +648,35 @@ static int ring_inside(const double *xy, size_t n, double x, double y) {
   return in;
 }
 
+/* Two closed wiggly contours, at 20 inside and 10 outside, of n1 and n2 points (into xy, room for both). */
+static tbld_contours *two_wiggles(tbld_context *ctx, size_t n1, size_t n2, double *xy) {
+  wiggle(xy, n1, 30, 10, 13);
+  wiggle(xy + 2 * n1, n2, 75, 16, 19);
+  size_t np[2] = {n1, n2};
+  double elev[2] = {20, 10};
+  uint8_t closed[2] = {1, 1};
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, closed, 0, NULL, &c), TBLD_OK);
+  return c;
+}
+
+/* Their boundary: the square [-100, 100]^2, clear of the outer one. */
+static tbld_contour_terrain_options wiggle_options(void) {
+  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
+  o.use_bounds = 1, o.bounds[0] = o.bounds[1] = -100, o.bounds[2] = o.bounds[3] = 100;
+  return o;
+}
+
 /* Points that remove flat faces between two wiggly levels get the height interpolated by their distances to
  * the nearest segment of each level (the search for it is cut short by bounds: the result must not change). */
 static void flat_point_heights(void **state) {
   tbld_context *ctx = *state;
   enum { N1 = 600, N2 = 1000 };
   double xy[2 * (N1 + N2)];
-  wiggle(xy, N1, 30, 10, 13);
-  wiggle(xy + 2 * N1, N2, 75, 16, 19);
-  size_t np[2] = {N1, N2};
-  double elev[2] = {20, 10};
-  uint8_t closed[2] = {1, 1};
-  tbld_contours *c = NULL;
-  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, closed, 0, NULL, &c), TBLD_OK);
+  tbld_contours *c = two_wiggles(ctx, N1, N2, xy);
   tbld_mesh *m = NULL;
   tbld_contour_terrain_report r = TBLD_CONTOUR_TERRAIN_REPORT_INIT;
-  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
-  o.use_bounds = 1, o.bounds[0] = o.bounds[1] = -100, o.bounds[2] = o.bounds[3] = 100;
+  tbld_contour_terrain_options o = wiggle_options();
   assert_int_equal(tbld_terrain_from_contours(ctx, c, &o, &m, &r), TBLD_OK);
   assert_int_equal(r.flat_left, 0);
   const double *v = tbld_mesh_vertices(ctx, m);
@@ -688,16 +700,9 @@ static void threads_same_mesh(void **state) {
   enum { N1 = 3000, N2 = 5000 };
   double *xy = malloc(2 * (N1 + N2) * sizeof *xy);
   assert_non_null(xy);
-  wiggle(xy, N1, 30, 10, 13);
-  wiggle(xy + 2 * N1, N2, 75, 16, 19);
-  size_t np[2] = {N1, N2};
-  double elev[2] = {20, 10};
-  uint8_t closed[2] = {1, 1};
-  tbld_contours *c = NULL;
-  assert_int_equal(tbld_contours_new(ctx, 2, np, xy, elev, closed, 0, NULL, &c), TBLD_OK);
+  tbld_contours *c = two_wiggles(ctx, N1, N2, xy);
   free(xy);
-  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
-  o.use_bounds = 1, o.bounds[0] = o.bounds[1] = -100, o.bounds[2] = o.bounds[3] = 100;
+  tbld_contour_terrain_options o = wiggle_options();
   tbld_mesh *m[2] = {NULL, NULL};
   for (int k = 0; k < 2; k++) {
     assert_int_equal(tbld_context_set_threads(ctx, k ? 2 : 1), TBLD_OK);
