@@ -148,7 +148,6 @@ static int take_faces(tbld_context *ctx, tbld__ctin *T, tbld_shim_cdt *cdt) {
   return rc;
 }
 
-
 /* Names the contours behind a crossing the triangulation refused. */
 static int crossing_error(tbld_context *ctx, const tbld__ctin *T, const tbld__clean *K, const tbld_contours *c,
                           const uint32_t *seg_in, size_t nseg, size_t ncs, const uint32_t *kept) {

@@ -30,12 +30,12 @@ typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_i
 
 struct crossing_found {};
 
-// Inserts points in spatial order, each with the last vertex's face as the hint; map[i] gets the index kept for
-// point i (an earlier equal point's, or first + i). The order is CGAL's spatial_sort (a fixed shuffle, then
+// Inserts points in spatial order, each with the last vertex's face as the hint; kept[i] gets the index kept for
+// point i (an earlier equal point's, or i) and handles[i] its vertex. The order is CGAL's spatial_sort (a fixed shuffle, then
 // Hilbert sorts at growing scales: the first quarter recursively, the rest as one). With two threads the rest is
 // sorted on the other one while the first quarter goes in: the same order, the same triangulation.
-void insert_sorted(CDT &cdt, const double *xy, size_t n, uint32_t first, uint32_t *map,
-                   std::vector<CDT::Vertex_handle> *handles, bool parallel) {
+void insert_sorted(CDT &cdt, const double *xy, size_t n, uint32_t *kept, std::vector<CDT::Vertex_handle> &handles,
+                   bool parallel) {
   typedef std::pair<P, uint32_t> PI;
   typedef CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<PI>> Traits;
   typedef CGAL::Hilbert_sort_2<Traits, CGAL::Hilbert_sort_median_policy, CGAL::Sequential_tag> Sort;
@@ -60,9 +60,9 @@ void insert_sorted(CDT &cdt, const double *xy, size_t n, uint32_t first, uint32_
     if (q == middle && helper.joinable()) helper.join();
     size_t before = cdt.number_of_vertices();
     CDT::Vertex_handle v = cdt.insert(q->first, hint);
-    if (cdt.number_of_vertices() > before) v->info() = first + q->second;
-    if (map) map[q->second] = v->info();
-    if (handles) (*handles)[q->second] = v;
+    if (cdt.number_of_vertices() > before) v->info() = q->second;
+    kept[q->second] = v->info();
+    handles[q->second] = v;
     hint = v->face();
   }
 }
@@ -80,7 +80,7 @@ extern "C" int tbld_shim_cdt_build(tbld_context *ctx, int two_threads, const dou
     tbld_shim_cdt *t = new tbld_shim_cdt;
     try {
       std::vector<CDT::Vertex_handle> h(npts);
-      insert_sorted(t->cdt, xy, npts, 0, kept, &h, two_threads != 0);
+      insert_sorted(t->cdt, xy, npts, kept, h, two_threads != 0);
       for (size_t s = 0; s < nseg; ++s) {
         CDT::Vertex_handle a = h[seg[2 * s]], b = h[seg[2 * s + 1]];
         if (a != b) t->cdt.insert_constraint(a, b);
