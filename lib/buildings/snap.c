@@ -153,9 +153,9 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
       break;
     }
     size_t w = 0, off = 0;
-    for (size_t r = 0; r < fs[f].nrings; off += fs[f].sizes[r], r++) {
-      size_t start = w;
-      for (size_t k = off; k < off + fs[f].sizes[r]; k++) {
+    for (size_t r = 0; r < fs[f].nrings; r++) {
+      size_t start = w, old = fs[f].sizes[r]; /* the ring's size before its insertions */
+      for (size_t k = off; k < off + old; k++) {
         nxy[2 * w] = fs[f].xy[2 * k], nxy[2 * w + 1] = fs[f].xy[2 * k + 1], w++;
         for (;;) { /* the next insertion on edge k by increasing t */
           size_t best = SIZE_MAX;
@@ -170,6 +170,7 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
         }
       }
       fs[f].sizes[r] = w - start;
+      off += old;
     }
     free(fs[f].xy);
     fs[f].xy = nxy;
@@ -177,9 +178,9 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
   free(ins), free(insf), free(g.off), free(g.items);
   for (size_t f = 0; f < n && ok; f++) { /* points snapped together within one ring: keep one */
     size_t w = 0, off = 0;
-    for (size_t r = 0; r < fs[f].nrings; off += fs[f].sizes[r], r++) {
-      size_t start = w;
-      for (size_t k = off; k < off + fs[f].sizes[r]; k++) {
+    for (size_t r = 0; r < fs[f].nrings; r++) {
+      size_t start = w, old = fs[f].sizes[r];
+      for (size_t k = off; k < off + old; k++) {
         const double *p = fs[f].xy + 2 * k;
         if (w > start && fs[f].xy[2 * (w - 1)] == p[0] && fs[f].xy[2 * (w - 1) + 1] == p[1]) continue;
         fs[f].xy[2 * w] = p[0], fs[f].xy[2 * w + 1] = p[1], w++;
@@ -187,6 +188,7 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
       while (w - start > 1 && fs[f].xy[2 * (w - 1)] == fs[f].xy[2 * start] && fs[f].xy[2 * (w - 1) + 1] == fs[f].xy[2 * start + 1])
         w--;
       fs[f].sizes[r] = w - start;
+      off += old;
     }
   }
   return ok;

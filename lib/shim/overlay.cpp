@@ -93,6 +93,146 @@ int find(std::vector<int> &up, int a) {
   return a;
 }
 
+
+// The coverage of every face (walking from the unbounded face, crossing an edge toggles the footprints
+// whose rings hold it) and ids for the bounded ones; returns, per bounded face id, the covering footprint
+// with the highest roof (-1: uncovered).
+std::vector<int> cover_faces(Arr &arr, const std::vector<double> &roof) {
+  std::vector<Arr::Face_handle> queue{arr.unbounded_face()};
+  arr.unbounded_face()->data().seen = true;
+  for (size_t qi = 0; qi < queue.size(); ++qi) {
+    Arr::Face_handle f = queue[qi];
+    auto visit = [&](Arr::Ccb_halfedge_circulator c) {
+      Arr::Ccb_halfedge_circulator h = c;
+      do {
+        Arr::Face_handle g = h->twin()->face();
+        if (!g->data().seen) {
+          std::vector<int> ids(h->curve().data().begin(), h->curve().data().end());
+          g->data().cover = toggle(f->data().cover, ids);
+          g->data().seen = true;
+          queue.push_back(g);
+        }
+      } while (++h != c);
+    };
+    if (!f->is_unbounded()) visit(f->outer_ccb());
+    for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) visit(*i);
+  }
+  int nb = 0;
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+    if (!f->is_unbounded()) f->data().id = nb++;
+  std::vector<int> fp(nb, -1);
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    if (f->is_unbounded() || f->data().cover.empty()) continue;
+    int best = -1;
+    for (int c : f->data().cover)
+      if (best < 0 || roof[c] > roof[best]) best = c;
+    fp[f->data().id] = best;
+  }
+  return fp;
+}
+
+// Whether the roofs h of the cells around a vertex (counter-clockwise, -inf where uncovered) would make
+// the block's shell pinch: some height z at which the cells reaching z form more than one arc within a
+// run of covered cells (four walls at one vertical edge). Runs apart from each other (a corner touch) are
+// not a pinch: those get their own vertex copies.
+bool pinched(const std::vector<double> &h) {
+  size_t k = h.size(), start = k;
+  for (size_t i = 0; i < k; ++i)
+    if (std::isinf(h[i])) start = i;
+  for (size_t i = 0; i < k; ++i) {
+    double z = h[i];
+    if (std::isinf(z)) continue;
+    size_t arcs = 0;
+    if (start == k) { // all covered: arcs around the circle
+      for (size_t j = 0; j < k; ++j) arcs += h[j] >= z && h[(j + k - 1) % k] < z;
+      if (arcs > 1) return true;
+      continue;
+    }
+    // the run holding cell i, from the uncovered cell before it to the one after
+    size_t a = i, b = i;
+    while (!std::isinf(h[(a + k - 1) % k])) a = (a + k - 1) % k;
+    while (!std::isinf(h[(b + 1) % k])) b = (b + 1) % k;
+    for (size_t j = a;; j = (j + 1) % k) {
+      arcs += h[j] >= z && (j == a || h[(j + k - 1) % k] < z);
+      if (j == b) break;
+    }
+    if (arcs > 1) return true;
+  }
+  return false;
+}
+
+// Where the cells around a vertex would pinch the shell, a small cell (radius kPinch, less where other
+// edges come closer) is laid around it at the highest roof there, as one more footprint aliased to the
+// highest one: then every vertex has at most three cells around it, or cells of one height. Its ring goes
+// into curves; returns how many were added.
+constexpr double kPinch = 0.05;
+size_t add_pinch_cells(const Arr &arr, const std::vector<int> &fp, std::vector<double> &roof, std::vector<int> &alias,
+                       std::vector<Traits::Curve_2> &curves) {
+  struct spoke {
+    double ang, len;
+    K::Point_2 w;
+    double h;
+    int fp;
+  };
+  std::vector<std::pair<Arr::Vertex_const_handle, std::vector<spoke>>> found;
+  for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
+    if (v->degree() < 4) continue;
+    std::vector<spoke> sp;
+    double px = CGAL::to_double(v->point().x()), py = CGAL::to_double(v->point().y());
+    Arr::Halfedge_around_vertex_const_circulator c = v->incident_halfedges(), h = c;
+    do {
+      Arr::Halfedge_const_handle o = h->twin(); // from v; the face on its left lies counter-clockwise of it
+      double dx = CGAL::to_double(o->target()->point().x()) - px, dy = CGAL::to_double(o->target()->point().y()) - py;
+      int f = o->face()->is_unbounded() ? -1 : fp[o->face()->data().id];
+      sp.push_back({std::atan2(dy, dx), std::hypot(dx, dy), o->target()->point(), f >= 0 ? roof[f] : -HUGE_VAL, f});
+    } while (++h != c);
+    std::sort(sp.begin(), sp.end(), [](const spoke &a, const spoke &b) { return a.ang < b.ang; });
+    std::vector<double> hs;
+    for (const spoke &s : sp) hs.push_back(s.h);
+    if (pinched(hs)) found.emplace_back(v, sp);
+  }
+  if (found.empty()) return 0;
+  struct seg {
+    double ax, ay, bx, by;
+    Arr::Vertex_const_handle s, t;
+  };
+  std::vector<seg> segs;
+  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
+    segs.push_back({CGAL::to_double(e->source()->point().x()), CGAL::to_double(e->source()->point().y()),
+                    CGAL::to_double(e->target()->point().x()), CGAL::to_double(e->target()->point().y()), e->source(),
+                    e->target()});
+  for (auto &[v, sp] : found) {
+    double px = CGAL::to_double(v->point().x()), py = CGAL::to_double(v->point().y()), dmin = HUGE_VAL;
+    for (const seg &g : segs) { // the nearest thing not touching v: its edges' far ends, other edges
+      if (g.s == v || g.t == v) continue;
+      double ux = g.bx - g.ax, uy = g.by - g.ay, L2 = ux * ux + uy * uy;
+      double t = L2 > 0 ? std::clamp(((px - g.ax) * ux + (py - g.ay) * uy) / L2, 0.0, 1.0) : 0.0;
+      dmin = std::min(dmin, std::hypot(g.ax + t * ux - px, g.ay + t * uy - py));
+    }
+    for (const spoke &s : sp) dmin = std::min(dmin, s.len);
+    double d = std::min(kPinch, 0.3 * dmin), top = -HUGE_VAL;
+    int best = -1;
+    for (const spoke &s : sp)
+      if (s.fp >= 0 && (best < 0 || s.h > top)) top = s.h, best = s.fp;
+    std::vector<K::Point_2> ring;
+    for (size_t i = 0; i < sp.size(); ++i) {
+      ring.push_back(v->point() + (sp[i].w - v->point()) * K::FT(d / sp[i].len));
+      double a = sp[i].ang, gap = (i + 1 < sp.size() ? sp[i + 1].ang : sp[0].ang + 2 * M_PI) - a;
+      int extra = (int)std::ceil(gap / (2 * M_PI / 3)) - 1; // chords over less than 120 degrees stay in their cell
+      for (int j = 1; j <= extra; ++j) {
+        double b = a + gap * j / (extra + 1);
+        ring.push_back(K::Point_2(px + d * std::cos(b), py + d * std::sin(b)));
+      }
+    }
+    int id = (int)roof.size();
+    roof.push_back(top);
+    alias.push_back(alias[best]);
+    for (size_t i = 0; i < ring.size(); ++i)
+      curves.push_back(Traits::Curve_2(Seg_traits::Curve_2(ring[i], ring[(i + 1) % ring.size()]), id));
+  }
+  return found.size();
+}
+
 }  // namespace
 
 extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const double *const *xy,
@@ -110,31 +250,19 @@ extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const doub
           curves.push_back(Traits::Curve_2(Seg_traits::Curve_2(p, q), (int)f));
         }
     }
+    std::vector<double> roofs(roof, roof + nfp);
+    std::vector<int> alias(nfp);
+    for (size_t f = 0; f < nfp; ++f) alias[f] = (int)f;
     Arr arr;
     CGAL::insert(arr, curves.begin(), curves.end());
-    // Coverage: walk from the unbounded face; crossing an edge toggles the footprints whose rings hold it.
-    std::vector<Arr::Face_handle> queue{arr.unbounded_face()};
-    arr.unbounded_face()->data().seen = true;
-    int nb = 0;
-    for (size_t qi = 0; qi < queue.size(); ++qi) {
-      Arr::Face_handle f = queue[qi];
-      auto visit = [&](Arr::Ccb_halfedge_circulator c) {
-        Arr::Ccb_halfedge_circulator h = c;
-        do {
-          Arr::Face_handle g = h->twin()->face();
-          if (!g->data().seen) {
-            std::vector<int> ids(h->curve().data().begin(), h->curve().data().end());
-            g->data().cover = toggle(f->data().cover, ids);
-            g->data().seen = true;
-            queue.push_back(g);
-          }
-        } while (++h != c);
-      };
-      if (!f->is_unbounded()) visit(f->outer_ccb());
-      for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) visit(*i);
+    std::vector<int> fp = cover_faces(arr, roofs);
+    if (add_pinch_cells(arr, fp, roofs, alias, curves)) { // again with the cells that make the pinches manifold
+      arr.clear();
+      CGAL::insert(arr, curves.begin(), curves.end());
+      fp = cover_faces(arr, roofs);
     }
-    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
-      if (!f->is_unbounded()) f->data().id = nb++;
+    const int nb = (int)fp.size();
+    std::vector<int> up(nb);
     // Vertices.
     int nv = 0;
     for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) v->set_data(nv++);
@@ -142,15 +270,6 @@ extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const doub
     for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
       xyv[2 * v->data()] = CGAL::to_double(v->point().x());
       xyv[2 * v->data() + 1] = CGAL::to_double(v->point().y());
-    }
-    // Faces: the footprint with the highest roof.
-    std::vector<int> fp(nb, -1), up(nb);
-    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-      if (f->is_unbounded() || f->data().cover.empty()) continue;
-      int best = -1;
-      for (int c : f->data().cover)
-        if (best < 0 || roof[c] > roof[best]) best = c;
-      fp[f->data().id] = best;
     }
     auto covered = [&](Arr::Face_const_handle f) { return !f->is_unbounded() && fp[f->data().id] >= 0; };
     // Where covered cells meet around a vertex only in separate wedges (buildings touching at a corner), each
@@ -259,7 +378,7 @@ extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const doub
     std::map<int, int> block_ids;
     size_t ri = 0, vi = 0;
     for (int i = 0; i < nb; ++i) {
-      out->face_fp[i] = fp[i];
+      out->face_fp[i] = fp[i] >= 0 ? alias[fp[i]] : -1;
       out->face_block[i] = -1;
       if (fp[i] >= 0) {
         int root = find(up, i);

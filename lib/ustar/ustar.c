@@ -261,6 +261,10 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
     if (clean) tbld_mesh_free(w);
     if (collapsed)
       tbld__log(ctx, TBLD_LOG_DEBUG, "U*: %zu edge(s) a few ulps long (rounding slivers of the cut) collapsed", collapsed);
+    size_t flipped = 0;
+    if (rc == TBLD_OK && joined && tbld__ustar_flip_caps(joined, &flipped) != TBLD_OK)
+      rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory stitching");
+    if (flipped) tbld__log(ctx, TBLD_LOG_DEBUG, "U*: %zu rounding cap(s) along the cut flipped away", flipped);
   }
   if (rc == TBLD_OK) {
     *out = joined;

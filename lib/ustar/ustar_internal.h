@@ -42,6 +42,11 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
  * *collapsed: edges collapsed. */
 int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed);
 
+/* Caps of a stitched shell (a corner within 1e-4 rad of a straight angle: three points of a cut rounded onto
+ * one line) flipped away in place, each with its neighbour of the same label and object across the long edge,
+ * where the two new faces face as that neighbour did; *flipped: the flips. */
+int tbld__ustar_flip_caps(tbld_mesh *m, size_t *flipped);
+
 /* Where two solids of a union touch along an edge or at a corner only (not a 2-manifold there), each fan of
  * faces around such a vertex gets its own copy, moved gap into its solid; *moved: the copies. *out is always
  * a new mesh on success. */
