@@ -34,7 +34,7 @@ int cli_init(cli *c, const char *prog, int quiet) {
   c->ctx = NULL;
   if (tbld_context_new(&c->ctx) != TBLD_OK) {
     fprintf(stderr, "%s: out of memory\n", prog);
-    return CLI_BAD_INPUT;
+    return CLI_INTERNAL;
   }
   if (!quiet && isatty(2)) tbld_context_set_progress(c->ctx, progress_bar, NULL);
   /* TBLD_VERBOSE=1 in the environment adds the library's debug lines (time per stage, say) */
@@ -67,7 +67,18 @@ int cli_fail(const cli *c, const char *fmt, ...) {
 }
 
 int cli_fail_ctx(const cli *c) {
-  return cli_fail(c, "%s (%s)", tbld_context_errmsg(c->ctx), tbld_strerror(tbld_context_errcode(c->ctx)));
+  int code = tbld_context_errcode(c->ctx);
+  if (code == TBLD_EINTERNAL) return cli_fail_stage(c, NULL);
+  cli_fail(c, "%s (%s)", tbld_context_errmsg(c->ctx), tbld_strerror(code));
+  return code == TBLD_ENOMEM ? CLI_INTERNAL : CLI_BAD_INPUT;
+}
+
+int cli_fail_stage(const cli *c, const char *stage) {
+  int code = tbld_context_errcode(c->ctx);
+  if (code == TBLD_ECANCELED || code == TBLD_EIO || code == TBLD_ENOMEM) return cli_fail_ctx(c);
+  fprintf(stderr, "%s: internal failure%s%s (please report, with the command and its input): %s (%s)\n", c->prog,
+          stage ? " in " : "", stage ? stage : "", tbld_context_errmsg(c->ctx), tbld_strerror(code));
+  return CLI_INTERNAL;
 }
 
 void cli_info(const cli *c, const char *fmt, ...) {

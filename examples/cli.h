@@ -5,7 +5,7 @@
 #include <terrabld.h>
 
 /* Exit codes of every driver (DESIGN.md section 9). */
-enum { CLI_OK = 0, CLI_FAILED_CHECK = 1, CLI_BAD_INPUT = 2 };
+enum { CLI_OK = 0, CLI_FAILED_CHECK = 1, CLI_BAD_INPUT = 2, CLI_INTERNAL = 3 };
 
 typedef struct {
   const char *prog;
@@ -22,8 +22,13 @@ int cli_fail(const cli *c, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
-/* Prints "prog: " and the context's last error message on stderr; returns CLI_BAD_INPUT. */
+/* Prints "prog: " and the context's last error message on stderr; returns the exit code its error code
+ * means: CLI_INTERNAL for an internal failure or no memory, CLI_BAD_INPUT otherwise. */
 int cli_fail_ctx(const cli *c);
+/* For a stage working on what the library itself made (U*, simplification, the check of the result): any
+ * error but a cancellation or an unwritable output is an internal failure, said with the stage's name and
+ * "please report"; returns its exit code. */
+int cli_fail_stage(const cli *c, const char *stage);
 /* Informational line on stderr unless quiet. */
 void cli_info(const cli *c, const char *fmt, ...)
 #if defined(__GNUC__)

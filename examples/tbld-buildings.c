@@ -30,7 +30,7 @@ static const char usage[] =
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
     "  --objects FILE        also write a CSV of object, id, height, rule (the faces' object is the footprint)\n"
     "  -q, --quiet           only errors on stderr\n"
-    "Exit status: 0 done, 1 the solids fail their check (run tbld-check), 2 bad usage or input.\n";
+    "Exit status: 0 done, 1 the solids fail their check (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 /* object,id,height,rule for every footprint, written to a temporary and renamed. */
 static int write_objects(const char *path, tbld_context *ctx, const tbld_footprints *fp) {
@@ -129,7 +129,7 @@ int main(int argc, char **argv) {
   }
   if (!cli_output_format_ok("tbld-buildings", outp)) return CLI_BAD_INPUT;
   cli c;
-  if (cli_init(&c, "tbld-buildings", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-buildings", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_grid *g = NULL, *s = NULL;
   tbld_mesh *tm = NULL, *out = NULL;
   tbld_footprints *fp = NULL;

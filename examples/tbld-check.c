@@ -8,7 +8,7 @@
 static const char usage[] =
     "usage: tbld-check [options] MESH\n"
     "Checks a mesh (PLY, OBJ, OFF, STL) and prints a JSON report on stdout.\n"
-    "Exit status: 0 valid, 1 invalid (the JSON names each defect), 2 bad usage or unreadable input.\n"
+    "Exit status: 0 valid, 1 invalid (the JSON names each defect), 2 bad usage or unreadable input, 3 an internal failure.\n"
     "  --no-weld                 check the vertices as stored (default: merge exactly coincident ones\n"
     "                            first, as independent checkers do; the count merged is reported)\n"
     "  --no-self-intersections   skip the exact self-intersection test\n"
@@ -43,7 +43,7 @@ int main(int argc, char **argv) {
     return CLI_BAD_INPUT;
   }
   cli c;
-  if (cli_init(&c, "tbld-check", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-check", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_read_options ro = TBLD_READ_OPTIONS_INIT;
   ro.weld = 0;
   tbld_mesh *raw = NULL, *mesh = NULL;

@@ -15,7 +15,7 @@ static const char usage[] =
     "  -o OUT             .dxf (LWPOLYLINE with elevation), .txt (docs/formats.md), .geojson\n"
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
-    "Exit status: 0 done, 2 bad usage or input.\n";
+    "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
   cli_grid_args ga = CLI_GRID_ARGS_INIT;
@@ -58,7 +58,7 @@ int main(int argc, char **argv) {
     return CLI_BAD_INPUT;
   }
   cli c;
-  if (cli_init(&c, "tbld-contour", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-contour", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_grid *g = NULL;
   tbld_mesh *m = NULL;
   tbld_contours *k = NULL;

@@ -15,7 +15,7 @@ static const char usage[] =
     "  --origin auto      the same with the rounded minimum corner of the bounding box\n"
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
-    "Exit status: 0 done, 2 bad usage or input.\n";
+    "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
   const char *in = NULL, *outp = NULL, *origin = NULL;
@@ -48,7 +48,7 @@ int main(int argc, char **argv) {
     return CLI_BAD_INPUT;
   }
   cli c;
-  if (cli_init(&c, "tbld-convert", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-convert", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
   wo.float32 = f32;
   if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO) {

@@ -16,7 +16,7 @@ static const char usage[] =
     "  -o OUT             .asc (ESRI ASCII grid) or .tif (GeoTIFF, needs GDAL); written whole or not at all\n"
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
-    "Exit status: 0 done, 2 bad usage or input.\n";
+    "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
@@ -67,7 +67,7 @@ int main(int argc, char **argv) {
     return CLI_BAD_INPUT;
   }
   cli c;
-  if (cli_init(&c, "tbld-grid", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-grid", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_contours *ct = NULL;
   tbld_grid *g = NULL;
   tbld_contours_grid_report rep = TBLD_CONTOURS_GRID_REPORT_INIT;

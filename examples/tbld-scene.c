@@ -33,7 +33,7 @@ static const char usage[] =
     "  --demo                the bundled sample: Cape Town University Estate (NGI DEM, OSM footprints)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
     "  -q, --quiet           only errors on stderr\n"
-    "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input.\n";
+    "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
   const char *dem = NULL, *fpath = NULL, *outp = NULL;
@@ -106,7 +106,7 @@ int main(int argc, char **argv) {
   }
   if (!cli_output_format_ok("tbld-scene", outp)) return CLI_BAD_INPUT;
   cli c;
-  if (cli_init(&c, "tbld-scene", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-scene", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_grid *g = NULL;
   tbld_contours *ct = NULL;
   tbld_mesh *terrain = NULL, *solids = NULL, *scene = NULL;
@@ -134,8 +134,15 @@ int main(int argc, char **argv) {
   /* the buildings stand on the terrain mesh itself, so every base is below the surface U* cuts */
   if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);
   t[2] = cli_now();
+  const char *stage = NULL; /* from here on the library works on what it made: a failure is its own */
   tbld_ustar_report ur = TBLD_USTAR_REPORT_INIT;
-  if (rc == TBLD_OK) rc = tbld_ustar(c.ctx, terrain, solids, TBLD_SIDE_POS, TBLD_SIDE_POS, &scene, &ur);
+  if (rc == TBLD_OK && !tbld_mesh_num_triangles(c.ctx, solids)) { /* every footprint skipped: the terrain alone */
+    cli_info(&c, "warning: no building is left to join: the scene is the terrain alone");
+    rc = tbld_mesh_append(c.ctx, terrain, NULL, 0, &scene);
+  } else if (rc == TBLD_OK) {
+    stage = "U*";
+    rc = tbld_ustar(c.ctx, terrain, solids, TBLD_SIDE_POS, TBLD_SIDE_POS, &scene, &ur);
+  }
   t[3] = cli_now();
   /* simplified: terrain within its own error bound, walls and roofs within centimetres */
   tbld_simplify_report sr;
@@ -145,17 +152,18 @@ int main(int argc, char **argv) {
   so.cluster.label_tol[TBLD_LABEL_BASE] = so.cluster.dist_tol = tol_buildings;
   if (rc == TBLD_OK && simplify) {
     tbld_mesh *s = NULL;
+    stage = "simplification";
     rc = tbld_mesh_simplify(c.ctx, scene, &so, &s, &sr);
     if (rc == TBLD_OK) tbld_mesh_free(scene), scene = s;
   }
   t[4] = cli_now();
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
-  if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
+  if (rc == TBLD_OK) stage = "the check", rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
   t[5] = cli_now();
-  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
+  if (rc == TBLD_OK) stage = NULL, rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
   t[6] = cli_now();
   int status = CLI_OK;
-  if (rc != TBLD_OK) status = cli_fail_ctx(&c);
+  if (rc != TBLD_OK) status = stage ? cli_fail_stage(&c, stage) : cli_fail_ctx(&c);
   else {
     size_t rules[6] = {0};
     for (size_t i = 0; i < tbld_footprints_count(c.ctx, fp); i++) {

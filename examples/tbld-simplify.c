@@ -22,7 +22,7 @@ static const char *usage =
     "  --terrain-planes  cluster terrain in planes too, rather than as a TIN\n"
     "  -o OUT         output mesh\n"
     "  -q, --quiet    only errors on stderr\n"
-    "Exit status: 0 done, 1 the result is not valid (run tbld-check), 2 bad usage or input.\n";
+    "Exit status: 0 done, 1 the result is not valid (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
   const char *in = NULL, *outp = NULL;
@@ -71,7 +71,7 @@ int main(int argc, char **argv) {
   o->label_tol[TBLD_LABEL_ROOF] = o->label_tol[TBLD_LABEL_BASE] = o->label_tol[TBLD_LABEL_WALL];
   if (!cli_output_format_ok("tbld-simplify", outp)) return CLI_BAD_INPUT;
   cli c;
-  if (cli_init(&c, "tbld-simplify", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-simplify", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_mesh *m = NULL, *s = NULL;
   tbld_simplify_report sr;
   memset(&sr, 0, sizeof sr);

@@ -21,7 +21,7 @@ static const char *usage =
     "  --objects FILE     also write a CSV of object, building name (the faces' object)\n"
     "  -o OUT             output mesh (checked before it is written)\n"
     "  -q, --quiet        only errors on stderr\n"
-    "Exit status: 0 done, 1 the union is not valid (run tbld-check), 2 bad usage or input.\n";
+    "Exit status: 0 done, 1 the union is not valid (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 typedef struct {
   char **v;
@@ -124,7 +124,7 @@ int main(int argc, char **argv) {
   }
   if (!cli_output_format_ok("tbld-solids", outp)) return CLI_BAD_INPUT;
   cli c;
-  if (cli_init(&c, "tbld-solids", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-solids", quiet) != CLI_OK) return CLI_INTERNAL;
   for (size_t k = 0; k < args.n; k++)
     if (expand(args.v[k], &files, &exclude) != 0) {
       cli_fail(&c, "out of memory listing %s", args.v[k]);

@@ -22,7 +22,7 @@ static const char usage[] =
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
     "The result is checked (2-manifold, oriented; for --max-error, the true error at every sample).\n"
-    "Exit status: 0 done, 1 the result failed its check, 2 bad usage or input.\n";
+    "Exit status: 0 done, 1 the result failed its check, 2 bad usage or input, 3 an internal failure.\n";
 
 /* Contours to a terrain shell, checked and written. */
 static int from_contours(cli *c, const char *path, const tbld_contours_read_options *ro,
@@ -143,7 +143,7 @@ int main(int argc, char **argv) {
     wo.use_origin = 1;
   }
   cli c;
-  if (cli_init(&c, "tbld-terrain", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-terrain", quiet) != CLI_OK) return CLI_INTERNAL;
   if (ca.path) {
     int st = from_contours(&c, ca.path, &ca.read, &ca.terrain, &wo, origin, outp);
     cli_contour_args_free(&ca);

@@ -13,7 +13,7 @@ static const char usage[] =
     "  --keep-b pos|neg   part of B kept (pos)\n"
     "  -o OUT             output mesh (checked before it is written)\n"
     "  -q, --quiet        only errors on stderr\n"
-    "Exit status: 0 done, 1 the result is not valid (run tbld-check), 2 bad usage or input.\n";
+    "Exit status: 0 done, 1 the result is not valid (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 static int side(const char *v, int *out) {
   if (!strcmp(v, "pos")) return *out = TBLD_SIDE_POS, 1;
@@ -58,7 +58,7 @@ int main(int argc, char **argv) {
   }
   if (!cli_output_format_ok("tbld-ustar", outp)) return CLI_BAD_INPUT;
   cli c;
-  if (cli_init(&c, "tbld-ustar", quiet) != CLI_OK) return CLI_BAD_INPUT;
+  if (cli_init(&c, "tbld-ustar", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_mesh *m[2] = {NULL, NULL}, *u = NULL;
   int rc = tbld_mesh_read(c.ctx, in[0], NULL, &m[0]);
   if (rc == TBLD_OK) rc = tbld_mesh_read(c.ctx, in[1], NULL, &m[1]);

@@ -76,6 +76,11 @@ int tbld__ok(tbld_context *ctx) {
   return TBLD_OK;
 }
 
+int tbld__arg_error(tbld_context *ctx, const char *func, const char *what) {
+  if (strstr(func, "__")) return tbld__error(ctx, TBLD_EINVAL, "%s", what);
+  return tbld__error(ctx, TBLD_EINVAL, "%s: %s", func, what);
+}
+
 int tbld__error(tbld_context *ctx, int code, const char *fmt, ...) {
   if (!ctx) return code;
   va_list ap;

@@ -82,8 +82,10 @@ int tbld__utm_epsg(double lon, double lat);
 /* Argument guard used by public entry points. */
 #define TBLD_CHECK_ARG(ctx, cond, what)                                                 \
   do {                                                                                   \
-    if (!(cond)) return tbld__error((ctx), TBLD_EINVAL, "%s: %s", __func__, (what));    \
+    if (!(cond)) return tbld__arg_error((ctx), __func__, (what));                         \
   } while (0)
+/* TBLD_EINVAL with "func: what", or "what" alone when func is internal (a user never sees those names). */
+int tbld__arg_error(tbld_context *ctx, const char *func, const char *what);
 
 #ifdef __cplusplus
 }

@@ -161,6 +161,14 @@ bool pinched(const std::vector<double> &h) {
   return false;
 }
 
+// The point at t along v->w: its rounding when that still lies on the edge (an axis-parallel one, say), so
+// the arrangement sees plain doubles, else the exact point.
+K::Point_2 on_edge(const K::Point_2 &v, const K::Point_2 &w, double t) {
+  K::Point_2 exact = v + (w - v) * K::FT(t), rounded(CGAL::to_double(exact.x()), CGAL::to_double(exact.y()));
+  return CGAL::collinear(v, rounded, w) && CGAL::collinear_are_strictly_ordered_along_line(v, rounded, w) ? rounded
+                                                                                                      : exact;
+}
+
 // Where the cells around a vertex would pinch the shell, a small cell (radius kPinch, less where other
 // edges come closer) is laid around it at the highest roof there, as one more footprint aliased to the
 // highest one: then every vertex has at most three cells around it, or cells of one height. Its ring goes
@@ -216,7 +224,7 @@ size_t add_pinch_cells(const Arr &arr, const std::vector<int> &fp, std::vector<d
       if (s.fp >= 0 && (best < 0 || s.h > top)) top = s.h, best = s.fp;
     std::vector<K::Point_2> ring;
     for (size_t i = 0; i < sp.size(); ++i) {
-      ring.push_back(v->point() + (sp[i].w - v->point()) * K::FT(d / sp[i].len));
+      ring.push_back(on_edge(v->point(), sp[i].w, d / sp[i].len));
       double a = sp[i].ang, gap = (i + 1 < sp.size() ? sp[i + 1].ang : sp[0].ang + 2 * M_PI) - a;
       int extra = (int)std::ceil(gap / (2 * M_PI / 3)) - 1; // chords over less than 120 degrees stay in their cell
       for (int j = 1; j <= extra; ++j) {

@@ -360,6 +360,90 @@ static void snapping(void **state) {
   tbld_footprints_free(fp);
 }
 
+/* A courtyard footprint whose outer wall a neighbour touches between corners: snapping inserts the
+ * neighbour's corners into the outer ring, and the hole after it keeps its own points. */
+static void snap_into_ring_before_hole(void **state) {
+  tbld_context *ctx = *state;
+  const double court[] = {40, 40, 120, 40, 120, 120, 40, 120, 60, 60, 60, 100, 100, 100, 100, 60};
+  const double east[] = {120, 70, 150, 70, 150, 90, 120, 90};
+  size_t sc[2] = {4, 4}, s4 = 4;
+  tbld_footprints *fp = empty(ctx);
+  assert_int_equal(tbld_footprints_add(ctx, fp, "court", court, sc, 2, 10, 0), TBLD_OK);
+  assert_int_equal(tbld_footprints_add(ctx, fp, "east", east, &s4, 1, 15, 0), TBLD_OK);
+  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+  o.flat_ground = 50;
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_OK);
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
+  assert_true(r.valid && r.closed);
+  /* every vertex on the footprints' coordinates; base at 49: (6400 - 1600) x 11 + 600 x 16 */
+  const double *v = tbld_mesh_vertices(ctx, m);
+  for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) {
+    double x = v[3 * i], y = v[3 * i + 1];
+    assert_true(x == 40 || x == 60 || x == 100 || x == 120 || x == 150);
+    assert_true(y == 40 || y == 60 || y == 70 || y == 90 || y == 100 || y == 120);
+  }
+  assert_true(fabs(r.signed_volume - (4800 * 11 + 600 * 16)) < 1e-6);
+  tbld_mesh_free(m);
+  tbld_footprints_free(fp);
+}
+
+/* Roofs alternating around one vertex, which would meet four walls at its vertical edge: four squares in
+ * a checkerboard, two footprints touching at a corner with a third over that corner, and the same turned
+ * by 30 degrees (cell corners off the axes). A small cell at the highest roof there keeps the block
+ * 2-manifold. */
+static void pinch_cells(void **state) {
+  tbld_context *ctx = *state;
+  const double sq[4][8] = {{0, 0, 10, 0, 10, 10, 0, 10}, {10, 0, 20, 0, 20, 10, 10, 10},
+                           {10, 10, 20, 10, 20, 20, 10, 20}, {0, 10, 10, 10, 10, 20, 0, 20}};
+  const double abc[3][8] = {{20, 20, 84, 20, 84, 96, 20, 96}, {84, 96, 121, 96, 121, 134, 84, 134},
+                            {76, 84, 149, 84, 149, 180, 76, 180}};
+  const double hs[3] = {37.73, 9, 5.63};
+  size_t s4 = 4;
+  for (int k = 0; k < 3; k++) {
+    tbld_footprints *fp = empty(ctx);
+    double want;
+    if (k == 0) {
+      for (int i = 0; i < 4; i++) {
+        char id[2] = {(char)('a' + i), 0};
+        assert_int_equal(tbld_footprints_add(ctx, fp, id, sq[i], &s4, 1, i % 2 ? 5 : 10, 0), TBLD_OK);
+      }
+      want = 200 * 11 + 200 * 6;
+    } else {
+      double c = k == 2 ? cos(0.5235987755982988) : 1, s = k == 2 ? sin(0.5235987755982988) : 0;
+      for (int i = 0; i < 3; i++) {
+        double p[8];
+        for (int j = 0; j < 4; j++)
+          p[2 * j] = c * abc[i][2 * j] - s * abc[i][2 * j + 1], p[2 * j + 1] = s * abc[i][2 * j] + c * abc[i][2 * j + 1];
+        char id[2] = {(char)('a' + i), 0};
+        assert_int_equal(tbld_footprints_add(ctx, fp, id, p, &s4, 1, hs[i], 0), TBLD_OK);
+      }
+      double ac = 8 * 12, bc = 37 * 38; /* a over c, b inside c */
+      want = 64 * 76 * 38.73 + bc * 10 + (73 * 96 - bc - ac) * 6.63;
+    }
+    tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+    o.flat_ground = 50;
+    tbld_mesh *m = NULL;
+    int xrc = tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m);
+    if (getenv("TBLD_UNDER_VALGRIND")) { /* the exact cell points lean on the filters' rounding modes */
+      tbld_mesh_free(m);
+      tbld_footprints_free(fp);
+      continue;
+    }
+    assert_int_equal(xrc, TBLD_OK);
+    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
+    assert_true(r.valid && r.closed);
+    assert_int_equal(r.nonmanifold_edges, 0);
+    assert_int_equal(r.components, 1);
+    /* the cell (5 cm at most) adds less than a 10 cm square at the largest step */
+    assert_true(r.signed_volume >= want - 1e-6 && r.signed_volume < want + 0.01 * 33);
+    tbld_mesh_free(m);
+    tbld_footprints_free(fp);
+  }
+}
+
 /* A box open at the bottom, made of two parts (walls, roof) with duplicated vertices, upside-in. */
 static void solid_from_parts(void **state) {
   tbld_context *ctx = *state;
@@ -421,7 +505,7 @@ static void munich_parts(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {TT(repairs), TT(refusals), TT(extrusion), TT(extrusion_refusals),
                                      TT(files_and_heights), TT(heights_from_surface),
-                                     TT(blocks), TT(snapping),
+                                     TT(blocks), TT(snapping), TT(snap_into_ring_before_hole), TT(pinch_cells),
                                      TT(solid_from_parts), TT(munich_parts), TT(osm_file)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
