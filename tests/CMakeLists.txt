@@ -70,3 +70,14 @@ set_tests_properties(cli_buildings PROPERTIES TIMEOUT 900 ENVIRONMENT
 add_test(NAME cli_contours COMMAND ${TBLD_PYTHON} -m unittest -v test_contours_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_contours PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
+# Seeded random scenes through tbld-scene (tests/scenes/random_scenes.py; scripts/soak N runs any number):
+# each valid with the expected borders or a clean input error, the same bytes on one thread.
+add_test(NAME random_scenes COMMAND ${TBLD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/random_scenes.py 0 240
+         --bin ${PROJECT_BINARY_DIR}/bin --tmp ${PROJECT_BINARY_DIR}/tmp --jobs 2)
+set_tests_properties(random_scenes PROPERTIES TIMEOUT 900 LABELS "scenes")
+
+# The reproductions of failures found on random scenes (tests/data/repro, from ../shared/data/repro).
+add_test(NAME cli_repro COMMAND ${TBLD_PYTHON} -m unittest -v test_repro_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_repro PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")

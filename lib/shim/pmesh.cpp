@@ -76,6 +76,32 @@ class criteria : public CGAL::Delaunay_mesh_criteria_2<CDT> {
 
 // Refines cdt by Mesh_2 with inner points only (the rings' edges are shared: the caller splits them, on both
 // sides) up to max_steiner points; true when that stopped it.
+// Points the refinement put within rounding of a ring edge (a circumcentre on it, say) would leave caps there
+// that the lift into 3D flattens or folds: they go again, and the domain is marked anew. Returns how many.
+size_t drop_caps(CDT &cdt) {
+  std::vector<Vertex> bad;
+  for (Vertex v : cdt.finite_vertex_handles()) {
+    if (v->info().id < UINT32_MAX - 1) continue; // only the refinement's points
+    CDT::Face_circulator fc = cdt.incident_faces(v), done = fc;
+    bool near = false;
+    do {
+      int i = fc->index(v);
+      if (cdt.is_infinite(fc) || !fc->is_constrained(i)) continue;
+      const P2 &a = fc->vertex(CDT::ccw(i))->point(), &b = fc->vertex(CDT::cw(i))->point();
+      double len2 = CGAL::squared_distance(a, b), ar = CGAL::area(a, b, v->point());
+      near = 4 * ar * ar < 1e-12 * len2 * len2; // nearer the edge than a millionth of its length
+    } while (!near && ++fc != done);
+    if (near) bad.push_back(v);
+  }
+  for (Vertex v : bad) cdt.remove(v);
+  if (!bad.empty()) {
+    for (Face f : cdt.all_face_handles()) f->info().nesting = -1;
+    tbld_shim::mark_nesting(cdt);
+    for (Face f : cdt.all_face_handles()) f->set_in_domain(!cdt.is_infinite(f) && f->info().nesting % 2 == 1);
+  }
+  return bad.size();
+}
+
 bool refine(CDT &cdt, const criteria &crit, size_t max_steiner) {
   CGAL::Delaunay_mesher_no_edge_refinement_2<CDT, criteria> mesher(cdt, crit);
   mesher.init(true);
@@ -450,6 +476,7 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
         CDT before;
         if (in->z) before = cdt;
         out->capped |= refine(cdt, crit, in->max_steiner);
+        drop_caps(cdt);
         if (!in->z) break;
         Face hint;
         for (Vertex v : cdt.finite_vertex_handles())
