@@ -247,37 +247,38 @@ struct greedy {
 
   // Makes input edge a-b (both ends in the TIN) an edge of it, as a constraint, when the segment stays inside
   // the polygon and meets no constraint and no other vertex; false when it cannot.
-  bool force(uint32_t a, uint32_t b) {
+  // 1: the edge a-b made; 2: it was there already; 0: it cannot be made.
+  int force(uint32_t a, uint32_t b) {
     Vertex va = vh[a], vb = vh[b];
-    if (va == vb) return false;
+    if (va == vb) return 0;
     Face f0;
     int i0;
-    if (cdt.is_edge(va, vb, f0, i0)) return true;
+    if (cdt.is_edge(va, vb, f0, i0)) return 2;
     const P2 &p = va->point(), &q = vb->point();
     CDT::Line_face_circulator lfc = cdt.line_walk(p, q, va->face()), done(lfc);
-    if (lfc == nullptr) return false;
+    if (lfc == nullptr) return 0;
     double box[4] = {HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL}; // the faces the new edge will remake
     for (int steps = 0; steps < 100000; ++steps) {
       Face f = lfc;
-      if (cdt.is_infinite(f) || !f->is_in_domain()) return false;
+      if (cdt.is_infinite(f) || !f->is_in_domain()) return 0;
       for (int i = 0; i < 3; ++i) grow(box, f->vertex(i)->point());
       bool has_q = false;
       for (int i = 0; i < 3; ++i) {
         Vertex w = f->vertex(i);
         if (w == vb) has_q = true;
         if (w != va && w != vb && CGAL::collinear(p, q, w->point()) && CGAL::collinear_are_strictly_ordered_along_line(p, w->point(), q))
-          return false;
+          return 0;
         const P2 &u = f->vertex(CDT::ccw(i))->point(), &x = f->vertex(CDT::cw(i))->point();
         if (f->is_constrained(i) && CGAL::do_intersect(K::Segment_2(p, q), K::Segment_2(u, x)) &&
             f->vertex(CDT::ccw(i)) != va && f->vertex(CDT::cw(i)) != va && f->vertex(CDT::ccw(i)) != vb &&
             f->vertex(CDT::cw(i)) != vb)
-          return false;
+          return 0;
       }
       if (has_q || ++lfc == done) break;
     }
     cells(box, false);
     cdt.insert_constraint(va, vb);
-    if (!cdt.is_edge(va, vb, f0, i0)) return false;
+    if (!cdt.is_edge(va, vb, f0, i0)) return 0;
     // the faces made again around the new edge are inside the polygon: mark them, up to the old ones
     std::vector<Face> stack{f0, f0->neighbor(i0)};
     while (!stack.empty()) {
@@ -289,7 +290,7 @@ struct greedy {
         if (!f->is_constrained(i) && !f->neighbor(i)->is_in_domain() && !cdt.is_infinite(f->neighbor(i)))
           stack.push_back(f->neighbor(i));
     }
-    return true;
+    return 1;
   }
 
   std::vector<uint32_t> next = {}; // the candidate lists of the faces
@@ -421,10 +422,15 @@ struct greedy {
       CGAL::spatial_sort(pick.begin(), pick.end(),
                          sort_traits(point_map{&pts}));
       for (uint32_t c : pick) insert_and_move(c, conf, moved);
-      for (const forced &e : edges)
-        if (!force(e.a, e.b)) max_err = std::max(max_err, e.err);
+      size_t made = 0;
+      for (const forced &e : edges) {
+        int r = force(e.a, e.b);
+        if (r == 1) ++made;
+        else max_err = std::max(max_err, e.err); // not made, or there already and still off: reported
+      }
       if (!edges.empty()) stale = true; // constraints remake faces outside any conflict zone
       edges.clear();
+      if (pick.empty() && !made) break; // nothing changed: the same edges would come back for ever
     }
   }
 };
