@@ -25,6 +25,7 @@ static const char usage[] =
     "  --ground R            min | mean (default) | max | median | pNN | absolute\n"
     "  --base-margin M       base this far below the lowest terrain under the footprint (1)\n"
     "  --snap M              snap neighbours' points closer than M metres (0.01; 0: off)\n"
+    "  --roof-tol M          touching roofs closer in height than M share the higher (0.1; 0: off)\n"
     "  --skip-outside        skip footprints not wholly over the terrain (default: an error)\n"
     "  --skip-invalid        skip footprints that fail validation (default: an error)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
@@ -102,6 +103,12 @@ int main(int argc, char **argv) {
         return CLI_BAD_INPUT;
       }
       eo.snap = d;
+    } else if (!strcmp(a, "--roof-tol")) {
+      if (!num || d < 0) {
+        fprintf(stderr, "tbld-buildings: --roof-tol wants metres (0 or more), got '%s'\n", v);
+        return CLI_BAD_INPUT;
+      }
+      eo.roof_tol = d;
     } else if (!strcmp(a, "--ground")) {
       if (!cli_parse_ground(v, &eo)) {
         fprintf(stderr, "tbld-buildings: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);

@@ -130,6 +130,7 @@ int main(int argc, char **argv) {
     if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
   }
   t[1] = cli_now();
+  eo.roof_tol = tol_buildings; /* neighbouring roofs closer than the buildings' tolerance share one height */
   if (rc == TBLD_OK) rc = tbld_footprints_read(c.ctx, fpath, &fo, &fp);
   /* the buildings stand on the terrain mesh itself, so every base is below the surface U* cuts */
   if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);

@@ -110,9 +110,11 @@ typedef struct tbld_extrude_options {
   int skip_outside;     /**< 1: skip (and log) footprints not wholly over the terrain; 0: TBLD_EINVAL */
   double flat_ground;   /**< the ground height when no terrain is given (a flat terrain) */
   double snap;          /**< neighbours' points closer than this (m) are snapped together (0.01; 0: off) */
+  double roof_tol;      /**< cells of a block whose roofs differ by less than this (m) share the highest of them,
+                             so no wall a few centimetres high stands between them (0.1; 0: off) \since 0.1 */
 } tbld_extrude_options;
 #define TBLD_EXTRUDE_OPTIONS_VERSION 1
-#define TBLD_EXTRUDE_OPTIONS_INIT {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0, 0.01}
+#define TBLD_EXTRUDE_OPTIONS_INIT {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0, 0.01, 0.1}
 /** Sets *opts to the defaults of the given version. \since 0.1 */
 TBLD_API int tbld_extrude_options_init(tbld_extrude_options *opts, unsigned int version);
 

@@ -59,10 +59,14 @@ typedef struct tbld_check_report {
   uint32_t ex_duplicate_face[2];   /**< example: a face and its copy */
   uint32_t ex_intersection[2];     /**< example: two intersecting faces */
   uint32_t ex_tjunction[3];        /**< example: vertex, and the edge (two vertices) it lies on */
+  uint64_t slivers;                /**< non-degenerate faces with a corner below TBLD_SLIVER_DEG (not a defect:
+                                        where a ray tracer's float arithmetic misses) \since 0.1 */
 } tbld_check_report;
+/** The corner angle (degrees) below which a face counts as a sliver in tbld_check_report. \since 0.1 */
+#define TBLD_SLIVER_DEG 1.0
 #define TBLD_CHECK_REPORT_VERSION 1
 #define TBLD_CHECK_REPORT_INIT {TBLD_CHECK_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \
-  0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, 0, 0, 0, {0, 0}, 0, {0, 0}, 0, {0, 0}, {0, 0}, {0, 0, 0}}
+  0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, 0, 0, 0, {0, 0}, 0, {0, 0}, 0, {0, 0}, {0, 0}, {0, 0, 0}, 0}
 
 /** Checks a mesh and fills *report (whose version field must be set). opts may be NULL (defaults).
  *  Reports progress; TBLD_ECANCELED if the callback asks to stop. \since 0.1 */

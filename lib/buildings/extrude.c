@@ -107,6 +107,8 @@ static int check_options(tbld_context *ctx, const tbld_extrude_options *o) {
   if (o->ground == TBLD_GROUND_PERCENTILE && !(o->percentile >= 0 && o->percentile <= 100))
     return tbld__error(ctx, TBLD_EINVAL, "ground percentile %g is not in 0-100", o->percentile);
   if (!(o->snap >= 0 && o->snap < 1)) return tbld__error(ctx, TBLD_EINVAL, "snap tolerance %g m is not in [0, 1)", o->snap);
+  if (!(o->roof_tol >= 0) || !isfinite(o->roof_tol))
+    return tbld__error(ctx, TBLD_EINVAL, "roof tolerance %g m is not a distance", o->roof_tol);
   if (!isfinite(o->flat_ground)) return tbld__error(ctx, TBLD_EINVAL, "flat ground height is not finite");
   if (!(o->base_margin > 0) || !isfinite(o->base_margin))
     return tbld__error(ctx, TBLD_EINVAL, "base margin %g must be positive: a base on the terrain would be coplanar "
@@ -176,7 +178,7 @@ int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const t
       merge[nmerge++] = i;
     }
   }
-  if (rc == TBLD_OK) rc = tbld__extrude_blocks(ctx, fp, merge, nmerge, roof, zlow, o.base_margin, o.snap, &b);
+  if (rc == TBLD_OK) rc = tbld__extrude_blocks(ctx, fp, merge, nmerge, roof, zlow, o.base_margin, o.snap, o.roof_tol, &b);
   free(roof), free(zlow), free(merge);
   tbld__sampler_free(&s);
   if (rc == TBLD_OK) {

@@ -79,8 +79,37 @@ static int wall(blocks *B, uint32_t a, uint32_t b, int32_t block, double z0, dou
   return TBLD_OK;
 }
 
+/* The roof of every overlay cell (NaN where uncovered): its footprint's, then across edges between cells whose
+ * roofs differ by less than tol, the highest of each group so joined. NULL on out of memory. */
+static double *cell_roofs(const tbld_shim_overlay *o, const size_t *which, const double *roof, double tol) {
+  double *zc = tbld__malloc(o->nf + 1, sizeof(double));
+  size_t *up = tbld__malloc(o->nf + 1, sizeof(size_t));
+  if (!zc || !up) {
+    free(zc), free(up);
+    return NULL;
+  }
+  for (size_t f = 0; f < o->nf; f++) up[f] = f, zc[f] = o->face_fp[f] >= 0 ? roof[which[o->face_fp[f]]] : NAN;
+  for (size_t e = 0; e < o->ne; e++) {
+    int32_t L = o->edge_lr[2 * e], R = o->edge_lr[2 * e + 1];
+    if (L < 0 || R < 0 || o->face_fp[L] < 0 || o->face_fp[R] < 0) continue;
+    if (!(fabs(roof[which[o->face_fp[L]]] - roof[which[o->face_fp[R]]]) < tol)) continue; /* their own roofs */
+    size_t a = (size_t)L, c = (size_t)R;
+    while (up[a] != a) a = up[a] = up[up[a]];
+    while (up[c] != c) c = up[c] = up[up[c]];
+    if (a != c) up[a] = c, zc[c] = fmax(zc[c], zc[a]);
+  }
+  for (size_t f = 0; f < o->nf; f++) {
+    size_t a = f;
+    while (up[a] != a) a = up[a];
+    zc[f] = zc[a];
+  }
+  free(up);
+  return zc;
+}
+
 int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const size_t *which, size_t n,
-                         const double *roof, const double *zlow, double margin, double snap, tbld__builder *b) {
+                         const double *roof, const double *zlow, double margin, double snap, double roof_tol,
+                         tbld__builder *b) {
   if (!n) return TBLD_OK;
   const double **xy = tbld__malloc(n, sizeof *xy);
   const size_t **sizes = tbld__malloc(n, sizeof *sizes);
@@ -91,7 +120,7 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   memset(&o, 0, sizeof o);
   blocks B;
   memset(&B, 0, sizeof B);
-  double *base = NULL;
+  double *base = NULL, *zc = NULL;
   int rc = TBLD_ENOMEM;
   if (!xy || !sizes || !nrings || !rz || !work) goto done;
   for (size_t i = 0; i < n; i++) {
@@ -124,7 +153,8 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   B.o = &o, B.b = b;
   B.head = tbld__malloc(o.nv + 1, sizeof(int32_t));
   base = tbld__malloc(o.nblocks + 1, sizeof(double));
-  if (!B.head || !base) goto done;
+  zc = cell_roofs(&o, which, roof, roof_tol);
+  if (!B.head || !base || !zc) goto done;
   for (size_t v = 0; v < o.nv; v++) B.head[v] = -1;
   for (size_t k = 0; k < o.nblocks; k++) base[k] = INFINITY;
   for (size_t f = 0; f < o.nf; f++)
@@ -134,7 +164,7 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   for (size_t f = 0; f < o.nf; f++) {
     if (o.face_fp[f] < 0) continue;
     int32_t blk = o.face_block[f];
-    double zr = roof[which[o.face_fp[f]]];
+    double zr = zc[f];
     for (size_t r = o.face_rings[f]; r < o.face_rings[f + 1]; r++) {
       for (size_t k = o.ring_off[r]; k < o.ring_off[r + 1]; k++)
         if (copy_of(&B, o.ring_v[k], blk, base[blk]) == UINT32_MAX || copy_of(&B, o.ring_v[k], blk, zr) == UINT32_MAX)
@@ -151,7 +181,7 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   for (size_t f = 0; f < o.nf; f++) {
     if (o.face_fp[f] < 0) continue;
     int32_t blk = o.face_block[f], obj = (int32_t)which[o.face_fp[f]];
-    double zr = roof[which[o.face_fp[f]]];
+    double zr = zc[f];
     size_t t0 = o.face_tris[f], nct = o.face_tris[f + 1] - t0;
     if (!tbld__builder_reserve(b, 0, 2 * nct)) goto done;
     for (size_t t = 0; t < nct; t++) {
@@ -166,7 +196,7 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   for (size_t e = 0; e < o.ne; e++) {
     uint32_t u = o.edge_uv[2 * e], v = o.edge_uv[2 * e + 1];
     int32_t L = o.edge_lr[2 * e], R = o.edge_lr[2 * e + 1];
-    double zl = L >= 0 ? roof[which[o.face_fp[L]]] : NAN, zr = R >= 0 ? roof[which[o.face_fp[R]]] : NAN;
+    double zl = L >= 0 ? zc[L] : NAN, zr = R >= 0 ? zc[R] : NAN;
     int32_t blk = L >= 0 ? o.face_block[L] : o.face_block[R];
     if (L >= 0 && R < 0) rc = wall(&B, u, v, blk, base[blk], zl, (int32_t)which[o.face_fp[L]], maxc);
     else if (R >= 0 && L < 0) rc = wall(&B, v, u, blk, base[blk], zr, (int32_t)which[o.face_fp[R]], maxc);
@@ -182,7 +212,7 @@ done:
   if (rc == TBLD_ENOMEM) tbld__error(ctx, rc, "out of memory building the blocks of %zu footprints", n);
   for (size_t i = 0; work && i < n; i++) free(work[i].xy), free(work[i].sizes);
   free(work);
-  free(xy), free(sizes), free(nrings), free(rz), free(base);
+  free(xy), free(sizes), free(nrings), free(rz), free(base), free(zc);
   free(B.head), free(B.c), free(B.zs);
   tbld_shim_overlay_free(&o);
   return rc;

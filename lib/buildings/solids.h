@@ -24,8 +24,10 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol);
 
 /* Solids of blocks of touching or overlapping footprints (those listed in which, n of them): one closed
  * shell per block, a roof per overlay cell at the highest covering roof (roof[f]), a flat base at the
- * lowest zlow[f] of the block minus margin, walls only where heights differ. */
+ * lowest zlow[f] of the block minus margin, walls only where heights differ; neighbouring cells whose roofs
+ * differ by less than roof_tol share the highest roof of such a group. */
 int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const size_t *which, size_t n,
-                         const double *roof, const double *zlow, double margin, double snap, tbld__builder *b);
+                         const double *roof, const double *zlow, double margin, double snap, double roof_tol,
+                         tbld__builder *b);
 
 #endif

@@ -213,6 +213,7 @@ static void measures(const tbld_mesh *m, const uint8_t *deg, double *angles, siz
     double ang[3];
     tbld__tri_angles(m, f, ang);
     for (int k = 0; k < 3; k++) angles[na++] = ang[k] * (180.0 / 3.14159265358979323846);
+    r->slivers += angles[na - 1] < TBLD_SLIVER_DEG || angles[na - 2] < TBLD_SLIVER_DEG || angles[na - 3] < TBLD_SLIVER_DEG;
   }
   r->area = area;
   r->signed_volume = vol;
@@ -380,11 +381,11 @@ int tbld_check_report_json(tbld_context *ctx, const tbld_check_report *r, char *
                   "\"boundary_edges\":%llu,\"boundary_loops\":%llu,\"nonmanifold_edges\":%llu,"
                   "\"nonmanifold_vertices\":%llu,\"inconsistent_edges\":%llu,\"degenerate_faces\":%llu,"
                   "\"duplicate_faces\":%llu,\"self_intersections\":%llu,\"self_intersections_checked\":%s,"
-                  "\"tjunctions\":%llu,\"components\":%llu,",
+                  "\"tjunctions\":%llu,\"components\":%llu,\"slivers\":%llu,",
                   U(r->vertices), U(r->triangles), U(r->edges), U(r->unreferenced_vertices), U(r->boundary_edges),
                   U(r->boundary_loops), U(r->nonmanifold_edges), U(r->nonmanifold_vertices),
                   U(r->inconsistent_edges), U(r->degenerate_faces), U(r->duplicate_faces),
-                  U(r->self_intersections), si, U(r->tjunctions), U(r->components));
+                  U(r->self_intersections), si, U(r->tjunctions), U(r->components), U(r->slivers));
 #undef U
   const char *names[4] = {"min_angle_deg", "median_angle_deg", "area", "signed_volume"};
   double vals[4] = {r->min_angle_deg, r->median_angle_deg, r->area, r->signed_volume};

@@ -444,6 +444,38 @@ static void pinch_cells(void **state) {
   }
 }
 
+/* Touching roofs 5 cm apart share the higher one (no centimetre wall between them), 20 cm apart they do not. */
+static void roof_tolerance(void **state) {
+  tbld_context *ctx = *state;
+  const double a[] = {0, 0, 10, 0, 10, 10, 0, 10}, b[] = {10, 0, 20, 0, 20, 10, 10, 10};
+  size_t s4 = 4;
+  for (int k = 0; k < 3; k++) {
+    tbld_footprints *fp = empty(ctx);
+    double hb = k == 1 ? 9.8 : 9.95;
+    assert_int_equal(tbld_footprints_add(ctx, fp, "a", a, &s4, 1, 10, 0), TBLD_OK);
+    assert_int_equal(tbld_footprints_add(ctx, fp, "b", b, &s4, 1, hb, 0), TBLD_OK);
+    tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+    o.flat_ground = 50;
+    if (k == 2) o.roof_tol = 0;
+    tbld_mesh *m = NULL;
+    assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_OK);
+    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
+    assert_true(r.valid && r.closed);
+    size_t inner = 0; /* wall faces on x = 10 */
+    const double *v = tbld_mesh_vertices(ctx, m);
+    const uint32_t *t = tbld_mesh_triangles(ctx, m);
+    const uint8_t *lab = tbld_mesh_labels(ctx, m);
+    for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, m); f++)
+      inner += lab[f] == TBLD_LABEL_WALL && v[3 * t[3 * f]] == 10 && v[3 * t[3 * f + 1]] == 10 && v[3 * t[3 * f + 2]] == 10;
+    assert_int_equal(inner, k == 0 ? 0 : 2);
+    double want = k == 0 ? 200 * 11.0 : 100 * 11.0 + 100 * (hb + 1);
+    assert_true(fabs(r.signed_volume - want) < 1e-6);
+    tbld_mesh_free(m);
+    tbld_footprints_free(fp);
+  }
+}
+
 /* A box open at the bottom, made of two parts (walls, roof) with duplicated vertices, upside-in. */
 static void solid_from_parts(void **state) {
   tbld_context *ctx = *state;
@@ -505,7 +537,7 @@ static void munich_parts(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {TT(repairs), TT(refusals), TT(extrusion), TT(extrusion_refusals),
                                      TT(files_and_heights), TT(heights_from_surface),
-                                     TT(blocks), TT(snapping), TT(snap_into_ring_before_hole), TT(pinch_cells),
+                                     TT(blocks), TT(snapping), TT(snap_into_ring_before_hole), TT(pinch_cells), TT(roof_tolerance),
                                      TT(solid_from_parts), TT(munich_parts), TT(osm_file)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -42,6 +42,7 @@ static void closed_cube_is_valid_and_closed(void **state) {
   assert_float_equal(r.signed_volume, 1.0, 1e-12);
   assert_float_equal(r.min_angle_deg, 45.0, 1e-9);
   assert_float_equal(r.median_angle_deg, 45.0, 1e-9);
+  assert_int_equal(r.slivers, 0);
   assert_true(r.bbox[3] == 1.0 && r.bbox[0] == 0.0);
   assert_int_equal(r.ex_intersection[0], TBLD_NONE);
   char *s = json(ctx, &r);
@@ -49,6 +50,25 @@ static void closed_cube_is_valid_and_closed(void **state) {
   assert_non_null(strstr(s, "\"defects\":[]"));
   tbld_free(s);
   tbld_mesh_free(m);
+}
+
+/* Faces with a corner below 1 degree are counted as slivers (valid all the same); 1.01 degrees is none. */
+static void slivers_counted(void **state) {
+  tbld_context *ctx = *state;
+  for (int k = 0; k < 2; k++) {
+    double t = tan((k ? 1.01 : 0.5) * 3.14159265358979323846 / 180); /* apex angle at (0,0) of a thin triangle */
+    const double xyz[] = {0, 0, 0, 1, 0, 0, 1, t, 0, 1, -1, 0};
+    const uint32_t tri[] = {0, 1, 2, 0, 3, 1}; /* the second, below, has no sliver */
+    tbld_mesh *m = NULL;
+    assert_int_equal(tbld_mesh_new(ctx, xyz, 4, tri, 2, NULL, NULL, &m), TBLD_OK);
+    tbld_check_report r = check(ctx, m);
+    assert_true(r.valid);
+    assert_int_equal(r.slivers, k ? 0 : 1);
+    char *s = json(ctx, &r);
+    assert_non_null(strstr(s, k ? "\"slivers\":0," : "\"slivers\":1,"));
+    tbld_free(s);
+    tbld_mesh_free(m);
+  }
 }
 
 static void open_cube_is_valid_not_closed(void **state) {
@@ -241,7 +261,7 @@ static void self_intersections_split_for_threads(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      TT(closed_cube_is_valid_and_closed), TT(open_cube_is_valid_not_closed), TT(each_defect_is_named),
+      TT(closed_cube_is_valid_and_closed), TT(slivers_counted), TT(open_cube_is_valid_not_closed), TT(each_defect_is_named),
       TT(examples_point_at_the_defect), TT(options_skip_and_limit), TT(report_version_is_checked),
       TT(terrain_grid_and_empty_mesh), TT(unwelded_copy_is_caught), TT(self_intersections_split_for_threads),
   };

@@ -52,7 +52,7 @@ def read_footprints(path, height_attr=None, levels_attr=None, floor_height=3.0, 
 
 
 def extrude_buildings(footprints, terrain=None, ground="mean", base_margin=1.0, flat_ground=0.0, snap=0.01,
-                      skip_outside=False):
+                      skip_outside=False, roof_tol=0.1):
     """Closed solids (Mesh) on a terrain Grid or Mesh (or flat ground); ground: min/mean/max/median/pNN/absolute."""
     from ._terrain import Grid
     pct = 50.0
@@ -61,7 +61,8 @@ def extrude_buildings(footprints, terrain=None, ground="mean", base_margin=1.0, 
     else:
         g = GROUND[ground]
     o = ExtrudeOptions(version=1, ground=g, percentile=pct, base_margin=base_margin,
-                       skip_outside=int(bool(skip_outside)), flat_ground=flat_ground, snap=snap)
+                       skip_outside=int(bool(skip_outside)), flat_ground=flat_ground, snap=snap,
+                       roof_tol=roof_tol)
     grid = terrain._h.ptr if isinstance(terrain, Grid) else None
     mesh = terrain._ptr if isinstance(terrain, Mesh) else None
     out = ctypes.c_void_p()

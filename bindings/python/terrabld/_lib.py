@@ -19,7 +19,8 @@ class CheckReport(ctypes.Structure):
         ("single_border", ctypes.c_int), ("ex_nonmanifold_edge", ctypes.c_uint32 * 2),
         ("ex_nonmanifold_vertex", ctypes.c_uint32), ("ex_inconsistent_edge", ctypes.c_uint32 * 2),
         ("ex_degenerate_face", ctypes.c_uint32), ("ex_duplicate_face", ctypes.c_uint32 * 2),
-        ("ex_intersection", ctypes.c_uint32 * 2), ("ex_tjunction", ctypes.c_uint32 * 3)]
+        ("ex_intersection", ctypes.c_uint32 * 2), ("ex_tjunction", ctypes.c_uint32 * 3),
+        ("slivers", ctypes.c_uint64)]
 
 
 class WriteOptions(ctypes.Structure):
@@ -93,7 +94,7 @@ class FootprintsReadOptions(ctypes.Structure):
 class ExtrudeOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("ground", ctypes.c_int), ("percentile", ctypes.c_double),
                 ("base_margin", ctypes.c_double), ("skip_outside", ctypes.c_int), ("flat_ground", ctypes.c_double),
-                ("snap", ctypes.c_double)]
+                ("snap", ctypes.c_double), ("roof_tol", ctypes.c_double)]
 
 
 class UstarReport(ctypes.Structure):
