@@ -86,10 +86,13 @@ size_t drop_caps(CDT &cdt) {
     bool near = false;
     do {
       int i = fc->index(v);
-      if (cdt.is_infinite(fc) || !fc->is_constrained(i)) continue;
+      if (cdt.is_infinite(fc)) continue;
       const P2 &a = fc->vertex(CDT::ccw(i))->point(), &b = fc->vertex(CDT::cw(i))->point();
       double len2 = CGAL::squared_distance(a, b), ar = CGAL::area(a, b, v->point());
-      near = 4 * ar * ar < 1e-12 * len2 * len2; // nearer the edge than a millionth of its length
+      // nearer a ring edge than a millionth of its length, or as near one of its ends (which the lift to 3D
+      // can round onto the very same point)
+      near = (fc->is_constrained(i) && 4 * ar * ar < 1e-12 * len2 * len2) ||
+             std::min(CGAL::squared_distance(a, v->point()), CGAL::squared_distance(b, v->point())) < 1e-12 * len2;
     } while (!near && ++fc != done);
     if (near) bad.push_back(v);
   }
