@@ -290,6 +290,18 @@ static void heights_from_surface(void **state) {
   tbld_grid_free(dem), tbld_grid_free(dsm);
 }
 
+/* Extrudes fp on flat ground at 50 (roof_tol as given) into *m, which must be valid closed shells; returns the
+ * check's report. */
+static tbld_check_report extrude_flat(tbld_context *ctx, const tbld_footprints *fp, double roof_tol, tbld_mesh **m) {
+  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
+  o.flat_ground = 50, o.roof_tol = roof_tol;
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, m), TBLD_OK);
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, *m, NULL, &r), TBLD_OK);
+  assert_true(r.valid && r.closed);
+  return r;
+}
+
 /* Two footprints side by side (sharing the edge x = 10), and a third overlapping the second. */
 static void blocks(void **state) {
   tbld_context *ctx = *state;
@@ -301,13 +313,8 @@ static void blocks(void **state) {
     assert_int_equal(tbld_footprints_add(ctx, fp, "a", a, &s4, 1, 10, 0), TBLD_OK);
     assert_int_equal(tbld_footprints_add(ctx, fp, "b", b, &s4, 1, k == 0 ? 10 : 6, 0), TBLD_OK);
     if (k == 2) assert_int_equal(tbld_footprints_add(ctx, fp, "c", c, &s4, 1, 8, 0), TBLD_OK);
-    tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
-    o.flat_ground = 50;
     tbld_mesh *m = NULL;
-    assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_OK);
-    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
-    assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
-    assert_true(r.valid && r.closed);
+    tbld_check_report r = extrude_flat(ctx, fp, 0.1, &m);
     assert_int_equal(r.components, 1); /* one block */
     /* walls on x = 10 only where the heights differ: between 56 and 60 */
     const double *v = tbld_mesh_vertices(ctx, m);
@@ -370,13 +377,8 @@ static void snap_into_ring_before_hole(void **state) {
   tbld_footprints *fp = empty(ctx);
   assert_int_equal(tbld_footprints_add(ctx, fp, "court", court, sc, 2, 10, 0), TBLD_OK);
   assert_int_equal(tbld_footprints_add(ctx, fp, "east", east, &s4, 1, 15, 0), TBLD_OK);
-  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
-  o.flat_ground = 50;
   tbld_mesh *m = NULL;
-  assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_OK);
-  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
-  assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
-  assert_true(r.valid && r.closed);
+  tbld_check_report r = extrude_flat(ctx, fp, 0.1, &m);
   /* every vertex on the footprints' coordinates; base at 49: (6400 - 1600) x 11 + 600 x 16 */
   const double *v = tbld_mesh_vertices(ctx, m);
   for (size_t i = 0; i < tbld_mesh_num_vertices(ctx, m); i++) {
@@ -454,14 +456,8 @@ static void roof_tolerance(void **state) {
     double hb = k == 1 ? 9.8 : 9.95;
     assert_int_equal(tbld_footprints_add(ctx, fp, "a", a, &s4, 1, 10, 0), TBLD_OK);
     assert_int_equal(tbld_footprints_add(ctx, fp, "b", b, &s4, 1, hb, 0), TBLD_OK);
-    tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
-    o.flat_ground = 50;
-    if (k == 2) o.roof_tol = 0;
     tbld_mesh *m = NULL;
-    assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, NULL, &o, &m), TBLD_OK);
-    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
-    assert_int_equal(tbld_mesh_check(ctx, m, NULL, &r), TBLD_OK);
-    assert_true(r.valid && r.closed);
+    tbld_check_report r = extrude_flat(ctx, fp, k == 2 ? 0 : 0.1, &m);
     size_t inner = 0; /* wall faces on x = 10 */
     const double *v = tbld_mesh_vertices(ctx, m);
     const uint32_t *t = tbld_mesh_triangles(ctx, m);
