@@ -5,6 +5,8 @@
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -36,35 +38,58 @@ void build(Mesh &m, const tbld_mesh *in) {
       throw tbld_shim::error{TBLD_ENONMANIFOLD, "a face cannot be added: the mesh is not an oriented 2-manifold"};
 }
 
-void export_mesh(const Mesh &m, Mesh::Property_map<face_d, int> id, Mesh::Property_map<Mesh::Edge_index, bool> cut,
-                 tbld_shim_corefined *out) {
-  std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
-  size_t nv = 0;
-  for (auto v : m.vertices()) index[v] = (int)nv++;
-  out->nv = nv;
-  out->nt = m.number_of_faces();
-  out->xyz = (double *)tbld__malloc(3 * nv + 1, sizeof(double));
-  out->tri = (uint32_t *)tbld__malloc(3 * out->nt + 1, sizeof(uint32_t));
-  out->origin = (uint32_t *)tbld__malloc(out->nt + 1, sizeof(uint32_t));
-  size_t ncut = 0;
+// The corefined mesh in a canonical order, so the result does not depend on CGAL's internal order (which
+// follows memory addresses, and so the thread a batch ran on): the input's nin vertices first as they were,
+// the new ones by coordinates; faces by their input face, then by their corners (smallest first, the
+// orientation kept); cut edges by their ends.
+void export_mesh(const Mesh &m, size_t nin, Mesh::Property_map<face_d, int> id,
+                 Mesh::Property_map<Mesh::Edge_index, bool> cut, tbld_shim_corefined *out) {
+  std::vector<Mesh::Vertex_index> vs(m.vertices().begin(), m.vertices().end());
+  auto less_pt = [&](Mesh::Vertex_index a, Mesh::Vertex_index b) {
+    const K::Point_3 &p = m.point(a), &q = m.point(b);
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    if (p.z() != q.z()) return p.z() < q.z();
+    return a < b;
+  };
+  std::sort(vs.begin() + (std::ptrdiff_t)std::min(nin, vs.size()), vs.end(), less_pt);
+  std::vector<uint32_t> index(m.number_of_vertices() + m.number_of_removed_vertices(), UINT32_MAX);
+  for (size_t k = 0; k < vs.size(); ++k) index[vs[k]] = (uint32_t)k;
+  size_t nv = vs.size(), nt = m.number_of_faces(), ncut = 0;
   for (auto e : m.edges()) ncut += cut[e];
-  out->ncut = ncut;
+  out->nv = nv, out->nt = nt, out->ncut = ncut;
+  out->xyz = (double *)tbld__malloc(3 * nv + 1, sizeof(double));
+  out->tri = (uint32_t *)tbld__malloc(3 * nt + 1, sizeof(uint32_t));
+  out->origin = (uint32_t *)tbld__malloc(nt + 1, sizeof(uint32_t));
   out->cut = (uint32_t *)tbld__malloc(2 * ncut + 1, sizeof(uint32_t));
   if (!out->xyz || !out->tri || !out->origin || !out->cut) throw std::bad_alloc();
-  for (auto v : m.vertices()) {
-    const K::Point_3 &p = m.point(v);
-    double *q = out->xyz + 3 * index[v];
-    q[0] = p.x(), q[1] = p.y(), q[2] = p.z();
+  for (size_t k = 0; k < nv; ++k) {
+    const K::Point_3 &p = m.point(vs[k]);
+    out->xyz[3 * k] = p.x(), out->xyz[3 * k + 1] = p.y(), out->xyz[3 * k + 2] = p.z();
   }
-  size_t t = 0;
+  std::vector<std::array<uint32_t, 4>> faces; // origin, then the corners from the smallest
+  faces.reserve(nt);
   for (auto f : m.faces()) {
+    std::array<uint32_t, 3> c;
     int k = 0;
-    for (auto h : CGAL::halfedges_around_face(m.halfedge(f), m)) out->tri[3 * t + k++] = (uint32_t)index[m.target(h)];
-    out->origin[t++] = (uint32_t)id[f];
+    for (auto h : CGAL::halfedges_around_face(m.halfedge(f), m)) c[k++] = index[m.target(h)];
+    int r = c[0] < c[1] ? (c[0] < c[2] ? 0 : 2) : (c[1] < c[2] ? 1 : 2);
+    faces.push_back({(uint32_t)id[f], c[r], c[(r + 1) % 3], c[(r + 2) % 3]});
   }
-  size_t c = 0;
+  std::sort(faces.begin(), faces.end());
+  for (size_t t = 0; t < nt; ++t) {
+    out->origin[t] = faces[t][0];
+    for (int k = 0; k < 3; ++k) out->tri[3 * t + k] = faces[t][k + 1];
+  }
+  std::vector<std::pair<uint32_t, uint32_t>> cuts;
+  cuts.reserve(ncut);
   for (auto e : m.edges())
-    if (cut[e]) out->cut[2 * c] = (uint32_t)index[m.vertex(e, 0)], out->cut[2 * c + 1] = (uint32_t)index[m.vertex(e, 1)], ++c;
+    if (cut[e]) {
+      uint32_t a = index[m.vertex(e, 0)], b = index[m.vertex(e, 1)];
+      cuts.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(cuts.begin(), cuts.end());
+  for (size_t c = 0; c < ncut; ++c) out->cut[2 * c] = cuts[c].first, out->cut[2 * c + 1] = cuts[c].second;
 }
 
 }  // namespace
@@ -91,7 +116,7 @@ extern "C" int tbld_shim_corefine(tbld_context *ctx, const tbld_mesh *a, const t
     } catch (const PMP::Corefinement::Self_intersection_exception &) {
       throw tbld_shim::error{TBLD_ESELFINTERSECT, "an input intersects itself"};
     }
-    for (int k = 0; k < 2; ++k) export_mesh(m[k], vis.id[k], cut[k], out + k);
+    for (int k = 0; k < 2; ++k) export_mesh(m[k], k ? b->nv : a->nv, vis.id[k], cut[k], out + k);
     return TBLD_OK;
   });
 }
