@@ -301,6 +301,10 @@ def main():
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
         for seed, outcome, why in ex.map(lambda k: run_seed(k, a.bin, root, a.keep), range(a.first, a.first + a.count)):
             counts[outcome] += 1
+            done = sum(counts.values())
+            if done % 1000 == 0 and done < a.count:
+                print("... %d seeds: %d valid, %d clean input errors, %d failures" %
+                      (done, counts["valid"], counts["input error"], counts["fail"]), flush=True)
             if why:
                 failures.append(why)
                 print("FAIL " + why, flush=True)
