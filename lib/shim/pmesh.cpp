@@ -5,6 +5,7 @@
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesher_no_edge_refinement_2.h>
 #include <CGAL/Delaunay_mesh_criteria_2.h>
+#include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -96,11 +97,24 @@ size_t drop_caps(CDT &cdt) {
     } while (!near && ++fc != done);
     if (near) bad.push_back(v);
   }
-  for (Vertex v : bad) cdt.remove(v);
-  if (!bad.empty()) {
-    for (Face f : cdt.all_face_handles()) f->info().nesting = -1;
-    tbld_shim::mark_nesting(cdt);
-    for (Face f : cdt.all_face_handles()) f->set_in_domain(!cdt.is_infinite(f) && f->info().nesting % 2 == 1);
+  for (Vertex v : bad) { // its star was inside the polygon: so are the faces that fill it again
+    std::vector<Vertex> star;
+    CDT::Vertex_circulator vc = cdt.incident_vertices(v), vd = vc;
+    do star.push_back(vc);
+    while (++vc != vd);
+    std::vector<P2> poly;
+    for (Vertex u : star) poly.push_back(u->point());
+    cdt.remove(v);
+    for (Vertex u : star) {
+      CDT::Face_circulator fc = cdt.incident_faces(u), fd = fc;
+      do {
+        if (cdt.is_infinite(fc) || fc->is_in_domain()) continue;
+        bool mine = true;
+        for (int k = 0; k < 3 && mine; ++k) mine = std::find(star.begin(), star.end(), fc->vertex(k)) != star.end();
+        P2 c = CGAL::centroid(fc->vertex(0)->point(), fc->vertex(1)->point(), fc->vertex(2)->point());
+        if (mine && CGAL::bounded_side_2(poly.begin(), poly.end(), c, K()) == CGAL::ON_BOUNDED_SIDE) fc->set_in_domain(true);
+      } while (++fc != fd);
+    }
   }
   return bad.size();
 }
