@@ -78,7 +78,8 @@ class criteria : public CGAL::Delaunay_mesh_criteria_2<CDT> {
 // Refines cdt by Mesh_2 with inner points only (the rings' edges are shared: the caller splits them, on both
 // sides) up to max_steiner points; true when that stopped it.
 // Points the refinement put within rounding of a ring edge (a circumcentre on it, say) would leave caps there
-// that the lift into 3D flattens or folds: they go again, and the domain is marked anew. Returns how many.
+// that the lift into 3D flattens or folds: they go again, and the faces refilling each one's star are marked
+// inside the domain. Returns how many.
 size_t drop_caps(CDT &cdt) {
   std::vector<Vertex> bad;
   for (Vertex v : cdt.finite_vertex_handles()) {
