@@ -16,7 +16,10 @@ static const char *usage =
     "  --parts-sep SEP    file names up to SEP name the building (Sionna RT scenes: -itu_)\n"
     "  --exclude NAME     leave out files of that name (repeatable; say ground.ply for a Sionna scene)\n"
     "  --bottom Z         extend each building's open bottom down to Z first (below the terrain)\n"
-    "  --skip-invalid     leave out buildings that do not make a valid solid, naming them (default: an error)\n"
+    "  --repair-alpha A   a building whose parts intersect, or that stays open, is replaced by its 3D alpha wrap,\n"
+    "                     which enters no gap narrower than A (3.0 m; 0: no repair)\n"
+    "  --repair-offset D  the wrap lies D outside the building's faces (0.05 m)\n"
+    "  --skip-invalid     leave out buildings that still do not make a valid solid, naming them (default: an error)\n"
     "  --touch-gap G      solids touching along an edge or at a corner only are set apart by G each (0.001)\n"
     "  --objects FILE     also write a CSV of object, building name (the faces' object)\n"
     "  -o OUT             output mesh (checked before it is written)\n"
@@ -92,7 +95,8 @@ int main(int argc, char **argv) {
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--skip-invalid")) uo.skip_invalid = 1;
     else if (!strcmp(a, "-o") || !strcmp(a, "--parts-sep") || !strcmp(a, "--exclude") || !strcmp(a, "--bottom") ||
-             !strcmp(a, "--touch-gap") || !strcmp(a, "--objects")) {
+             !strcmp(a, "--touch-gap") || !strcmp(a, "--objects") || !strcmp(a, "--repair-alpha") ||
+             !strcmp(a, "--repair-offset")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "tbld-solids: %s needs a value\n", a);
         return CLI_BAD_INPUT;
@@ -109,6 +113,12 @@ int main(int argc, char **argv) {
           return CLI_BAD_INPUT;
         }
         so.extend_bottom = 1;
+      } else if (!strcmp(a, "--repair-alpha") || !strcmp(a, "--repair-offset")) {
+        double *d = a[9] == 'a' ? &uo.repair_alpha : &uo.repair_offset;
+        if (!cli_parse_double(v, d) || !(*d >= 0) || (*d == 0 && a[9] == 'o')) {
+          fprintf(stderr, "tbld-solids: %s wants a %s distance, got '%s'\n", a, a[9] == 'a' ? "non-negative" : "positive", v);
+          return CLI_BAD_INPUT;
+        }
       } else if (!cli_parse_double(v, &uo.touch_gap) || uo.touch_gap <= 0) {
         fprintf(stderr, "tbld-solids: --touch-gap wants a positive number, got '%s'\n", v);
         return CLI_BAD_INPUT;
@@ -197,9 +207,9 @@ int main(int argc, char **argv) {
       goto free_all;
     }
   }
-  cli_info(&c, "%zu files, %zu buildings (%zu left out) -> %zu solids (%zu unfit left out, %zu in %zu overlapping "
+  cli_info(&c, "%zu files, %zu buildings (%zu left out) -> %zu solids (%zu unfit repaired, %zu left out, %zu in %zu overlapping "
            "groups, %zu of them grown 1 touch gap to overlap clearly, %zu left out), %zu vertex copies where solids only touch -> %zu pieces, %zu triangles, %s "
-           "-> %s (solids %.2f s, union %.2f s)", files.n, built.n + bad, bad, rep.solids, rep.left_out, rep.joined,
+           "-> %s (solids %.2f s, union %.2f s)", files.n, built.n + bad, bad, rep.solids, rep.repaired, rep.left_out, rep.joined,
            rep.groups, rep.grown, rep.not_joined, rep.separated, rep.pieces, tbld_mesh_num_triangles(c.ctx, u),
            r.valid && r.closed ? "valid, closed" : "NOT valid", outp, t1 - t0, t2 - t1);
   status = CLI_OK;

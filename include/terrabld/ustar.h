@@ -48,9 +48,13 @@ typedef struct tbld_union_options {
                              self-intersecting; 0: refuse them (TBLD_ENONMANIFOLD), the default */
   double touch_gap;     /**< where two solids touch along an edge or at a corner only, each gets its own
                              copy of the vertices there, moved this far into it (0.001: 1 mm) */
+  double repair_alpha;  /**< a solid unfit for the union (self-intersecting, open, not a 2-manifold) is replaced
+                             by its 3D alpha wrap: a closed 2-manifold that enters no gap or cavity narrower
+                             than this (m; 3.0); 0: no repair. \since 0.1 */
+  double repair_offset; /**< the wrap lies this far outside the solid's faces (m; 0.05). \since 0.1 */
 } tbld_union_options;
 #define TBLD_UNION_OPTIONS_VERSION 1
-#define TBLD_UNION_OPTIONS_INIT {TBLD_UNION_OPTIONS_VERSION, 0, 0.001}
+#define TBLD_UNION_OPTIONS_INIT {TBLD_UNION_OPTIONS_VERSION, 0, 0.001, 3.0, 0.05}
 
 /** What tbld_solids_union() did. \since 0.1 */
 typedef struct tbld_union_report {
@@ -63,9 +67,10 @@ typedef struct tbld_union_report {
   size_t separated;     /**< vertex copies made where solids touch along an edge or at a corner only */
   size_t not_joined;    /**< solids of the groups left out because their join was not valid */
   size_t grown;         /**< solids joined only once grown by touch_gap (walls nearly coinciding) */
+  size_t repaired;      /**< unfit solids replaced by their alpha wrap (repair_alpha) \since 0.1 */
 } tbld_union_report;
 #define TBLD_UNION_REPORT_VERSION 1
-#define TBLD_UNION_REPORT_INIT {TBLD_UNION_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0}
+#define TBLD_UNION_REPORT_INIT {TBLD_UNION_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0}
 
 /** The union of closed solids that may overlap or share walls (third-party building meshes, each made a
  *  solid by tbld_solid_from_mesh(), appended): each connected piece of solids is a solid; those whose boxes

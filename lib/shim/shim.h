@@ -141,6 +141,14 @@ void tbld_shim_cdt_free(tbld_shim_cdt *t);
 int tbld_shim_segments_cross(tbld_context *ctx, const double *xy, const uint32_t *seg, size_t nseg, size_t found[2],
                              double where[2]);
 
+/* A 3D alpha wrap of mesh in (any faces: self-intersecting, open): *xyz and *tri (malloc'd, also to free after a
+ * failure) get a closed oriented 2-manifold without self-intersections, about offset outside the faces; alpha
+ * bounds the gaps and cavities the wrap does not enter. simplify_dist > 0: then simplified by edge collapses
+ * that stay within simplify_dist of in's faces and turn no face over (the result is to be checked again).
+ * (lib/shim/wrap.cpp) */
+int tbld_shim_alpha_wrap(tbld_context *ctx, const tbld_mesh *in, double alpha, double offset, double simplify_dist,
+                         double **xyz, size_t *nv, uint32_t **tri, size_t *nt);
+
 #ifdef __cplusplus
 }
 #endif

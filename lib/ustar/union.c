@@ -31,23 +31,91 @@ static int32_t object_of(const tbld_mesh *m) {
   return -1;
 }
 
-/* One solid is fit for the union: closed, an oriented 2-manifold, no self-intersection. */
-static int solid_ok(tbld_context *ctx, const tbld_mesh *m, size_t index, int *ok) {
+/* Why a solid is unfit for the union (NULL: fit, closed, an oriented 2-manifold, no self-intersection). */
+static const char *unfit(const tbld_check_report *r) {
+  if (r->self_intersections) return "self-intersecting";
+  if (!r->closed) return "not closed";
+  if (r->nonmanifold_edges || r->nonmanifold_vertices || r->inconsistent_edges || r->degenerate_faces || r->duplicate_faces)
+    return "not an oriented 2-manifold";
+  return NULL;
+}
+
+/* One solid is fit for the union; *why (may be NULL) says why not. */
+static int solid_ok(tbld_context *ctx, const tbld_mesh *m, int *ok, const char **why) {
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   int rc = tbld_mesh_check(ctx, m, NULL, &r);
   if (rc != TBLD_OK) return rc;
-  *ok = r.closed && !r.self_intersections && !r.nonmanifold_edges && !r.nonmanifold_vertices && !r.inconsistent_edges &&
-        !r.degenerate_faces && !r.duplicate_faces;
-  if (!*ok && index != SIZE_MAX)
-    tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) left out: %s", index,
-              (int)object_of(m), m->nt, r.self_intersections ? "self-intersecting" : !r.closed ? "not closed" :
-              "not an oriented 2-manifold");
-  if (!*ok && index == SIZE_MAX)
+  const char *w = unfit(&r);
+  *ok = !w;
+  if (why) *why = w;
+  if (w && !why)
     tbld__log(ctx, TBLD_LOG_DEBUG, "solid union: a join has %llu self-intersecting pairs, %llu boundary, %llu "
               "non-manifold edges, %llu non-manifold vertices, %llu degenerate faces", (unsigned long long)r.self_intersections,
               (unsigned long long)r.boundary_edges, (unsigned long long)r.nonmanifold_edges,
               (unsigned long long)r.nonmanifold_vertices, (unsigned long long)r.degenerate_faces);
   return TBLD_OK;
+}
+
+/* The solids unfit for the union, mended on the worker threads. */
+typedef struct {
+  const tbld_union_options *o;
+  tbld_mesh **piece;
+  size_t *unfit;      /* their indices */
+  const char **why;   /* per unfit solid */
+  uint8_t *fate;      /* per unfit solid: 1 repaired, 2 left out */
+} mending;
+
+/* Unfit solid i: replaced by its alpha wrap when that is fit, else left out with a warning (skip_invalid) or
+ * refused. */
+static int mend_unfit(tbld_context *ctx, size_t i, void *user) {
+  mending *M = user;
+  const tbld_union_options *o = M->o;
+  size_t s = M->unfit[i];
+  tbld_mesh **piece = M->piece + s;
+  int32_t obj = object_of(*piece);
+  size_t nt = (*piece)->nt;
+  if (o->repair_alpha > 0) {
+    tbld_mesh *w = NULL;
+    int ok = 0, rc = tbld__solid_wrap(ctx, *piece, o->repair_alpha, o->repair_offset, 1, &w);
+    if (rc == TBLD_ENOMEM) return rc;
+    if (rc == TBLD_OK) rc = solid_ok(ctx, w, &ok, NULL);
+    else tbld__ok(ctx);
+    if (rc == TBLD_OK && ok) {
+      tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) %s: replaced by its alpha wrap "
+                "(%zu faces, %g m outside)", s, (int)obj, nt, M->why[i], w->nt, o->repair_offset);
+      tbld_mesh_free(*piece), *piece = w;
+      M->fate[i] = 1;
+      return TBLD_OK;
+    }
+    tbld_mesh_free(w);
+    if (rc != TBLD_OK) return rc;
+  }
+  const char *also = o->repair_alpha > 0 ? ", and its alpha wrap is not valid" : "";
+  if (!o->skip_invalid)
+    return tbld__error(ctx, TBLD_ENONMANIFOLD, "solid union: solid %zu (object %d) is %s%s: not a closed oriented "
+                       "2-manifold without self-intersections (run tbld-check on it, or skip such solids)", s, (int)obj, M->why[i], also);
+  tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) left out: %s%s", s, (int)obj, nt,
+            M->why[i], also);
+  tbld_mesh_free(*piece), *piece = NULL;
+  M->fate[i] = 2;
+  return TBLD_OK;
+}
+
+/* Every solid checked; the unfit ones mended (repaired, left out or refused). */
+static int mend_all(tbld_context *ctx, const tbld_union_options *o, tbld_mesh **piece, size_t ns, tbld_union_report *rep) {
+  mending M = {o, piece, tbld__malloc(ns + 1, sizeof(size_t)), tbld__malloc(ns + 1, sizeof(char *)),
+               tbld__calloc(ns + 1, 1)};
+  int rc = M.unfit && M.why && M.fate ? TBLD_OK : tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+  size_t n = 0;
+  for (size_t s = 0; s < ns && rc == TBLD_OK; s++) {
+    int ok = 0;
+    rc = solid_ok(ctx, piece[s], &ok, &M.why[n]);
+    if (rc == TBLD_OK && !ok) M.unfit[n++] = s;
+  }
+  if (rc == TBLD_OK) rc = tbld__parallel(ctx, n, mend_unfit, &M);
+  for (size_t i = 0; rc == TBLD_OK && i < n; i++) rep->repaired += M.fate[i] == 1, rep->left_out += M.fate[i] == 2;
+  free(M.unfit), free((void *)M.why), free(M.fate);
+  return rc;
 }
 
 /* X ∪ Y into *out, set apart where they only touch, checked: *out NULL when the join is not a valid solid. */
@@ -61,7 +129,7 @@ static int join(tbld_context *ctx, const tbld_mesh *x, const tbld_mesh *y, doubl
   ctx->log_fn = log;
   if (rc == TBLD_OK && tbld__unpinch(next, gap, &sep, moved) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   tbld_mesh_free(next);
-  if (rc == TBLD_OK) rc = solid_ok(ctx, sep, SIZE_MAX, &ok);
+  if (rc == TBLD_OK) rc = solid_ok(ctx, sep, &ok, NULL);
   if (rc == TBLD_OK && ok) *out = sep, sep = NULL;
   tbld_mesh_free(sep);
   return rc;
@@ -168,9 +236,11 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   TBLD_CHECK_ARG(ctx, solids, "solids is NULL");
   tbld_union_options o = TBLD_UNION_OPTIONS_INIT;
   if (opts) o = *opts;
-  if (o.version != TBLD_UNION_OPTIONS_VERSION || !(o.touch_gap > 0) || !isfinite(o.touch_gap))
-    return tbld__error(ctx, TBLD_EINVAL, "union options: version %u (want %u), touch_gap %g (want > 0)", o.version,
-                       TBLD_UNION_OPTIONS_VERSION, o.touch_gap);
+  if (o.version != TBLD_UNION_OPTIONS_VERSION || !(o.touch_gap > 0) || !isfinite(o.touch_gap) ||
+      !(o.repair_alpha >= 0) || !isfinite(o.repair_alpha) || !(o.repair_offset > 0) || !isfinite(o.repair_offset))
+    return tbld__error(ctx, TBLD_EINVAL, "union options: version %u (want %u), touch_gap %g (want > 0), repair_alpha %g "
+                       "(want >= 0), repair_offset %g (want > 0)", o.version, TBLD_UNION_OPTIONS_VERSION, o.touch_gap,
+                       o.repair_alpha, o.repair_offset);
   if (report && report->version != TBLD_UNION_REPORT_VERSION)
     return tbld__error(ctx, TBLD_EINVAL, "union report version %u is not %u", report->version, TBLD_UNION_REPORT_VERSION);
   tbld_union_report rep = TBLD_UNION_REPORT_INIT;
@@ -199,17 +269,8 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
       if (!(piece[s] = tbld__mesh_subset(solids, faces + off[s], off[s + 1] - off[s], NULL))) rc = TBLD_ENOMEM;
   }
   if (rc == TBLD_ENOMEM) rc = tbld__error(ctx, rc, "solid union: out of memory splitting %zu faces", solids->nt);
-  /* unfit solids refused, or left out with a warning each */
-  for (size_t s = 0; s < ns && rc == TBLD_OK; s++) {
-    int ok = 0;
-    rc = solid_ok(ctx, piece[s], o.skip_invalid ? s : SIZE_MAX, &ok);
-    if (rc != TBLD_OK || ok) continue;
-    if (!o.skip_invalid)
-      rc = tbld__error(ctx, TBLD_ENONMANIFOLD, "solid union: solid %zu (object %d) is not a closed oriented 2-manifold "
-                       "without self-intersections (run tbld-check on it, or skip such solids)", s, (int)object_of(piece[s]));
-    tbld_mesh_free(piece[s]), piece[s] = NULL;
-    rep.left_out++;
-  }
+  /* unfit solids repaired, or refused, or left out with a warning each */
+  if (rc == TBLD_OK) rc = mend_all(ctx, &o, piece, ns, &rep);
   /* groups of solids whose boxes (grown a little) overlap: a sweep along x */
   keyed *byx = rc == TBLD_OK ? tbld__malloc(ns + 1, sizeof(keyed)) : NULL;
   if (rc == TBLD_OK && !byx) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
@@ -286,9 +347,9 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   if (rc == TBLD_OK) {
     *out = joined, joined = NULL;
     if (report) *report = rep;
-    tbld__log(ctx, TBLD_LOG_INFO, "solid union: %zu solids (%zu unfit left out), %zu in %zu overlapping groups joined (%zu "
+    tbld__log(ctx, TBLD_LOG_INFO, "solid union: %zu solids (%zu unfit repaired, %zu left out), %zu in %zu overlapping groups joined (%zu "
               "of them grown by %g to overlap clearly, %zu left out) -> %zu pieces; %zu vertex copies where solids touch "
-              "along an edge or at a corner", rep.solids, rep.left_out, rep.joined, rep.groups, rep.grown, o.touch_gap,
+              "along an edge or at a corner", rep.solids, rep.repaired, rep.left_out, rep.joined, rep.groups, rep.grown, o.touch_gap,
               rep.not_joined, rep.pieces, rep.separated);
   }
   tbld_mesh_free(joined);

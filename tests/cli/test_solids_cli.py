@@ -79,14 +79,17 @@ class Munich(unittest.TestCase):
         rc, _, err = run("tbld-solids", src, "--parts-sep", "-itu_", "--bottom", "-1",
                          "--skip-invalid", "--objects", objects, "-o", solids)
         self.assertEqual(rc, 0, err)
-        m = re.search(r"(\d+) buildings \((\d+) left out\) -> (\d+) solids \((\d+) unfit left out, (\d+) in (\d+) "
-                      r"overlapping groups, (\d+) of them grown 1 touch gap to overlap clearly, (\d+) left out\)", err)
+        m = re.search(r"(\d+) buildings \((\d+) left out\) -> (\d+) solids \((\d+) unfit repaired, (\d+) left out, "
+                      r"(\d+) in (\d+) overlapping groups, (\d+) of them grown 1 touch gap to overlap clearly, (\d+) left "
+                      r"out\)", err)
         self.assertIsNotNone(m, err)
-        buildings, _, nsolids, unfit, joined, groups, grown, not_joined = map(int, m.groups())
+        buildings, _, nsolids, repaired, unfit, joined, groups, grown, not_joined = map(int, m.groups())
         self.assertEqual(buildings, nb)
         self.assertIn("%d files" % nfiles, err)
         self.assertGreater(joined, nsolids / 2)     # most stand in blocks of shared walls
-        self.assertLess(unfit, 0.05 * nsolids)      # a few intersect themselves or are open
+        self.assertEqual(unfit, 0)                  # those that intersect themselves or are open are wrapped
+        wrapped = re.findall(r"solid \d+ \(object -?\d+, \d+ faces\) [a-z -]+: replaced by its alpha wrap", err)
+        self.assertEqual(len(wrapped), repaired, "each one named")
         self.assertEqual(not_joined, 0)             # nearly coinciding walls are joined once grown 1 mm
         named = re.findall(r"solid \d+ \(object -?\d+[^)]*\) left out", err)
         self.assertEqual(len(named), unfit + not_joined, "each one named")
@@ -132,13 +135,20 @@ class BadInput(unittest.TestCase):
             f.write("OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
                     "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n"
                     "3 3 0 4\n3 3 4 7\n")
-        rc, _, err = run("tbld-solids", sheet, box, "-o", out)
+        rc, _, err = run("tbld-solids", sheet, box, "--repair-alpha", "0", "-o", out)
         self.assertEqual(rc, 2, err)
         self.assertIn("not a closed oriented 2-manifold", err)
         self.assertFalse(os.path.exists(out), "no partial output")
-        rc, _, err = run("tbld-solids", sheet, box, "--skip-invalid", "-o", out)
+        rc, _, err = run("tbld-solids", sheet, box, "--repair-alpha", "0", "--skip-invalid", "-o", out)
         self.assertEqual(rc, 0, err)
-        self.assertIn("1 unfit left out", err)
+        self.assertIn("0 unfit repaired, 1 left out", err)
+        # by default it is wrapped: a thin closed slab around the sheet
+        rc, _, err = run("tbld-solids", sheet, box, "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("solid 0 (object 0, 2 faces) not closed: replaced by its alpha wrap", err)
+        self.assertIn("1 unfit repaired, 0 left out", err)
+        rc, _, err = run("tbld-solids", sheet, "--repair-alpha", "-1", "-o", out)
+        self.assertEqual((rc, "--repair-alpha wants" in err), (2, True))
 
 
 if __name__ == "__main__":

@@ -297,8 +297,61 @@ static void expect_union(tbld_context *ctx, tbld_mesh *all, double area, double 
   tbld_mesh_free(u), tbld_mesh_free(all);
 }
 
+/* A unit box at the origin and one at x = 5 whose last face is missing (*all: both closed). */
+static tbld_mesh *open_box(tbld_context *ctx, tbld_mesh **all) {
+  tbld_mesh *two[2] = {box(ctx, 0, 0, 0, 1, 1, 1), box(ctx, 5, 0, 0, 6, 1, 1)}, *cut = NULL;
+  *all = solids(ctx, two, 2);
+  assert_int_equal(tbld_mesh_new(ctx, tbld_mesh_vertices(ctx, *all), tbld_mesh_num_vertices(ctx, *all),
+                                 tbld_mesh_triangles(ctx, *all), tbld_mesh_num_triangles(ctx, *all) - 1,
+                                 tbld_mesh_labels(ctx, *all), tbld_mesh_objects(ctx, *all), &cut), TBLD_OK);
+  return cut;
+}
+
+/* The union with one unfit solid, repaired by its alpha wrap: valid and closed, two pieces, the wrap's volume
+ * between the solid's and that of the solid grown by the offset, its faces labelled and of the solid's object. */
+static void expect_repaired(tbld_context *ctx, const tbld_mesh *all, double vol_in, double vol_out) {
+  tbld_union_report rep = TBLD_UNION_REPORT_INIT;
+  tbld_mesh *u = NULL;
+  assert_int_equal(tbld_solids_union(ctx, all, NULL, &u, &rep), TBLD_OK);
+  assert_true(rep.solids == 2 && rep.repaired == 1 && rep.left_out == 0 && rep.pieces == 2);
+  tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, u, NULL, &r), TBLD_OK);
+  assert_true(r.valid && r.closed);
+  double v = r.signed_volume - 1.0; /* the other, intact unit box */
+  if (!(v > vol_in && v < vol_out)) fail_msg("wrap volume %.6g, want (%.6g, %.6g)", v, vol_in, vol_out);
+  const int32_t *obj = tbld_mesh_objects(ctx, u);
+  const uint8_t *lab = tbld_mesh_labels(ctx, u);
+  size_t roof = 0, base = 0, wall = 0;
+  for (size_t f = 0; f < tbld_mesh_num_triangles(ctx, u); f++) {
+    assert_true(obj[f] == 0 || obj[f] == 1);
+    roof += lab[f] == TBLD_LABEL_ROOF, base += lab[f] == TBLD_LABEL_BASE, wall += lab[f] == TBLD_LABEL_WALL;
+  }
+  assert_true(roof > 2 && base > 2 && wall > 8);
+  tbld_mesh_free(u);
+}
+
+/* Unfit solids are replaced by their alpha wrap (the default): a box with a face missing, and a box with one
+ * corner pushed through its bottom (self-intersecting). */
+static void unfit_repaired(void **state) {
+  tbld_context *ctx = *state;
+  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
+    skip();
+    return;
+  }
+  tbld_mesh *all = NULL, *cut = open_box(ctx, &all);
+  const double d = 0.05; /* the default offset; a 1 m hole is sealed (alpha 3 m) */
+  expect_repaired(ctx, cut, 1.0, (1 + 2 * d) * (1 + 2 * d) * (1 + 2 * d));
+  tbld_mesh_free(cut), tbld_mesh_free(all);
+  tbld_mesh *two[2] = {box(ctx, 0, 0, 0, 1, 1, 1), box(ctx, 5, 0, 0, 6, 1, 1)};
+  double *xyz = (double *)tbld_mesh_vertices(ctx, two[0]);
+  xyz[3 * 6 + 2] = -0.5; /* corner (1, 1, 1) below the bottom: the top and side faces cross the bottom */
+  all = solids(ctx, two, 2);
+  expect_repaired(ctx, all, 0.3, 1.4);
+  tbld_mesh_free(all);
+}
+
 /* Unions of boxes against exact areas and volumes: overlapping, sharing a wall, nested, a row of three; two
- * touching along an edge only are set apart by 1 mm; unfit solids refused, or left out on request. */
+ * touching along an edge only are set apart by 1 mm; unfit solids, repair off: refused, or left out on request. */
 static void solids_union(void **state) {
   tbld_context *ctx = *state;
   if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
@@ -320,17 +373,13 @@ static void solids_union(void **state) {
   tbld_mesh *edge[2] = {box(ctx, 0, 0, 0, 1, 1, 1), box(ctx, 1, 1, 0, 2, 2, 1)};
   expect_union(ctx, solids(ctx, edge, 2), 12, 2, 2, 1e-2, &rep); /* apart by 1 mm at the shared edge */
   assert_int_equal(rep.separated, 4); /* both ends of the edge, once per box */
-  /* an open box: refused, naming it, or left out */
-  tbld_mesh *open[2] = {box(ctx, 0, 0, 0, 1, 1, 1), box(ctx, 5, 0, 0, 6, 1, 1)};
-  tbld_mesh *all = solids(ctx, open, 2), *u = NULL, *cut = NULL;
-  const uint32_t *tri = tbld_mesh_triangles(ctx, all);
-  assert_int_equal(tbld_mesh_new(ctx, tbld_mesh_vertices(ctx, all), tbld_mesh_num_vertices(ctx, all), tri,
-                                 tbld_mesh_num_triangles(ctx, all) - 1, tbld_mesh_labels(ctx, all),
-                                 tbld_mesh_objects(ctx, all), &cut), TBLD_OK);
-  assert_int_equal(tbld_solids_union(ctx, cut, NULL, &u, NULL), TBLD_ENONMANIFOLD);
+  /* an open box, repair off: refused, naming it, or left out */
+  tbld_mesh *all = NULL, *u = NULL, *cut = open_box(ctx, &all);
+  tbld_union_options o = TBLD_UNION_OPTIONS_INIT;
+  o.repair_alpha = 0;
+  assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, NULL), TBLD_ENONMANIFOLD);
   assert_non_null(strstr(tbld_context_errmsg(ctx), "solid 1 (object 1)"));
   assert_null(u);
-  tbld_union_options o = TBLD_UNION_OPTIONS_INIT;
   o.skip_invalid = 1;
   assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, &rep), TBLD_OK);
   assert_true(rep.solids == 2 && rep.left_out == 1 && rep.pieces == 1);
@@ -345,6 +394,6 @@ static void solids_union(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(four_combinations), TT(coplanar), TT(over_the_border), TT(scene), TT(random_scenes), TT(refusals),
-                                     TT(solids_union)};
+                                     TT(solids_union), TT(unfit_repaired)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

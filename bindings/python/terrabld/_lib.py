@@ -113,12 +113,13 @@ class SolidReport(ctypes.Structure):
 
 
 class UnionOptions(ctypes.Structure):
-    _fields_ = [("version", ctypes.c_uint), ("skip_invalid", ctypes.c_int), ("touch_gap", ctypes.c_double)]
+    _fields_ = [("version", ctypes.c_uint), ("skip_invalid", ctypes.c_int), ("touch_gap", ctypes.c_double),
+                ("repair_alpha", ctypes.c_double), ("repair_offset", ctypes.c_double)]
 
 
 class UnionReport(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint)] + [(n, ctypes.c_size_t) for n in (
-        "solids", "left_out", "groups", "joined", "pieces", "separated", "not_joined", "grown")]
+        "solids", "left_out", "groups", "joined", "pieces", "separated", "not_joined", "grown", "repaired")]
 
 
 LABELS = {"unknown": 0, "terrain": 1, "wall": 2, "roof": 3, "base": 4}

@@ -33,10 +33,11 @@ def solid_from_mesh(parts, bottom_z=None, plane_tol=0.05):
     return Mesh(out), _fields(rep)
 
 
-def solids_union(solids, skip_invalid=False, touch_gap=0.001):
+def solids_union(solids, skip_invalid=False, touch_gap=0.001, repair_alpha=3.0, repair_offset=0.05):
     """The union of the closed solids in one Mesh (each connected piece a solid; they may overlap or share
-    walls). Returns (Mesh, report)."""
-    o = UnionOptions(version=1, skip_invalid=int(bool(skip_invalid)), touch_gap=touch_gap)
+    walls; an unfit one is replaced by its alpha wrap unless repair_alpha is 0). Returns (Mesh, report)."""
+    o = UnionOptions(version=1, skip_invalid=int(bool(skip_invalid)), touch_gap=touch_gap, repair_alpha=repair_alpha,
+                     repair_offset=repair_offset)
     rep = UnionReport(version=1)
     out = ctypes.c_void_p()
     _call(lib.tbld_solids_union(_ctx(), solids._ptr, ctypes.byref(o), ctypes.byref(out), ctypes.byref(rep)))

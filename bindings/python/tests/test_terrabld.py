@@ -193,6 +193,12 @@ class TestBuildings(unittest.TestCase):
         m, rep = terrabld.solids_union(both)
         self.assertAlmostEqual(m.check()["signed_volume"], 15.0)
         self.assertEqual((rep["solids"], rep["groups"], rep["pieces"]), (2, 1, 1))
+        open_cube = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:10])  # unfit: wrapped, or left out
+        m, rep = terrabld.solids_union(open_cube)
+        self.assertEqual((rep["repaired"], rep["left_out"]), (1, 0))
+        self.assertTrue(m.check()["valid"] and m.check()["closed"])
+        m, rep = terrabld.solids_union(open_cube, skip_invalid=True, repair_alpha=0)
+        self.assertEqual((rep["repaired"], rep["left_out"], m.num_triangles), (0, 1, 0))
         with self.assertRaises(terrabld.InvalidArgument):
             terrabld.ustar(a, b, keep_a="up")
         sheet = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:10])  # a cube without one side
