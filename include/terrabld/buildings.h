@@ -132,7 +132,8 @@ TBLD_API int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp
 typedef struct tbld_solid_options {
   unsigned int version; /**< TBLD_SOLID_OPTIONS_VERSION */
   double plane_tol;     /**< a hole is closed if its border lies within this distance of a plane (0.05 m) */
-  int extend_bottom;    /**< 1: a downward-facing hole is first extended by a vertical skirt down to bottom_z */
+  int extend_bottom;    /**< 1: a downward-facing hole is first extended down to bottom_z: its walls go on in
+                             their own planes (a vertical skirt where a wall is flatter than 45 degrees) */
   double bottom_z;      /**< where the skirt ends (below the terrain) */
 } tbld_solid_options;
 #define TBLD_SOLID_OPTIONS_VERSION 1

@@ -18,6 +18,46 @@ static void newell(const double *xyz, const uint32_t *ids, size_t n, double N[3]
   }
 }
 
+/* Unit normal of the face of w that runs a -> b (0 0 0 if none). */
+static void edge_face_normal(const tbld_mesh *w, uint32_t a, uint32_t b, double n[3]) {
+  n[0] = n[1] = n[2] = 0;
+  for (size_t f = 0; f < w->nt; f++)
+    for (int k = 0; k < 3; k++)
+      if (w->tri[3 * f + k] == a && w->tri[3 * f + (k + 1) % 3] == b) {
+        tbld__tri_normal(w, f, n);
+        return;
+      }
+}
+
+/* The open bottom ring L[0..n) of w (in b, same vertex ids) moved down to z, each vertex along the line where
+ * the walls of its two ring edges meet (down the wall's own slope where they are one plane): the walls go on
+ * in their own planes, so that two buildings whose walls cross above the ring still cross below it (a skirt
+ * would only touch there). 0, and nothing moved, where a wall is too flat for that (over 45 degrees). */
+static int lower_ring(tbld__builder *b, const tbld_mesh *w, const uint32_t *L, size_t n, double z) {
+  double *to = tbld__malloc(3 * n, sizeof(double));
+  int ok = to != NULL;
+  for (size_t k = 0; ok && k < n; k++) {
+    double n1[3], n2[3], d[3];
+    edge_face_normal(w, L[(k + n - 1) % n], L[k], n1);
+    edge_face_normal(w, L[k], L[(k + 1) % n], n2);
+    tbld__cross(n1, n2, d);
+    if (tbld__norm(d) < 1e-6) { /* one plane: its steepest way down */
+      const double up[3] = {0, 0, 1};
+      double t[3];
+      tbld__cross(n1, up, t), tbld__cross(t, n1, d);
+    }
+    tbld__normalize(d);
+    const double *p = b->xyz + 3 * (size_t)L[k];
+    ok = fabs(d[2]) > 0.7071; /* the line is steeper than 45 degrees */
+    double t = ok ? (z - p[2]) / d[2] : 0;
+    for (int j = 0; j < 3; j++) to[3 * k + j] = p[j] + t * d[j];
+    to[3 * k + 2] = z;
+  }
+  for (size_t k = 0; ok && k < n; k++) memcpy(b->xyz + 3 * (size_t)L[k], to + 3 * k, 3 * sizeof(double));
+  free(to);
+  return ok;
+}
+
 /* Caps ring (point ids in the order the cap must traverse them) with a CDT in its plane; normal n. */
 static int cap(tbld_context *ctx, tbld__builder *b, const uint32_t *ring, size_t n, const double nrm[3], uint8_t label) {
   double u[3], v[3], len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
@@ -110,8 +150,8 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
       continue;
     }
     int st = TBLD_OK;
-    if (down && o.extend_bottom) { /* a skirt down to bottom_z, then the cap there */
-      if (o.bottom_z < zl && tbld__builder_reserve(&b, n, 2 * n)) {
+    if (down && o.extend_bottom && o.bottom_z < zl && !lower_ring(&b, w, L, n, o.bottom_z)) { /* else a skirt */
+      if (tbld__builder_reserve(&b, n, 2 * n)) {
         uint32_t d0 = (uint32_t)b.nv;
         for (size_t k = 0; k < n; k++) {
           double *q = b.xyz + 3 * (b.nv + k);

@@ -515,6 +515,32 @@ static void solid_from_parts(void **state) {
   tbld_mesh_free(m), tbld_mesh_free(bw), tbld_mesh_free(a), tbld_mesh_free(r), tbld_mesh_free(parts);
 }
 
+/* An open-bottom frustum (roof 0.5 m in from the walls' feet at height h) extended down to z = -2: with
+ * steep walls the walls go on in their own planes (the feet move out, no vertex stays at z = 0); walls
+ * flatter than 45 degrees get a vertical skirt instead. */
+static void extend_along_walls(void **state) {
+  tbld_context *ctx = *state;
+  for (int steep = 1; steep >= 0; steep--) {
+    double h = steep ? 5 : 0.4, xyz[] = {0, 0, 0, 4, 0, 0, 4, 3, 0, 0, 3, 0, 0.5, 0.5, h, 3.5, 0.5, h, 3.5, 2.5, h, 0.5, 2.5, h};
+    const uint32_t tri[] = {0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7, 4, 5, 6, 4, 6, 7};
+    tbld_mesh *in = NULL, *m = NULL;
+    assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tri, 10, NULL, NULL, &in), TBLD_OK);
+    tbld_solid_options o = TBLD_SOLID_OPTIONS_INIT;
+    o.extend_bottom = 1, o.bottom_z = -2;
+    tbld_solid_report rep = TBLD_SOLID_REPORT_INIT;
+    assert_int_equal(tbld_solid_from_mesh(ctx, in, &o, &m, &rep), TBLD_OK);
+    tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, m, NULL, &c), TBLD_OK);
+    assert_true(c.valid && c.closed && rep.closed_holes == 1);
+    double out = steep ? 2 * 0.5 / h : 0; /* how far the feet move out at z = -2 */
+    assert_true(fabs(c.bbox[0] + out) < 1e-9 && fabs(c.bbox[3] - 4 - out) < 1e-9 && fabs(c.bbox[2] + 2) < 1e-12);
+    size_t at0 = 0;
+    for (size_t v = 0; v < tbld_mesh_num_vertices(ctx, m); v++) at0 += tbld_mesh_vertices(ctx, m)[3 * v + 2] == 0;
+    assert_int_equal(at0, steep ? 0 : 4);
+    tbld_mesh_free(m), tbld_mesh_free(in);
+  }
+}
+
 static void munich_parts(void **state) {
   tbld_context *ctx = *state;
   tbld_mesh *a = NULL, *b = NULL, *parts = NULL, *m = NULL;
@@ -534,6 +560,6 @@ int main(void) {
   const struct CMUnitTest tests[] = {TT(repairs), TT(refusals), TT(extrusion), TT(extrusion_refusals),
                                      TT(files_and_heights), TT(heights_from_surface),
                                      TT(blocks), TT(snapping), TT(snap_into_ring_before_hole), TT(pinch_cells), TT(roof_tolerance),
-                                     TT(solid_from_parts), TT(munich_parts), TT(osm_file)};
+                                     TT(solid_from_parts), TT(extend_along_walls), TT(munich_parts), TT(osm_file)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
