@@ -15,7 +15,7 @@ static const char *usage =
     "directory stands for its mesh files, in name order.\n"
     "  --parts-sep SEP    file names up to SEP name the building (Sionna RT scenes: -itu_)\n"
     "  --exclude NAME     leave out files of that name (repeatable; say ground.ply for a Sionna scene)\n"
-    "  --bottom Z         extend each building's open bottom down to Z first (below the terrain)\n"
+    "  --bottom Z         extend each building's open bottom down to Z first, along its walls (below the terrain)\n"
     "  --repair-alpha A   a building whose parts intersect, or that stays open, is replaced by its 3D alpha wrap,\n"
     "                     which enters no gap narrower than A (3.0 m; 0: no repair)\n"
     "  --repair-offset D  the wrap lies D outside the building's faces (0.05 m)\n"

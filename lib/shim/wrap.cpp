@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polyhedral_envelope.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_filter.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -68,6 +69,18 @@ bool collapse(Mesh &m, const Envelope &env, Fixed fixed, double grow, std::vecto
   return pairs.empty();
 }
 
+// Every edge of m with an end in one of the boxes bad is fixed.
+void fix_near(const Mesh &m, const std::vector<CGAL::Bbox_3> &bad, Fixed fixed) {
+  if (bad.empty()) return;
+  typedef CGAL::Box_intersection_d::Box_with_handle_d<double, 3, std::size_t, CGAL::Box_intersection_d::ID_EXPLICIT> Box;
+  std::vector<Box> vb, bb;
+  for (Mesh::Vertex_index v : m.vertices()) vb.push_back(Box(m.point(v).bbox(), (std::size_t)v));
+  for (std::size_t i = 0; i < bad.size(); ++i) bb.push_back(Box(bad[i], m.num_vertices() + i));
+  std::vector<char> hit(m.num_vertices(), 0);
+  CGAL::box_intersection_d(vb.begin(), vb.end(), bb.begin(), bb.end(), [&](const Box &a, const Box &) { hit[a.handle()] = 1; });
+  for (Mesh::Edge_index e : m.edges()) fixed[e] = hit[m.vertex(e, 0)] || hit[m.vertex(e, 1)];
+}
+
 // The wrap m simplified within dist of the input faces: where collapses make faces meet, the wrap's edges there
 // are left alone and the collapses made again from the wrap (three times at most, else m stays as wrapped).
 void simplify(Mesh &m, const std::vector<P> &pts, const std::vector<std::array<std::size_t, 3>> &faces, double dist,
@@ -79,11 +92,7 @@ void simplify(Mesh &m, const std::vector<P> &pts, const std::vector<std::array<s
   for (int round = 0; round < 4; ++round) {
     Mesh t = m;
     Fixed fixed = t.add_property_map<Mesh::Edge_index, bool>("e:fixed", false).first;
-    for (Mesh::Edge_index e : t.edges())
-      for (int k = 0; k < 2; ++k) {
-        CGAL::Bbox_3 p = t.point(t.vertex(e, k)).bbox();
-        for (const CGAL::Bbox_3 &b : bad) fixed[e] = fixed[e] || CGAL::do_overlap(p, b);
-      }
+    fix_near(t, bad, fixed);
     if (collapse(t, env, fixed, grow, bad)) {
       t.remove_property_map(fixed);
       m = std::move(t);

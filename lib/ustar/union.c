@@ -14,8 +14,7 @@ typedef struct {
   size_t *goff, *gsol;  /* group g: solids gsol[goff[g] .. goff[g + 1]) */
   tbld_mesh **result;   /* per group */
   size_t *moved;        /* per group: vertex copies made where solids touch along an edge or at a corner */
-  size_t *dropped;      /* per group: solids left out because their join was not valid */
-  size_t *grown;        /* per group: solids joined once grown by gap */
+  uint8_t *fate;        /* per solid, in group order: 1 joined once grown by gap, 2 left out (its join was not valid) */
   double gap;
 } groups;
 
@@ -112,7 +111,9 @@ static int mend_all(tbld_context *ctx, const tbld_union_options *o, tbld_mesh **
     rc = solid_ok(ctx, piece[s], &ok, &M.why[n]);
     if (rc == TBLD_OK && !ok) M.unfit[n++] = s;
   }
+  double t0 = tbld__now();
   if (rc == TBLD_OK) rc = tbld__parallel(ctx, n, mend_unfit, &M);
+  if (rc == TBLD_OK && n) tbld__log(ctx, TBLD_LOG_INFO, "solid union: %zu unfit solids mended in %.2f s", n, tbld__now() - t0);
   for (size_t i = 0; rc == TBLD_OK && i < n; i++) rep->repaired += M.fate[i] == 1, rep->left_out += M.fate[i] == 2;
   free(M.unfit), free((void *)M.why), free(M.fate);
   return rc;
@@ -150,56 +151,70 @@ static int grown(tbld_context *ctx, const tbld_mesh *s, double d, tbld_mesh **ou
   return rc;
 }
 
-/* The union of solids s[0..n) of group g (s: indices into the group), by halves; where the join of the two
- * halves is not a valid solid (rounding where walls nearly coincide), the second half's solids are added
- * to the first one at a time instead, and a solid whose own join fails is left out with a warning. */
-static int union_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **out) {
-  tbld_mesh *const *m = G->solid + G->goff[g];
-  *out = NULL;
-  if (hi - lo == 1) return tbld_mesh_append(ctx, m[lo], NULL, 0, out); /* a copy */
-  size_t mid = lo + (hi - lo) / 2, moved = 0;
-  tbld_mesh *x = NULL, *y = NULL, *u = NULL;
-  int rc = union_range(ctx, G, g, lo, mid, &x);
-  if (rc == TBLD_OK) rc = union_range(ctx, G, g, mid, hi, &y);
-  if (rc == TBLD_OK) rc = join(ctx, x, y, G->gap, &u, &moved);
+static int union_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **out, size_t *moved);
+
+/* Solid i of group g joined to *x (NULL: none yet): as it is, else grown by gap, else left out with a warning
+ * (once: a solid left out is passed over when its range is joined again). *moved: vertex copies in *x. */
+static int add_one(tbld_context *ctx, groups *G, size_t g, size_t i, tbld_mesh **x, size_t *moved) {
+  const tbld_mesh *s = G->solid[G->goff[g] + i];
+  uint8_t *fate = G->fate + G->goff[g] + i;
+  if (*fate == 2) return TBLD_OK;
+  if (!*x) return tbld_mesh_append(ctx, s, NULL, 0, x); /* a copy */
+  tbld_mesh *u = NULL;
+  size_t more = 0;
+  int rc = join(ctx, *x, s, G->gap, &u, &more);
+  if (rc == TBLD_OK && !u) { /* walls that nearly coincide: made to overlap clearly */
+    tbld_mesh *big = NULL;
+    rc = grown(ctx, s, G->gap, &big);
+    if (rc == TBLD_OK) rc = join(ctx, *x, big, G->gap, &u, &more);
+    tbld_mesh_free(big);
+    if (u) *fate = 1;
+  }
   if (rc == TBLD_OK && u) {
-    G->moved[g] += moved;
-    tbld_mesh_free(x), tbld_mesh_free(y);
-    *out = u;
+    *moved += more;
+    tbld_mesh_free(*x), *x = u;
+  } else if (rc == TBLD_OK) {
+    *fate = 2;
+    tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d) left out: joined to the solids it overlaps "
+              "it gives a defect (walls that nearly coincide)", G->gsol[G->goff[g] + i], (int)object_of(s));
+  }
+  return rc;
+}
+
+/* The solids [lo, hi) of group g joined to *x: their union at once, else (the join is not valid: rounding
+ * where walls nearly coincide) each half in turn, down to single solids. */
+static int add_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **x, size_t *moved) {
+  if (hi - lo == 1) return add_one(ctx, G, g, lo, x, moved);
+  if (!*x) return union_range(ctx, G, g, lo, hi, x, moved);
+  tbld_mesh *y = NULL, *u = NULL;
+  size_t mid = lo + (hi - lo) / 2, my = 0, more = 0;
+  int rc = union_range(ctx, G, g, lo, hi, &y, &my);
+  if (rc == TBLD_OK && y) rc = join(ctx, *x, y, G->gap, &u, &more);
+  tbld_mesh_free(y);
+  if (rc == TBLD_OK && (u || !y)) {
+    if (u) tbld_mesh_free(*x), *x = u, *moved += my + more;
     return TBLD_OK;
   }
-  tbld_mesh_free(y);
-  if (rc == TBLD_OK) { /* one at a time: the second half's solids again from the input */
-    for (size_t i = mid; i < hi && rc == TBLD_OK; i++) {
-      const tbld_mesh *s = m[i];
-      moved = 0;
-      if (hi - lo == 2) u = NULL; /* the pair itself failed */
-      else rc = join(ctx, x, s, G->gap, &u, &moved);
-      if (rc == TBLD_OK && !u) { /* walls that nearly coincide: made to overlap clearly */
-        tbld_mesh *big = NULL;
-        rc = grown(ctx, s, G->gap, &big);
-        if (rc == TBLD_OK) rc = join(ctx, x, big, G->gap, &u, &moved);
-        tbld_mesh_free(big);
-        if (u) G->grown[g]++;
-      }
-      if (rc == TBLD_OK && u) {
-        G->moved[g] += moved;
-        tbld_mesh_free(x), x = u;
-      } else if (rc == TBLD_OK) {
-        G->dropped[g]++;
-        tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d) left out: joined to the solids it overlaps "
-                  "it gives a defect (walls that nearly coincide)", G->gsol[G->goff[g] + i], (int)object_of(s));
-      }
-    }
-  }
-  if (rc != TBLD_OK) tbld_mesh_free(x), x = NULL;
-  *out = x;
+  if (rc == TBLD_OK) rc = add_range(ctx, G, g, lo, mid, x, moved);
+  if (rc == TBLD_OK) rc = add_range(ctx, G, g, mid, hi, x, moved);
+  return rc;
+}
+
+/* The union of solids [lo, hi) of group g (NULL when all are left out): the first half's, the second's added. */
+static int union_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **out, size_t *moved) {
+  *out = NULL;
+  *moved = 0;
+  if (hi - lo == 1) return add_one(ctx, G, g, lo, out, moved);
+  size_t mid = lo + (hi - lo) / 2;
+  int rc = union_range(ctx, G, g, lo, mid, out, moved);
+  if (rc == TBLD_OK) rc = add_range(ctx, G, g, mid, hi, out, moved);
+  if (rc != TBLD_OK) tbld_mesh_free(*out), *out = NULL;
   return rc;
 }
 
 static int union_group(tbld_context *ctx, size_t g, void *user) {
   groups *G = user;
-  return union_range(ctx, G, g, 0, G->goff[g + 1] - G->goff[g], &G->result[g]);
+  return union_range(ctx, G, g, 0, G->goff[g + 1] - G->goff[g], &G->result[g], &G->moved[g]);
 }
 
 typedef struct {
@@ -215,11 +230,12 @@ static int cmp_keyed(const void *a, const void *b) {
 /* All the meshes m[0..n) in one (no welding: they are apart). NULL on OOM. */
 static tbld_mesh *concat(tbld_mesh *const *m, size_t n) {
   size_t nv = 0, nt = 0;
-  for (size_t i = 0; i < n; i++) nv += m[i]->nv, nt += m[i]->nt;
+  for (size_t i = 0; i < n; i++) nv += m[i] ? m[i]->nv : 0, nt += m[i] ? m[i]->nt : 0;
   tbld_mesh *c = nv <= UINT32_MAX ? tbld__mesh_alloc(nv, nt) : NULL;
   if (!c) return NULL;
   size_t v = 0, t = 0;
   for (size_t i = 0; i < n; i++) {
+    if (!m[i]) continue; /* a group whose every solid was left out */
     memcpy(c->xyz + 3 * v, m[i]->xyz, 3 * m[i]->nv * sizeof(double));
     for (size_t k = 0; k < 3 * m[i]->nt; k++) c->tri[3 * t + k] = m[i]->tri[k] + (uint32_t)v;
     memcpy(c->label + t, m[i]->label, m[i]->nt);
@@ -305,10 +321,9 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     G.solid = tbld__calloc(nkept + 1, sizeof(tbld_mesh *));
     G.result = tbld__calloc(ngroups + 1, sizeof(tbld_mesh *));
     G.moved = tbld__calloc(ngroups + 1, sizeof(size_t));
-    G.dropped = tbld__calloc(ngroups + 1, sizeof(size_t));
-    G.grown = tbld__calloc(ngroups + 1, sizeof(size_t));
+    G.fate = tbld__calloc(nkept + 1, 1);
     G.gap = o.touch_gap;
-    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.dropped || !G.grown) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.fate) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
   }
   if (rc == TBLD_OK) {
     for (size_t i = 0; i < nkept; i++) G.goff[order[find(up, byx[i].s)] + 2]++;
@@ -328,7 +343,8 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
       rc = tbld__error(ctx, rc, "solid union: %s", why);
     }
   }
-  for (size_t g = 0; rc == TBLD_OK && g < ngroups; g++) rep.separated += G.moved[g], rep.not_joined += G.dropped[g], rep.grown += G.grown[g];
+  for (size_t g = 0; rc == TBLD_OK && g < ngroups; g++) rep.separated += G.moved[g];
+  for (size_t i = 0; rc == TBLD_OK && i < nkept; i++) rep.grown += G.fate[i] == 1, rep.not_joined += G.fate[i] == 2;
   if (rc == TBLD_OK && ngroups && !(joined = concat(G.result, ngroups)))
     rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
   if (rc == TBLD_OK && !joined && !(joined = tbld__mesh_alloc(0, 0)))
@@ -356,7 +372,7 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   for (size_t s = 0; piece && s < ns; s++) tbld_mesh_free(piece[s]);
   for (size_t i = 0; G.solid && i < nkept; i++) tbld_mesh_free(G.solid[i]);
   for (size_t g = 0; G.result && g < ngroups; g++) tbld_mesh_free(G.result[g]);
-  free(G.goff), free(G.gsol), free(G.moved), free(G.dropped), free(G.grown), free(G.solid), free(G.result), free(byx);
+  free(G.goff), free(G.gsol), free(G.moved), free(G.fate), free(G.solid), free(G.result), free(byx);
   free(comp), free(faces), free(off), free(order), free(up), free(box), free(piece);
   tbld__edges_free(&e);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

@@ -241,14 +241,20 @@ class BadInput(unittest.TestCase):
         self.assertFalse(os.path.exists(tmp("x.ply")))
 
     def test_bad_flags(self):
+        grid = tmp("small.asc")  # a valid grid of its own: only the flags are wrong (no shared data needed)
+        with open(grid, "w") as f:
+            f.write("ncols 4\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 10\n")
+            f.write("1 2 3 4\n2 3 4 5\n3 4 5 6\n")
+        rc, _, err = run("tbld-terrain", "--grid", grid, "-o", tmp("y.ply"))
+        self.assertEqual(rc, 0, err)
         for args in (["--max-error", "-1"], ["--max-error", "abc"], ["--voids", "maybe"], ["--window", "1,2,3"],
                      ["--band", "0"], ["--max-triangles", "1"], ["-o", tmp("x.xyz")], ["--bogus", "1"]):
             with self.subTest(args=args):
-                rc, _, err = run("tbld-terrain", "--grid", FUJI, "-o", tmp("y.ply"), *args)
+                rc, _, err = run("tbld-terrain", "--grid", grid, "-o", tmp("y.ply"), *args)
                 self.assertEqual(rc, 2, err)
-        rc, _, _ = run("tbld-contour", "--grid", FUJI, "--interval", "0", "-o", tmp("y.dxf"))
+        rc, _, _ = run("tbld-contour", "--grid", grid, "--interval", "0", "-o", tmp("y.dxf"))
         self.assertEqual(rc, 2)
-        rc, _, err = run("tbld-contour", "--grid", FUJI, "--interval", "10", "-o", tmp("y.shp"))
+        rc, _, err = run("tbld-contour", "--grid", grid, "--interval", "10", "-o", tmp("y.shp"))
         self.assertEqual(rc, 2)
         self.assertIn("unknown contour format", err)
         for prog in ("tbld-terrain", "tbld-contour"):
