@@ -108,6 +108,26 @@ class Munich(unittest.TestCase):
         self.assertTrue(ours["valid"])
         self.assertEqual(ours["boundary_loops"], 1)
 
+    def test_flat_ground_at_the_feet(self):
+        """A block whose neighbours' walls cross just above their feet (objects 946 and 950 of the whole
+        city), on a flat ground exactly at z = 0: the walls go on below the feet, so the join is valid."""
+        solids, src = os.path.join(TMP, "ts_flat_solids.ply"), os.path.join(TMP, "ts_flat_block")
+        block(src, -700, -180, -400, 120)
+        rc, _, err = run("tbld-solids", "-q", src, "--parts-sep", "-itu_", "--bottom", "-1", "-o", solids)
+        self.assertEqual(rc, 0, err)
+        asc, terrain = os.path.join(TMP, "ts_flat.asc"), os.path.join(TMP, "ts_flat.ply")
+        with open(asc, "w") as f:
+            f.write("ncols 110\nnrows 110\nxllcorner -760\nyllcorner -240\ncellsize 4\n")
+            f.write(("0 " * 110 + "\n") * 110)
+        rc, _, err = run("tbld-terrain", "-q", "--grid", asc, "-o", terrain)
+        self.assertEqual(rc, 0, err)
+        scene = os.path.join(TMP, "ts_flat_scene.ply")
+        rc, _, err = run("tbld-ustar", terrain, solids, "-o", scene)
+        self.assertEqual(rc, 0, err)
+        ours = agree(self, scene)
+        self.assertTrue(ours["valid"])
+        self.assertEqual((ours["boundary_loops"], ours["nonmanifold_vertices"]), (1, 0))
+
 
 class BadInput(unittest.TestCase):
     def test_refusals(self):
