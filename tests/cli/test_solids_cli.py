@@ -70,6 +70,18 @@ def agree(test, path):
     return ours
 
 
+def on_terrain(test, asc, solids, name):
+    """The solids joined by tbld-ustar with the TIN of grid asc: exit 0 and valid; tbld-check's report."""
+    terrain, scene = os.path.join(TMP, name + "_terrain.ply"), os.path.join(TMP, name + "_scene.ply")
+    rc, _, err = run("tbld-terrain", "-q", "--grid", asc, "-o", terrain)
+    test.assertEqual(rc, 0, err)
+    rc, _, err = run("tbld-ustar", terrain, solids, "-o", scene)
+    test.assertEqual(rc, 0, err)
+    ours = agree(test, scene)
+    test.assertTrue(ours["valid"])
+    return ours
+
+
 @unittest.skipUnless(os.path.isdir(MUNICH), "shared data absent: " + MUNICH)
 class Munich(unittest.TestCase):
     def test_union_and_terrain(self):
@@ -97,15 +109,9 @@ class Munich(unittest.TestCase):
             self.assertEqual(len(f.read().splitlines()), 1 + buildings)
         ours = agree(self, solids)
         self.assertTrue(ours["valid"] and ours["closed"])
-        asc, terrain = os.path.join(TMP, "ts_bumps.asc"), os.path.join(TMP, "ts_bumps.ply")
+        asc = os.path.join(TMP, "ts_bumps.asc")
         write_bumps(asc)
-        rc, _, err = run("tbld-terrain", "-q", "--grid", asc, "-o", terrain)
-        self.assertEqual(rc, 0, err)
-        scene = os.path.join(TMP, "ts_munich_scene.ply")
-        rc, _, err = run("tbld-ustar", terrain, solids, "-o", scene)
-        self.assertEqual(rc, 0, err)
-        ours = agree(self, scene)
-        self.assertTrue(ours["valid"])
+        ours = on_terrain(self, asc, solids, "ts_munich")
         self.assertEqual(ours["boundary_loops"], 1)
 
     def test_flat_ground_at_the_feet(self):
@@ -115,17 +121,11 @@ class Munich(unittest.TestCase):
         block(src, -700, -180, -400, 120)
         rc, _, err = run("tbld-solids", "-q", src, "--parts-sep", "-itu_", "--bottom", "-1", "-o", solids)
         self.assertEqual(rc, 0, err)
-        asc, terrain = os.path.join(TMP, "ts_flat.asc"), os.path.join(TMP, "ts_flat.ply")
+        asc = os.path.join(TMP, "ts_flat.asc")
         with open(asc, "w") as f:
             f.write("ncols 110\nnrows 110\nxllcorner -760\nyllcorner -240\ncellsize 4\n")
             f.write(("0 " * 110 + "\n") * 110)
-        rc, _, err = run("tbld-terrain", "-q", "--grid", asc, "-o", terrain)
-        self.assertEqual(rc, 0, err)
-        scene = os.path.join(TMP, "ts_flat_scene.ply")
-        rc, _, err = run("tbld-ustar", terrain, solids, "-o", scene)
-        self.assertEqual(rc, 0, err)
-        ours = agree(self, scene)
-        self.assertTrue(ours["valid"])
+        ours = on_terrain(self, asc, solids, "ts_flat")
         self.assertEqual((ours["boundary_loops"], ours["nonmanifold_vertices"]), (1, 0))
 
 
