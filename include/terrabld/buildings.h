@@ -64,7 +64,9 @@ typedef struct tbld_footprints_read_options {
   double default_height;       /**< used when no attribute gives a height (< 0: none, the footprint is refused) */
   const char *crs;             /**< CRS of the file, overriding what it says (NULL: the file's) */
   const char *target_crs;      /**< reproject to this CRS (NULL: keep) */
-  int skip_invalid;            /**< 1: skip a footprint that fails validation (logged), 0: fail */
+  int skip_invalid;            /**< 1: mend or skip a footprint that fails validation (logged): an outer ring that
+                                    crosses or touches itself is cut into its simple loops ("id", "id#2", ...), a
+                                    hole not in degrees in a lon/lat file is dropped, the rest skipped; 0: fail */
   int keep_geographic;         /**< 1: leave footprints in degrees; 0: without target_crs they go to their UTM zone */
 } tbld_footprints_read_options;
 #define TBLD_FOOTPRINTS_READ_OPTIONS_VERSION 1

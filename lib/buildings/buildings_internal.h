@@ -24,6 +24,9 @@ struct tbld_footprints {
 double tbld__ring_area(const double *p, size_t n);
 /* Even-odd point-in-ring test. */
 int tbld__point_in_ring(const double *p, size_t n, double x, double y);
+/* Ring p (n points) cut at the points where its segments cross into simple loops (lib/buildings/untangle.c):
+ * *out (malloc'd) holds *nloops loops of (*sizes)[k] points each (loops of fewer than 3 points dropped). */
+int tbld__ring_loops(const double *p, size_t n, double **out, size_t **sizes, size_t *nloops);
 /* Inside the outer ring and outside every hole of f. */
 int tbld__point_in_footprint(const tbld__footprint *f, double x, double y);
 

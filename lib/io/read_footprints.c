@@ -102,11 +102,49 @@ typedef struct {
   const tbld_footprints_read_options *o;
   tbld_footprints *fp;
   OGRCoordinateTransformationH ct;
-  size_t rules[6], skipped, nonpoly;
+  size_t rules[6], skipped, nonpoly, dropped_holes, untangled;
   int degrees; /* the layer's CRS is geographic: every point must look like degrees */
   double *xy;
   size_t *sizes, capxy, capr;
 } reader;
+
+/* A footprint whose outer ring crosses itself (the context holds why it was refused), cut into the simple
+ * loops of that ring, each a footprint with the holes inside it ("id", "id#2", ...); TBLD_EINVAL when the
+ * ring does not cross itself or a loop is refused too (then nothing was added). */
+static int untangle(reader *R, const char *id, size_t nrings, double height, double minh, int rule) {
+  char why[1024];
+  snprintf(why, sizeof why, "%s", tbld_context_errmsg(R->ctx));
+  size_t n = R->sizes[0], nloops = 0, *ls = NULL, before = R->fp->n;
+  if (n > 1 && R->xy[0] == R->xy[2 * n - 2] && R->xy[1] == R->xy[2 * n - 1]) n--;
+  double *loops = NULL, *xy = NULL;
+  size_t *sz = malloc((nrings + 1) * sizeof *sz), total = 0;
+  for (size_t r = 0; r < nrings; r++) total += R->sizes[r];
+  int rc = sz && (xy = malloc(2 * (total + 1) * sizeof *xy)) ? tbld__ring_loops(R->xy, n, &loops, &ls, &nloops) : TBLD_ENOMEM;
+  if (rc == TBLD_OK && nloops < 2) rc = TBLD_EINVAL;
+  for (size_t k = 0, at = 0; rc == TBLD_OK && k < nloops; at += ls[k], k++) {
+    size_t m = ls[k], rings = 1, hole = R->sizes[0];
+    memcpy(xy, loops + 2 * at, 2 * m * sizeof *xy), sz[0] = m;
+    for (size_t r = 1; r < nrings; hole += R->sizes[r], r++) /* the holes whose first point the loop holds */
+      if (tbld__point_in_ring(loops + 2 * at, ls[k], R->xy[2 * hole], R->xy[2 * hole + 1])) {
+        memcpy(xy + 2 * m, R->xy + 2 * hole, 2 * R->sizes[r] * sizeof *xy);
+        m += R->sizes[r], sz[rings++] = R->sizes[r];
+      }
+    char name[600];
+    snprintf(name, sizeof name, k ? "%s#%zu" : "%s", id, k + 1);
+    rc = tbld_footprints_add(R->ctx, R->fp, name, xy, sz, rings, height, minh);
+    if (rc == TBLD_OK) R->fp->items[R->fp->n - 1].rule = rule;
+  }
+  if (rc == TBLD_OK) {
+    R->rules[rule] += nloops, R->untangled++;
+    tbld__log(R->ctx, TBLD_LOG_WARNING, "%s: %s: cut into %zu simple footprints ('%s' to '%s#%zu')", R->path, why,
+              nloops, id, id, nloops);
+  } else {
+    for (tbld__footprint *f; R->fp->n > before;) f = &R->fp->items[--R->fp->n], free(f->id), free(f->xy), free(f->sizes);
+    tbld__error(R->ctx, TBLD_EINVAL, "%s", why);
+  }
+  free(loops), free(ls), free(xy), free(sz);
+  return rc == TBLD_ENOMEM ? tbld__error(R->ctx, rc, "out of memory") : rc;
+}
 
 static int add_polygon(reader *R, OGRGeometryH poly, const char *id, double height, int rule, double minh) {
   int nr = OGR_G_GetGeometryCount(poly);
@@ -123,27 +161,38 @@ static int add_polygon(reader *R, OGRGeometryH poly, const char *id, double heig
     if (!q) return tbld__error(R->ctx, TBLD_ENOMEM, "out of memory");
     R->sizes = q, R->capr = (size_t)nr;
   }
-  size_t k = 0;
+  size_t k = 0, kept = 0; /* points and rings kept */
   int rc = TBLD_OK;
-  for (int r = 0; r < nr; r++) {
+  for (int r = 0; r < nr && rc == TBLD_OK; r++) {
     OGRGeometryH ring = OGR_G_GetGeometryRef(poly, r);
-    int np = OGR_G_GetPointCount(ring);
-    R->sizes[r] = (size_t)np;
+    int np = OGR_G_GetPointCount(ring), bad = -1;
+    for (int i = 0; i < np && bad < 0; i++)
+      if (R->degrees && !(fabs(OGR_G_GetX(ring, i)) <= 360 && fabs(OGR_G_GetY(ring, i)) <= 90)) bad = i;
+    if (bad >= 0 && r > 0 && R->o->skip_invalid) { /* a hole that cannot be right: dropped alone */
+      tbld__log(R->ctx, TBLD_LOG_WARNING, "%s: footprint '%s': hole %d dropped: its point %d (%g, %g) is not in "
+                "degrees like the rest of the file", R->path, id, r, bad, OGR_G_GetX(ring, bad), OGR_G_GetY(ring, bad));
+      R->dropped_holes++;
+      continue;
+    }
+    if (bad >= 0) {
+      rc = tbld__error(R->ctx, TBLD_EINVAL, "footprint '%s': ring %d point %d (%g, %g) is not in degrees like "
+                       "the rest of the file", id, r, bad, OGR_G_GetX(ring, bad), OGR_G_GetY(ring, bad));
+      break;
+    }
+    R->sizes[kept++] = (size_t)np;
     for (int i = 0; i < np; i++, k++) {
       double x = OGR_G_GetX(ring, i), y = OGR_G_GetY(ring, i), z = 0;
-      if (R->degrees && rc == TBLD_OK && !(fabs(x) <= 360 && fabs(y) <= 90))
-        rc = tbld__error(R->ctx, TBLD_EINVAL, "footprint '%s': ring %d point %d (%g, %g) is not in degrees like "
-                                              "the rest of the file", id, r, i, x, y);
       if (R->ct && !OCTTransform(R->ct, 1, &x, &y, &z)) x = y = NAN;
       R->xy[2 * k] = x, R->xy[2 * k + 1] = y;
     }
   }
-  if (rc == TBLD_OK) rc = tbld_footprints_add(R->ctx, R->fp, id, R->xy, R->sizes, (size_t)nr, height, minh);
+  if (rc == TBLD_OK) rc = tbld_footprints_add(R->ctx, R->fp, id, R->xy, R->sizes, kept, height, minh);
   if (rc == TBLD_OK) {
     R->fp->items[R->fp->n - 1].rule = rule;
     R->rules[rule]++;
     return TBLD_OK;
   }
+  if (rc == TBLD_EINVAL && R->o->skip_invalid && untangle(R, id, kept, height, minh, rule) == TBLD_OK) return TBLD_OK;
   if (rc == TBLD_EINVAL && R->o->skip_invalid) {
     tbld__log(R->ctx, TBLD_LOG_WARNING, "%s: skipped: %s", R->path, tbld_context_errmsg(R->ctx));
     R->skipped++;
@@ -360,9 +409,10 @@ int tbld_footprints_read(tbld_context *ctx, const char *path, const tbld_footpri
     return rc;
   }
   tbld__log(ctx, TBLD_LOG_INFO, "%s: %zu footprints; heights from the attribute %zu, from levels %zu, default %zu, "
-                                "unknown %zu; %zu invalid skipped, %zu non-polygon features ignored", path, R.fp->n,
+                                "unknown %zu; %zu invalid skipped, %zu crossing themselves cut into simple ones, %zu bad holes dropped, "
+                                "%zu non-polygon features ignored", path, R.fp->n,
             R.rules[TBLD_HEIGHT_ATTRIBUTE], R.rules[TBLD_HEIGHT_LEVELS], R.rules[TBLD_HEIGHT_DEFAULT],
-            R.rules[TBLD_HEIGHT_UNKNOWN], R.skipped, R.nonpoly);
+            R.rules[TBLD_HEIGHT_UNKNOWN], R.skipped, R.untangled, R.dropped_holes, R.nonpoly);
   *out = R.fp;
   return tbld__ok(ctx);
 }

@@ -178,10 +178,53 @@ class BadInput(unittest.TestCase):
                 self.assertIn(why, err)
                 self.assertIn("footprint '0'", err)
                 self.assertFalse(os.path.exists(out))
+                if name == "bowtie":
+                    continue  # cut into its lobes with --skip-invalid: test_repaired_with_skip_invalid
                 rc, _, err = run("tbld-buildings", "--footprints", src, "--flat-ground", "0", "--skip-invalid",
                                  "-o", out)
                 self.assertEqual(rc, 2)  # nothing left
                 self.assertIn("no polygon footprint", err)
+
+    def test_repaired_with_skip_invalid(self):
+        """--skip-invalid drops only what cannot be made valid: a ring crossing itself (a bow tie) or touching
+        itself (two squares joined at a corner) is cut into its simple loops; in a lon/lat file, a hole in
+        other coordinates is dropped and its footprint kept."""
+        two = ('{"type":"Feature","properties":{"height":10,"id":"eight"},"geometry":{"type":"Polygon",'
+               '"coordinates":[[[20,0],[30,0],[30,10],[25,10],[25,0],[25,-10],[20,-10],[20,0]]]}}')
+        src = self.write("tangled", BAD["bowtie"][0])
+        with open(src) as f:
+            text = f.read()
+        with open(src, "w") as f:
+            f.write(text[:-2] + "," + two + "]}")
+        out = tmp("tangled.ply")
+        rc, _, err = run("tbld-buildings", "--footprints", src, "--flat-ground", "0", "-o", out)
+        self.assertEqual(rc, 2, err)
+        rc, _, err = run("tbld-buildings", "--footprints", src, "--flat-ground", "0", "--skip-invalid", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("footprint '0': ring 0 crosses or touches itself near (5.000, 5.000)", err)
+        self.assertIn("cut into 2 simple footprints ('eight' to 'eight#2')", err)
+        self.assertIn("4 footprints;", err)
+        _, js, _ = run("tbld-check", "-q", out)
+        r = json.loads(js)
+        self.assertTrue(r["valid"] and r["closed"])
+        self.assertEqual(r["components"], 4)
+        # two triangles of 25 m2 and two squares of 50 m2, 10 m tall on a base 1 m below the ground; the
+        # corner the squares share is split (1 mm copies)
+        self.assertAlmostEqual(r["signed_volume"], (2 * 25 + 2 * 50) * 11, delta=1.0)
+        ll = tmp("lonlat_hole.geojson")
+        with open(ll, "w") as f:
+            f.write('{"type":"FeatureCollection","features":[{"type":"Feature","properties":{"height":10},'
+                    '"geometry":{"type":"Polygon","coordinates":[[[-71.06,42.36],[-71.0598,42.36],[-71.0598,42.3602],'
+                    '[-71.06,42.3602],[-71.06,42.36]],[[330000,4690000],[330001,4690000],[330001,4690001],'
+                    '[330000,4690000]]]}}]}')
+        rc, _, err = run("tbld-buildings", "--footprints", ll, "--flat-ground", "0", "-o", tmp("ll.ply"))
+        self.assertEqual(rc, 2, err)
+        self.assertIn("is not in degrees", err)
+        rc, _, err = run("tbld-buildings", "--footprints", ll, "--flat-ground", "0", "--skip-invalid", "-o",
+                         tmp("ll.ply"))
+        self.assertEqual(rc, 0, err)
+        self.assertIn("footprint '0': hole 1 dropped", err)
+        self.assertIn("1 footprints;", err)
 
     def test_heights_and_terrain(self):
         square = '{"type":"Polygon","coordinates":[[[0,0],[4,0],[4,4],[0,4],[0,0]]]}'
