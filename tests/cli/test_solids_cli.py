@@ -115,16 +115,17 @@ class Munich(unittest.TestCase):
         self.assertEqual(ours["boundary_loops"], 1)
 
     def test_flat_ground_at_the_feet(self):
-        """A block whose neighbours' walls cross just above their feet (objects 946 and 950 of the whole
-        city), on a flat ground exactly at z = 0: the walls go on below the feet, so the join is valid."""
+        """A block with buildings whose walls cross just above their feet (element_723 and element_729, among
+        others), on a flat ground exactly at z = 0: the walls go on below the feet, so the join is valid (with
+        vertical skirts, gaps between such neighbours closed exactly on the ground: non-manifold vertices)."""
         solids, src = os.path.join(TMP, "ts_flat_solids.ply"), os.path.join(TMP, "ts_flat_block")
-        block(src, -700, -180, -400, 120)
+        block(src, -620, -80, -500, 20)
         rc, _, err = run("tbld-solids", "-q", src, "--parts-sep", "-itu_", "--bottom", "-1", "-o", solids)
         self.assertEqual(rc, 0, err)
         asc = os.path.join(TMP, "ts_flat.asc")
         with open(asc, "w") as f:
-            f.write("ncols 110\nnrows 110\nxllcorner -760\nyllcorner -240\ncellsize 4\n")
-            f.write(("0 " * 110 + "\n") * 110)
+            f.write("ncols 60\nnrows 60\nxllcorner -680\nyllcorner -150\ncellsize 4\n")
+            f.write(("0 " * 60 + "\n") * 60)
         ours = on_terrain(self, asc, solids, "ts_flat")
         self.assertEqual((ours["boundary_loops"], ours["nonmanifold_vertices"]), (1, 0))
 
