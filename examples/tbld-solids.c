@@ -41,6 +41,14 @@ static int push(names *s, const char *p) {
   return (s->v[s->n] = strdup(p)) ? (s->n++, 1) : 0;
 }
 
+/* Frees the names of a and b; returns status (an early exit while parsing the options). */
+static int names_free(names *a, names *b, int status) {
+  for (size_t k = 0; k < a->n; k++) free(a->v[k]);
+  for (size_t k = 0; k < b->n; k++) free(b->v[k]);
+  free(a->v), free(b->v);
+  return status;
+}
+
 static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
 static int is_mesh(const char *name) {
@@ -91,7 +99,7 @@ int main(int argc, char **argv) {
     const char *a = argv[i];
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
       fputs(usage, stdout);
-      return CLI_OK;
+      return names_free(&args, &exclude, CLI_OK);
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--skip-invalid")) uo.skip_invalid = 1;
     else if (!strcmp(a, "-o") || !strcmp(a, "--parts-sep") || !strcmp(a, "--exclude") || !strcmp(a, "--bottom") ||
@@ -99,42 +107,42 @@ int main(int argc, char **argv) {
              !strcmp(a, "--repair-offset")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "tbld-solids: %s needs a value\n", a);
-        return CLI_BAD_INPUT;
+        return names_free(&args, &exclude, CLI_BAD_INPUT);
       }
       const char *v = argv[++i];
       if (!strcmp(a, "-o")) outp = v;
       else if (!strcmp(a, "--parts-sep")) sep = v;
       else if (!strcmp(a, "--objects")) objects = v;
       else if (!strcmp(a, "--exclude")) {
-        if (!push(&exclude, v)) return CLI_BAD_INPUT;
+        if (!push(&exclude, v)) return names_free(&args, &exclude, CLI_BAD_INPUT);
       } else if (!strcmp(a, "--bottom")) {
         if (!cli_parse_double(v, &so.bottom_z)) {
           fprintf(stderr, "tbld-solids: --bottom wants a number, got '%s'\n", v);
-          return CLI_BAD_INPUT;
+          return names_free(&args, &exclude, CLI_BAD_INPUT);
         }
         so.extend_bottom = 1;
       } else if (!strcmp(a, "--repair-alpha") || !strcmp(a, "--repair-offset")) {
         double *d = a[9] == 'a' ? &uo.repair_alpha : &uo.repair_offset;
         if (!cli_parse_double(v, d) || !(*d >= 0) || (*d == 0 && a[9] == 'o')) {
           fprintf(stderr, "tbld-solids: %s wants a %s distance, got '%s'\n", a, a[9] == 'a' ? "non-negative" : "positive", v);
-          return CLI_BAD_INPUT;
+          return names_free(&args, &exclude, CLI_BAD_INPUT);
         }
       } else if (!cli_parse_double(v, &uo.touch_gap) || uo.touch_gap <= 0) {
         fprintf(stderr, "tbld-solids: --touch-gap wants a positive number, got '%s'\n", v);
-        return CLI_BAD_INPUT;
+        return names_free(&args, &exclude, CLI_BAD_INPUT);
       }
     } else if (a[0] == '-' && a[1]) {
       fprintf(stderr, "tbld-solids: unknown option '%s' (see --help)\n", a);
-      return CLI_BAD_INPUT;
-    } else if (!push(&args, a)) return CLI_BAD_INPUT;
+      return names_free(&args, &exclude, CLI_BAD_INPUT);
+    } else if (!push(&args, a)) return names_free(&args, &exclude, CLI_BAD_INPUT);
   }
   if (!args.n || !outp) {
     fputs(usage, stderr);
-    return CLI_BAD_INPUT;
+    return names_free(&args, &exclude, CLI_BAD_INPUT);
   }
-  if (!cli_output_format_ok("tbld-solids", outp)) return CLI_BAD_INPUT;
+  if (!cli_output_format_ok("tbld-solids", outp)) return names_free(&args, &exclude, CLI_BAD_INPUT);
   cli c;
-  if (cli_init(&c, "tbld-solids", quiet) != CLI_OK) return CLI_INTERNAL;
+  if (cli_init(&c, "tbld-solids", quiet) != CLI_OK) return names_free(&args, &exclude, CLI_INTERNAL);
   for (size_t k = 0; k < args.n; k++)
     if (expand(args.v[k], &files, &exclude) != 0) {
       cli_fail(&c, "out of memory listing %s", args.v[k]);
