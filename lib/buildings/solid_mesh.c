@@ -181,25 +181,7 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
     memcpy(m->tri, b.tri, 3 * b.nt * sizeof(uint32_t));
     memcpy(m->label, b.lab, b.nt);
     memcpy(m->object, b.obj, b.nt * sizeof(int32_t));
-    double vol = 0;
-    for (size_t f = 0; f < m->nt; f++) {
-      const double *p = m->xyz + 3 * (size_t)m->tri[3 * f], *q = m->xyz + 3 * (size_t)m->tri[3 * f + 1],
-                   *r = m->xyz + 3 * (size_t)m->tri[3 * f + 2];
-      vol += p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
-    }
-    rep.flipped = vol < 0;
-    for (size_t f = 0; f < m->nt; f++) {
-      uint32_t *t = m->tri + 3 * f;
-      if (vol < 0) { /* inward: reverse every face */
-        uint32_t x = t[1];
-        t[1] = t[2], t[2] = x;
-      }
-      if (m->label[f] != TBLD_LABEL_UNKNOWN) continue;
-      double nn[3]; /* unlabelled faces (and the caps) by their outward normal */
-      newell(m->xyz, t, 3, nn);
-      double l = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-      m->label[f] = l > 0 && nn[2] > 0.5 * l ? TBLD_LABEL_ROOF : l > 0 && nn[2] < -0.5 * l ? TBLD_LABEL_BASE : TBLD_LABEL_WALL;
-    }
+    rep.flipped = tbld__mesh_outward_labelled(m); /* unlabelled faces (and the caps) by their outward normal */
     *out = m;
   }
   free(b.xyz), free(b.tri), free(b.lab), free(b.obj);

@@ -58,6 +58,10 @@ int tbld__progress(tbld_context *ctx, double fraction, const char *stage);
 
 /* Allocates a mesh with room for nv vertices and nt faces (labels UNKNOWN, objects -1); NULL on OOM. */
 tbld_mesh *tbld__mesh_alloc(size_t nv, size_t nt);
+/* Closed mesh m made to face outward (every face reversed when its signed volume is negative), and its faces
+ * of label UNKNOWN labelled by their normal: ROOF within 60 degrees of up, BASE of down, WALL otherwise.
+ * Returns 1 when the faces were reversed. */
+int tbld__mesh_outward_labelled(tbld_mesh *m);
 /* The faces faces[0..n) of m (labels and objects too) as a mesh of their own, its vertices in m's order;
  * *vmap (malloc'd, may be NULL if not wanted): each vertex's index in m. NULL on OOM. */
 tbld_mesh *tbld__mesh_subset(const tbld_mesh *m, const size_t *faces, size_t n, uint32_t **vmap);

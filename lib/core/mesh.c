@@ -16,6 +16,27 @@ const char *tbld_label_name(int label) {
   }
 }
 
+int tbld__mesh_outward_labelled(tbld_mesh *m) {
+  double vol = 0;
+  for (size_t f = 0; f < m->nt; f++) {
+    const double *p = tbld__vtx(m, f, 0), *q = tbld__vtx(m, f, 1), *r = tbld__vtx(m, f, 2);
+    vol += p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0]);
+  }
+  for (size_t f = 0; f < m->nt; f++) {
+    uint32_t *t = m->tri + 3 * f;
+    if (vol < 0) { /* inward: reverse every face */
+      uint32_t x = t[1];
+      t[1] = t[2], t[2] = x;
+    }
+    if (m->label[f] != TBLD_LABEL_UNKNOWN) continue;
+    double n[3];
+    tbld__tri_cross(m, f, n);
+    double l = tbld__norm(n);
+    m->label[f] = l > 0 && n[2] > 0.5 * l ? TBLD_LABEL_ROOF : l > 0 && n[2] < -0.5 * l ? TBLD_LABEL_BASE : TBLD_LABEL_WALL;
+  }
+  return vol < 0;
+}
+
 tbld_mesh *tbld__mesh_alloc(size_t nv, size_t nt) {
   tbld_mesh *m = calloc(1, sizeof *m);
   if (!m) return NULL;

@@ -75,7 +75,7 @@ static int mend_unfit(tbld_context *ctx, size_t i, void *user) {
   size_t nt = (*piece)->nt;
   if (o->repair_alpha > 0) {
     tbld_mesh *w = NULL;
-    int ok = 0, rc = tbld__solid_wrap(ctx, *piece, o->repair_alpha, o->repair_offset, 1, &w);
+    int ok = 0, rc = tbld__solid_wrap(ctx, *piece, o->repair_alpha, o->repair_offset, obj, &w);
     if (rc == TBLD_ENOMEM) return rc;
     if (rc == TBLD_OK) rc = solid_ok(ctx, w, &ok, NULL);
     else tbld__ok(ctx);

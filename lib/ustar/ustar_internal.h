@@ -52,8 +52,8 @@ int tbld__ustar_flip_caps(tbld_mesh *m, size_t *flipped);
  * a new mesh on success. */
 int tbld__unpinch(const tbld_mesh *m, double gap, tbld_mesh **out, size_t *moved);
 
-/* The 3D alpha wrap of solid m (lib/ustar/repair.c): outward, faces labelled by their normal (roof, base, wall)
- * and given m's object id; simplified: then simplified within 2.5 offsets of m's faces. */
-int tbld__solid_wrap(tbld_context *ctx, const tbld_mesh *m, double alpha, double offset, int simplified, tbld_mesh **out);
+/* The 3D alpha wrap of solid m (lib/ustar/repair.c), simplified within 2.5 offsets of m's faces: outward, faces
+ * labelled by their normal (roof, base, wall) and given the object id. */
+int tbld__solid_wrap(tbld_context *ctx, const tbld_mesh *m, double alpha, double offset, int32_t object, tbld_mesh **out);
 
 #endif /* TBLD_USTAR_INTERNAL_H */
