@@ -28,7 +28,7 @@ static const char usage[] =
     "                        --skip-outside, --skip-invalid\n"
     "  --tol-terrain M       simplification: terrain within M (default --max-error, else 0.5)\n"
     "  --tol-buildings M     walls and roofs within M (0.1)\n"
-    "  --min-angle DEG       refine the simplified faces to DEG where the input allows (default 0: none)\n"
+    "  --min-angle DEG       refine the simplified faces to DEG where the input allows (default 1)\n"
     "  --no-simplify         the joined shell as U* made it\n"
     "  --demo                the bundled sample: Cape Town University Estate (NGI DEM, OSM footprints)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
@@ -179,8 +179,9 @@ int main(int argc, char **argv) {
     cli_info(&c, "U*        %zu terrain + %zu building faces kept (%.2f s)", ur.faces_a, ur.faces_b, t[3] - t[2]);
     if (simplify)
       cli_info(&c, "simplify  %zu -> %zu triangles (%.1f %%; terrain within %g m, buildings %g m; %zu polygons, %zu "
-               "terrain TINs) (%.2f s)", sr.faces_in, sr.faces_out, 100.0 * (double)sr.faces_out / (double)sr.faces_in,
-               so.cluster.label_tol[TBLD_LABEL_TERRAIN], tol_buildings, sr.polygons, sr.heightfields, t[4] - t[3]);
+               "terrain TINs; %zu slivers below 1 degree, %zu more forced by the input) (%.2f s)", sr.faces_in,
+               sr.faces_out, 100.0 * (double)sr.faces_out / (double)sr.faces_in, so.cluster.label_tol[TBLD_LABEL_TERRAIN],
+               tol_buildings, sr.polygons, sr.heightfields, sr.slivers, sr.slivers_forced, t[4] - t[3]);
     cli_info(&c, "check     %zu triangles, %llu component(s), %llu border loop(s): %s (%.2f s); written to %s",
              tbld_mesh_num_triangles(c.ctx, scene), (unsigned long long)r.components,
              (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", t[5] - t[4], outp);

@@ -17,7 +17,7 @@ static const char *usage =
     "                 the same for terrain faces, for walls, roofs and bases (default: --tol)\n"
     "  --angle DEG    largest angle of a face's normal to its polygon's plane (2)\n"
     "  --any-object   let faces of different objects share a polygon\n"
-    "  --min-angle DEG  refine until new angles are at least DEG where the input allows (0: none)\n"
+    "  --min-angle DEG  refine until new angles are at least DEG where the input allows (default 1; 0: none)\n"
     "  --max-area M2, --max-edge M  largest new face, longest new edge (terrain: in plan; default no limit)\n"
     "  --terrain-planes  cluster terrain in planes too, rather than as a TIN\n"
     "  -o OUT         output mesh\n"
@@ -84,11 +84,11 @@ int main(int argc, char **argv) {
   if (rc != TBLD_OK) status = cli_fail_ctx(&c);
   else {
     cli_info(&c, "%s: %zu triangles -> %zu polygons (%zu terrain TINs), %zu contours -> %zu triangles (%.1f %%; %zu "
-             "polygons kept their faces; %zu points added, smallest angle %.1f degrees, %zu faces below %g; TIN error "
-             "%.3f m), %llu border loop(s), %s -> %s (cluster %.2f s, triangulate %.2f s)", in, sr.faces_in,
+             "polygons kept their faces; %zu points added, smallest angle %.1f degrees, %zu faces below %g; %zu slivers "
+             "below 1 degree, %zu more forced by the input; TIN error %.3f m), %llu border loop(s), %s -> %s (cluster %.2f s, triangulate %.2f s)", in, sr.faces_in,
              sr.polygons, sr.heightfields, sr.contours, sr.faces_out,
              sr.faces_in ? 100.0 * (double)sr.faces_out / (double)sr.faces_in : 0.0, sr.kept, sr.steiner,
-             sr.min_angle, sr.below_min_angle, so.quality.min_angle, sr.tin_max_err,
+             sr.min_angle, sr.below_min_angle, so.quality.min_angle, sr.slivers, sr.slivers_forced, sr.tin_max_err,
              (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", outp, sr.seconds_cluster,
              sr.seconds_triangulate);
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the simplified shell is not valid (run tbld-check)");

@@ -83,12 +83,15 @@ TBLD_API const uint32_t *tbld_polyset_contour(tbld_context *ctx, const tbld_poly
 typedef struct tbld_triangulate_options {
   unsigned int version; /**< TBLD_TRIANGULATE_OPTIONS_VERSION */
   double min_angle;     /**< degrees: Delaunay refinement until every new angle is at least this, where the
-                             input's own angles allow (0: none; up to about 30, 20.7 always terminates) */
+                             input's own angles allow (default 1, so that no face is a needle a ray tracer's float
+                             tests miss; 0: none; up to about 30, 20.7 always terminates). A terrain TIN is refined
+                             for its angles in plan and, where its plan angles are below 20 degrees, for 1 degree
+                             in 3D (a steep slope) */
   double max_area;      /**< m^2: largest new face (terrain: in plan); 0: no limit */
   double max_edge;      /**< m: longest new edge (terrain: in plan); 0: no limit */
 } tbld_triangulate_options;
 #define TBLD_TRIANGULATE_OPTIONS_VERSION 1
-#define TBLD_TRIANGULATE_OPTIONS_INIT {TBLD_TRIANGULATE_OPTIONS_VERSION, 0, 0, 0}
+#define TBLD_TRIANGULATE_OPTIONS_INIT {TBLD_TRIANGULATE_OPTIONS_VERSION, 1.0, 0, 0}
 
 /** What a simplification did and measured. \since 0.1 */
 typedef struct tbld_simplify_report {
@@ -105,6 +108,13 @@ typedef struct tbld_simplify_report {
   double tin_max_err;        /**< terrain TINs: the largest vertical distance to the input left (measured at
                                   the input's vertices and where its edges cross the TIN's) */
   double seconds_cluster, seconds_triangulate;
+  size_t slivers;            /**< new faces with an angle below TBLD_SLIVER_DEG (1 degree, in 3D) that the input
+                                  does not force (none with the default quality, but on a cliff steeper than
+                                  about 87 degrees or where a refinement stopped at its budget) \since 0.1 */
+  size_t slivers_forced;     /**< faces below TBLD_SLIVER_DEG that the input forces: that corner lies between two
+                                  of the polygon's contour edges, or the face spans a part of its polygon narrower
+                                  than the polygon's tolerance (a footprint or a gap a few millimetres wide), or
+                                  it is one of the faces a polygon kept \since 0.1 */
 } tbld_simplify_report;
 
 /** Rebuilds mesh from the polyset clustered from it: the contours cut into chains between corners (vertices
@@ -136,8 +146,9 @@ typedef struct tbld_simplify_options {
 #define TBLD_SIMPLIFY_OPTIONS_INIT {TBLD_SIMPLIFY_OPTIONS_VERSION, TBLD_CLUSTER_OPTIONS_INIT, TBLD_TRIANGULATE_OPTIONS_INIT}
 
 /** Simplifies an oriented 2-manifold: tbld_mesh_cluster() then tbld_polyset_triangulate() (by default
- *  dist_tol 0.1 m, 2 degrees, terrain as TINs, no quality refinement: the fewest faces; set quality.min_angle
- *  to 20 for well-shaped ones, at a cost in faces where walls are thin). The result has the same border
+ *  dist_tol 0.1 m, 2 degrees, terrain as TINs, refined to 1 degree: no needle the input does not force, for
+ *  about 1 % more faces; set quality.min_angle to 0 for the fewest faces, or to 20 for well-shaped ones, at a
+ *  cost in faces where walls are thin). The result has the same border
  *  loops and components, every face the label and object of the faces it replaces, and lies within dist_tol
  *  (per label) of the input both ways. opts and report may be NULL. \since 0.1 */
 TBLD_API int tbld_mesh_simplify(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simplify_options *opts,

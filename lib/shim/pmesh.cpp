@@ -43,22 +43,82 @@ typedef CDT::Face_handle Face;
 typedef CDT::Vertex_handle Vertex;
 typedef K::Point_2 P2;
 
-// Shape (sin^2 of the smallest angle), longest edge and area criteria for Mesh_2.
+// A ray tracer's float tests miss needles: below this many degrees a face is a sliver (TBLD_SLIVER_DEG).
+const double SLIVER_DEG = 1.0;
+// Plan faces at least this good are never refined for their angle in 3D: the Delaunay refinement then still
+// terminates (its bound is 20.7 degrees); only a cliff steeper than about 87 degrees leaves slivers above it.
+const double PLAN_FLOOR_DEG = 20.0;
+
+// Height of the plane through face f's corners at (x, y).
+double plane_z(const Face &f, double x, double y) {
+  const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+  double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
+  double d = bx * cy - cx * by, px = x - a.x(), py = y - a.y();
+  if (d == 0) return f->vertex(0)->info().z;
+  double l1 = (px * cy - cx * py) / d, l2 = (bx * py - px * by) / d;
+  double za = f->vertex(0)->info().z;
+  return za + l1 * (f->vertex(1)->info().z - za) + l2 * (f->vertex(2)->info().z - za);
+}
+
+// The angle at a of triangle a b c, in degrees.
+double corner_angle(const P2 &a, const P2 &b, const P2 &c) {
+  double ux = b.x() - a.x(), uy = b.y() - a.y(), wx = c.x() - a.x(), wy = c.y() - a.y();
+  return std::atan2(std::fabs(ux * wy - uy * wx), ux * wx + uy * wy) * 180.0 / M_PI;
+}
+
+double min_angle_deg(const P2 &a, const P2 &b, const P2 &c) {
+  return std::min({corner_angle(a, b, c), corner_angle(b, c, a), corner_angle(c, a, b)});
+}
+
+// A point of a face with its height (0 in a plane's own frame).
+struct P3 {
+  double x, y, z;
+};
+P3 lift(const Vertex &v) { return {v->point().x(), v->point().y(), v->info().z}; }
+
+// The angle at a of triangle a b c in 3D, in degrees.
+double corner_angle3(const P3 &a, const P3 &b, const P3 &c) {
+  double u[3] = {b.x - a.x, b.y - a.y, b.z - a.z}, w[3] = {c.x - a.x, c.y - a.y, c.z - a.z};
+  double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+  return std::atan2(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) *
+         180.0 / M_PI;
+}
+
+// Face f's three corner angles in 3D (k: at vertex k).
+void angles3(const Face &f, double ang[3]) {
+  P3 p[3] = {lift(f->vertex(0)), lift(f->vertex(1)), lift(f->vertex(2))};
+  for (int k = 0; k < 3; ++k) ang[k] = corner_angle3(p[k], p[CDT::ccw(k)], p[CDT::cw(k)]);
+}
+
+// A height field's point the refinement added takes its height on the TIN as it was before (tin); UINT32_MAX - 1
+// then marks it new with its height known.
+void give_height(const CDT &tin, const Vertex &v) {
+  if (v->info().id != UINT32_MAX) return;
+  Face f = tin.locate(v->point());
+  v->info().z = tin.is_infinite(f) ? 0 : plane_z(f, v->point().x(), v->point().y());
+  v->info().id = UINT32_MAX - 1;
+}
+
+// Shape (sin^2 of the smallest angle), longest edge and area criteria for Mesh_2; on a height field (tin set)
+// a face is bad too when it is a sliver in 3D while its plan angles are below PLAN_FLOOR_DEG (a steep slope).
 // A face with an edge shorter than min_edge is never bad for its shape (inner points alone cannot mend the
 // corner of a small input angle: they would crowd into it without end).
 class criteria : public CGAL::Delaunay_mesh_criteria_2<CDT> {
   double edge2_, area_, min2_;
+  const CDT *tin_;
 
  public:
   typedef CGAL::Delaunay_mesh_criteria_2<CDT> Base;
   typedef Base::Quality Quality;
-  criteria(double sin2, double max_edge, double max_area, double min_edge)
-      : Base(sin2), edge2_(max_edge * max_edge), area_(max_area), min2_(min_edge * min_edge) {}
+  criteria(double sin2, double max_edge, double max_area, double min_edge, const CDT *tin)
+      : Base(sin2), edge2_(max_edge * max_edge), area_(max_area), min2_(min_edge * min_edge), tin_(tin) {}
   class Is_bad : public Base::Is_bad {
     double edge2_, area_, min2_;
+    const CDT *tin_;
 
    public:
-    Is_bad(double b, double e2, double a, double m2, const K &k) : Base::Is_bad(b, k), edge2_(e2), area_(a), min2_(m2) {}
+    Is_bad(double b, double e2, double a, double m2, const CDT *tin, const K &k)
+        : Base::Is_bad(b, k), edge2_(e2), area_(a), min2_(m2), tin_(tin) {}
     CGAL::Mesh_2::Face_badness operator()(const Quality q) const { return Base::Is_bad::operator()(q); }
     CGAL::Mesh_2::Face_badness operator()(const Face &f, Quality &q) const {
       const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
@@ -69,10 +129,17 @@ class criteria : public CGAL::Delaunay_mesh_criteria_2<CDT> {
         return CGAL::Mesh_2::IMPERATIVELY_BAD;
       }
       CGAL::Mesh_2::Face_badness r = Base::Is_bad::operator()(f, q);
+      if (r == CGAL::Mesh_2::NOT_BAD && tin_ && min_angle_deg(a, b, c) < PLAN_FLOOR_DEG) {
+        double ang[3];
+        for (int k = 0; k < 3; ++k) give_height(*tin_, f->vertex(k));
+        angles3(f, ang);
+        double m = std::min({ang[0], ang[1], ang[2]});
+        if (m < SLIVER_DEG) q = Quality(std::sin(m * M_PI / 180.0) * std::sin(m * M_PI / 180.0)), r = CGAL::Mesh_2::BAD;
+      }
       return r == CGAL::Mesh_2::BAD && s < min2_ ? CGAL::Mesh_2::NOT_BAD : r;
     }
   };
-  Is_bad is_bad_object() const { return Is_bad(this->bound(), edge2_, area_, min2_, this->traits); }
+  Is_bad is_bad_object() const { return Is_bad(this->bound(), edge2_, area_, min2_, tin_, this->traits); }
 };
 
 // Refines cdt by Mesh_2 with inner points only (the rings' edges are shared: the caller splits them, on both
@@ -128,27 +195,6 @@ bool refine(CDT &cdt, const criteria &crit, size_t max_steiner) {
   return steps >= max_steiner && !mesher.is_refinement_done();
 }
 
-// Height of the plane through face f's corners at (x, y).
-double plane_z(const Face &f, double x, double y) {
-  const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
-  double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
-  double d = bx * cy - cx * by, px = x - a.x(), py = y - a.y();
-  if (d == 0) return f->vertex(0)->info().z;
-  double l1 = (px * cy - cx * py) / d, l2 = (bx * py - px * by) / d;
-  double za = f->vertex(0)->info().z;
-  return za + l1 * (f->vertex(1)->info().z - za) + l2 * (f->vertex(2)->info().z - za);
-}
-
-// The angle at a of triangle a b c, in degrees.
-double corner_angle(const P2 &a, const P2 &b, const P2 &c) {
-  double ux = b.x() - a.x(), uy = b.y() - a.y(), wx = c.x() - a.x(), wy = c.y() - a.y();
-  return std::atan2(std::fabs(ux * wy - uy * wx), ux * wx + uy * wy) * 180.0 / M_PI;
-}
-
-double min_angle_deg(const P2 &a, const P2 &b, const P2 &c) {
-  return std::min({corner_angle(a, b, c), corner_angle(b, c, a), corner_angle(c, a, b)});
-}
-
 // Point i of a vector, for spatial sorting of indices.
 struct point_map {
   const std::vector<P2> *v;
@@ -168,6 +214,7 @@ struct greedy {
   std::vector<double> err;
   double max_err = 0;
   size_t inserted = 0;
+  std::vector<uint32_t> keep_req = {}; // dropped contour points the TIN needs: to keep on their chains
 
   P2 pt(uint32_t i) const { return P2(in->xy[2 * i], in->xy[2 * i + 1]); }
 
@@ -341,8 +388,12 @@ struct greedy {
     Face f = cdt.locate(pt(c), lt, li, loc[c]);
     bool plain = !cdt.is_infinite(f) && f->is_in_domain() && lt != CDT::VERTEX &&
                  !(lt == CDT::EDGE && cdt.is_constrained(CDT::Edge(f, li)));
-    if (!plain) { // left out (a vertex there, on a ring, outside): never again; its face's worst anew
-      insert(c);
+    // a contour point the chains dropped goes back on its chain, for both sides (the caller keeps it and meshes
+    // again): inside, it would lie within rounding of a ring edge, a needle there
+    bool keep = plain && in->keep_requests && c >= nring + in->ncand;
+    if (keep) keep_req.push_back(c);
+    if (!plain || keep) { // left out (a vertex there, on a ring, outside, kept): never again; its face's worst anew
+      if (!keep) insert(c);
       if (vh[c] == Vertex()) vh[c] = cdt.infinite_vertex();
       if (cdt.is_infinite(loc[c])) return;
       Face g = loc[c];
@@ -422,11 +473,17 @@ struct greedy {
             double e = along(a, b);
             ok[3 * t + k] = e <= in->tol;
             if (e <= in->tol) continue;
-            uint32_t c = UINT32_MAX; // the endpoint (else the opposite corner) still out of the TIN, worse first
-            auto cand = [&](uint32_t x) { return x >= nring && vh[x] == Vertex(); };
-            if (cand(a) && (!cand(b) || err[a] >= err[b])) c = a;
-            else if (cand(b)) c = b;
-            else if (cand(o)) c = o;
+            // the endpoint (else the opposite corner) still out of the TIN, worse first; a dropped contour point
+            // last, as it lies on a ring edge within rounding and would make a needle there
+            uint32_t c = UINT32_MAX;
+            for (int pass = 0; pass < 2 && c == UINT32_MAX; ++pass) {
+              auto cand = [&](uint32_t x) {
+                return x >= nring && vh[x] == Vertex() && (pass == 1 || x < nring + in->ncand);
+              };
+              if (cand(a) && (!cand(b) || err[a] >= err[b])) c = a;
+              else if (cand(b)) c = b;
+              else if (cand(o)) c = o;
+            }
             if (c != UINT32_MAX) {
               if (!picked[c]) picked[c] = 1, pick.push_back(c);
             } else if (vh[a] != Vertex() && vh[b] != Vertex() && vh[a] != cdt.infinite_vertex() &&
@@ -453,11 +510,40 @@ struct greedy {
   }
 };
 
+// The corner of the smallest of three angles.
+int smallest(const double a[3]) { return a[0] <= a[1] && a[0] <= a[2] ? 0 : a[1] <= a[2] ? 1 : 2; }
+
+// 0: face f has no angle below SLIVER_DEG in 3D; 2: it has, forced by the input (that corner lies between two
+// of the polygon's edges; or all three corners are ring points and the face is narrower than floor: the rings
+// pass that near each other; or, on a TIN, its plan angles are all PLAN_FLOOR_DEG or more: a cliff steeper than
+// about 87 degrees, where the DEM's own faces are needles); 1: it has, though the input does not force it.
+int sliver(const Face &f, size_t nring, double floor, bool tin) {
+  double a3[3];
+  angles3(f, a3);
+  int k = smallest(a3);
+  if (a3[k] >= SLIVER_DEG) return 0;
+  if (f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) return 2;
+  if (tin && min_angle_deg(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()) >= PLAN_FLOOR_DEG)
+    return 2;
+  P3 p[3] = {lift(f->vertex(0)), lift(f->vertex(1)), lift(f->vertex(2))};
+  double l2max = 0, n[3], u[3] = {p[1].x - p[0].x, p[1].y - p[0].y, p[1].z - p[0].z},
+         w[3] = {p[2].x - p[0].x, p[2].y - p[0].y, p[2].z - p[0].z};
+  n[0] = u[1] * w[2] - u[2] * w[1], n[1] = u[2] * w[0] - u[0] * w[2], n[2] = u[0] * w[1] - u[1] * w[0];
+  bool ring = true;
+  for (int e = 0; e < 3; ++e) {
+    const P3 &a = p[e], &b = p[(e + 1) % 3];
+    l2max = std::max(l2max, (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
+    ring = ring && f->vertex(e)->info().id < nring;
+  }
+  double twice_area = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  return ring && twice_area < floor * std::sqrt(l2max) ? 2 : 1;
+}
+
 }  // namespace
 
 extern "C" void tbld_shim_pmesh_free(tbld_shim_pmesh_out *o) {
-  free(o->tri), free(o->new_xyz), free(o->split);
-  o->tri = NULL, o->new_xyz = NULL, o->split = NULL;
+  free(o->tri), free(o->new_xyz), free(o->split), free(o->keep);
+  o->tri = NULL, o->new_xyz = NULL, o->split = NULL, o->keep = NULL;
 }
 
 extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out) {
@@ -493,22 +579,17 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
           double l = std::hypot(in->xy[2 * j] - in->xy[2 * k], in->xy[2 * j + 1] - in->xy[2 * k + 1]);
           if (l > 0) shortest = std::min(shortest, l);
         }
-      criteria crit(s * s, in->max_edge, in->max_area, std::isfinite(shortest) ? 0.5 * shortest : 0);
+      double min_edge = std::isfinite(shortest) ? 0.5 * shortest : 0;
       // A TIN refined is another surface (the flips change it): its new points take their heights on the TIN
       // as it was, then the greedy check runs again and puts back the candidates it needs; a few times.
       for (int pass = 0; pass < 4; ++pass) {
         CDT before;
         if (in->z) before = cdt;
+        criteria crit(s * s, in->max_edge, in->max_area, min_edge, in->z ? &before : nullptr);
         out->capped |= refine(cdt, crit, in->max_steiner);
         drop_caps(cdt);
         if (!in->z) break;
-        Face hint;
-        for (Vertex v : cdt.finite_vertex_handles())
-          if (v->info().id == UINT32_MAX) {
-            Face f = hint = before.locate(v->point(), hint);
-            v->info().z = before.is_infinite(f) ? 0 : plane_z(f, v->point().x(), v->point().y());
-            v->info().id = UINT32_MAX - 1; // new, its height known
-          }
+        for (Vertex v : cdt.finite_vertex_handles()) give_height(before, v);
         size_t had = g.inserted;
         g.run();
         if (g.inserted == had) break;
@@ -529,10 +610,14 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
       std::vector<uint32_t> req;
       for (Face f : cdt.finite_face_handles()) {
         if (!in->split_requests || !f->is_in_domain()) continue;
-        double ang[3];
+        double ang[3], a3[3];
         for (int k = 0; k < 3; ++k)
           ang[k] = corner_angle(f->vertex(k)->point(), f->vertex(CDT::ccw(k))->point(), f->vertex(CDT::cw(k))->point());
-        int k = ang[0] <= ang[1] && ang[0] <= ang[2] ? 0 : ang[1] <= ang[2] ? 1 : 2;
+        angles3(f, a3);
+        int k = smallest(ang), k3 = smallest(a3);
+        // on a height field, a sliver in 3D on a slope counts as bad as one in plan (below PLAN_FLOOR_DEG)
+        bool bad3 = in->z && a3[k3] < SLIVER_DEG && ang[k] < PLAN_FLOOR_DEG, bad2 = ang[k] < in->min_angle;
+        if (bad3 && !bad2) k = k3;
         const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
         double l2[3] = {CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)};
         double lmax = std::max({l2[0], l2[1], l2[2]}), lmin = std::min({l2[0], l2[1], l2[2]});
@@ -542,7 +627,7 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
         // few centimetres high where two roof heights meet): ring points would not mend it, only cut the rings
         // (and the neighbours' faces) again and again; it is reported instead
         bool narrow = 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
-        bool thin = ang[k] < in->min_angle && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) &&
+        bool thin = (bad2 || bad3) && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) &&
                     !narrow;
         if (!big && !thin) continue;
         int best = -1; // the longest ring edge: for the shape, when at least 1.2 times the face's shortest edge
@@ -553,15 +638,36 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
           double l = CGAL::squared_distance(u->point(), w->point());
           if (l > len) len = l, best = e;
         }
-        if (best >= 0)
+        if (best >= 0) {
           req.push_back(f->vertex(CDT::ccw(best))->info().id), req.push_back(f->vertex(CDT::cw(best))->info().id);
+          continue;
+        }
+        // a sliver with none of its own (the end of a thin strip, its long edges diagonals): the longest ring
+        // edge at one of its corners
+        uint32_t ends[2] = {UINT32_MAX, UINT32_MAX};
+        for (int c3 = 0; c3 < 3 && thin && std::min(ang[k], a3[k3]) < SLIVER_DEG; ++c3) {
+          Vertex u = f->vertex(c3);
+          if (u->info().id >= nring) continue;
+          CDT::Edge_circulator ec = cdt.incident_edges(u), ed = ec;
+          do {
+            if (cdt.is_infinite(*ec) || !cdt.is_constrained(*ec)) continue;
+            Vertex x = ec->first->vertex(CDT::ccw(ec->second)), y = ec->first->vertex(CDT::cw(ec->second));
+            if (x->info().id >= nring || y->info().id >= nring) continue;
+            double l = CGAL::squared_distance(x->point(), y->point());
+            if (l > len) len = l, ends[0] = x->info().id, ends[1] = y->info().id;
+          } while (++ec != ed);
+        }
+        if (ends[0] != UINT32_MAX) req.push_back(ends[0]), req.push_back(ends[1]);
       }
       out->nsplit = req.size() / 2;
       out->split = (uint32_t *)tbld__malloc(req.size() + 1, sizeof(uint32_t));
       if (!out->split) throw std::bad_alloc();
       std::copy(req.begin(), req.end(), out->split);
     }
-    out->inserted = g.inserted, out->max_err = g.max_err;
+    out->inserted = g.inserted, out->max_err = g.max_err, out->nkeep = g.keep_req.size();
+    out->keep = (uint32_t *)tbld__malloc(g.keep_req.size() + 1, sizeof(uint32_t));
+    if (!out->keep) throw std::bad_alloc();
+    std::copy(g.keep_req.begin(), g.keep_req.end(), out->keep);
     std::vector<uint32_t> tri;
     double amin = 180;
     size_t below = 0;
@@ -571,6 +677,8 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
         double a = min_angle_deg(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
         amin = std::min(amin, a);
         below += a < in->min_angle;
+        int sl = sliver(f, nring, in->split_floor, in->z != nullptr);
+        out->slivers += sl == 1, out->slivers_forced += sl == 2;
       }
     out->tri = (uint32_t *)tbld__malloc(tri.size() + 1, sizeof(uint32_t));
     if (!out->tri) throw std::bad_alloc();

@@ -66,6 +66,7 @@ typedef struct {
   size_t max_steiner;     /* refinement stops after this many points */
   int split_requests;     /* 1: ask for ring edges to split where a face stays below min_angle */
   double split_floor;     /* a face narrower than this (its smallest altitude) asks for no split */
+  int keep_requests;      /* height field: 1 to ask for dropped contour points the TIN needs (keep), not insert them */
 } tbld_shim_pmesh_in;
 typedef struct {
   uint32_t *tri;   /* 3 per triangle (counter-clockwise), point indices; >= npts: new points */
@@ -78,6 +79,9 @@ typedef struct {
   size_t inserted; /* height field: candidates inserted */
   double max_err;  /* height field: the largest vertical error left (measured) */
   int capped;      /* refinement stopped at max_steiner */
+  size_t slivers, slivers_forced; /* triangles with an angle below 1 degree in 3D: not forced by the input, forced */
+  uint32_t *keep;  /* height field: nkeep dropped contour points the TIN needs on their chains */
+  size_t nkeep;
 } tbld_shim_pmesh_out;
 /* Meshes one polygon (see above); the out arrays are malloc'd, free with tbld_shim_pmesh_free (also after a
  * failure). Rings that cross are TBLD_EDEGENERATE. */

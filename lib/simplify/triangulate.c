@@ -34,7 +34,7 @@ typedef struct {
 /* What each polygon's meshing measured. */
 typedef struct {
   double amin, err;
-  size_t below;
+  size_t below, slivers, forced;
   int capped;
 } polystat;
 
@@ -55,6 +55,7 @@ typedef struct {
   polystat *stat;
   uint8_t *force, *norefine, *dirty, *next_dirty;
   int restart;
+  int attempt, rekeep; /* run()'s attempt; a height field asked for dropped contour points back (keep) */
   /* scratch */
   ringpt *rp;
   size_t cap_rp;
@@ -187,6 +188,17 @@ static int keep_own(tri_state *s, size_t i) {
   return TBLD_OK;
 }
 
+/* Faces of polygon i (its own) with an angle below TBLD_SLIVER_DEG. */
+static size_t own_slivers(const tri_state *s, size_t i) {
+  size_t n = 0;
+  for (size_t k = s->ps->face_off[i]; k < s->ps->face_off[i + 1]; k++) {
+    double ang[3];
+    tbld__tri_angles(s->mesh, s->ps->faces[k], ang);
+    n += fmin(ang[0], fmin(ang[1], ang[2])) * (180.0 / 3.14159265358979323846) < TBLD_SLIVER_DEG;
+  }
+  return n;
+}
+
 /* Point q of the segment walked from a (fwd: a is its smaller vertex): 0 is a, 1.. the splits, n + 1 the
  * other end; and its place along the segment. */
 static uint32_t point_at(const splits *l, int fwd, size_t q, uint32_t a) {
@@ -306,7 +318,7 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
     /* a TIN gets the whole tolerance vertically: it is exact along its (simplified) chains */
     tbld_shim_pmesh_in in = {npts, nr, ncand, hf ? nf : 0, xy, hf ? z : NULL, sizes, in_tris, 2 * ps->tol[i],
                              q ? s->o.min_angle : 0, q ? s->o.max_edge : 0, q ? s->o.max_area : 0, 10 * npts + 100,
-                             q && requests, 2 * ps->tol[i]};
+                             q && requests, 2 * ps->tol[i], hf && s->attempt < 8};
     tbld_shim_pmesh_out out;
     int crc = tbld_shim_polygon_mesh(s->ctx, &in, &out);
     if (crc == TBLD_ENOMEM) rc = crc;
@@ -330,6 +342,8 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
           p[d] = org[d] + out.new_xyz[3 * k] * u[d] + out.new_xyz[3 * k + 1] * v[d] + out.new_xyz[3 * k + 2] * nrm[d];
         if ((gid[npts + k] = add_vertex(s, p)) == UINT32_MAX) rc = TBLD_ENOMEM;
       }
+      for (size_t k = 0; k < out.nkeep; k++) /* back on their chains, for both sides: all meshed again */
+        s->keep[gid[out.keep[k]]] = 1, s->rekeep = 1;
       /* ring edges a face below min_angle asks to split: in the middle, for both sides, once per call */
       uint8_t *asked = out.nsplit ? tbld__calloc(nring + 1, 1) : NULL;
       if (out.nsplit && !asked) rc = TBLD_ENOMEM;
@@ -352,7 +366,7 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
       if (!s->res[i]) rc = TBLD_ENOMEM;
       for (size_t k = 0; rc == TBLD_OK && k < 3 * out.ntri; k++) s->res[i][k] = gid[out.tri[k]];
       s->res_n[i] = rc == TBLD_OK ? out.ntri : 0;
-      polystat st = {out.min_angle, out.max_err, out.below, out.capped};
+      polystat st = {out.min_angle, out.max_err, out.below, out.slivers, out.slivers_forced, out.capped};
       s->stat[i] = st;
     }
     free(gid);
@@ -440,6 +454,7 @@ static int run(tri_state *s) {
   const tbld_polyset *ps = s->ps;
   int rc = tbld__polyset_chains(ps, s->mesh, s->keep), done = 0;
   for (int attempt = 0; rc == TBLD_OK && !done && attempt < 16; attempt++) {
+    s->attempt = attempt, s->rekeep = 0;
     for (size_t i = 0; i < ps->n; i++) /* a polygon keeping its faces keeps its whole contours: so do its neighbours */
       if (s->force[i])
         for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) s->keep[ps->pts[q]] = 1;
@@ -453,10 +468,21 @@ static int run(tri_state *s) {
       memset(s->next_dirty, 0, ps->n);
       size_t any = 0;
       for (int big = 0; big < 2; big++) /* the height fields last: a polygon given up starts all again */
-        for (size_t i = 0; i < ps->n && rc == TBLD_OK && !s->restart; i++)
-          if (s->dirty[i] && ps->hf[i] == big) rc = mesh_polygon(s, i, 1, round < 6), any++;
+        for (size_t i = 0; i < ps->n && rc == TBLD_OK && !s->restart; i++) {
+          if (!s->dirty[i] || ps->hf[i] != big) continue;
+          if (big && any && round < 5) { /* a TIN waits for the planes' chain points to settle: meshed once */
+            s->next_dirty[i] = 1;
+            continue;
+          }
+          rc = mesh_polygon(s, i, 1, round < 6), any++;
+        }
       memcpy(s->dirty, s->next_dirty, ps->n);
-        if (!any) break;
+      if (s->rekeep) { /* the chains changed: segments and all polygons again */
+        s->restart = 1;
+        tbld__log(s->ctx, TBLD_LOG_DEBUG, "triangulation: contour points back on their chains for the TINs (attempt %d)",
+                  s->attempt);
+      }
+      if (!any) break;
     }
     if (rc != TBLD_OK || s->restart) continue;
     uint32_t *tri = NULL, *poly = NULL;
@@ -546,13 +572,15 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
     r.min_angle = 180;
     for (size_t i = 0; i < ps->n; i++) {
       r.heightfields += ps->hf[i];
-      if (s.force[i]) {
+      if (s.force[i]) { /* its own faces: the input's slivers stay */
         r.kept++;
+        r.slivers_forced += own_slivers(&s, i);
         continue;
       }
       if (s.stat[i].amin < r.min_angle) r.min_angle = s.stat[i].amin;
       if (s.stat[i].err > r.tin_max_err) r.tin_max_err = s.stat[i].err;
       r.below_min_angle += s.stat[i].below, r.capped += s.stat[i].capped != 0;
+      r.slivers += s.stat[i].slivers, r.slivers_forced += s.stat[i].forced;
     }
     r.seconds_triangulate = tbld__now() - t0;
   }
@@ -566,6 +594,9 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   if (r.kept)
     tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu polygon(s) pinched at a vertex, whose contours cross in "
               "their plane or whose new faces would cross others keep their own faces", r.kept);
+  if (r.slivers)
+    tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu new face(s) below %g degree(s) that the input does not force "
+              "(a refinement that stopped at its budget or its rounds)", r.slivers, TBLD_SLIVER_DEG);
   if (r.below_min_angle)
     tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu new face(s) below the minimum angle of %g degrees (smallest "
               "%.2f): the input's own angles there are smaller%s", r.below_min_angle, o.min_angle, r.min_angle,

@@ -130,6 +130,10 @@ class RealFootprints(unittest.TestCase):
         m = re.search(r"simplify  (\d+) -> (\d+) triangles", err)
         self.assertIsNotNone(m, err)
         self.assertLess(int(m.group(2)), int(m.group(1)) / 2)
+        # refined to 1 degree by default: no needle (it had 20, a 0.5 degree TIN face among them), as tbld-check counts
+        self.assertIn("0 slivers below 1 degree, 0 more forced by the input", err)
+        rc, rep, _ = run("tbld-check", "-q", out)
+        self.assertEqual(json.loads(rep)["slivers"], 0, rep)
         rc, _, raw = run("tbld-scene", "--demo", "--no-simplify", "-o", tmp("demo_raw.ply"))
         self.assertEqual(rc, 0, raw)
         self.assertNotIn("simplify  ", raw)

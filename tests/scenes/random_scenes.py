@@ -15,6 +15,7 @@ import json
 import math
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -236,6 +237,12 @@ def clean_error(msg):
     return msg and "tbld__" not in msg and "internal" not in msg and "(a bug)" not in msg
 
 
+def slivers(log):
+    """The simplify summary's count of slivers the input does not force (None: not simplified)."""
+    m = re.search(r"simplify .*; (\d+) slivers below 1 degree", log)
+    return int(m.group(1)) if m else None
+
+
 def check(binary, path):
     p = subprocess.run([os.path.join(binary, "tbld-check"), "-q", path], capture_output=True, text=True,
                        timeout=TIMEOUT)
@@ -245,7 +252,7 @@ def check(binary, path):
 def run_seed(seed, binary, root, keep):
     d, args, s = make(seed, root)
     out = os.path.join(d, "out.ply")
-    cmd = [os.path.join(binary, "tbld-scene"), "-q"] + args + ["-o", out]
+    cmd = [os.path.join(binary, "tbld-scene")] + args + ["-o", out]
     replay = "seed %d: %s" % (seed, " ".join(cmd))
     env = dict(os.environ)
     env.pop("TBLD_THREADS", None)
@@ -253,7 +260,7 @@ def run_seed(seed, binary, root, keep):
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT, env=env)
     except subprocess.TimeoutExpired:
         return seed, "fail", replay + " -- hung past %d s" % TIMEOUT
-    err = p.stderr.strip()
+    log = err = p.stderr.strip()  # the stages' summaries, then any error
     if p.returncode == 2 and clean_error(err) and not os.path.exists(out):
         outcome, why = "input error", None
         if os.environ.get("TBLD_SCENES_VERBOSE"):
@@ -283,7 +290,7 @@ def run_seed(seed, binary, root, keep):
                     outcome, why = "fail", "one thread gives other bytes (exit %d)" % p1.returncode
     if outcome != "fail" and not keep:
         shutil.rmtree(d, ignore_errors=True)
-    return seed, outcome, None if why is None else replay + " -- " + why
+    return seed, outcome, None if why is None else replay + " -- " + why, slivers(log) if outcome == "valid" else None
 
 
 def main():
@@ -298,9 +305,14 @@ def main():
     root = os.path.join(a.tmp, "tbld_scenes")
     os.makedirs(root, exist_ok=True)
     counts, failures = {"valid": 0, "input error": 0, "fail": 0}, []
+    simplified, needles = 0, []  # valid simplified runs; (seed, count) of those with slivers the input does not force
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
-        for seed, outcome, why in ex.map(lambda k: run_seed(k, a.bin, root, a.keep), range(a.first, a.first + a.count)):
+        for seed, outcome, why, nsl in ex.map(lambda k: run_seed(k, a.bin, root, a.keep),
+                                              range(a.first, a.first + a.count)):
             counts[outcome] += 1
+            simplified += nsl is not None
+            if nsl:
+                needles.append((seed, nsl))
             done = sum(counts.values())
             if done % 1000 == 0 and done < a.count:
                 print("... %d seeds: %d valid, %d clean input errors, %d failures" %
@@ -310,6 +322,10 @@ def main():
                 print("FAIL " + why, flush=True)
     print("random scenes %d..%d: %d valid, %d clean input errors, %d failures (files of failing seeds in %s)" %
           (a.first, a.first + a.count - 1, counts["valid"], counts["input error"], counts["fail"], root))
+    # a measure, not a failure: the refinement's leftovers (see docs/cli.md, tbld-simplify)
+    print("slivers below 1 degree the input does not force: %d in %d of %d valid simplified runs%s" %
+          (sum(n for _, n in needles), len(needles), simplified,
+           " (seed: count %s)" % ", ".join("%d: %d" % x for x in needles[:20]) if needles else ""))
     print("%d passed, %d failed" % (counts["valid"] + counts["input error"], counts["fail"]))
     return min(100, counts["fail"])
 

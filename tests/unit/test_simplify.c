@@ -548,12 +548,84 @@ static void narrow_strips_are_reported(void **state) {
     assert_true(fabs(c.signed_volume - 100 * (thick ? 0.5 : 0.02)) < 1e-9);
     if (thick) {
       assert_true(r.below_min_angle == 0 && smallest_angle(ctx, t) >= 20 - 1e-9);
-    } else { /* 12 faces in: the sides stay two slivers each, the squares barely change */
+      assert_true(r.slivers == 0 && r.slivers_forced == 0);
+    } else { /* 12 faces in: the sides stay two slivers each (forced: 2 cm strips), the squares barely change */
       assert_true(r.below_min_angle >= 8 && r.min_angle < 1);
+      assert_true(r.slivers == 0 && r.slivers_forced >= 8);
       assert_true(tbld_mesh_num_triangles(ctx, t) <= 40);
     }
     tbld_mesh_free(t), tbld_mesh_free(slab), tbld_mesh_free(cube);
   }
+}
+
+/* A box of x by y by z metres from the unit cube. */
+static tbld_mesh *box_of(tbld_context *ctx, double x, double y, double z) {
+  tbld_mesh *cube = unit_cube(ctx), *b = NULL;
+  double xyz[24];
+  memcpy(xyz, tbld_mesh_vertices(ctx, cube), sizeof xyz);
+  for (int k = 0; k < 8; k++) xyz[3 * k] *= x, xyz[3 * k + 1] *= y, xyz[3 * k + 2] *= z;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tbld_mesh_triangles(ctx, cube), 12, NULL, NULL, &b), TBLD_OK);
+  tbld_mesh_free(cube);
+  return b;
+}
+
+/* Faces of m with an angle below TBLD_SLIVER_DEG in 3D. */
+static size_t count_slivers(tbld_context *ctx, const tbld_mesh *m) {
+  tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, m, NULL, &c), TBLD_OK);
+  assert_true(c.valid);
+  return (size_t)c.slivers;
+}
+
+/* The default quality is 1 degree: a slab 30 x 10 x 0.3 m has sides 0.3 m high (above the 0.1 m tolerance)
+ * whose two faces each are 0.57 degree needles (the 10 m sides: 1.7 degrees); by default they are cut until no face is below 1 degree, and
+ * the report counts none. Without refinement they stay, and the report counts them as not forced. */
+static void default_quality_has_no_slivers(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *slab = box_of(ctx, 30, 10, 0.3), *t = NULL;
+  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
+  assert_true(so.quality.min_angle == 1.0);
+  tbld_simplify_report r;
+  assert_int_equal(tbld_mesh_simplify(ctx, slab, &so, &t, &r), TBLD_OK);
+  assert_true(smallest_angle(ctx, t) >= 1 - 1e-9 && count_slivers(ctx, t) == 0);
+  assert_true(r.slivers == 0 && r.slivers_forced == 0);
+  tbld_mesh_free(t), t = NULL;
+  so.quality.min_angle = 0;
+  assert_int_equal(tbld_mesh_simplify(ctx, slab, &so, &t, &r), TBLD_OK);
+  assert_true(smallest_angle(ctx, t) < 1 && count_slivers(ctx, t) == 4); /* the two 30 m sides */
+  assert_true(r.slivers == 4 && r.slivers_forced == 0);
+  tbld_mesh_free(t), tbld_mesh_free(slab);
+}
+
+/* A terrain strip 10 x 0.3 m rising 20 m per metre: in plan its faces are fine (16.7 degrees), in 3D needles of
+ * 0.86 degree. The TIN is refined for its angles in 3D too: by default none is left below 1 degree; without
+ * refinement they are counted. */
+static void steep_tin_refined_in_3d(void **state) {
+  tbld_context *ctx = *state;
+  double xyz[66];
+  uint32_t tri[60];
+  for (int j = 0; j < 2; j++)
+    for (int i = 0; i < 11; i++) xyz[3 * (11 * j + i)] = i, xyz[3 * (11 * j + i) + 1] = 0.3 * j, xyz[3 * (11 * j + i) + 2] = 20.0 * i;
+  uint8_t lab[20];
+  for (uint32_t i = 0; i < 10; i++) {
+    uint32_t q[6] = {i, i + 1, i + 12, i, i + 12, i + 11};
+    memcpy(tri + 6 * i, q, sizeof q);
+    lab[2 * i] = lab[2 * i + 1] = TBLD_LABEL_TERRAIN;
+  }
+  tbld_mesh *m = NULL, *t = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 22, tri, 20, lab, NULL, &m), TBLD_OK);
+  assert_true(smallest_angle(ctx, m) < 1);
+  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
+  tbld_simplify_report r;
+  assert_int_equal(tbld_mesh_simplify(ctx, m, &so, &t, &r), TBLD_OK);
+  assert_true(r.heightfields == 1);
+  assert_true(smallest_angle(ctx, t) >= 1 - 1e-9 && r.slivers == 0);
+  assert_true(fabs(vertical_gap(ctx, t, m)) < 1e-6); /* still the same plane */
+  tbld_mesh_free(t), t = NULL;
+  so.quality.min_angle = 0;
+  assert_int_equal(tbld_mesh_simplify(ctx, m, &so, &t, &r), TBLD_OK);
+  assert_true(smallest_angle(ctx, t) < 1 && r.slivers > 0);
+  tbld_mesh_free(t), tbld_mesh_free(m);
 }
 
 int main(void) {
@@ -561,6 +633,6 @@ int main(void) {
                                      TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
                                      TT(triangulate_cube_grid_bumps), TT(label_tolerances),
                                      TT(terrain_tin), TT(seeded_random_terrain), TT(quality_refinement),
-                                     TT(narrow_strips_are_reported)};
+                                     TT(narrow_strips_are_reported), TT(default_quality_has_no_slivers), TT(steep_tin_refined_in_3d)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

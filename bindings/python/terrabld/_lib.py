@@ -143,7 +143,8 @@ class SimplifyReport(ctypes.Structure):
     _fields_ = [(n, ctypes.c_size_t) for n in ("faces_in", "faces_out", "polygons", "contours", "heightfields",
                                                  "kept", "steiner")] + [
         ("min_angle", ctypes.c_double), ("below_min_angle", ctypes.c_size_t), ("capped", ctypes.c_size_t),
-        ("tin_max_err", ctypes.c_double), ("seconds_cluster", ctypes.c_double), ("seconds_triangulate", ctypes.c_double)]
+        ("tin_max_err", ctypes.c_double), ("seconds_cluster", ctypes.c_double), ("seconds_triangulate", ctypes.c_double),
+        ("slivers", ctypes.c_size_t), ("slivers_forced", ctypes.c_size_t)]
 
 
 P = ctypes.c_void_p

@@ -6,11 +6,12 @@ from ._lib import LABELS, SimplifyOptions, SimplifyReport, lib
 
 
 def simplify(mesh, tol=0.1, angle=2.0, tol_terrain=0.0, tol_buildings=0.0, by_object=True, terrain_tin=True,
-             min_angle=0.0, max_area=0.0, max_edge=0.0):
+             min_angle=1.0, max_area=0.0, max_edge=0.0):
     """Mesh simplified within tol metres (tol_terrain for terrain faces, tol_buildings for walls, roofs and
     bases, when > 0): near-coplanar faces (normals within angle degrees) become flat polygons, terrain height
     fields greedy TINs, each triangulated again (min_angle: Delaunay refinement to that angle where the input
-    allows). Returns (Mesh, report)."""
+    allows; by default 1 degree, so that no face is a needle the input does not force: report["slivers"]
+    counts those left, report["slivers_forced"] those the input forces). Returns (Mesh, report)."""
     o = SimplifyOptions()
     o.version = 1
     c = o.cluster
