@@ -228,6 +228,16 @@ class TestSimplify(unittest.TestCase):
         with self.assertRaises(terrabld.InvalidArgument):
             terrabld.simplify(sheet, min_angle=50)
 
+    def test_slivers_counted(self):
+        # a slab 30 x 10 x 0.3 m: its long sides are 0.57 degree needles, refined away by default (1 degree)
+        slab = terrabld.Mesh.from_arrays([(30 * x, 10 * y, 0.3 * z) for x, y, z in CUBE_V], CUBE_T)
+        s, rep = terrabld.simplify(slab)
+        self.assertEqual((rep["slivers"], rep["slivers_forced"]), (0, 0))
+        self.assertEqual(s.check()["slivers"], 0)
+        s, rep = terrabld.simplify(slab, min_angle=0)
+        self.assertEqual((rep["slivers"], rep["slivers_forced"]), (4, 0))
+        self.assertEqual(s.check()["slivers"], 4)
+
 
 if __name__ == "__main__":
     unittest.main()
