@@ -76,12 +76,18 @@ struct P3 {
 };
 P3 lift(const Vertex &v) { return {v->point().x(), v->point().y(), v->info().z}; }
 
-// The angle at a of triangle a b c in 3D, in degrees.
-double corner_angle3(const P3 &a, const P3 &b, const P3 &c) {
+// |(b - a) x (c - a)|, twice the area of triangle a b c; *dot: (b - a) . (c - a).
+double twice_area3(const P3 &a, const P3 &b, const P3 &c, double *dot = nullptr) {
   double u[3] = {b.x - a.x, b.y - a.y, b.z - a.z}, w[3] = {c.x - a.x, c.y - a.y, c.z - a.z};
   double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-  return std::atan2(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) *
-         180.0 / M_PI;
+  if (dot) *dot = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+  return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+// The angle at a of triangle a b c in 3D, in degrees.
+double corner_angle3(const P3 &a, const P3 &b, const P3 &c) {
+  double dot, cross = twice_area3(a, b, c, &dot);
+  return std::atan2(cross, dot) * 180.0 / M_PI;
 }
 
 // Face f's three corner angles in 3D (k: at vertex k).
@@ -90,11 +96,12 @@ void angles3(const Face &f, double ang[3]) {
   for (int k = 0; k < 3; ++k) ang[k] = corner_angle3(p[k], p[CDT::ccw(k)], p[CDT::cw(k)]);
 }
 
-// A height field's point the refinement added takes its height on the TIN as it was before (tin); UINT32_MAX - 1
-// then marks it new with its height known.
-void give_height(const CDT &tin, const Vertex &v) {
+// A height field's point the refinement added takes its height on the TIN as it was before (tin), located from
+// *hint when given (and left there); UINT32_MAX - 1 then marks it new with its height known.
+void give_height(const CDT &tin, const Vertex &v, Face *hint = nullptr) {
   if (v->info().id != UINT32_MAX) return;
-  Face f = tin.locate(v->point());
+  Face f = tin.locate(v->point(), hint ? *hint : Face());
+  if (hint) *hint = f;
   v->info().z = tin.is_infinite(f) ? 0 : plane_z(f, v->point().x(), v->point().y());
   v->info().id = UINT32_MAX - 1;
 }
@@ -526,17 +533,14 @@ int sliver(const Face &f, size_t nring, double floor, bool tin) {
   if (tin && min_angle_deg(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()) >= PLAN_FLOOR_DEG)
     return 2;
   P3 p[3] = {lift(f->vertex(0)), lift(f->vertex(1)), lift(f->vertex(2))};
-  double l2max = 0, n[3], u[3] = {p[1].x - p[0].x, p[1].y - p[0].y, p[1].z - p[0].z},
-         w[3] = {p[2].x - p[0].x, p[2].y - p[0].y, p[2].z - p[0].z};
-  n[0] = u[1] * w[2] - u[2] * w[1], n[1] = u[2] * w[0] - u[0] * w[2], n[2] = u[0] * w[1] - u[1] * w[0];
+  double l2max = 0;
   bool ring = true;
   for (int e = 0; e < 3; ++e) {
     const P3 &a = p[e], &b = p[(e + 1) % 3];
     l2max = std::max(l2max, (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
     ring = ring && f->vertex(e)->info().id < nring;
   }
-  double twice_area = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  return ring && twice_area < floor * std::sqrt(l2max) ? 2 : 1;
+  return ring && twice_area3(p[0], p[1], p[2]) < floor * std::sqrt(l2max) ? 2 : 1;
 }
 
 }  // namespace
@@ -589,7 +593,8 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
         out->capped |= refine(cdt, crit, in->max_steiner);
         drop_caps(cdt);
         if (!in->z) break;
-        for (Vertex v : cdt.finite_vertex_handles()) give_height(before, v);
+        Face hint;
+        for (Vertex v : cdt.finite_vertex_handles()) give_height(before, v, &hint);
         size_t had = g.inserted;
         g.run();
         if (g.inserted == had) break;

@@ -237,9 +237,9 @@ def clean_error(msg):
     return msg and "tbld__" not in msg and "internal" not in msg and "(a bug)" not in msg
 
 
-def slivers(log):
+def slivers(err):
     """The simplify summary's count of slivers the input does not force (None: not simplified)."""
-    m = re.search(r"simplify .*; (\d+) slivers below 1 degree", log)
+    m = re.search(r"simplify .*; (\d+) slivers below 1 degree", err)
     return int(m.group(1)) if m else None
 
 
@@ -260,7 +260,7 @@ def run_seed(seed, binary, root, keep):
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT, env=env)
     except subprocess.TimeoutExpired:
         return seed, "fail", replay + " -- hung past %d s" % TIMEOUT
-    log = err = p.stderr.strip()  # the stages' summaries, then any error
+    err = p.stderr.strip()  # the stages' summaries, then any error
     if p.returncode == 2 and clean_error(err) and not os.path.exists(out):
         outcome, why = "input error", None
         if os.environ.get("TBLD_SCENES_VERBOSE"):
@@ -290,7 +290,7 @@ def run_seed(seed, binary, root, keep):
                     outcome, why = "fail", "one thread gives other bytes (exit %d)" % p1.returncode
     if outcome != "fail" and not keep:
         shutil.rmtree(d, ignore_errors=True)
-    return seed, outcome, None if why is None else replay + " -- " + why, slivers(log) if outcome == "valid" else None
+    return seed, outcome, None if why is None else replay + " -- " + why, slivers(err) if outcome == "valid" else None
 
 
 def main():
