@@ -53,7 +53,7 @@ typedef struct {
   uint32_t **res; /* per polygon: its faces as vertex ids of X */
   size_t *res_n;
   polystat *stat;
-  uint8_t *force, *norefine, *dirty, *next_dirty;
+  uint8_t *force, *dirty, *next_dirty;
   int restart;
   int attempt, rekeep; /* run()'s attempt; a height field asked for dropped contour points back (keep) */
   /* scratch */
@@ -101,7 +101,8 @@ static void splits_clear(tri_state *s) {
   s->sp = NULL, s->seg = NULL, s->seg_poly = NULL, s->nseg = 0;
 }
 
-/* The segments of the polygons that do not keep their faces, with their polygons; no split points yet. */
+/* The segments of the polygons' contours, with their polygons (those that keep their faces too: a segment they
+ * share is never split, as that would be a T-junction in their faces); no split points yet. */
 static int segments_build(tri_state *s) {
   const tbld_polyset *ps = s->ps;
   splits_clear(s);
@@ -110,7 +111,6 @@ static int segments_build(tri_state *s) {
   uint32_t *kv = tbld__malloc(ps->pt_off[ps->ncontours] + 1, sizeof(uint32_t));
   if (!kv) return TBLD_ENOMEM;
   for (size_t i = 0; i < ps->n; i++) {
-    if (s->force[i]) continue;
     for (size_t c = ps->contour_off[i]; c < ps->contour_off[i + 1]; c++) {
       size_t m = kept_of(s, c, kv);
       if (!grow((void **)&k, &cap, n + m, sizeof *k)) {
@@ -147,6 +147,15 @@ static uint32_t add_vertex(tri_state *s, const double *p) {
   if (s->nX >= UINT32_MAX || !grow((void **)&s->X, &s->capX, 3 * (s->nX + 1), sizeof(double))) return UINT32_MAX;
   memcpy(s->X + 3 * s->nX, p, 3 * sizeof(double));
   return (uint32_t)s->nX++;
+}
+
+/* Whether segment g borders a polygon that keeps its own faces: splitting it would leave a T-junction there. */
+static int frozen(const tri_state *s, size_t g) {
+  for (int k = 0; k < 2; k++) {
+    uint32_t q = s->seg_poly[2 * g + k];
+    if (q != UINT32_MAX && s->force[q]) return 1;
+  }
+  return 0;
 }
 
 /* A new point at place t of segment g (from its smaller vertex), shared with the polygons on both sides:
@@ -314,7 +323,7 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
           tbld__sub(s->mesh->xyz + 3 * (size_t)w, org, r);
           xy[2 * (size_t)q] = tbld__dot(r, u), xy[2 * (size_t)q + 1] = tbld__dot(r, v), z[q] = tbld__dot(r, nrm);
         }
-    int q = refine && !s->norefine[i];
+    int q = refine;
     /* a TIN gets the whole tolerance vertically: it is exact along its (simplified) chains */
     tbld_shim_pmesh_in in = {npts, nr, ncand, hf ? nf : 0, xy, hf ? z : NULL, sizes, in_tris, 2 * ps->tol[i],
                              q ? s->o.min_angle : 0, q ? s->o.max_edge : 0, q ? s->o.max_area : 0, 10 * npts + 100,
@@ -355,6 +364,7 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
         if (j == SIZE_MAX || asked[j]) continue;
         asked[j] = 1;
         const ringpt *rj = &s->rp[j];
+        if (frozen(s, rj->seg)) continue;
         if (add_split(s, rj->seg, 0.5 * (rj->t0 + rj->t1), i) == UINT32_MAX) rc = TBLD_ENOMEM;
         s->next_dirty[i] = 1;
       }
@@ -432,24 +442,6 @@ static int crossings(tri_state *s, const uint32_t *tri, const uint32_t *poly, si
   return rc;
 }
 
-/* Polygons next to one that keeps its faces are not refined: a point on their shared chain would be a
- * T-junction. */
-static void mark_norefine(tri_state *s) {
-  const tbld_polyset *ps = s->ps;
-  uint8_t *near = tbld__calloc(s->mesh->nv + 1, 1);
-  if (!near) { /* no room to tell: refine nothing */
-    memset(s->norefine, 1, ps->n);
-    return;
-  }
-  for (size_t i = 0; i < ps->n; i++)
-    if (s->force[i])
-      for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) near[ps->pts[q]] = 1;
-  for (size_t i = 0; i < ps->n; i++)
-    for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]] && !s->norefine[i]; q++)
-      s->norefine[i] = near[ps->pts[q]];
-  free(near);
-}
-
 static int run(tri_state *s) {
   const tbld_polyset *ps = s->ps;
   int rc = tbld__polyset_chains(ps, s->mesh, s->keep), done = 0;
@@ -458,7 +450,6 @@ static int run(tri_state *s) {
     for (size_t i = 0; i < ps->n; i++) /* a polygon keeping its faces keeps its whole contours: so do its neighbours */
       if (s->force[i])
         for (size_t q = ps->pt_off[ps->contour_off[i]]; q < ps->pt_off[ps->contour_off[i + 1]]; q++) s->keep[ps->pts[q]] = 1;
-    mark_norefine(s);
     s->nX = s->mesh->nv, s->restart = 0;
     if ((rc = segments_build(s)) != TBLD_OK) break;
     memset(s->dirty, 1, ps->n);
@@ -553,10 +544,10 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   s.keep = tbld__malloc(mesh->nv + 1, 1);
   s.res = tbld__calloc(n, sizeof *s.res), s.res_n = tbld__calloc(n, sizeof *s.res_n);
   s.stat = tbld__calloc(n, sizeof *s.stat);
-  s.force = tbld__calloc(n, 1), s.norefine = tbld__calloc(n, 1), s.dirty = tbld__calloc(n, 1);
+  s.force = tbld__calloc(n, 1), s.dirty = tbld__calloc(n, 1);
   s.next_dirty = tbld__calloc(n, 1);
   s.stamp = tbld__calloc(mesh->nv + 1, sizeof(uint32_t)), s.local = tbld__malloc(mesh->nv + 1, sizeof(uint32_t));
-  int rc = s.keep && s.res && s.res_n && s.stat && s.force && s.norefine && s.dirty && s.next_dirty && s.stamp &&
+  int rc = s.keep && s.res && s.res_n && s.stat && s.force && s.dirty && s.next_dirty && s.stamp &&
            s.local && grow((void **)&s.X, &s.capX, 3 * mesh->nv + 3, sizeof(double)) ? TBLD_OK : TBLD_ENOMEM;
   if (rc == TBLD_OK) {
     memcpy(s.X, mesh->xyz, 3 * mesh->nv * sizeof(double));
@@ -586,7 +577,7 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   }
   for (size_t i = 0; i < ps->n && s.res; i++) free(s.res[i]);
   splits_clear(&s);
-  free(s.keep), free(s.res), free(s.res_n), free(s.stat), free(s.force), free(s.norefine), free(s.dirty);
+  free(s.keep), free(s.res), free(s.res_n), free(s.stat), free(s.force), free(s.dirty);
   free(s.next_dirty), free(s.stamp), free(s.local), free(s.X), free(s.rp);
   if (rc != TBLD_OK) return tbld__error(ctx, rc, "tbld_polyset_triangulate: out of memory");
   *out = m;

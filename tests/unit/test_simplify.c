@@ -628,11 +628,37 @@ static void steep_tin_refined_in_3d(void **state) {
   tbld_mesh_free(t), tbld_mesh_free(m);
 }
 
+/* A wall 10 x 0.15 x 10 m whose front keeps its own faces: a bump on it touches its top edge at one point, so
+ * that polygon is pinched there. Its 0.15 x 10 m ends and its bottom are two 0.86 degree needles each; they
+ * share an edge with the kept front, which must not be split (a T-junction there), but their other edges are
+ * cut, and no face is left below 1 degree. (Once, every polygon next to a kept one went unrefined: Boston had
+ * 38,000 such needles.) */
+static void refined_beside_kept_faces(void **state) {
+  tbld_context *ctx = *state;
+  const double xyz[] = {0, 0, 0, 10, 0, 0, 10, 0, 10, 0, 0, 10, 0, 0.15, 0, 10, 0.15, 0, 10, 0.15, 10, 0, 0.15, 10,
+                        5, 0, 10, 4, 0, 8, 6, 0, 8, 5, -0.5, 8.7};
+  const uint32_t tri[] = {0, 1, 10, 1, 2, 10, 2, 8, 10, 0, 10, 9, 0, 9, 3, 9, 8, 3, 8, 9, 11, 9, 10, 11, 10, 8, 11, 4, 6,
+                          5, 4, 7, 6, 0, 7, 4, 0, 3, 7, 1, 6, 2, 1, 5, 6, 0, 5, 1, 0, 4, 5, 3, 8, 7, 8, 6, 7, 8, 2, 6};
+  tbld_mesh *m = NULL, *t = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, 12, tri, 20, NULL, NULL, &m), TBLD_OK);
+  assert_true(count_slivers(ctx, m) == 6); /* the ends, and the bottom's two faces (0.86 degree) */
+  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
+  tbld_simplify_report r;
+  assert_int_equal(tbld_mesh_simplify(ctx, m, &so, &t, &r), TBLD_OK);
+  assert_true(r.kept == 1);
+  tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
+  assert_true(c.valid && c.closed && c.components == 1 && fabs(c.signed_volume - (15 + 1 / 3.0)) < 1e-9);
+  assert_true(c.slivers == 0 && r.slivers == 0 && r.slivers_forced == 0);
+  tbld_mesh_free(t), tbld_mesh_free(m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
                                      TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
                                      TT(triangulate_cube_grid_bumps), TT(label_tolerances),
                                      TT(terrain_tin), TT(seeded_random_terrain), TT(quality_refinement),
-                                     TT(narrow_strips_are_reported), TT(default_quality_has_no_slivers), TT(steep_tin_refined_in_3d)};
+                                     TT(narrow_strips_are_reported), TT(default_quality_has_no_slivers), TT(steep_tin_refined_in_3d),
+                                     TT(refined_beside_kept_faces)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
