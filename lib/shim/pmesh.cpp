@@ -543,11 +543,52 @@ int sliver(const Face &f, size_t nring, double floor, bool tin) {
   return ring && twice_area3(p[0], p[1], p[2]) < floor * std::sqrt(l2max) ? 2 : 1;
 }
 
+// The ring edges (by their first point) that cross or touch another ring edge other than at a shared point,
+// found on a grid of about one edge per cell.
+std::vector<uint32_t> crossing_edges(const tbld_shim_pmesh_in *in) {
+  std::vector<std::pair<uint32_t, uint32_t>> e; // first and second point of each ring edge
+  for (size_t r = 0, b0 = 0; r < in->nrings; b0 += in->sizes[r++])
+    for (size_t i = 0; i < in->sizes[r]; ++i) e.emplace_back((uint32_t)(b0 + i), (uint32_t)(b0 + (i + 1) % in->sizes[r]));
+  auto pt = [&](uint32_t k) { return P2(in->xy[2 * k], in->xy[2 * k + 1]); };
+  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+  for (const auto &x : e)
+    for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], in->xy[2 * x.first + a]), hi[a] = std::max(hi[a], in->xy[2 * x.first + a]);
+  int gn = std::max(1, std::min(1024, (int)std::sqrt((double)e.size())));
+  double cell = std::max(std::max(hi[0] - lo[0], hi[1] - lo[1]) / gn, 1e-300);
+  auto at = [&](double v, double v0) { return std::min(gn - 1, std::max(0, (int)std::floor((v - v0) / cell))); };
+  std::vector<std::vector<uint32_t>> grid((size_t)gn * gn);
+  for (uint32_t k = 0; k < e.size(); ++k) {
+    P2 p = pt(e[k].first), q = pt(e[k].second);
+    for (int j = at(std::min(p.y(), q.y()), lo[1]); j <= at(std::max(p.y(), q.y()), lo[1]); ++j)
+      for (int i = at(std::min(p.x(), q.x()), lo[0]); i <= at(std::max(p.x(), q.x()), lo[0]); ++i) grid[(size_t)j * gn + i].push_back(k);
+  }
+  std::vector<uint8_t> hit(e.size(), 0);
+  for (const auto &c : grid)
+    for (size_t u = 0; u < c.size(); ++u)
+      for (size_t w = u + 1; w < c.size(); ++w) {
+        P2 a = pt(e[c[u]].first), b = pt(e[c[u]].second), p = pt(e[c[w]].first), q = pt(e[c[w]].second);
+        if (a == b || p == q || (hit[c[u]] && hit[c[w]])) continue;
+        bool shared = a == p || a == q || b == p || b == q;
+        // edges with a point in common meet only there, unless they overlap along a line
+        bool bad = shared ? CGAL::collinear(a, b, p) && CGAL::collinear(a, b, q) &&
+                                (CGAL::collinear_are_strictly_ordered_along_line(a, p, b) ||
+                                 CGAL::collinear_are_strictly_ordered_along_line(a, q, b) ||
+                                 CGAL::collinear_are_strictly_ordered_along_line(p, a, q) ||
+                                 CGAL::collinear_are_strictly_ordered_along_line(p, b, q))
+                          : CGAL::do_intersect(K::Segment_2(a, b), K::Segment_2(p, q));
+        if (bad) hit[c[u]] = hit[c[w]] = 1;
+      }
+  std::vector<uint32_t> out;
+  for (uint32_t k = 0; k < e.size(); ++k)
+    if (hit[k]) out.push_back(e[k].first);
+  return out;
+}
+
 }  // namespace
 
 extern "C" void tbld_shim_pmesh_free(tbld_shim_pmesh_out *o) {
-  free(o->tri), free(o->new_xyz), free(o->split), free(o->keep);
-  o->tri = NULL, o->new_xyz = NULL, o->split = NULL, o->keep = NULL;
+  free(o->tri), free(o->new_xyz), free(o->split), free(o->keep), free(o->cross);
+  o->tri = NULL, o->new_xyz = NULL, o->split = NULL, o->keep = NULL, o->cross = NULL;
 }
 
 extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out) {
@@ -564,8 +605,17 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
         if (cdt.number_of_vertices() > before) h->info().id = (uint32_t)k, h->info().z = in->z ? in->z[k] : 0;
         v.push_back(h), ring_vh[k] = h;
       }
-      for (size_t i = 0; i < v.size(); ++i)
-        if (v[i] != v[(i + 1) % v.size()]) cdt.insert_constraint(v[i], v[(i + 1) % v.size()]);
+      try {
+        for (size_t i = 0; i < v.size(); ++i)
+          if (v[i] != v[(i + 1) % v.size()]) cdt.insert_constraint(v[i], v[(i + 1) % v.size()]);
+      } catch (const CDT::Intersection_of_constraints_exception &) { // the caller may keep points that part them
+        std::vector<uint32_t> c = crossing_edges(in);
+        out->ncross = c.size();
+        out->cross = (uint32_t *)tbld__malloc(c.size() + 1, sizeof(uint32_t));
+        if (!out->cross) throw std::bad_alloc();
+        std::copy(c.begin(), c.end(), out->cross);
+        throw tbld_shim::error{TBLD_EDEGENERATE, "rings that cross in the plane"};
+      }
       base += in->sizes[r];
     }
     size_t nring = base;

@@ -82,9 +82,11 @@ typedef struct {
   size_t slivers, slivers_forced; /* triangles with an angle below 1 degree in 3D: not forced by the input, forced */
   uint32_t *keep;  /* height field: nkeep dropped contour points the TIN needs on their chains */
   size_t nkeep;
+  uint32_t *cross; /* rings that cross or touch in the plane: ncross ring edges involved (their first points) */
+  size_t ncross;
 } tbld_shim_pmesh_out;
 /* Meshes one polygon (see above); the out arrays are malloc'd, free with tbld_shim_pmesh_free (also after a
- * failure). Rings that cross are TBLD_EDEGENERATE. */
+ * failure). Rings that cross or touch other than at their points are TBLD_EDEGENERATE, with cross filled. */
 int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out);
 void tbld_shim_pmesh_free(tbld_shim_pmesh_out *out);
 

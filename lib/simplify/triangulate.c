@@ -232,6 +232,29 @@ static size_t ring_next(const size_t *sizes, size_t nr, size_t e) {
   return r < nr ? base + (e - base + 1) % sizes[r] : SIZE_MAX;
 }
 
+/* The dropped points of the chain under ring edge e of a polygon whose rings (contours c0.. of the given
+ * sizes) are in s->rp: kept again. Returns how many. */
+static size_t keep_between(tri_state *s, size_t c0, const size_t *sizes, size_t nr, size_t e) {
+  size_t base = 0, r = 0;
+  while (r < nr && base + sizes[r] <= e) base += sizes[r++];
+  if (r == nr) return 0;
+  const tbld_polyset *ps = s->ps;
+  uint64_t key = s->seg[s->rp[e].seg].key;
+  uint32_t ends[2] = {(uint32_t)(key >> 32), (uint32_t)key};
+  size_t q0 = ps->pt_off[c0 + r], n = ps->pt_off[c0 + r + 1] - q0, back = 0;
+  for (size_t q = 0; q < n; q++) { /* from one end forwards over dropped points to the other */
+    uint32_t v = ps->pts[q0 + q];
+    if (v != ends[0] && v != ends[1]) continue;
+    size_t k = 1;
+    while (k < n && !s->keep[ps->pts[q0 + (q + k) % n]]) k++;
+    uint32_t w = ps->pts[q0 + (q + k) % n];
+    if (k == 1 || w != (v == ends[0] ? ends[1] : ends[0])) continue;
+    for (size_t j = 1; j < k; j++) s->keep[ps->pts[q0 + (q + j) % n]] = 1;
+    back += k - 1;
+  }
+  return back;
+}
+
 /* Meshes polygon i once with the chains' current points; refine: with the quality options; requests: and
  * split the ring edges of faces left below min_angle (it is meshed again then, and so are its neighbours). */
 static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
@@ -331,7 +354,15 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
     tbld_shim_pmesh_out out;
     int crc = tbld_shim_polygon_mesh(s->ctx, &in, &out);
     if (crc == TBLD_ENOMEM) rc = crc;
-    else if (crc != TBLD_OK || out.ntri == 0) give_up(s, i); /* contours that cross in the plane */
+    else if (crc != TBLD_OK || out.ntri == 0) { /* contours that cross in the plane: the points between them back */
+      size_t back = 0;
+      for (size_t k = 0; k < out.ncross && s->attempt < 8; k++) back += keep_between(s, c0, sizes, nr, out.cross[k]);
+      if (back) {
+        s->rekeep = 1;
+        tbld__log(s->ctx, TBLD_LOG_DEBUG, "triangulation: %zu contour point(s) back where simplified chains cross in "
+                  "a polygon's plane (attempt %d)", back, s->attempt);
+      } else give_up(s, i);
+    }
     uint32_t *gid = NULL;
     if (rc == TBLD_OK && !s->force[i]) {
       gid = tbld__malloc(npts + out.nnew + 1, sizeof(uint32_t));

@@ -66,6 +66,32 @@ class Simplify(unittest.TestCase):
         self.assertEqual(rc, 0, err)
         self.simplify(fuji, 5, 10, 0)
 
+    def test_chains_that_cross_when_simplified(self):
+        """Two buildings 2 cm apart on a sloped grid: dropping the 4 cm kink of A's wall foot (within the 0.1 m
+        tolerance) makes its chain pass through the tip of B's spike, so the terrain's holes cross in plan. The
+        points between go back on that chain and the terrain is still simplified (once, it kept all its 3,049
+        faces, as did Boston's whole terrain)."""
+        dem, fp, out = (os.path.join(TMP, "tsi_cross" + e) for e in (".asc", ".geojson", ".ply"))
+        with open(dem, "w") as f:
+            f.write("ncols 41\nnrows 41\nxllcorner -20\nyllcorner -20\ncellsize 1\nNODATA_value -9999\n")
+            for j in range(41):
+                f.write(" ".join("%.3f" % (0.01 * i + 0.02 * j) for i in range(41)) + "\n")
+        a = [[0, -0.04], [2.5, -0.01], [5, 0], [7.5, -0.01], [10, -0.04], [10, 8], [0, 8], [0, -0.04]]
+        b = [[0, -0.1], [4, -0.1], [5, -0.02], [6, -0.1], [10, -0.1], [10, -8], [0, -8], [0, -0.1]]
+        feats = [{"type": "Feature", "properties": {"id": n, "height": h}, "geometry": {"type": "Polygon", "coordinates": [r]}}
+                 for n, h, r in (("A", 10, a), ("B", 6, b))]
+        with open(fp, "w") as f:
+            json.dump({"type": "FeatureCollection", "features": feats}, f)
+        rc, _, err = run("tbld-scene", "--dem", dem, "--footprints", fp, "--footprints-crs", "EPSG:32631", "--tol-buildings",
+                         "0.1", "-o", out)
+        self.assertEqual(rc, 0, err)
+        m = re.search(r"simplify +(\d+) -> (\d+) triangles", err)
+        self.assertIsNotNone(m, err)
+        self.assertGreater(int(m.group(1)), 3000)
+        self.assertLess(int(m.group(2)), 600)
+        r = report(out)
+        self.assertTrue(r["valid"] and r["boundary_loops"] == 1 and r["components"] == 1, r)
+
     def test_bad_input(self):
         out = os.path.join(TMP, "tsi_bad.ply")
         if os.path.exists(out):
