@@ -508,7 +508,8 @@ struct greedy {
       for (const forced &e : edges) {
         int r = force(e.a, e.b);
         if (r == 1) ++made;
-        else max_err = std::max(max_err, e.err); // not made, or there already and still off: reported
+        else max_err = std::max(max_err, along(e.a, e.b)); // not made, or there already: what is left, measured anew
+                                                            // (the edges made before it may have mended it)
       }
       if (!edges.empty()) stale = true; // constraints remake faces outside any conflict zone
       edges.clear();
