@@ -33,6 +33,16 @@ TT_UNUSED static int tt_teardown(void **state) {
 }
 #define TT(fn) cmocka_unit_test_setup_teardown(fn, tt_setup, tt_teardown)
 
+/* Skips the test under valgrind (TBLD_UNDER_VALGRIND): CGAL's interval filters need the rounding modes that
+ * valgrind ignores, so exact predicates there give other answers. */
+#define TT_SKIP_UNDER_VALGRIND() \
+  do {                            \
+    if (getenv("TBLD_UNDER_VALGRIND")) { \
+      skip();                     \
+      return;                     \
+    }                             \
+  } while (0)
+
 /* A temporary file path (in TBLD_TMPDIR or /tmp) ending in suffix; the caller frees it. */
 TT_UNUSED static char *tt_tmp(const char *suffix) {
   const char *dir = getenv("TBLD_TMPDIR");

@@ -230,10 +230,7 @@ static void unwelded_copy_is_caught(void **state) {
  * two threads, one on each side): as many intersecting pairs on two threads as on one, and none without. */
 static void self_intersections_split_for_threads(void **state) {
   tbld_context *ctx = *state;
-  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
-    skip();
-    return;
-  }
+  TT_SKIP_UNDER_VALGRIND();
   tbld_mesh *g = tt_grid(ctx, 120, 100, wave), *all = NULL, *stick = NULL;
   const double at[3] = {58.6, 10.3, 101.7}; /* across the median x (59), left, right */
   double xyz[27];

@@ -84,10 +84,7 @@ static void four_combinations(void **state) {
  * coplanar with a terrain at z = 4 (same normals): one copy kept. */
 static void coplanar(void **state) {
   tbld_context *ctx = *state;
-  if (getenv("TBLD_UNDER_VALGRIND")) { /* coplanar predicates lean on the filters' rounding modes too */
-    skip();
-    return;
-  }
+  TT_SKIP_UNDER_VALGRIND();
   tbld_mesh *t = flat_terrain(ctx);
   for (int aligned = 0; aligned < 2; aligned++) {
     double x0 = aligned ? 3 : 3.3, x1 = aligned ? 6 : 6.6, y0 = aligned ? 3 : 3.4, y1 = aligned ? 6 : 5.9;
@@ -193,10 +190,7 @@ static void same_in_batches(tbld_context *ctx, const tbld_mesh *t, const tbld_me
  * ridges, plus one floating and one buried box: the joined shell is always valid with one border. */
 static void random_scenes(void **state) {
   tbld_context *ctx = *state;
-  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
-    skip();
-    return;
-  }
+  TT_SKIP_UNDER_VALGRIND();
   double v[31 * 31];
   for (int j = 0; j < 31; j++)
     for (int i = 0; i < 31; i++) v[j * 31 + i] = bump(i, j);
@@ -334,10 +328,7 @@ static void expect_repaired(tbld_context *ctx, const tbld_mesh *all, double vol_
  * corner pushed through its bottom (self-intersecting). */
 static void unfit_repaired(void **state) {
   tbld_context *ctx = *state;
-  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
-    skip();
-    return;
-  }
+  TT_SKIP_UNDER_VALGRIND();
   tbld_mesh *all = NULL, *cut = open_box(ctx, &all);
   const double d = 0.05; /* the default offset; a 1 m hole is sealed (alpha 3 m) */
   expect_repaired(ctx, cut, 1.0, (1 + 2 * d) * (1 + 2 * d) * (1 + 2 * d));
@@ -354,10 +345,7 @@ static void unfit_repaired(void **state) {
  * touching along an edge only are set apart by 1 mm; unfit solids, repair off: refused, or left out on request. */
 static void solids_union(void **state) {
   tbld_context *ctx = *state;
-  if (getenv("TBLD_UNDER_VALGRIND")) { /* CGAL's interval filters need rounding modes valgrind ignores */
-    skip();
-    return;
-  }
+  TT_SKIP_UNDER_VALGRIND();
   tbld_union_report rep = TBLD_UNION_REPORT_INIT;
   tbld_mesh *two[2] = {box(ctx, 0, 0, 0, 2, 2, 2), box(ctx, 1, 1, 1, 3, 3, 3)};
   expect_union(ctx, solids(ctx, two, 2), 42, 15, 1, 1e-9, &rep); /* 2 x 24 - 2 x 3 inside the other */
