@@ -681,8 +681,11 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
                    (in->max_area > 0 && std::fabs(CGAL::area(a, b, c)) > in->max_area);
         // a face narrower than split_floor lies in a strip of the polygon thinner than its tolerance (a wall a
         // few centimetres high where two roof heights meet): ring points would not mend it, only cut the rings
-        // (and the neighbours' faces) again and again; it is reported instead
-        bool narrow = 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
+        // (and the neighbours' faces) again and again; it is reported instead. On a TIN only when its corners
+        // are all ring points (as sliver() counts it forced): its tolerance is metres, and a needle to an inner
+        // point (beside a ring edge a few millimetres long, say) is no strip of it
+        bool ring3 = f->vertex(0)->info().id < nring && f->vertex(1)->info().id < nring && f->vertex(2)->info().id < nring;
+        bool narrow = (ring3 || !in->z) && 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
         bool thin = (bad2 || bad3) && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) &&
                     !narrow;
         if (!big && !thin) continue;

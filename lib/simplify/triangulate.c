@@ -485,8 +485,9 @@ static int run(tri_state *s) {
     if ((rc = segments_build(s)) != TBLD_OK) break;
     memset(s->dirty, 1, ps->n);
     /* mesh, and mesh again the polygons that got new points on their chains, until none does (the last round
-     * asks for no more, so that ends) */
-    for (int round = 0; round < 8 && rc == TBLD_OK && !s->restart; round++) {
+     * asks for no more, so that ends); the planes may ask for three rounds after the TINs' one (round 5): the
+     * TINs' requests cut walls that then need cuts of their own */
+    for (int round = 0; round < 10 && rc == TBLD_OK && !s->restart; round++) {
       memset(s->next_dirty, 0, ps->n);
       size_t any = 0;
       for (int big = 0; big < 2; big++) /* the height fields last: a polygon given up starts all again */
@@ -496,7 +497,7 @@ static int run(tri_state *s) {
             s->next_dirty[i] = 1;
             continue;
           }
-          rc = mesh_polygon(s, i, 1, round < 6), any++;
+          rc = mesh_polygon(s, i, 1, round < (big ? 6 : 9)), any++;
         }
       memcpy(s->dirty, s->next_dirty, ps->n);
       if (s->rekeep) { /* the chains changed: segments and all polygons again */
