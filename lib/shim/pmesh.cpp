@@ -521,6 +521,11 @@ struct greedy {
 // The corner of the smallest of three angles.
 int smallest(const double a[3]) { return a[0] <= a[1] && a[0] <= a[2] ? 0 : a[1] <= a[2] ? 1 : 2; }
 
+// Whether all three corners of face f are ring points (the first nring vertices), none added inside.
+bool all_ring(const Face &f, size_t nring) {
+  return f->vertex(0)->info().id < nring && f->vertex(1)->info().id < nring && f->vertex(2)->info().id < nring;
+}
+
 // 0: face f has no angle below SLIVER_DEG in 3D; 2: it has, forced by the input (that corner lies between two
 // of the polygon's edges; or all three corners are ring points and the face is narrower than floor: the rings
 // pass that near each other; or, on a TIN, its plan angles are all PLAN_FLOOR_DEG or more: a cliff steeper than
@@ -535,13 +540,11 @@ int sliver(const Face &f, size_t nring, double floor, bool tin) {
     return 2;
   P3 p[3] = {lift(f->vertex(0)), lift(f->vertex(1)), lift(f->vertex(2))};
   double l2max = 0;
-  bool ring = true;
   for (int e = 0; e < 3; ++e) {
     const P3 &a = p[e], &b = p[(e + 1) % 3];
     l2max = std::max(l2max, (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
-    ring = ring && f->vertex(e)->info().id < nring;
   }
-  return ring && twice_area3(p[0], p[1], p[2]) < floor * std::sqrt(l2max) ? 2 : 1;
+  return all_ring(f, nring) && twice_area3(p[0], p[1], p[2]) < floor * std::sqrt(l2max) ? 2 : 1;
 }
 
 // The ring edges (by their first point) that cross or touch another ring edge other than at a shared point,
@@ -684,8 +687,7 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
         // (and the neighbours' faces) again and again; it is reported instead. On a TIN only when its corners
         // are all ring points (as sliver() counts it forced): its tolerance is metres, and a needle to an inner
         // point (beside a ring edge a few millimetres long, say) is no strip of it
-        bool ring3 = f->vertex(0)->info().id < nring && f->vertex(1)->info().id < nring && f->vertex(2)->info().id < nring;
-        bool narrow = (ring3 || !in->z) && 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
+        bool narrow = (all_ring(f, nring) || !in->z) && 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
         bool thin = (bad2 || bad3) && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) &&
                     !narrow;
         if (!big && !thin) continue;

@@ -225,18 +225,24 @@ static uint32_t number(tri_state *s, uint32_t tag, uint32_t v, size_t *n) {
   return s->local[v];
 }
 
+/* The ring (of nr, of the given sizes) that point e is on, nr if none; *base: that ring's first point. */
+static size_t ring_of(const size_t *sizes, size_t nr, size_t e, size_t *base) {
+  size_t r = 0;
+  *base = 0;
+  while (r < nr && *base + sizes[r] <= e) *base += sizes[r++];
+  return r;
+}
+
 /* The point after e on its ring (so e and it are always on the same ring). */
 static size_t ring_next(const size_t *sizes, size_t nr, size_t e) {
-  size_t base = 0, r = 0;
-  while (r < nr && base + sizes[r] <= e) base += sizes[r++];
+  size_t base, r = ring_of(sizes, nr, e, &base);
   return r < nr ? base + (e - base + 1) % sizes[r] : SIZE_MAX;
 }
 
 /* The dropped points of the chain under ring edge e of a polygon whose rings (contours c0.. of the given
  * sizes) are in s->rp: kept again. Returns how many. */
 static size_t keep_between(tri_state *s, size_t c0, const size_t *sizes, size_t nr, size_t e) {
-  size_t base = 0, r = 0;
-  while (r < nr && base + sizes[r] <= e) base += sizes[r++];
+  size_t base, r = ring_of(sizes, nr, e, &base);
   if (r == nr) return 0;
   const tbld_polyset *ps = s->ps;
   uint64_t key = s->seg[s->rp[e].seg].key;
