@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "internal.h"
+#include "test_knobs.h"
 
 unsigned int tbld_version_number(void) { return TBLD_VERSION_NUMBER; }
 const char *tbld_version_string(void) { return TBLD_VERSION_STRING; }
@@ -129,4 +130,13 @@ char *tbld__strdup(const char *s) {
   char *d = malloc(n);
   if (d) memcpy(d, s, n);
   return d;
+}
+
+int tbld_test_set(tbld_context *ctx, int knob, long value) {
+  if (!ctx || value < 0) return TBLD_EINVAL;
+  switch (knob) {
+    case TBLD_TEST_USTAR_BATCH_FACES: ctx->test_batch_faces = value; return TBLD_OK;
+    case TBLD_TEST_GREEDY_NO_AVX2: ctx->test_no_avx2 = value != 0; return TBLD_OK;
+    default: return TBLD_EINVAL;
+  }
 }

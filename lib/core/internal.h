@@ -19,6 +19,8 @@ struct tbld_context {
   tbld_progress_fn progress_fn;
   void *progress_user;
   int threads;
+  long test_batch_faces; /* test knobs (test_knobs.h): 0 unless a test sets them */
+  int test_no_avx2;
 };
 
 struct tbld_mesh {

@@ -20,6 +20,8 @@
 #include <cmocka.h>
 #include <terrabld.h>
 
+#include "../../lib/core/test_knobs.h" /* the library's private test knobs */
+
 /* cmocka fixtures: *state becomes a fresh context. */
 TT_UNUSED static int tt_setup(void **state) {
   tbld_context *ctx = NULL;

@@ -83,6 +83,18 @@ static void threads_setting(void **state) {
   assert_int_equal(tbld_context_threads(ctx), 2);
 }
 
+/* The private test knobs: known ones take values of 0 or more; anything else is refused. */
+static void test_knobs(void **state) {
+  tbld_context *ctx = *state;
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_USTAR_BATCH_FACES, 40), TBLD_OK);
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_USTAR_BATCH_FACES, 0), TBLD_OK);
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_GREEDY_NO_AVX2, 1), TBLD_OK);
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_GREEDY_NO_AVX2, 0), TBLD_OK);
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_USTAR_BATCH_FACES, -1), TBLD_EINVAL);
+  assert_int_equal(tbld_test_set(ctx, 99, 1), TBLD_EINVAL);
+  assert_int_equal(tbld_test_set(NULL, TBLD_TEST_GREEDY_NO_AVX2, 1), TBLD_EINVAL);
+}
+
 static void null_safety(void **state) {
   (void)state;
   tbld_context_free(NULL);
@@ -98,7 +110,7 @@ static void null_safety(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       TT(errors_are_recorded_and_cleared), TT(log_callback_gets_errors), TT(progress_reports_and_cancels),
-      TT(threads_setting), TT(null_safety),
+      TT(threads_setting), TT(test_knobs), TT(null_safety),
   };
   return cmocka_run_group_tests_name("context", tests, NULL, NULL);
 }

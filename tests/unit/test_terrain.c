@@ -267,7 +267,7 @@ static void adaptive_strips(void **state) {
   tbld_grid_free(g);
 }
 
-/* The rasteriser's vector versions (AVX2 where the CPU has it, SSE2 else or with TBLD_GREEDY_SSE2 set) give the
+/* The rasteriser's vector versions (AVX2 where the CPU has it, SSE2 else or with the test knob TBLD_TEST_GREEDY_NO_AVX2 set) give the
  * same mesh, on rows of every length modulo 4 and samples equal in error (integer heights on a plane). */
 static void adaptive_vector_paths(void **state) {
   tbld_context *ctx = *state;
@@ -286,9 +286,8 @@ static void adaptive_vector_paths(void **state) {
   for (int e = 0; e < 3; e++) {
     o.max_error = e == 0 ? 0.05 : e == 1 ? 0.5 : 3.0;
     for (int k = 0; k < 2; k++) {
-      if (k) setenv("TBLD_GREEDY_SSE2", "1", 1);
+      assert_int_equal(tbld_test_set(ctx, TBLD_TEST_GREEDY_NO_AVX2, k), TBLD_OK);
       assert_int_equal(tbld_terrain_from_grid(ctx, g, &o, &m[k]), TBLD_OK);
-      unsetenv("TBLD_GREEDY_SSE2");
     }
     size_t nt = tbld_mesh_num_triangles(ctx, m[0]);
     assert_int_equal(tbld_mesh_num_triangles(ctx, m[1]), nt);
@@ -299,6 +298,7 @@ static void adaptive_vector_paths(void **state) {
     assert_true(d.max_error <= o.max_error * (1 + 1e-12)); /* errors equal to the bound: rounding apart */
     tbld_mesh_free(m[0]), tbld_mesh_free(m[1]);
   }
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_GREEDY_NO_AVX2, 0), TBLD_OK);
   tbld_grid_free(g);
 }
 

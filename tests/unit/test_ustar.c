@@ -165,12 +165,12 @@ static double total_area(tbld_context *ctx, const tbld_mesh *m) {
  * and the very same mesh on one thread as on two. */
 static void same_in_batches(tbld_context *ctx, const tbld_mesh *t, const tbld_mesh *b, const tbld_mesh *whole) {
   tbld_mesh *u[2] = {NULL, NULL};
-  setenv("TBLD_USTAR_BATCH_FACES", "40", 1);
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_USTAR_BATCH_FACES, 40), TBLD_OK);
   for (int k = 0; k < 2; k++) {
     assert_int_equal(tbld_context_set_threads(ctx, k ? 2 : 1), TBLD_OK);
     assert_int_equal(tbld_ustar(ctx, t, b, TBLD_SIDE_POS, TBLD_SIDE_POS, &u[k], NULL), TBLD_OK);
   }
-  unsetenv("TBLD_USTAR_BATCH_FACES");
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_USTAR_BATCH_FACES, 0), TBLD_OK);
   assert_int_equal(tbld_context_set_threads(ctx, 0), TBLD_OK);
   size_t nt = tbld_mesh_num_triangles(ctx, u[0]), nv = tbld_mesh_num_vertices(ctx, u[0]);
   assert_int_equal(nt, tbld_mesh_num_triangles(ctx, whole));

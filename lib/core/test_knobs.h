@@ -1,0 +1,16 @@
+/* The library's own test knobs, set per context: not installed, no stability promise (the unit tests include it). */
+#ifndef TBLD_CORE_TEST_KNOBS_H
+#define TBLD_CORE_TEST_KNOBS_H
+
+#include "terrabld/context.h"
+
+enum {
+  TBLD_TEST_USTAR_BATCH_FACES = 1, /* U*'s batches of about this many faces (0: the default size) */
+  TBLD_TEST_GREEDY_NO_AVX2 = 2     /* 1: the adaptive terrain's rasteriser in its SSE2 version even on AVX2 */
+};
+
+/* Sets test knob `knob` of ctx (and of the worker contexts made from it) to value. TBLD_EINVAL for an unknown
+ * knob or a negative value. */
+TBLD_API int tbld_test_set(tbld_context *ctx, int knob, long value);
+
+#endif /* TBLD_CORE_TEST_KNOBS_H */
