@@ -6,7 +6,7 @@ if(TBLD_WITH_GDAL)
 endif()
 
 set(TBLD_C_SOURCES
-  core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c core/parallel.c
+  core/builder.c core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c core/parallel.c
   io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c
   io/lex.c io/locale_c.c io/read_asc.c io/crs.c io/read_gdal.c io/read_grid.c
   terrain/grid.c terrain/terrain.c terrain/fill.c terrain/tin_greedy.c terrain/deviation.c

@@ -35,43 +35,15 @@ double tbld__ground_ref(double *z, size_t n, int ground, double percentile) {
   return z[i] + (r - (double)i) * (z[i + 1] - z[i]);
 }
 
-int tbld__builder_reserve(tbld__builder *b, size_t nv, size_t nt) {
-  if (b->nv + nv > b->capv) {
-    size_t cap = 2 * (b->nv + nv);
-    double *p = realloc(b->xyz, 3 * cap * sizeof(double));
-    if (!p) return 0;
-    b->xyz = p, b->capv = cap;
-  }
-  if (b->nt + nt > b->capt) {
-    size_t cap = 2 * (b->nt + nt);
-    uint32_t *t = realloc(b->tri, 3 * cap * sizeof(uint32_t));
-    if (t) b->tri = t;
-    uint8_t *l = realloc(b->lab, cap);
-    if (l) b->lab = l;
-    int32_t *o = realloc(b->obj, cap * sizeof(int32_t));
-    if (o) b->obj = o;
-    if (!t || !l || !o) return 0;
-    b->capt = cap;
-  }
-  return 1;
-}
-
-void tbld__builder_face(tbld__builder *b, uint32_t u, uint32_t v, uint32_t w, uint8_t label, int32_t object) {
-  uint32_t *t = b->tri + 3 * b->nt;
-  t[0] = u, t[1] = v, t[2] = w;
-  b->lab[b->nt] = label;
-  b->obj[b->nt++] = object;
-}
-
 /* One closed solid: base copies of the ring points at zb, roof copies at zr, CDT roof and base, walls. */
-static int solid(tbld_context *ctx, tbld__builder *b, const tbld__footprint *f, double zb, double zr, int32_t object) {
+static int solid(tbld_context *ctx, tbld__lmesh *b, const tbld__footprint *f, double zb, double zr, int32_t object) {
   size_t n = 0;
   for (size_t r = 0; r < f->nrings; r++) n += f->sizes[r];
   uint32_t *ct = NULL;
   size_t nct = 0;
   int rc = tbld_shim_polygon_cdt(ctx, f->xy, f->sizes, f->nrings, &ct, &nct);
   if (rc != TBLD_OK) return rc;
-  if (b->nv + 2 * n > UINT32_MAX || !tbld__builder_reserve(b, 2 * n, 2 * nct + 2 * n)) {
+  if (b->nv + 2 * n > UINT32_MAX || !tbld__lmesh_reserve(b, 2 * n, 2 * nct + 2 * n)) {
     free(ct);
     return tbld__error(ctx, TBLD_ENOMEM, "footprint '%s': out of memory", f->id);
   }
@@ -85,16 +57,16 @@ static int solid(tbld_context *ctx, tbld__builder *b, const tbld__footprint *f, 
   uint32_t top = v0 + (uint32_t)n;
   for (size_t t = 0; t < nct; t++) {
     const uint32_t *c = ct + 3 * t;
-    tbld__builder_face(b, top + c[0], top + c[1], top + c[2], TBLD_LABEL_ROOF, object); /* CCW from above: up */
-    tbld__builder_face(b, v0 + c[0], v0 + c[2], v0 + c[1], TBLD_LABEL_BASE, object);    /* reversed: down */
+    tbld__lmesh_face(b, top + c[0], top + c[1], top + c[2], TBLD_LABEL_ROOF, object); /* CCW from above: up */
+    tbld__lmesh_face(b, v0 + c[0], v0 + c[2], v0 + c[1], TBLD_LABEL_BASE, object);    /* reversed: down */
   }
   free(ct);
   size_t off = 0;
   for (size_t r = 0; r < f->nrings; off += f->sizes[r], r++) /* outer CCW, holes CW: outward is on the right */
     for (size_t k = 0; k < f->sizes[r]; k++) {
       uint32_t p = v0 + (uint32_t)(off + k), q = v0 + (uint32_t)(off + (k + 1) % f->sizes[r]);
-      tbld__builder_face(b, p, q, q + (uint32_t)n, TBLD_LABEL_WALL, object);
-      tbld__builder_face(b, p, q + (uint32_t)n, p + (uint32_t)n, TBLD_LABEL_WALL, object);
+      tbld__lmesh_face(b, p, q, q + (uint32_t)n, TBLD_LABEL_WALL, object);
+      tbld__lmesh_face(b, p, q + (uint32_t)n, p + (uint32_t)n, TBLD_LABEL_WALL, object);
     }
   return TBLD_OK;
 }
@@ -128,7 +100,7 @@ int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const t
   if (rc != TBLD_OK) return rc;
   tbld__sampler s;
   if (!tbld__sampler_init(&s, grid, mesh)) return tbld__error(ctx, TBLD_ENOMEM, "out of memory indexing the terrain");
-  tbld__builder b;
+  tbld__lmesh b;
   memset(&b, 0, sizeof b);
   size_t skipped = 0, nmerge = 0;
   double *roof = tbld__malloc(fp->n + 1, sizeof(double)), *zlow = tbld__malloc(fp->n + 1, sizeof(double));
@@ -181,20 +153,9 @@ int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const t
   if (rc == TBLD_OK) rc = tbld__extrude_blocks(ctx, fp, merge, nmerge, roof, zlow, o.base_margin, o.snap, o.roof_tol, &b);
   free(roof), free(zlow), free(merge);
   tbld__sampler_free(&s);
-  if (rc == TBLD_OK) {
-    tbld_mesh *m = tbld__mesh_alloc(b.nv, b.nt);
-    if (!m) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu building faces", b.nt);
-    else {
-      if (b.nv) memcpy(m->xyz, b.xyz, 3 * b.nv * sizeof(double));
-      if (b.nt) {
-        memcpy(m->tri, b.tri, 3 * b.nt * sizeof(uint32_t));
-        memcpy(m->label, b.lab, b.nt);
-        memcpy(m->object, b.obj, b.nt * sizeof(int32_t));
-      }
-      *out = m;
-    }
-  }
-  free(b.xyz), free(b.tri), free(b.lab), free(b.obj);
+  if (rc == TBLD_OK && !(*out = tbld__lmesh_mesh(&b)))
+    rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu building faces", b.nt);
+  tbld__lmesh_free(&b);
   if (rc == TBLD_OK && skipped)
     tbld__log(ctx, TBLD_LOG_WARNING, "%zu of %zu footprints skipped: not wholly over the terrain", skipped, fp->n);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

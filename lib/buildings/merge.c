@@ -18,7 +18,7 @@ typedef struct {
 
 typedef struct {
   const tbld_shim_overlay *o;
-  tbld__builder *b;
+  tbld__lmesh *b;
   int32_t *head;
   vcopy *c;
   size_t nc, capc;
@@ -35,7 +35,7 @@ static uint32_t copy_of(blocks *B, uint32_t v, int32_t block, double z) {
     if (!p) return UINT32_MAX;
     B->c = p, B->capc = cap;
   }
-  if (!tbld__builder_reserve(B->b, 1, 0)) return UINT32_MAX;
+  if (!tbld__lmesh_reserve(B->b, 1, 0)) return UINT32_MAX;
   vcopy *e = B->c + B->nc;
   e->block = block, e->z = z, e->index = (uint32_t)B->b->nv, e->next = B->head[v];
   B->head[v] = (int32_t)B->nc++;
@@ -64,15 +64,15 @@ static int wall(blocks *B, uint32_t a, uint32_t b, int32_t block, double z0, dou
   double *A = B->zs, *C = B->zs + maxc;
   size_t p = chain(B, a, block, z0, z1, A), q = chain(B, b, block, z0, z1, C);
   if (p < 2 || q < 2) return TBLD_EINTERNAL;
-  if (!tbld__builder_reserve(B->b, 0, p + q)) return TBLD_ENOMEM;
+  if (!tbld__lmesh_reserve(B->b, 0, p + q)) return TBLD_ENOMEM;
   size_t i = 0, j = 0;
   while (i + 1 < p || j + 1 < q) {
     uint32_t ai = copy_of(B, a, block, A[i]), bj = copy_of(B, b, block, C[j]);
     if (j + 1 < q && (i + 1 == p || C[j + 1] <= A[i + 1])) {
-      tbld__builder_face(B->b, ai, bj, copy_of(B, b, block, C[j + 1]), TBLD_LABEL_WALL, object);
+      tbld__lmesh_face(B->b, ai, bj, copy_of(B, b, block, C[j + 1]), TBLD_LABEL_WALL, object);
       j++;
     } else {
-      tbld__builder_face(B->b, ai, bj, copy_of(B, a, block, A[i + 1]), TBLD_LABEL_WALL, object);
+      tbld__lmesh_face(B->b, ai, bj, copy_of(B, a, block, A[i + 1]), TBLD_LABEL_WALL, object);
       i++;
     }
   }
@@ -109,7 +109,7 @@ static double *cell_roofs(const tbld_shim_overlay *o, const size_t *which, const
 
 int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const size_t *which, size_t n,
                          const double *roof, const double *zlow, double margin, double snap, double roof_tol,
-                         tbld__builder *b) {
+                         tbld__lmesh *b) {
   if (!n) return TBLD_OK;
   const double **xy = tbld__malloc(n, sizeof *xy);
   const size_t **sizes = tbld__malloc(n, sizeof *sizes);
@@ -183,12 +183,12 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
     int32_t blk = o.face_block[f], obj = (int32_t)which[o.face_fp[f]];
     double zr = zc[f];
     size_t t0 = o.face_tris[f], nct = o.face_tris[f + 1] - t0;
-    if (!tbld__builder_reserve(b, 0, 2 * nct)) goto done;
+    if (!tbld__lmesh_reserve(b, 0, 2 * nct)) goto done;
     for (size_t t = 0; t < nct; t++) {
       const uint32_t *c = o.tri + 3 * (t0 + t);
       uint32_t u = c[0], v = c[1], w = c[2];
-      tbld__builder_face(b, copy_of(&B, u, blk, zr), copy_of(&B, v, blk, zr), copy_of(&B, w, blk, zr), TBLD_LABEL_ROOF, obj);
-      tbld__builder_face(b, copy_of(&B, u, blk, base[blk]), copy_of(&B, w, blk, base[blk]), copy_of(&B, v, blk, base[blk]),
+      tbld__lmesh_face(b, copy_of(&B, u, blk, zr), copy_of(&B, v, blk, zr), copy_of(&B, w, blk, zr), TBLD_LABEL_ROOF, obj);
+      tbld__lmesh_face(b, copy_of(&B, u, blk, base[blk]), copy_of(&B, w, blk, base[blk]), copy_of(&B, v, blk, base[blk]),
                          TBLD_LABEL_BASE, obj);
     }
   }

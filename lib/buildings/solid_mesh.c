@@ -33,7 +33,7 @@ static void edge_face_normal(const tbld_mesh *w, uint32_t a, uint32_t b, double 
  * the walls of its two ring edges meet (down the wall's own slope where they are one plane): the walls go on
  * in their own planes, so that two buildings whose walls cross above the ring still cross below it (a skirt
  * would only touch there). 0, and nothing moved, where a wall is too flat for that (over 45 degrees). */
-static int lower_ring(tbld__builder *b, const tbld_mesh *w, const uint32_t *L, size_t n, double z) {
+static int lower_ring(tbld__lmesh *b, const tbld_mesh *w, const uint32_t *L, size_t n, double z) {
   double *to = tbld__malloc(3 * n, sizeof(double));
   int ok = to != NULL;
   for (size_t k = 0; ok && k < n; k++) {
@@ -59,7 +59,7 @@ static int lower_ring(tbld__builder *b, const tbld_mesh *w, const uint32_t *L, s
 }
 
 /* Caps ring (point ids in the order the cap must traverse them) with a CDT in its plane; normal n. */
-static int cap(tbld_context *ctx, tbld__builder *b, const uint32_t *ring, size_t n, const double nrm[3], uint8_t label) {
+static int cap(tbld_context *ctx, tbld__lmesh *b, const uint32_t *ring, size_t n, const double nrm[3], uint8_t label) {
   double u[3], v[3], len = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
   double w[3] = {nrm[0] / len, nrm[1] / len, nrm[2] / len};
   double t[3] = {fabs(w[0]) < 0.9 ? 1.0 : 0.0, fabs(w[0]) < 0.9 ? 0.0 : 1.0, 0.0};
@@ -79,11 +79,11 @@ static int cap(tbld_context *ctx, tbld__builder *b, const uint32_t *ring, size_t
   int rc = tbld_shim_polygon_cdt(ctx, xy, &n, 1, &ct, &nct);
   free(xy);
   if (rc != TBLD_OK) return rc;
-  if (!nct || !tbld__builder_reserve(b, 0, nct)) {
+  if (!nct || !tbld__lmesh_reserve(b, 0, nct)) {
     free(ct);
     return nct ? TBLD_ENOMEM : TBLD_EDEGENERATE;
   }
-  for (size_t k = 0; k < nct; k++) tbld__builder_face(b, ring[ct[3 * k]], ring[ct[3 * k + 1]], ring[ct[3 * k + 2]], label, -1);
+  for (size_t k = 0; k < nct; k++) tbld__lmesh_face(b, ring[ct[3 * k]], ring[ct[3 * k + 1]], ring[ct[3 * k + 2]], label, -1);
   free(ct);
   return TBLD_OK;
 }
@@ -105,15 +105,15 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
   if (tbld__mesh_weld(parts, &w) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "out of memory welding the parts");
   tbld_lists *loops = NULL;
   int rc = tbld_mesh_boundary_loops(ctx, w, &loops);
-  tbld__builder b;
+  tbld__lmesh b;
   memset(&b, 0, sizeof b);
-  if (rc == TBLD_OK && !tbld__builder_reserve(&b, w->nv, w->nt)) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  if (rc == TBLD_OK && !tbld__lmesh_reserve(&b, w->nv, w->nt)) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   if (rc == TBLD_OK) {
     memcpy(b.xyz, w->xyz, 3 * w->nv * sizeof(double));
     b.nv = w->nv;
     for (size_t f = 0; f < w->nt; f++) {
       const uint32_t *t = w->tri + 3 * f;
-      tbld__builder_face(&b, t[0], t[1], t[2], w->label[f], w->object[f]);
+      tbld__lmesh_face(&b, t[0], t[1], t[2], w->label[f], w->object[f]);
     }
     rep.holes = loops->count;
   }
@@ -151,7 +151,7 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
     }
     int st = TBLD_OK;
     if (down && o.extend_bottom && o.bottom_z < zl && !lower_ring(&b, w, L, n, o.bottom_z)) { /* else a skirt */
-      if (tbld__builder_reserve(&b, n, 2 * n)) {
+      if (tbld__lmesh_reserve(&b, n, 2 * n)) {
         uint32_t d0 = (uint32_t)b.nv;
         for (size_t k = 0; k < n; k++) {
           double *q = b.xyz + 3 * (b.nv + k);
@@ -161,8 +161,8 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
         b.nv += n;
         for (size_t k = 0; k < n; k++) {
           size_t k1 = (k + 1) % n;
-          tbld__builder_face(&b, L[k1], L[k], d0 + (uint32_t)k, TBLD_LABEL_UNKNOWN, -1);
-          tbld__builder_face(&b, L[k1], d0 + (uint32_t)k, d0 + (uint32_t)k1, TBLD_LABEL_UNKNOWN, -1);
+          tbld__lmesh_face(&b, L[k1], L[k], d0 + (uint32_t)k, TBLD_LABEL_UNKNOWN, -1);
+          tbld__lmesh_face(&b, L[k1], d0 + (uint32_t)k, d0 + (uint32_t)k1, TBLD_LABEL_UNKNOWN, -1);
         }
         for (size_t k = 0; k < n; k++) ring[k] = d0 + (uint32_t)(n - 1 - k);
       }
@@ -175,16 +175,12 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
   }
   tbld_lists_free(loops);
   tbld_mesh *m = NULL;
-  if (rc == TBLD_OK && !(m = tbld__mesh_alloc(b.nv, b.nt))) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  if (rc == TBLD_OK && !(m = tbld__lmesh_mesh(&b))) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   if (rc == TBLD_OK) {
-    memcpy(m->xyz, b.xyz, 3 * b.nv * sizeof(double));
-    memcpy(m->tri, b.tri, 3 * b.nt * sizeof(uint32_t));
-    memcpy(m->label, b.lab, b.nt);
-    memcpy(m->object, b.obj, b.nt * sizeof(int32_t));
     rep.flipped = tbld__mesh_outward_labelled(m); /* unlabelled faces (and the caps) by their outward normal */
     *out = m;
   }
-  free(b.xyz), free(b.tri), free(b.lab), free(b.obj);
+  tbld__lmesh_free(&b);
   tbld_mesh_free(w);
   if (report && rc == TBLD_OK) *report = rep;
   if (rc == TBLD_OK && rep.open_holes)

@@ -4,6 +4,7 @@
 
 #include <stdio.h>
 
+#include "../core/builder.h"
 #include "../core/internal.h"
 #include "../core/strbuf.h"
 
@@ -40,23 +41,13 @@ int tbld__write_vrml(tbld_context *ctx, const tbld__wjob *w);
 
 /* ---- input ---- */
 
-/* Growable arrays a reader fills; the dispatcher turns them into a mesh. */
+/* What a reader fills (a labelled mesh growing, lib/core/builder.h); the dispatcher turns it into a mesh. */
 typedef struct {
-  double *xyz;
-  size_t nv, vcap;
-  uint32_t *tri;
-  uint8_t *label;
-  int32_t *object;
-  size_t nt, tcap;
+  tbld__lmesh m;
   int has_origin;
   double origin[3];
   const char *path;  /* for messages */
 } tbld__soup;
-
-int tbld__soup_vertex(tbld__soup *s, double x, double y, double z);
-/* Adds polygon idx[0..n) as a fan of triangles with the given label and object. */
-int tbld__soup_polygon(tbld__soup *s, const uint32_t *idx, size_t n, uint8_t label, int32_t object);
-void tbld__soup_free(tbld__soup *s);
 
 /* The whole file in memory, NUL-terminated. */
 typedef struct {

@@ -1,4 +1,4 @@
-/* Reader helpers: a line-counting text cursor, C-locale number parsing, the growable soup, origin comments. */
+/* Reader helpers: a line-counting text cursor, C-locale number parsing, origin comments. */
 #include <ctype.h>
 #include <errno.h>
 #include <stdlib.h>
@@ -94,48 +94,3 @@ int tbld__parse_origin(const char *p, const char *end, double origin[3]) {
   return 1;
 }
 
-int tbld__soup_vertex(tbld__soup *s, double x, double y, double z) {
-  if (s->nv == s->vcap) {
-    size_t cap = s->vcap ? 2 * s->vcap : 1024;
-    double *p = realloc(s->xyz, cap * 3 * sizeof *p);
-    if (!p) return TBLD_ENOMEM;
-    s->xyz = p;
-    s->vcap = cap;
-  }
-  s->xyz[3 * s->nv] = x;
-  s->xyz[3 * s->nv + 1] = y;
-  s->xyz[3 * s->nv + 2] = z;
-  s->nv++;
-  return TBLD_OK;
-}
-
-int tbld__soup_polygon(tbld__soup *s, const uint32_t *idx, size_t n, uint8_t label, int32_t object) {
-  for (size_t i = 1; i + 1 < n; i++) {
-    if (s->nt == s->tcap) {
-      size_t cap = s->tcap ? 2 * s->tcap : 1024;
-      uint32_t *t = realloc(s->tri, cap * 3 * sizeof *t);
-      if (t) s->tri = t;
-      uint8_t *l = realloc(s->label, cap);
-      if (l) s->label = l;
-      int32_t *o = realloc(s->object, cap * sizeof *o);
-      if (o) s->object = o;
-      if (!t || !l || !o) return TBLD_ENOMEM;
-      s->tcap = cap;
-    }
-    s->tri[3 * s->nt] = idx[0];
-    s->tri[3 * s->nt + 1] = idx[i];
-    s->tri[3 * s->nt + 2] = idx[i + 1];
-    s->label[s->nt] = label;
-    s->object[s->nt] = object;
-    s->nt++;
-  }
-  return TBLD_OK;
-}
-
-void tbld__soup_free(tbld__soup *s) {
-  free(s->xyz);
-  free(s->tri);
-  free(s->label);
-  free(s->object);
-  memset(s, 0, sizeof *s);
-}

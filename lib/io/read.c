@@ -110,28 +110,20 @@ int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options 
   tbld__restore_locale(old);
   free(b.data);
   if (rc == TBLD_OK) {
-    for (size_t i = 0; i < 3 * s.nv; i++)
-      if (!isfinite(s.xyz[i])) {
+    for (size_t i = 0; i < 3 * s.m.nv; i++)
+      if (!isfinite(s.m.xyz[i])) {
         rc = tbld__error(ctx, TBLD_EFORMAT, "%s: vertex %zu has a non-finite coordinate", path, i / 3);
         break;
       }
   }
-  if (rc == TBLD_OK && s.nv > UINT32_MAX)
-    rc = tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: %zu vertices exceed the 32-bit index range", path, s.nv);
+  if (rc == TBLD_OK && s.m.nv > UINT32_MAX)
+    rc = tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: %zu vertices exceed the 32-bit index range", path, s.m.nv);
   tbld_mesh *m = NULL;
+  if (rc == TBLD_OK && !(m = tbld__lmesh_mesh(&s.m)))
+    rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory for %zu vertices", path, s.m.nv);
   if (rc == TBLD_OK) {
-    m = tbld__mesh_alloc(s.nv, s.nt);
-    if (!m) rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory for %zu vertices", path, s.nv);
-  }
-  if (rc == TBLD_OK) {
-    if (s.nv) memcpy(m->xyz, s.xyz, 3 * s.nv * sizeof(double));
-    if (s.nt) {
-      memcpy(m->tri, s.tri, 3 * s.nt * sizeof(uint32_t));
-      memcpy(m->label, s.label, s.nt);
-      memcpy(m->object, s.object, s.nt * sizeof(int32_t));
-    }
     if (s.has_origin && o.apply_origin)
-      for (size_t i = 0; i < s.nv; i++)
+      for (size_t i = 0; i < s.m.nv; i++)
         for (int k = 0; k < 3; k++) m->xyz[3 * i + k] += s.origin[k];
     if (o.weld || fmt == TBLD_FORMAT_STL) {
       tbld_mesh *w = NULL;
@@ -140,7 +132,7 @@ int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options 
       m = w;
     }
   }
-  tbld__soup_free(&s);
+  tbld__lmesh_free(&s.m);
   if (rc != TBLD_OK) {
     tbld_mesh_free(m);
     return rc;

@@ -225,9 +225,9 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
           rc = bad(P, "a vertex index is negative or not an integer", e, i);
           break;
         }
-        if (P->vdone && x >= (double)s->nv) {
+        if (P->vdone && x >= (double)s->m.nv) {
           char msg[96];
-          snprintf(msg, sizeof msg, "vertex index %.0f is out of range (%zu vertices)", x, s->nv);
+          snprintf(msg, sizeof msg, "vertex index %.0f is out of range (%zu vertices)", x, s->m.nv);
           rc = bad(P, msg, e, i);
           break;
         }
@@ -244,12 +244,12 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
       tbld__lex_skip_line(&P->L);
     }
     if (is_vertex) {
-      if (tbld__soup_vertex(s, v[0], v[1], v[2]) != TBLD_OK) rc = tbld__error(P->ctx, TBLD_ENOMEM, "%s: out of memory", P->path);
+      if (tbld__lmesh_vertex(&s->m, v[0], v[1], v[2]) != TBLD_OK) rc = tbld__error(P->ctx, TBLD_ENOMEM, "%s: out of memory", P->path);
     } else if (is_face) {
       if (np < 3) rc = bad(P, "a face has fewer than 3 vertices", e, i);
       else if (lab < 0 || lab > 255 || lab != floor(lab)) rc = bad(P, "the label is not an integer in 0..255", e, i);
       else if (obj < INT32_MIN || obj > INT32_MAX || obj != floor(obj)) rc = bad(P, "the object id is not a 32-bit integer", e, i);
-      else if (tbld__soup_polygon(s, poly, np, (uint8_t)lab, (int32_t)obj) != TBLD_OK)
+      else if (tbld__lmesh_polygon(&s->m, poly, np, (uint8_t)lab, (int32_t)obj) != TBLD_OK)
         rc = tbld__error(P->ctx, TBLD_ENOMEM, "%s: out of memory", P->path);
     }
   }
@@ -267,10 +267,10 @@ int tbld__read_ply(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   for (int i = 0; i < P->nel && rc == TBLD_OK; i++) {
     rc = read_element(P, &P->el[i], s);
   }
-  for (size_t i = 0; rc == TBLD_OK && i < 3 * s->nt; i++)
-    if (s->tri[i] >= s->nv)
+  for (size_t i = 0; rc == TBLD_OK && i < 3 * s->m.nt; i++)
+    if (s->m.tri[i] >= s->m.nv)
       rc = tbld__error(ctx, TBLD_EFORMAT, "%s: face %zu uses vertex %u but the file has %zu vertices", s->path, i / 3,
-                       s->tri[i], s->nv);
+                       s->m.tri[i], s->m.nv);
   free(P);
   return rc;
 }

@@ -12,9 +12,9 @@ static float get_f32(const unsigned char *p) {
 
 static int add_triangle(tbld__soup *s, const double *p) {
   for (int k = 0; k < 3; k++)
-    if (tbld__soup_vertex(s, p[3 * k], p[3 * k + 1], p[3 * k + 2]) != TBLD_OK) return TBLD_ENOMEM;
-  uint32_t idx[3] = {(uint32_t)s->nv - 3, (uint32_t)s->nv - 2, (uint32_t)s->nv - 1};
-  return tbld__soup_polygon(s, idx, 3, TBLD_LABEL_UNKNOWN, -1);
+    if (tbld__lmesh_vertex(&s->m, p[3 * k], p[3 * k + 1], p[3 * k + 2]) != TBLD_OK) return TBLD_ENOMEM;
+  uint32_t idx[3] = {(uint32_t)s->m.nv - 3, (uint32_t)s->m.nv - 2, (uint32_t)s->m.nv - 1};
+  return tbld__lmesh_polygon(&s->m, idx, 3, TBLD_LABEL_UNKNOWN, -1);
 }
 
 static int read_binary(tbld_context *ctx, const tbld__blob *b, tbld__soup *s, uint32_t n) {

@@ -62,7 +62,7 @@ int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
         rc = tbld__error(ctx, TBLD_EFORMAT, "%s: line %zu: a vertex needs three numbers", s->path, L.line);
         break;
       }
-      if (tbld__soup_vertex(s, x, y, z) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
+      if (tbld__lmesh_vertex(&s->m, x, y, z) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
     } else if (tbld__tok_is(t, n, "f")) {
       size_t np = 0;
       while (!tbld__lex_eol(&L)) {
@@ -72,10 +72,10 @@ int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
           break;
         }
         while (L.p < L.end && *L.p != ' ' && *L.p != '\t' && *L.p != '\r' && *L.p != '\n') L.p++; /* /vt/vn */
-        long long idx = k > 0 ? k - 1 : (long long)s->nv + k;
-        if (idx < 0 || idx >= (long long)s->nv) {
+        long long idx = k > 0 ? k - 1 : (long long)s->m.nv + k;
+        if (idx < 0 || idx >= (long long)s->m.nv) {
           rc = tbld__error(ctx, TBLD_EFORMAT, "%s: line %zu: face index %lld is out of range (%zu vertices so far)",
-                           s->path, L.line, k, s->nv);
+                           s->path, L.line, k, s->m.nv);
           break;
         }
         if (!grow_poly(&poly, &pcap, np + 1)) {
@@ -89,7 +89,7 @@ int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
         rc = tbld__error(ctx, TBLD_EFORMAT, "%s: line %zu: a face has fewer than 3 vertices", s->path, L.line);
         break;
       }
-      if (tbld__soup_polygon(s, poly, np, label, object) != TBLD_OK)
+      if (tbld__lmesh_polygon(&s->m, poly, np, label, object) != TBLD_OK)
         rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
     } else if (tbld__tok_is(t, n, "o") || tbld__tok_is(t, n, "g") || tbld__tok_is(t, n, "usemtl")) {
       tbld__lex_blank(&L, 0);
@@ -146,7 +146,7 @@ int tbld__read_off(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
       return tbld__error(ctx, TBLD_EFORMAT, "%s: the file ends after %lld of %lld vertices", s->path, i, nv);
     if (!tbld__lex_double(&L, &x) || !tbld__lex_double(&L, &y) || !tbld__lex_double(&L, &z))
       return tbld__error(ctx, TBLD_EFORMAT, "%s: line %zu: vertex %lld needs three numbers", s->path, L.line, i);
-    if (tbld__soup_vertex(s, x, y, z) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
+    if (tbld__lmesh_vertex(&s->m, x, y, z) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
     tbld__lex_skip_line(&L);
   }
   uint32_t *poly = NULL;
@@ -176,7 +176,7 @@ int tbld__read_off(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
       }
       poly[j] = (uint32_t)idx;
     }
-    if (rc == TBLD_OK && tbld__soup_polygon(s, poly, (size_t)k, TBLD_LABEL_UNKNOWN, -1) != TBLD_OK)
+    if (rc == TBLD_OK && tbld__lmesh_polygon(&s->m, poly, (size_t)k, TBLD_LABEL_UNKNOWN, -1) != TBLD_OK)
       rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
     tbld__lex_skip_line(&L); /* optional face colour */
   }
