@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tin_internal.h"
+#include "ctin.h"
 
 void tbld__clean_free(tbld__clean *k) {
   free(k->off), free(k->xy), free(k->elev), free(k->closed), free(k->src), free(k->poly), free(k->on);

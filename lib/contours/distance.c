@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tin_internal.h"
+#include "ctin.h"
 
 typedef struct {
   double level;

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "../core/topo.h"
-#include "tin_internal.h"
+#include "ctin.h"
 
 static int flat(const tbld__ctin *T, size_t t) {
   const uint32_t *v = T->tri + 3 * t;

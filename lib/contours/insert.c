@@ -2,7 +2,7 @@
  * that remove flat faces, without going back to CGAL. */
 #include <stdlib.h>
 
-#include "tin_internal.h"
+#include "ctin.h"
 
 int tbld__in_circle(const double *a, const double *b, const double *c, const double *p) {
   double ax = a[0] - p[0], ay = a[1] - p[1], bx = b[0] - p[0], by = b[1] - p[1], cx = c[0] - p[0], cy = c[1] - p[1];

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tin_internal.h"
+#include "ctin.h"
 
 int tbld__ctin_is_segment(const tbld__ctin *T, const tbld__clean *K, uint32_t a, uint32_t b) {
   if (a >= K->np || b >= K->np || T->kind[a] != T->kind[b] || T->kind[a] < 0) return 0;

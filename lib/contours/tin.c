@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "../shim/shim.h"
-#include "tin_internal.h"
+#include "ctin.h"
 
 int tbld_contour_terrain_options_init(tbld_contour_terrain_options *opts, unsigned int version) {
   if (!opts || version != TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION) return TBLD_EINVAL;
@@ -60,31 +60,6 @@ typedef struct {
 static int bpt_cmp(const void *a, const void *b) {
   const bpt *p = a, *q = b;
   return p->t < q->t ? -1 : p->t > q->t ? 1 : (p->v < q->v ? -1 : p->v > q->v);
-}
-
-int tbld__ctin_add_point(tbld__ctin *T, double x, double y, double z, int32_t kind) {
-  if (T->np == T->cap) {
-    size_t c = T->cap ? 2 * T->cap : 1024;
-    double *xy = realloc(T->xy, 2 * c * sizeof(double));
-    if (xy) T->xy = xy;
-    double *zz = xy ? realloc(T->z, c * sizeof(double)) : NULL;
-    if (zz) T->z = zz;
-    int32_t *k = zz ? realloc(T->kind, c * sizeof(int32_t)) : NULL;
-    if (k) T->kind = k;
-    uint32_t *vr = k ? realloc(T->vreg, c * sizeof(uint32_t)) : NULL;
-    if (!vr) return 0;
-    T->vreg = vr, T->cap = c;
-  }
-  T->xy[2 * T->np] = x, T->xy[2 * T->np + 1] = y, T->z[T->np] = z, T->kind[T->np] = kind;
-  T->vreg[T->np] = UINT32_MAX;
-  T->np++;
-  return 1;
-}
-
-static void ctin_free(tbld__ctin *T) {
-  free(T->xy), free(T->z), free(T->kind), free(T->vreg);
-  free(T->tri), free(T->nbr), free(T->cons);
-  free(T->region), free(T->lo), free(T->hi), free(T->dir), free(T->dmax), free(T->border), free(T->bpos), free(T->multi);
 }
 
 /* True if a-b is a boundary segment (neighbours around the boundary). */
@@ -436,7 +411,7 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
     free(map);
   }
   tbld__seg_index_free(&ix);
-  ctin_free(&T);
+  tbld__ctin_free(&T);
   tbld__clean_free(&K);
   if (rc == TBLD_ENOMEM) return tbld__error(ctx, rc, "out of memory building a terrain from %zu contours", c->n);
   if (rc != TBLD_OK) return rc;

@@ -6,7 +6,7 @@
 
 #include "../terrain/grid_internal.h"
 #include "kriging.h"
-#include "tin_internal.h"
+#include "ctin.h"
 
 int tbld_contours_grid_options_init(tbld_contours_grid_options *opts, unsigned int version) {
   if (!opts || version != TBLD_CONTOURS_GRID_OPTIONS_VERSION) return TBLD_EINVAL;

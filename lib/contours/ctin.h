@@ -1,6 +1,7 @@
-/* Internal interface of the contour TIN: the cleaned contours, regions between them and the distance index. */
-#ifndef TBLD_CONTOURS_TIN_INTERNAL_H
-#define TBLD_CONTOURS_TIN_INTERNAL_H
+/* Internal interface of the contour TIN: the cleaned contours, the TIN container (ctin.c), its regions, flat
+ * faces and the distance index. */
+#ifndef TBLD_CONTOURS_CTIN_H
+#define TBLD_CONTOURS_CTIN_H
 
 #include "contours_internal.h"
 
@@ -75,7 +76,7 @@ void tbld__seg_index_free(tbld__seg_index *ix);
 /* Distance from (x, y) to the nearest segment of any level, and that level (NAN when there is none). */
 double tbld__seg_index_nearest_any(const tbld__seg_index *ix, double x, double y, double *level);
 
-/* The triangulation being built (lib/contours/tin.c) and its regions (lib/contours/regions.c). */
+/* The triangulation being built (lib/contours/ctin.c, filled by tin.c) and its regions (lib/contours/regions.c). */
 enum { TBLD__PT_BOUNDARY = -1, TBLD__PT_SPOT = -2, TBLD__PT_INSERTED = -3, TBLD__PT_UNUSED = -4 };
 typedef struct {
   size_t np, cap;
@@ -104,8 +105,10 @@ int tbld__ctin_is_segment(const tbld__ctin *T, const tbld__clean *K, uint32_t a,
 /* Labels the regions of the faces, their levels and, for one-level regions, whether they are above or below
  * (from spot heights, neighbours, else the documented rule); counts go to r. */
 int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, tbld_contour_terrain_report *r);
-/* Adds a point (tin.c); 0: out of memory. */
+/* Adds a point (ctin.c); 0: out of memory. */
 int tbld__ctin_add_point(tbld__ctin *T, double x, double y, double z, int32_t kind);
+/* Frees T's arrays (ctin.c). */
+void tbld__ctin_free(tbld__ctin *T);
 /* Inserts points [first, np) into the faces in place (lib/contours/insert.c), point first + i into face[i]:
  * constrained Delaunay insertion (Bowyer-Watson), the new faces in the cavity's region; touched (zeroed, room
  * for nt + 2 per point) gets a 1 for every face slot written. A point whose face an earlier one took, or that
