@@ -76,12 +76,10 @@ void *tbld__malloc(size_t n, size_t size);
 /* strdup with malloc; NULL on OOM. */
 char *tbld__strdup(const char *s);
 
-/* CRS from user input (EPSG:N, WKT, PROJ) to a malloc'd WKT; records errors on ctx (lib/io/crs.c). */
+/* CRS from user input (EPSG:N, WKT, PROJ) to a malloc'd WKT; records errors on ctx (lib/core/crs.c). */
 int tbld__crs_to_wkt(tbld_context *ctx, const char *input, char **wkt);
 /* True if the WKT describes a geographic (degree) CRS. */
 int tbld__crs_is_geographic(const char *wkt);
-/* The CRS (malloc'd WKT) in the .prj beside path (same stem), or NULL if none is there or understood. */
-char *tbld__read_prj(tbld_context *ctx, const char *path);
 /* EPSG code of the WGS 84 UTM zone holding (lon, lat), zones clamped to 1..60. */
 int tbld__utm_epsg(double lon, double lat);
 

@@ -41,6 +41,9 @@ int tbld__write_vrml(tbld_context *ctx, const tbld__wjob *w);
 
 /* ---- input ---- */
 
+/* The CRS (malloc'd WKT) in the .prj beside path (same stem), or NULL if none is there or understood (prj.c). */
+char *tbld__read_prj(tbld_context *ctx, const char *path);
+
 /* What a reader fills (a labelled mesh growing, lib/core/builder.h); the dispatcher turns it into a mesh. */
 typedef struct {
   tbld__lmesh m;
