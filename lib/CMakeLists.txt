@@ -6,13 +6,20 @@ if(TBLD_WITH_GDAL)
 endif()
 
 set(TBLD_C_SOURCES
-  core/builder.c core/crs.c core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c core/parallel.c
-  io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c
-  io/lex.c io/locale_c.c io/read_asc.c io/prj.c io/read_gdal.c io/read_grid.c
-  terrain/grid.c terrain/terrain.c terrain/fill.c terrain/tin_greedy.c terrain/deviation.c
-  contours/slice.c contours/contours.c contours/clean.c contours/distance.c contours/regions.c contours/ctin.c contours/tin.c contours/insert.c contours/flat.c contours/kriging.c contours/to_grid.c io/write_grid.c io/read_dxf.c io/read_contours.c io/read_contours_ogr.c io/write_contours.c buildings/footprints.c buildings/ground.c buildings/extrude.c
-  buildings/heights.c buildings/merge.c buildings/snap.c buildings/untangle.c buildings/solid_mesh.c io/read_footprints.c
-  ustar/ustar.c ustar/side.c ustar/skirt.c ustar/clusters.c ustar/union.c ustar/clean.c ustar/caps.c ustar/unpinch.c ustar/repair.c simplify/pca.c simplify/cluster.c simplify/polyset.c simplify/triangulate.c simplify/chains.c simplify/simplify.c)
+  core/builder.c core/crs.c core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
+  core/parallel.c
+  model/grid.c model/contours.c model/footprints.c model/untangle.c
+  io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c io/lex.c
+  io/locale_c.c io/read_asc.c io/prj.c io/read_gdal.c io/read_grid.c io/write_grid.c io/read_dxf.c io/read_contours.c
+  io/read_contours_ogr.c io/write_contours.c io/read_footprints.c
+  terrain/terrain.c terrain/fill.c terrain/tin_greedy.c terrain/deviation.c
+  contours/slice.c contours/clean.c contours/distance.c contours/regions.c contours/ctin.c contours/tin.c
+  contours/insert.c contours/flat.c contours/kriging.c contours/to_grid.c
+  buildings/ground.c buildings/extrude.c buildings/heights.c buildings/merge.c buildings/snap.c
+  buildings/solid_mesh.c
+  ustar/ustar.c ustar/side.c ustar/skirt.c ustar/clusters.c ustar/union.c ustar/clean.c ustar/caps.c ustar/unpinch.c
+  ustar/repair.c
+  simplify/pca.c simplify/cluster.c simplify/polyset.c simplify/triangulate.c simplify/chains.c simplify/simplify.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp
   shim/corefine.cpp shim/pmesh.cpp shim/contour_cdt.cpp shim/wrap.cpp)

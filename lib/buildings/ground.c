@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../terrain/grid_internal.h"
+#include "../model/grid_internal.h"
 #include "ground.h"
 
 /* ---- grid ---- */
@@ -187,4 +187,24 @@ int tbld__sampler_polygon(tbld__sampler *s, const tbld__footprint *f, double *zl
   for (size_t k = 0; k < s->nz; k++) low = fmin(low, s->zs[k]);
   *zlow = low;
   return TBLD_OK;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The ground reference of a sample set (sorted in place when a rank is needed). */
+double tbld__ground_ref(double *z, size_t n, int ground, double percentile) {
+  if (ground == TBLD_GROUND_MEAN) {
+    double s = 0;
+    for (size_t i = 0; i < n; i++) s += z[i];
+    return s / (double)n;
+  }
+  qsort(z, n, sizeof *z, cmp_double);
+  double p = ground == TBLD_GROUND_MIN ? 0 : ground == TBLD_GROUND_MAX ? 100 : ground == TBLD_GROUND_MEDIAN ? 50 : percentile;
+  double r = p / 100.0 * (double)(n - 1);
+  size_t i = (size_t)floor(r);
+  if (i + 1 >= n) return z[n - 1];
+  return z[i] + (r - (double)i) * (z[i + 1] - z[i]);
 }

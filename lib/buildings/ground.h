@@ -2,7 +2,10 @@
 #ifndef TBLD_BUILDINGS_GROUND_H
 #define TBLD_BUILDINGS_GROUND_H
 
-#include "buildings_internal.h"
+#include "../model/footprints_internal.h"
+
+/* min, mean, max, median or a percentile (TBLD_GROUND_*) of n heights; sorts z when it needs ranks. */
+double tbld__ground_ref(double *z, size_t n, int ground, double percentile);
 
 enum { TBLD__OUTSIDE = 1, TBLD__NOMEM = 2 };
 

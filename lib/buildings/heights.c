@@ -3,8 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../terrain/grid_internal.h"
-#include "buildings_internal.h"
+#include "../model/grid_internal.h"
+#include "ground.h"
 
 
 int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid *dsm,

@@ -3,7 +3,7 @@
 #define TBLD_BUILDINGS_SOLIDS_H
 
 #include "../core/builder.h"
-#include "buildings_internal.h"
+#include "../model/footprints_internal.h"
 
 
 /* Snaps n footprint copies (their xy and sizes arrays are replaced): points within tol of another

@@ -3,7 +3,7 @@
 #ifndef TBLD_CONTOURS_CTIN_H
 #define TBLD_CONTOURS_CTIN_H
 
-#include "contours_internal.h"
+#include "../model/contours_internal.h"
 
 /* Contours after cleaning: points one polyline after another (xy), each polyline's level, closed flag and
  * the input polyline it starts with; the boundary rectangle and the snapping distance used. */

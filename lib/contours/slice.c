@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "contours_internal.h"
+#include "../model/contours_internal.h"
 
 /* One segment: at level k, from the crossing on edge `from` to the crossing on edge `to`. */
 typedef struct {

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../terrain/grid_internal.h"
+#include "../model/grid_internal.h"
 #include "kriging.h"
 #include "ctin.h"
 

@@ -6,6 +6,7 @@
 
 #include "../core/builder.h"
 #include "../core/internal.h"
+#include "../model/contours_internal.h"
 #include "../core/strbuf.h"
 
 /* ---- output ---- */
@@ -40,6 +41,13 @@ int tbld__write_off(tbld_context *ctx, const tbld__wjob *w);
 int tbld__write_vrml(tbld_context *ctx, const tbld__wjob *w);
 
 /* ---- input ---- */
+
+/* Readers of the contour formats : each fills the builder; path is for messages. */
+int tbld__read_contours_dxf(tbld_context *ctx, const char *path, const char *data, size_t size, const char *layer,
+                            tbld__cbuild *b);
+int tbld__read_contours_text(tbld_context *ctx, const char *path, const char *data, size_t size, tbld__cbuild *b);
+int tbld__read_contours_ogr(tbld_context *ctx, const char *path, const char *layer, const char *elev_attr,
+                            tbld__cbuild *b);
 
 /* The CRS (malloc'd WKT) in the .prj beside path (same stem), or NULL if none is there or understood (prj.c). */
 char *tbld__read_prj(tbld_context *ctx, const char *path);

@@ -5,7 +5,7 @@
 #include <string.h>
 #include <strings.h>
 
-#include "../terrain/grid_internal.h"
+#include "../model/grid_internal.h"
 #include "io_internal.h"
 #include "locale_c.h"
 

@@ -5,7 +5,7 @@
 #include <string.h>
 #include <strings.h>
 
-#include "../contours/contours_internal.h"
+#include "../model/contours_internal.h"
 #include "io_internal.h"
 
 #ifdef TBLD_HAVE_GDAL

@@ -6,7 +6,7 @@
 #include <string.h>
 #include <strings.h>
 
-#include "../contours/contours_internal.h"
+#include "../model/contours_internal.h"
 #include "io_internal.h"
 
 /* A group: its code, its value (trimmed, not NUL-terminated) and the line of the code. */

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <strings.h>
 
-#include "../buildings/buildings_internal.h"
+#include "../model/footprints_internal.h"
 #include "io_internal.h"
 
 int tbld_footprints_read_options_init(tbld_footprints_read_options *opts, unsigned int version) {

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../terrain/grid_internal.h"
+#include "../model/grid_internal.h"
 #include "io_internal.h"
 
 #ifdef TBLD_HAVE_GDAL

@@ -7,7 +7,7 @@
 #include <strings.h>
 #include <unistd.h>
 
-#include "../contours/contours_internal.h"
+#include "../model/contours_internal.h"
 #include "io_internal.h"
 #include "locale_c.h"
 

@@ -6,7 +6,7 @@
 #include <strings.h>
 #include <unistd.h>
 
-#include "../terrain/grid_internal.h"
+#include "../model/grid_internal.h"
 #include "io_internal.h"
 #include "locale_c.h"
 

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "grid_internal.h"
+#include "../model/grid_internal.h"
 
 int tbld_grid_deviation_measure(tbld_context *ctx, const tbld_grid *g, const tbld_mesh *m, tbld_grid_deviation *out) {
   TBLD_CHECK_ARG(ctx, g && m && out, "grid, mesh or out is NULL");

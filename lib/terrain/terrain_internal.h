@@ -2,7 +2,7 @@
 #ifndef TBLD_TERRAIN_INTERNAL_H
 #define TBLD_TERRAIN_INTERNAL_H
 
-#include "grid_internal.h"
+#include "../model/grid_internal.h"
 
 /* The part of a grid being triangulated: nx * ny samples, southern row first, copied out of the grid. */
 typedef struct tbld__lattice {

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "../shim/shim.h"
-#include "buildings_internal.h"
+#include "footprints_internal.h"
 
 int tbld_footprints_new(tbld_context *ctx, const char *crs, tbld_footprints **out) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");

@@ -1,7 +1,7 @@
-/* Internal layout of the contour set and its builder, shared by the readers, the slicer, the cleaner, the
- * contour TIN and the contour writers. */
-#ifndef TBLD_CONTOURS_INTERNAL_H
-#define TBLD_CONTOURS_INTERNAL_H
+/* Internal layout of the contour set and its builder (the data model): shared by the readers, the slicer, the
+ * cleaner, the contour TIN and the contour writers. */
+#ifndef TBLD_MODEL_CONTOURS_INTERNAL_H
+#define TBLD_MODEL_CONTOURS_INTERNAL_H
 
 #include "../core/internal.h"
 
@@ -34,12 +34,5 @@ int tbld__cb_spot(tbld_context *ctx, tbld__cbuild *b, double x, double y, double
 /* Hands over the set (trimmed); the builder is empty afterwards. */
 tbld_contours *tbld__cb_finish(tbld__cbuild *b);
 void tbld__cb_abort(tbld__cbuild *b);
-
-/* Readers of the contour formats (lib/io): each fills the builder; path is for messages. */
-int tbld__read_contours_dxf(tbld_context *ctx, const char *path, const char *data, size_t size, const char *layer,
-                            tbld__cbuild *b);
-int tbld__read_contours_text(tbld_context *ctx, const char *path, const char *data, size_t size, tbld__cbuild *b);
-int tbld__read_contours_ogr(tbld_context *ctx, const char *path, const char *layer, const char *elev_attr,
-                            tbld__cbuild *b);
 
 #endif

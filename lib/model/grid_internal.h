@@ -1,6 +1,7 @@
-/* Internal layout of the elevation grid, shared by the grid module and its readers. */
-#ifndef TBLD_TERRAIN_GRID_INTERNAL_H
-#define TBLD_TERRAIN_GRID_INTERNAL_H
+/* Internal layout of the elevation grid (the data model), shared by the grid module, its readers and writers,
+ * the terrain and the buildings' ground. */
+#ifndef TBLD_MODEL_GRID_INTERNAL_H
+#define TBLD_MODEL_GRID_INTERNAL_H
 
 #include <math.h>
 

@@ -1,6 +1,7 @@
-/* Internal layout of the footprint set, shared by the buildings modules (files, heights, extrusion). */
-#ifndef TBLD_BUILDINGS_INTERNAL_H
-#define TBLD_BUILDINGS_INTERNAL_H
+/* Internal layout of the footprint set (the data model), shared by its readers and the buildings modules
+ * (heights, extrusion); ring geometry and the untangling of self-crossing rings (untangle.c). */
+#ifndef TBLD_MODEL_FOOTPRINTS_INTERNAL_H
+#define TBLD_MODEL_FOOTPRINTS_INTERNAL_H
 
 #include "../core/internal.h"
 
@@ -24,13 +25,11 @@ struct tbld_footprints {
 double tbld__ring_area(const double *p, size_t n);
 /* Even-odd point-in-ring test. */
 int tbld__point_in_ring(const double *p, size_t n, double x, double y);
-/* Ring p (n points) cut at the points where its segments cross into simple loops (lib/buildings/untangle.c):
+/* Ring p (n points) cut at the points where its segments cross into simple loops (lib/model/untangle.c):
  * *out (malloc'd) holds *nloops loops of (*sizes)[k] points each (loops of fewer than 3 points dropped). */
 int tbld__ring_loops(const double *p, size_t n, double **out, size_t **sizes, size_t *nloops);
 /* Inside the outer ring and outside every hole of f. */
 int tbld__point_in_footprint(const tbld__footprint *f, double x, double y);
 
-/* min, mean, max, median or a percentile (TBLD_GROUND_*) of n heights; sorts z when it needs ranks. */
-double tbld__ground_ref(double *z, size_t n, int ground, double percentile);
 
 #endif

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "buildings_internal.h"
+#include "footprints_internal.h"
 
 typedef struct {
   double t, x, y; /* where along the segment (0..1), and the point */
