@@ -173,16 +173,25 @@ typedef struct {
   const uint32_t *seg;
   size_t nseg;
   uint32_t *kept;
-  tbld_shim_cdt **cdt;
+  tbld_shim_cdt *cdt;
   tbld__seg_index *ix;
   const double *lvl;
   size_t ncs;
-  int two_threads; /* the caller's: the workers' contexts have one each */
 } build_job;
 
-static int job_cdt(tbld_context *ctx, void *u) {
+static int job_cdt_head(tbld_context *ctx, void *u) { /* the first points sorted and in */
   build_job *b = u;
-  return tbld_shim_cdt_build(ctx, b->two_threads, b->T->xy, b->T->np, b->seg, b->nseg, b->kept, b->cdt);
+  return tbld_shim_cdt_part(ctx, b->cdt, 0, b->kept);
+}
+
+static int job_cdt_tail(tbld_context *ctx, void *u) { /* the other points sorted meanwhile */
+  build_job *b = u;
+  return tbld_shim_cdt_part(ctx, b->cdt, 1, b->kept);
+}
+
+static int job_cdt_finish(tbld_context *ctx, void *u) { /* the other points and the constraints */
+  build_job *b = u;
+  return tbld_shim_cdt_finish(ctx, b->cdt, b->seg, b->nseg, b->kept);
 }
 
 static int job_index(tbld_context *ctx, void *u) {
@@ -285,10 +294,13 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
   for (size_t s = 0; s < ncs && lvl; s++) lvl[s] = T->z[seg[2 * s]];
   r->seconds_clean = tbld__now() - t0;
   t0 = tbld__now();
-  /* the CDT and the distance index side by side */
-  build_job bj = {T, seg, nseg, kept, &cdt, ix, lvl, ncs, tbld_context_threads(ctx) != 1};
-  pair_job pj = {{job_cdt, job_index}, {&bj, &bj}};
-  if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &pj);
+  /* the CDT in two steps of two jobs: its first points in while the rest are sorted, then the rest and the
+   * constraints while the distance index is built */
+  if (rc == TBLD_OK) rc = tbld_shim_cdt_begin(ctx, T->xy, T->np, &cdt);
+  build_job bj = {T, seg, nseg, kept, cdt, ix, lvl, ncs};
+  pair_job sort = {{job_cdt_head, job_cdt_tail}, {&bj, &bj}}, finish = {{job_cdt_finish, job_index}, {&bj, &bj}};
+  if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &sort);
+  if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, pair_run, &finish);
   if (rc == TBLD_ESELFINTERSECT) rc = crossing_error(ctx, T, K, c, seg, nseg, ncs, kept);
   for (size_t v = 0; v < K->np && rc == TBLD_OK; v++) /* contours that meet at a point */
     if (kept[v] != v && T->kind[kept[v]] >= 0) {

@@ -11,7 +11,7 @@
 #include <CGAL/spatial_sort.h>
 
 #include <algorithm>
-#include <thread>
+#include <memory>
 #include <vector>
 
 #include "firewall.hpp"
@@ -30,69 +30,76 @@ typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_i
 
 struct crossing_found {};
 
-// Inserts points in spatial order, each with the last vertex's face as the hint; kept[i] gets the index kept for
-// point i (an earlier equal point's, or i) and handles[i] its vertex. The order is CGAL's spatial_sort (a fixed shuffle, then
-// Hilbert sorts at growing scales: the first quarter recursively, the rest as one). With two threads the rest is
-// sorted on the other one while the first quarter goes in: the same order, the same triangulation.
-void insert_sorted(CDT &cdt, const double *xy, size_t n, uint32_t *kept, std::vector<CDT::Vertex_handle> &handles,
-                   bool parallel) {
-  typedef std::pair<P, uint32_t> PI;
-  typedef CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<PI>> Traits;
-  typedef CGAL::Hilbert_sort_2<Traits, CGAL::Hilbert_sort_median_policy, CGAL::Sequential_tag> Sort;
-  std::vector<PI> pts(n);
-  for (size_t i = 0; i < n; ++i) pts[i] = PI(P(xy[2 * i], xy[2 * i + 1]), (uint32_t)i);
-  boost::rand48 random; // as CGAL::spatial_sort shuffles (its default thresholds and ratio below too)
-  boost::random_number_generator<boost::rand48, std::ptrdiff_t> rng(random);
-  CGAL::cpp98::random_shuffle(pts.begin(), pts.end(), rng);
-  Sort sort(Traits(), 4);
-  auto middle = pts.begin();
-  if (pts.size() >= 16) middle = pts.begin() + std::ptrdiff_t(double(pts.size()) * 0.25);
-  std::thread helper;
-  if (parallel && pts.end() - middle > 4096) helper = std::thread([&] { sort(middle, pts.end()); });
-  else sort(middle, pts.end());
-  struct joiner { // the helper is joined on every way out, exceptions included
-    std::thread &t;
-    ~joiner() { if (t.joinable()) t.join(); }
-  } join_helper{helper};
-  CGAL::Multiscale_sort<Sort>(sort, 16, 0.25)(pts.begin(), middle);
-  CDT::Face_handle hint;
-  for (auto q = pts.begin(); q != pts.end(); ++q) {
-    if (q == middle && helper.joinable()) helper.join();
-    size_t before = cdt.number_of_vertices();
-    CDT::Vertex_handle v = cdt.insert(q->first, hint);
-    if (cdt.number_of_vertices() > before) v->info() = q->second;
-    kept[q->second] = v->info();
-    handles[q->second] = v;
-    hint = v->face();
-  }
-}
+typedef std::pair<P, uint32_t> PI;
+typedef CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<PI>> Traits;
+typedef CGAL::Hilbert_sort_2<Traits, CGAL::Hilbert_sort_median_policy, CGAL::Sequential_tag> Sort;
 
 }  // namespace
 
+// The points in CGAL's spatial_sort order (a fixed shuffle, then Hilbert sorts at growing scales: the first
+// quarter recursively, the rest as one), inserted each with the last vertex's face as the hint.
 struct tbld_shim_cdt {
   CDT cdt;
+  std::vector<PI> pts;
+  std::ptrdiff_t middle = 0; // the first quarter, then the rest
+  std::vector<CDT::Vertex_handle> handles;
+  CDT::Face_handle hint;
+
+  void insert(std::ptrdiff_t from, std::ptrdiff_t to, uint32_t *kept) {
+    for (auto q = pts.begin() + from; q != pts.begin() + to; ++q) {
+      size_t before = cdt.number_of_vertices();
+      CDT::Vertex_handle v = cdt.insert(q->first, hint);
+      if (cdt.number_of_vertices() > before) v->info() = q->second;
+      kept[q->second] = v->info();
+      handles[q->second] = v;
+      hint = v->face();
+    }
+  }
 };
 
-extern "C" int tbld_shim_cdt_build(tbld_context *ctx, int two_threads, const double *xy, size_t npts, const uint32_t *seg,
-                                   size_t nseg, uint32_t *kept, tbld_shim_cdt **out) {
+extern "C" int tbld_shim_cdt_begin(tbld_context *ctx, const double *xy, size_t npts, tbld_shim_cdt **out) {
   *out = NULL;
   return tbld_shim::guard(ctx, "contour triangulation", [&] {
-    tbld_shim_cdt *t = new tbld_shim_cdt;
+    std::unique_ptr<tbld_shim_cdt> t(new tbld_shim_cdt);
+    t->pts.resize(npts);
+    t->handles.resize(npts);
+    for (size_t i = 0; i < npts; ++i) t->pts[i] = PI(P(xy[2 * i], xy[2 * i + 1]), (uint32_t)i);
+    boost::rand48 random; // as CGAL::spatial_sort shuffles (its default thresholds and ratio in the parts too)
+    boost::random_number_generator<boost::rand48, std::ptrdiff_t> rng(random);
+    CGAL::cpp98::random_shuffle(t->pts.begin(), t->pts.end(), rng);
+    if (t->pts.size() >= 16) t->middle = std::ptrdiff_t(double(t->pts.size()) * 0.25);
+    *out = t.release();
+    return (int)TBLD_OK;
+  });
+}
+
+extern "C" int tbld_shim_cdt_part(tbld_context *ctx, tbld_shim_cdt *t, int part, uint32_t *kept) {
+  return tbld_shim::guard(ctx, "contour triangulation", [&] {
+    Sort sort(Traits(), 4);
+    if (part == 1) {
+      sort(t->pts.begin() + t->middle, t->pts.end());
+    } else {
+      CGAL::Multiscale_sort<Sort>(sort, 16, 0.25)(t->pts.begin(), t->pts.begin() + t->middle);
+      t->insert(0, t->middle, kept);
+    }
+    return (int)TBLD_OK;
+  });
+}
+
+extern "C" int tbld_shim_cdt_finish(tbld_context *ctx, tbld_shim_cdt *t, const uint32_t *seg, size_t nseg,
+                                    uint32_t *kept) {
+  return tbld_shim::guard(ctx, "contour triangulation", [&] {
+    t->insert(t->middle, (std::ptrdiff_t)t->pts.size(), kept);
+    std::vector<PI>().swap(t->pts);
     try {
-      std::vector<CDT::Vertex_handle> h(npts);
-      insert_sorted(t->cdt, xy, npts, kept, h, two_threads != 0);
       for (size_t s = 0; s < nseg; ++s) {
-        CDT::Vertex_handle a = h[seg[2 * s]], b = h[seg[2 * s + 1]];
+        CDT::Vertex_handle a = t->handles[seg[2 * s]], b = t->handles[seg[2 * s + 1]];
         if (a != b) t->cdt.insert_constraint(a, b);
       }
     } catch (const CDT::Intersection_of_constraints_exception &) {
-      delete t;
       return tbld__error(ctx, TBLD_ESELFINTERSECT, "contour triangulation: two constraints cross");
-    } catch (...) {
-      delete t;
-      throw;
     }
-    *out = t;
+    std::vector<CDT::Vertex_handle>().swap(t->handles);
     return (int)TBLD_OK;
   });
 }

@@ -124,13 +124,16 @@ typedef struct {
 int tbld_shim_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, tbld_shim_corefined out[2]);
 void tbld_shim_corefined_free(tbld_shim_corefined *c);
 
-/* The constrained Delaunay triangulation of contours (lib/shim/contour_cdt.cpp).
- * Build: npts points (xy) and nseg segments (point index pairs) as constraints; kept[i] is the index of the point
- * kept for point i (an earlier equal point, or i). Constraints that cross are TBLD_ESELFINTERSECT. two_threads:
- * the spatial sort of the later points runs on a thread of its own while the first ones go in. */
+/* The constrained Delaunay triangulation of contours (lib/shim/contour_cdt.cpp), built in three steps:
+ * begin takes npts points (xy, borrowed until finish) in CGAL's spatial-sort order, cut in two; the two parts
+ * (0: sort the first and insert it, 1: sort the rest) may run on two threads at once; finish inserts the rest
+ * and the nseg segments (point index pairs) as constraints. kept[i] (npts) is the index of the point kept for
+ * point i (an earlier equal point, or i). Constraints that cross are TBLD_ESELFINTERSECT. The same points give
+ * the same triangulation however the parts run. */
 typedef struct tbld_shim_cdt tbld_shim_cdt;
-int tbld_shim_cdt_build(tbld_context *ctx, int two_threads, const double *xy, size_t npts, const uint32_t *seg,
-                        size_t nseg, uint32_t *kept, tbld_shim_cdt **out);
+int tbld_shim_cdt_begin(tbld_context *ctx, const double *xy, size_t npts, tbld_shim_cdt **out);
+int tbld_shim_cdt_part(tbld_context *ctx, tbld_shim_cdt *t, int part, uint32_t *kept);
+int tbld_shim_cdt_finish(tbld_context *ctx, tbld_shim_cdt *t, const uint32_t *seg, size_t nseg, uint32_t *kept);
 /* The finite faces: corners (counter-clockwise), the face across the edge opposite each corner (-1: none), and
  * a bit per corner k set when that edge is a constraint. Free with tbld_shim_cdt_faces_free. */
 typedef struct {

@@ -511,14 +511,15 @@ static int prepare_errors(const tbld__lattice *L, double *ze, size_t *nforced) {
 
 typedef struct tile tile;
 
-/* What the strips share while they run: the next one to take, whether to stop, and how far each is. */
+/* What the strips share while they run (each a job of tbld__parallel): whether to stop, and how far each is. */
 typedef struct {
   pthread_mutex_t lock;
   int stop;
-  size_t next, n;
+  size_t n;
   double done[MAX_PIECES];
   tile *P;
   tbld_context *ctx; /* the caller's: progress goes there from the caller's thread only */
+  pthread_t caller;
 } tile_sync;
 
 /* One strip: columns c0 .. c0 + nx - 1 of the lattice, its own heights and errors, its triangulation. */
@@ -604,22 +605,21 @@ out:
   }
 }
 
-/* A thread's share: the next strip not taken, until none is left or they stop. caller: this is the caller's
- * thread, which reports progress. */
-static void strips(tile_sync *S, int caller) {
-  for (;;) {
-    pthread_mutex_lock(&S->lock);
-    size_t k = !S->stop && S->next < S->n ? S->next++ : SIZE_MAX;
-    pthread_mutex_unlock(&S->lock);
-    if (k == SIZE_MAX) return;
-    S->P[k].ctx = caller ? S->ctx : NULL;
-    tile_run(S->P + k);
+/* Strip k, one job of tbld__parallel: progress goes to the caller's context from the caller's thread only; a
+ * strip not begun when the others stopped is left (ECANCELED: another one holds the cause). */
+static int strip_job(tbld_context *wctx, size_t k, void *u) {
+  (void)wctx;
+  tile_sync *S = u;
+  pthread_mutex_lock(&S->lock);
+  int stop = S->stop;
+  pthread_mutex_unlock(&S->lock);
+  if (stop) {
+    S->P[k].rc = TBLD_ECANCELED;
+    return TBLD_OK;
   }
-}
-
-static void *helper_strips(void *u) {
-  strips(u, 0);
-  return NULL;
+  S->P[k].ctx = pthread_equal(pthread_self(), S->caller) ? S->ctx : NULL;
+  tile_run(S->P + k);
+  return TBLD_OK;
 }
 
 /* The vertices of the shared column c: its ends and forced samples, then splits at the worst sample of each
@@ -771,11 +771,8 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
     tile_run(P);
   } else {
     if (pthread_mutex_init(&S.lock, NULL) != 0) goto nomem;
-    sync = 1, S.n = npiece, S.P = P, S.ctx = ctx;
-    pthread_t helper; /* one helper thread with the caller's (the machines have two cores) */
-    int helped = tbld_context_threads(ctx) != 1 && pthread_create(&helper, NULL, helper_strips, &S) == 0;
-    strips(&S, 1);
-    if (helped) pthread_join(helper, NULL);
+    sync = 1, S.n = npiece, S.P = P, S.ctx = ctx, S.caller = pthread_self();
+    if (tbld__parallel(ctx, npiece, strip_job, &S) != TBLD_OK) goto nomem; /* it fails only to start */
   }
   for (size_t k = 0; k < npiece; k++) /* out of memory in any strip; else a cancellation (ctx has it) */
     if (P[k].rc == TBLD_ENOMEM) goto nomem;
