@@ -24,6 +24,10 @@ add_test(NAME header_cpp COMMAND test_header_cpp)
 
 add_test(NAME abi_symbols COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/abi/check_symbols.sh $<TARGET_FILE:terrabld>
          ${CMAKE_CURRENT_SOURCE_DIR}/abi/symbols.txt)
+# The public types and functions against the committed libabigail baseline (needs the build's debug info).
+add_test(NAME abi_types COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/abi/check_abi.sh $<TARGET_FILE:terrabld>
+         ${CMAKE_CURRENT_SOURCE_DIR}/abi/libterrabld.abi ${PROJECT_SOURCE_DIR}/include)
+set_tests_properties(abi_types PROPERTIES LABELS "abi")
 
 # Build examples/minimal.c against the installed tree, with find_package and with pkg-config.
 set(_tbld_san "")
