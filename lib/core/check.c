@@ -5,6 +5,7 @@
 
 #include "../shim/shim.h"
 #include "geom.h"
+#include "select.h"
 #include "strbuf.h"
 #include "topo.h"
 
@@ -15,27 +16,11 @@ int tbld_check_options_init(tbld_check_options *opts, unsigned int version) {
   return TBLD_OK;
 }
 
-static void swapd(double *a, double *b) { double t = *a; *a = *b; *b = t; }
-/* k-th smallest of a[0..n) (quickselect, reorders a). */
+#define VALUE(x, user) (x)
+TBLD__SELECT(select_double, double, VALUE)
+/* k-th smallest of a[0..n) (reorders a). */
 static double kth(double *a, size_t n, size_t k) {
-  size_t lo = 0, hi = n - 1;
-  while (lo < hi) {
-    double pivot = a[(lo + hi) / 2];
-    size_t i = lo, j = hi;
-    while (i <= j) {
-      while (a[i] < pivot) i++;
-      while (a[j] > pivot) j--;
-      if (i <= j) {
-        swapd(&a[i], &a[j]);
-        i++;
-        if (j == 0) break;
-        j--;
-      }
-    }
-    if (k <= j) hi = j;
-    else if (k >= i) lo = i;
-    else break;
-  }
+  select_double(a, n, k, NULL);
   return a[k];
 }
 

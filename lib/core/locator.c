@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "geom.h"
+#include "select.h"
 
 typedef struct {
   double lo[3], hi[3];
@@ -36,27 +37,12 @@ static void face_box(const tbld_mesh *m, uint32_t f, double *lo, double *hi) {
 
 /* Builds the tree iteratively: a stack of (node, first, count) ranges split at the median on the longest
  * axis of the centroids' bounds (nth_element by quickselect). */
-static void swap_u32(uint32_t *a, uint32_t *b) { uint32_t t = *a; *a = *b; *b = t; }
-static void select_nth(uint32_t *idx, size_t n, size_t k, const double *cent, int axis) {
-  size_t lo = 0, hi = n - 1;
-  while (lo < hi) {
-    double pivot = cent[3 * idx[(lo + hi) / 2] + axis];
-    size_t i = lo, j = hi;
-    while (i <= j) {
-      while (cent[3 * idx[i] + axis] < pivot) i++;
-      while (cent[3 * idx[j] + axis] > pivot) j--;
-      if (i <= j) {
-        swap_u32(&idx[i], &idx[j]);
-        i++;
-        if (j == 0) break;
-        j--;
-      }
-    }
-    if (k <= j) hi = j;
-    else if (k >= i) lo = i;
-    else break;
-  }
-}
+typedef struct {
+  const double *cent;
+  int axis;
+} by_axis;
+#define CENTROID(f, user) (((const by_axis *)(user))->cent[3 * (size_t)(f) + (size_t)((const by_axis *)(user))->axis])
+TBLD__SELECT(select_nth, uint32_t, CENTROID)
 
 int tbld_locator_new(tbld_context *ctx, const tbld_mesh *m, tbld_locator **out) {
   TBLD_CHECK_ARG(ctx, m && out, "mesh or out is NULL");
@@ -111,7 +97,7 @@ int tbld_locator_new(tbld_context *ctx, const tbld_mesh *m, tbld_locator **out) 
     for (int k = 1; k < 3; k++)
       if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
     uint32_t half = count / 2;
-    select_nth(L->order + first, count, half, cent, axis);
+    select_nth(L->order + first, count, half, &(by_axis){cent, axis});
     size_t c0 = L->nnodes;
     L->nnodes += 2;
     L->nodes[c0].first = first;

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/builder.h"
 #include "../core/geom.h"
 #include "../core/topo.h"
 #include "../shim/shim.h"
@@ -63,16 +64,6 @@ typedef struct {
   uint32_t calls;
 } tri_state;
 
-static int grow(void **p, size_t *cap, size_t need, size_t elem) {
-  if (need <= *cap) return 1;
-  size_t c = *cap ? 2 * *cap : 64;
-  while (c < need) c *= 2;
-  void *q = realloc(*p, c * elem);
-  if (!q) return 0;
-  *p = q, *cap = c;
-  return 1;
-}
-
 static uint64_t seg_key(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t)a << 32 | b : (uint64_t)b << 32 | a;
 }
@@ -113,7 +104,7 @@ static int segments_build(tri_state *s) {
   for (size_t i = 0; i < ps->n; i++) {
     for (size_t c = ps->contour_off[i]; c < ps->contour_off[i + 1]; c++) {
       size_t m = kept_of(s, c, kv);
-      if (!grow((void **)&k, &cap, n + m, sizeof *k)) {
+      if (!tbld__grow((void **)&k, &cap, n + m, sizeof *k)) {
         free(kv), free(k);
         return TBLD_ENOMEM;
       }
@@ -144,7 +135,7 @@ static int segments_build(tri_state *s) {
 }
 
 static uint32_t add_vertex(tri_state *s, const double *p) {
-  if (s->nX >= UINT32_MAX || !grow((void **)&s->X, &s->capX, 3 * (s->nX + 1), sizeof(double))) return UINT32_MAX;
+  if (s->nX >= UINT32_MAX || !tbld__grow((void **)&s->X, &s->capX, 3 * (s->nX + 1), sizeof(double))) return UINT32_MAX;
   memcpy(s->X + 3 * s->nX, p, 3 * sizeof(double));
   return (uint32_t)s->nX++;
 }
@@ -167,8 +158,8 @@ static uint32_t add_split(tri_state *s, size_t g, double t, size_t i) {
   uint32_t v = add_vertex(s, p);
   splits *l = &s->sp[g];
   size_t c1 = l->cap, c2 = l->cap;
-  if (v == UINT32_MAX || !grow((void **)&l->t, &c1, l->n + 1, sizeof(double)) ||
-      !grow((void **)&l->v, &c2, l->n + 1, sizeof(uint32_t)))
+  if (v == UINT32_MAX || !tbld__grow((void **)&l->t, &c1, l->n + 1, sizeof(double)) ||
+      !tbld__grow((void **)&l->v, &c2, l->n + 1, sizeof(uint32_t)))
     return UINT32_MAX;
   l->cap = c1;
   size_t at = l->n;
@@ -289,7 +280,7 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
         continue;
       }
       const splits *l = &s->sp[g];
-      if (!grow((void **)&s->rp, &s->cap_rp, n + l->n + 1, sizeof(ringpt))) rc = TBLD_ENOMEM;
+      if (!tbld__grow((void **)&s->rp, &s->cap_rp, n + l->n + 1, sizeof(ringpt))) rc = TBLD_ENOMEM;
       for (size_t q = 0; rc == TBLD_OK && q <= l->n; q++) { /* a, then the splits from a towards b */
         ringpt *r = &s->rp[n++];
         r->seg = g, r->v = point_at(l, a < b, q, a), r->t0 = place(l, a < b, q), r->t1 = place(l, a < b, q + 1);
@@ -586,7 +577,7 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   s.next_dirty = tbld__calloc(n, 1);
   s.stamp = tbld__calloc(mesh->nv + 1, sizeof(uint32_t)), s.local = tbld__malloc(mesh->nv + 1, sizeof(uint32_t));
   int rc = s.keep && s.res && s.res_n && s.stat && s.force && s.dirty && s.next_dirty && s.stamp &&
-           s.local && grow((void **)&s.X, &s.capX, 3 * mesh->nv + 3, sizeof(double)) ? TBLD_OK : TBLD_ENOMEM;
+           s.local && tbld__grow((void **)&s.X, &s.capX, 3 * mesh->nv + 3, sizeof(double)) ? TBLD_OK : TBLD_ENOMEM;
   if (rc == TBLD_OK) {
     memcpy(s.X, mesh->xyz, 3 * mesh->nv * sizeof(double));
     rc = run(&s);
