@@ -11,15 +11,6 @@ void tbld__clean_free(tbld__clean *k) {
   memset(k, 0, sizeof *k);
 }
 
-int tbld__poly_inside(const double *poly, size_t n, double x, double y) {
-  int in = 0;
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const double *a = poly + 2 * i, *b = poly + 2 * j;
-    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
-  }
-  return in;
-}
-
 double tbld__poly_nearest(const double *poly, size_t n, double x, double y, size_t *edge, double *t) {
   double best = INFINITY;
   for (size_t i = 0; i < n; i++) {
@@ -247,9 +238,9 @@ int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double
       if (!out->user_poly && p[0] > box[0] + snap && p[0] < box[2] - snap && p[1] > box[1] + snap &&
           p[1] < box[3] - snap)
         continue; /* well inside the rectangle: the common case, quickly */
-      if (!ext && m_poly > 8 && tbld__poly_inside(P, m_poly, p[0], p[1])) continue;
+      if (!ext && m_poly > 8 && tbld__point_in_ring(P, m_poly, p[0], p[1])) continue;
       double d = tbld__poly_nearest(P, m_poly, p[0], p[1], &e, &t);
-      int inside = tbld__poly_inside(P, m_poly, p[0], p[1]);
+      int inside = tbld__point_in_ring(P, m_poly, p[0], p[1]);
       if (!inside && d > snap) {
         rc = tbld__error(ctx, TBLD_EINVAL, "contour %zu (elevation %g): point (%.17g, %.17g) lies outside the boundary "
                          "(bounding rectangle [%g, %g] x [%g, %g])", msrc[i], c->elev[msrc[i]], p[0], p[1], box[0],

@@ -3,6 +3,7 @@
 #ifndef TBLD_CONTOURS_CTIN_H
 #define TBLD_CONTOURS_CTIN_H
 
+#include "../core/geom.h"
 #include "../model/contours_internal.h"
 
 /* Contours after cleaning: points one polyline after another (xy), each polyline's level, closed flag and
@@ -35,8 +36,6 @@ typedef struct {
 int tbld__contours_clean(tbld_context *ctx, const tbld_contours *c, const double *bounds, const double *poly,
                          size_t npoly, double snap, double densify, tbld__clean *out, tbld_contour_terrain_report *r);
 void tbld__clean_free(tbld__clean *k);
-/* Whether (x, y) is inside the polygon (crossing number; the boundary itself is either). */
-int tbld__poly_inside(const double *poly, size_t n, double x, double y);
 /* The nearest point of the polygon's boundary: its edge, parameter and distance. */
 double tbld__poly_nearest(const double *poly, size_t n, double x, double y, size_t *edge, double *t);
 

@@ -244,7 +244,7 @@ static int build(tbld_context *ctx, const tbld_contours *c, const tbld_contour_t
     const double *p = c->spots + 3 * s;
     size_t e;
     double t;
-    if (!tbld__poly_inside(K->poly, K->npoly, p[0], p[1]) || tbld__poly_nearest(K->poly, K->npoly, p[0], p[1], &e, &t) <= K->snap) {
+    if (!tbld__point_in_ring(K->poly, K->npoly, p[0], p[1]) || tbld__poly_nearest(K->poly, K->npoly, p[0], p[1], &e, &t) <= K->snap) {
       r->spots_outside++;
       continue;
     }

@@ -91,7 +91,7 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
     const double *P = to.boundary;
     for (size_t j = 0; rc == TBLD_OK && P && j < G.ny; j++) /* outside the boundary polygon: voids */
       for (size_t i = 0; i < G.nx; i++)
-        if (!tbld__poly_inside(P, to.boundary_points, G.x0 + (double)i * G.dx, G.y0 + (double)j * G.dy))
+        if (!tbld__point_in_ring(P, to.boundary_points, G.x0 + (double)i * G.dx, G.y0 + (double)j * G.dy))
           g->z[j * G.nx + i] = NAN;
   }
   size_t voids = 0;

@@ -15,6 +15,17 @@ int tbld__utm_epsg(double lon, double lat) {
   return (lat >= 0 ? 32600 : 32700) + zone;
 }
 
+int tbld__crs_replace(tbld_context *ctx, char **slot, const char *crs) {
+  char *wkt = NULL;
+  if (crs && *crs) {
+    int rc = tbld__crs_to_wkt(ctx, crs, &wkt);
+    if (rc != TBLD_OK) return rc;
+  }
+  free(*slot);
+  *slot = wkt;
+  return TBLD_OK;
+}
+
 #ifdef TBLD_HAVE_GDAL
 #include <cpl_conv.h>
 #include <cpl_error.h>

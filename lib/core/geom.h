@@ -71,4 +71,15 @@ int tbld__weld_map(const double *xyz, size_t nv, uint32_t *map, size_t *out_kept
 /* A copy of a mesh with exactly coincident vertices merged. Returns a TBLD_ code. */
 int tbld__mesh_weld(const tbld_mesh *in, tbld_mesh **out);
 
+/* Even-odd test of (x, y) against ring p[0..n) of (x, y) points (crossing number; a point on the ring is
+ * either side). */
+static inline int tbld__point_in_ring(const double *p, size_t n, double x, double y) {
+  int in = 0;
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double *a = p + 2 * i, *b = p + 2 * j;
+    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
+  }
+  return in;
+}
+
 #endif /* TBLD_CORE_GEOM_H */

@@ -78,6 +78,8 @@ char *tbld__strdup(const char *s);
 
 /* CRS from user input (EPSG:N, WKT, PROJ) to a malloc'd WKT; records errors on ctx (lib/core/crs.c). */
 int tbld__crs_to_wkt(tbld_context *ctx, const char *input, char **wkt);
+/* *slot (a handle's malloc'd WKT, or NULL) becomes crs as WKT (NULL or "": none); unchanged on an error. */
+int tbld__crs_replace(tbld_context *ctx, char **slot, const char *crs);
 /* True if the WKT describes a geographic (degree) CRS. */
 int tbld__crs_is_geographic(const char *wkt);
 /* EPSG code of the WGS 84 UTM zone holding (lon, lat), zones clamped to 1..60. */

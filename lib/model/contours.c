@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/builder.h"
 #include "contours_internal.h"
 
 void tbld_contours_free(tbld_contours *c) {
@@ -47,33 +48,17 @@ const char *tbld_contours_crs(tbld_context *ctx, const tbld_contours *c) {
 
 int tbld_contours_set_crs(tbld_context *ctx, tbld_contours *c, const char *crs) {
   TBLD_CHECK_ARG(ctx, c, "contours is NULL");
-  char *wkt = NULL;
-  if (crs && *crs) {
-    int rc = tbld__crs_to_wkt(ctx, crs, &wkt);
-    if (rc != TBLD_OK) return rc;
-  }
-  free(c->crs);
-  c->crs = wkt;
-  return tbld__ok(ctx);
+  int rc = tbld__crs_replace(ctx, &c->crs, crs);
+  return rc == TBLD_OK ? tbld__ok(ctx) : rc;
 }
 
 /* ---- builder ---- */
-
-static int grow(void **p, size_t *cap, size_t need, size_t size) {
-  if (need <= *cap) return 1;
-  size_t n = *cap ? *cap : 64;
-  while (n < need) n *= 2;
-  void *q = realloc(*p, n * size);
-  if (!q) return 0;
-  *p = q, *cap = n;
-  return 1;
-}
 
 int tbld__cb_init(tbld_context *ctx, tbld__cbuild *b) {
   memset(b, 0, sizeof *b);
   b->c = tbld__calloc(1, sizeof *b->c);
   size_t one = 0;
-  if (!b->c || !grow((void **)&b->c->off, &one, 1, sizeof(size_t))) {
+  if (!b->c || !tbld__grow((void **)&b->c->off, &one, 1, sizeof(size_t))) {
     free(b->c);
     b->c = NULL;
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory for a contour set");
@@ -84,7 +69,7 @@ int tbld__cb_init(tbld_context *ctx, tbld__cbuild *b) {
 
 int tbld__cb_point(tbld_context *ctx, tbld__cbuild *b, double x, double y, double z) {
   size_t at = b->c->off[b->c->n] + b->start;
-  if (!grow((void **)&b->c->xyz, &b->cap_pts, at + 1, 3 * sizeof(double)))
+  if (!tbld__grow((void **)&b->c->xyz, &b->cap_pts, at + 1, 3 * sizeof(double)))
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu contour points", at + 1);
   double *p = b->c->xyz + 3 * at;
   p[0] = x, p[1] = y, p[2] = z;
@@ -118,7 +103,7 @@ void tbld__cb_cancel(tbld__cbuild *b) { b->start = 0; }
 
 int tbld__cb_spot(tbld_context *ctx, tbld__cbuild *b, double x, double y, double z) {
   tbld_contours *c = b->c;
-  if (!grow((void **)&c->spots, &b->cap_spots, c->nspots + 1, 3 * sizeof(double)))
+  if (!tbld__grow((void **)&c->spots, &b->cap_spots, c->nspots + 1, 3 * sizeof(double)))
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu spot heights", c->nspots + 1);
   double *p = c->spots + 3 * c->nspots++;
   p[0] = x, p[1] = y, p[2] = z;

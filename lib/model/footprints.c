@@ -109,16 +109,6 @@ static void reverse_ring(double *p, size_t n) {
   }
 }
 
-/* Point strictly inside a ring (even-odd); the rings do not touch, so boundary cases do not arise. */
-int tbld__point_in_ring(const double *p, size_t n, double x, double y) {
-  int in = 0;
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const double *a = p + 2 * i, *b = p + 2 * j;
-    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
-  }
-  return in;
-}
-
 /* The outer ring running a->b and later b->a is a zero-width cut to a hole (a way some data encode holes):
  * the two loops it joins, of opposite turn, become the outer ring (the larger) and a hole. Repeats until no
  * such cut is left; loops of the same turn (two parts joined by a cut) are left for the crossing test. */

@@ -3,6 +3,7 @@
 #ifndef TBLD_MODEL_FOOTPRINTS_INTERNAL_H
 #define TBLD_MODEL_FOOTPRINTS_INTERNAL_H
 
+#include "../core/geom.h"
 #include "../core/internal.h"
 
 typedef struct tbld__footprint {
@@ -23,8 +24,6 @@ struct tbld_footprints {
 
 /* Signed area of a ring (CCW positive). */
 double tbld__ring_area(const double *p, size_t n);
-/* Even-odd point-in-ring test. */
-int tbld__point_in_ring(const double *p, size_t n, double x, double y);
 /* Ring p (n points) cut at the points where its segments cross into simple loops (lib/model/untangle.c):
  * *out (malloc'd) holds *nloops loops of (*sizes)[k] points each (loops of fewer than 3 points dropped). */
 int tbld__ring_loops(const double *p, size_t n, double **out, size_t **sizes, size_t *nloops);

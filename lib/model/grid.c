@@ -116,14 +116,8 @@ const char *tbld_grid_crs(tbld_context *ctx, const tbld_grid *g) {
 
 int tbld_grid_set_crs(tbld_context *ctx, tbld_grid *g, const char *crs) {
   TBLD_CHECK_ARG(ctx, g, "grid is NULL");
-  char *wkt = NULL;
-  if (crs && *crs) {
-    int rc = tbld__crs_to_wkt(ctx, crs, &wkt);
-    if (rc != TBLD_OK) return rc;
-  }
-  free(g->crs);
-  g->crs = wkt;
-  return tbld__ok(ctx);
+  int rc = tbld__crs_replace(ctx, &g->crs, crs);
+  return rc == TBLD_OK ? tbld__ok(ctx) : rc;
 }
 
 int tbld__grid_is_geographic(const tbld_grid *g) { return g->crs && tbld__crs_is_geographic(g->crs); }

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/builder.h"
 #include "../core/geom.h"
 #include "../core/topo.h"
 #include "pca.h"
@@ -11,17 +12,6 @@
 void tbld__polyset_builder_init(tbld__polyset_builder *b, const tbld_mesh *m) {
   memset(b, 0, sizeof *b);
   b->m = m;
-}
-
-/* Makes room for count items of size in *p (capacity *cap); 0 on OOM. */
-static int reserve(void **p, size_t *cap, size_t count, size_t size) {
-  if (count <= *cap) return 1;
-  size_t c = *cap ? *cap : 16;
-  while (c < count) c *= 2;
-  void *q = realloc(*p, c * size);
-  if (!q) return 0;
-  *p = q, *cap = c;
-  return 1;
 }
 
 /* Twice the signed area of loop v[0..n) about normal nrm. */
@@ -54,20 +44,20 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
   size_t nl = loops ? loops->count : 0, npts = loops ? loops->off[nl] : 0;
   if (rc == TBLD_OK && i + 2 > b->cap_poly) { /* the per-polygon arrays grow together */
     size_t c = b->cap_poly, c1 = c, c2 = c, c3 = c, c4 = c, c5 = c, c6 = c;
-    if (!reserve((void **)&ps->plane, &c, i + 2, sizeof *ps->plane) || !reserve((void **)&ps->label, &c1, i + 2, 1) ||
-        !reserve((void **)&ps->hf, &c6, i + 2, 1) ||
-        !reserve((void **)&ps->tol, &c5, i + 2, sizeof *ps->tol) ||
-        !reserve((void **)&ps->object, &c2, i + 2, sizeof *ps->object) ||
-        !reserve((void **)&ps->face_off, &c3, i + 2, sizeof *ps->face_off) ||
-        !reserve((void **)&ps->contour_off, &c4, i + 2, sizeof *ps->contour_off))
+    if (!tbld__grow((void **)&ps->plane, &c, i + 2, sizeof *ps->plane) || !tbld__grow((void **)&ps->label, &c1, i + 2, 1) ||
+        !tbld__grow((void **)&ps->hf, &c6, i + 2, 1) ||
+        !tbld__grow((void **)&ps->tol, &c5, i + 2, sizeof *ps->tol) ||
+        !tbld__grow((void **)&ps->object, &c2, i + 2, sizeof *ps->object) ||
+        !tbld__grow((void **)&ps->face_off, &c3, i + 2, sizeof *ps->face_off) ||
+        !tbld__grow((void **)&ps->contour_off, &c4, i + 2, sizeof *ps->contour_off))
       rc = TBLD_ENOMEM;
     else b->cap_poly = c;
   }
   size_t nf0 = i ? ps->face_off[i] : 0, nc0 = i ? ps->contour_off[i] : 0, np0 = nc0 ? ps->pt_off[nc0] : 0;
   size_t cf = b->cap_faces, cc = b->cap_contours, cp = b->cap_pts;
-  if (rc == TBLD_OK && !(reserve((void **)&ps->faces, &cf, nf0 + n, sizeof *ps->faces) &&
-                         reserve((void **)&ps->pt_off, &cc, nc0 + nl + 1, sizeof *ps->pt_off) &&
-                         reserve((void **)&ps->pts, &cp, np0 + npts, sizeof *ps->pts)))
+  if (rc == TBLD_OK && !(tbld__grow((void **)&ps->faces, &cf, nf0 + n, sizeof *ps->faces) &&
+                         tbld__grow((void **)&ps->pt_off, &cc, nc0 + nl + 1, sizeof *ps->pt_off) &&
+                         tbld__grow((void **)&ps->pts, &cp, np0 + npts, sizeof *ps->pts)))
     rc = TBLD_ENOMEM;
   if (rc == TBLD_OK) {
     b->cap_faces = cf, b->cap_contours = cc, b->cap_pts = cp;
