@@ -21,6 +21,8 @@ set_source_files_properties(header/header_cpp.cpp PROPERTIES COMPILE_OPTIONS "-s
 target_link_libraries(test_header_cpp PRIVATE terrabld::terrabld)
 add_test(NAME header_c COMMAND test_header_c)
 add_test(NAME header_cpp COMMAND test_header_cpp)
+add_test(NAME header_all_inits COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/header/all_inits.sh ${PROJECT_SOURCE_DIR}/include
+         ${CMAKE_CURRENT_SOURCE_DIR}/header/header_c.c)
 
 add_test(NAME abi_symbols COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/abi/check_symbols.sh $<TARGET_FILE:terrabld>
          ${CMAKE_CURRENT_SOURCE_DIR}/abi/symbols.txt)

@@ -140,6 +140,9 @@ typedef struct tbld_solid_options {
 } tbld_solid_options;
 #define TBLD_SOLID_OPTIONS_VERSION 1
 #define TBLD_SOLID_OPTIONS_INIT {TBLD_SOLID_OPTIONS_VERSION, 0.05, 0, 0.0}
+/** Sets *s to TBLD_SOLID_OPTIONS_INIT for version (1 <= version <= TBLD_SOLID_OPTIONS_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_solid_options_init(tbld_solid_options *s, unsigned int version);
 
 /** What tbld_solid_from_mesh() did. \since 0.1 */
 typedef struct tbld_solid_report {
@@ -151,6 +154,9 @@ typedef struct tbld_solid_report {
 } tbld_solid_report;
 #define TBLD_SOLID_REPORT_VERSION 1
 #define TBLD_SOLID_REPORT_INIT {TBLD_SOLID_REPORT_VERSION, 0, 0, 0, 0}
+/** Sets *s to TBLD_SOLID_REPORT_INIT for version (1 <= version <= TBLD_SOLID_REPORT_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_solid_report_init(tbld_solid_report *s, unsigned int version);
 
 /** Makes one building's third-party mesh (for example its per-material parts appended together) a
  *  solid: coincident vertices welded, every planar hole closed by a constrained Delaunay cap (optionally a

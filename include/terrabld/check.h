@@ -67,6 +67,9 @@ typedef struct tbld_check_report {
 #define TBLD_CHECK_REPORT_VERSION 1
 #define TBLD_CHECK_REPORT_INIT {TBLD_CHECK_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \
   0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, 0, 0, 0, {0, 0}, 0, {0, 0}, 0, {0, 0}, {0, 0}, {0, 0, 0}, 0}
+/** Sets *s to TBLD_CHECK_REPORT_INIT for version (1 <= version <= TBLD_CHECK_REPORT_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_check_report_init(tbld_check_report *s, unsigned int version);
 
 /** Checks a mesh and fills *report (whose version field must be set). opts may be NULL (defaults).
  *  Reports progress; TBLD_ECANCELED if the callback asks to stop. \since 0.1 */

@@ -119,6 +119,9 @@ typedef struct tbld_contour_terrain_report {
 #define TBLD_CONTOUR_TERRAIN_REPORT_VERSION 1
 #define TBLD_CONTOUR_TERRAIN_REPORT_INIT \
   {TBLD_CONTOUR_TERRAIN_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0}
+/** Sets *s to TBLD_CONTOUR_TERRAIN_REPORT_INIT for version (1 <= version <= TBLD_CONTOUR_TERRAIN_REPORT_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_contour_terrain_report_init(tbld_contour_terrain_report *s, unsigned int version);
 
 /** Builds a terrain shell (label TERRAIN, object -1, normals up) from contour lines: they are cleaned
  *  (fragments meeting end to end joined, repeated points removed, ends within snap of the boundary moved
@@ -187,6 +190,9 @@ typedef struct tbld_contours_grid_report {
 } tbld_contours_grid_report;
 #define TBLD_CONTOURS_GRID_REPORT_VERSION 1
 #define TBLD_CONTOURS_GRID_REPORT_INIT {TBLD_CONTOURS_GRID_REPORT_VERSION, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}
+/** Sets *s to TBLD_CONTOURS_GRID_REPORT_INIT for version (1 <= version <= TBLD_CONTOURS_GRID_REPORT_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_contours_grid_report_init(tbld_contours_grid_report *s, unsigned int version);
 
 /** A grid from contours (the paper's contours-to-grid conversion). TIN: the contour TIN interpolated at every
  *  sample (linear in its triangle). Kriging (the paper's "stochastic prediction"): the empirical semivariogram

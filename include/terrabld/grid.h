@@ -21,6 +21,9 @@ typedef struct tbld_grid_geometry {
 } tbld_grid_geometry;
 #define TBLD_GRID_GEOMETRY_VERSION 1
 #define TBLD_GRID_GEOMETRY_INIT {TBLD_GRID_GEOMETRY_VERSION, 0, 0, 0.0, 0.0, 1.0, 1.0}
+/** Sets *s to TBLD_GRID_GEOMETRY_INIT for version (1 <= version <= TBLD_GRID_GEOMETRY_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_grid_geometry_init(tbld_grid_geometry *s, unsigned int version);
 
 /** Row order of the arrays given to tbld_grid_new(). \since 0.1 */
 enum { TBLD_ROWS_NORTH_FIRST = 0, TBLD_ROWS_SOUTH_FIRST = 1 };

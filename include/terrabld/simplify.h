@@ -41,6 +41,9 @@ typedef struct tbld_cluster_options {
 } tbld_cluster_options;
 #define TBLD_CLUSTER_OPTIONS_VERSION 1
 #define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1, {0, 0, 0, 0, 0}, 1}
+/** Sets *s to TBLD_CLUSTER_OPTIONS_INIT for version (1 <= version <= TBLD_CLUSTER_OPTIONS_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_cluster_options_init(tbld_cluster_options *s, unsigned int version);
 
 /** Flat polygons with holes: the clusters of a mesh. Immutable; free with tbld_polyset_free(). \since 0.1 */
 typedef struct tbld_polyset tbld_polyset;
@@ -92,9 +95,13 @@ typedef struct tbld_triangulate_options {
 } tbld_triangulate_options;
 #define TBLD_TRIANGULATE_OPTIONS_VERSION 1
 #define TBLD_TRIANGULATE_OPTIONS_INIT {TBLD_TRIANGULATE_OPTIONS_VERSION, 1.0, 0, 0}
+/** Sets *s to TBLD_TRIANGULATE_OPTIONS_INIT for version (1 <= version <= TBLD_TRIANGULATE_OPTIONS_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_triangulate_options_init(tbld_triangulate_options *s, unsigned int version);
 
 /** What a simplification did and measured. \since 0.1 */
 typedef struct tbld_simplify_report {
+  unsigned int version; /**< TBLD_SIMPLIFY_REPORT_VERSION (set by the library) */
   size_t faces_in, faces_out;
   size_t polygons, contours; /**< the paper's two counts */
   size_t heightfields;       /**< polygons re-triangulated as terrain TINs */
@@ -116,6 +123,11 @@ typedef struct tbld_simplify_report {
                                   than the polygon's tolerance (a footprint or a gap a few millimetres wide), or
                                   it is one of the faces a polygon kept \since 0.1 */
 } tbld_simplify_report;
+#define TBLD_SIMPLIFY_REPORT_VERSION 1
+#define TBLD_SIMPLIFY_REPORT_INIT {TBLD_SIMPLIFY_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}
+/** Sets *s to TBLD_SIMPLIFY_REPORT_INIT for version (1 <= version <= TBLD_SIMPLIFY_REPORT_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_simplify_report_init(tbld_simplify_report *s, unsigned int version);
 
 /** Rebuilds mesh from the polyset clustered from it: the contours cut into chains between corners (vertices
  *  met by three or more polygons, or twice by one; the mesh border stays whole), each chain simplified once
@@ -144,6 +156,9 @@ typedef struct tbld_simplify_options {
 } tbld_simplify_options;
 #define TBLD_SIMPLIFY_OPTIONS_VERSION 1
 #define TBLD_SIMPLIFY_OPTIONS_INIT {TBLD_SIMPLIFY_OPTIONS_VERSION, TBLD_CLUSTER_OPTIONS_INIT, TBLD_TRIANGULATE_OPTIONS_INIT}
+/** Sets *s to TBLD_SIMPLIFY_OPTIONS_INIT for version (1 <= version <= TBLD_SIMPLIFY_OPTIONS_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_simplify_options_init(tbld_simplify_options *s, unsigned int version);
 
 /** Simplifies an oriented 2-manifold: tbld_mesh_cluster() then tbld_polyset_triangulate() (by default
  *  dist_tol 0.1 m, 2 degrees, terrain as TINs, refined to 1 degree: no needle the input does not force, for

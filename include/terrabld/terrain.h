@@ -53,6 +53,9 @@ typedef struct tbld_grid_deviation {
 } tbld_grid_deviation;
 #define TBLD_GRID_DEVIATION_VERSION 1
 #define TBLD_GRID_DEVIATION_INIT {TBLD_GRID_DEVIATION_VERSION, 0.0, 0.0, 0, 0, 0}
+/** Sets *s to TBLD_GRID_DEVIATION_INIT for version (1 <= version <= TBLD_GRID_DEVIATION_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_grid_deviation_init(tbld_grid_deviation *s, unsigned int version);
 
 /** Measures *out (whose version must be set) by rasterising every triangle of mesh over the grid, so every
  *  sample is checked, independently of how the mesh was made. Triangles facing down are refused. \since 0.1 */

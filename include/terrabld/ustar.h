@@ -22,6 +22,9 @@ typedef struct tbld_ustar_report {
 } tbld_ustar_report;
 #define TBLD_USTAR_REPORT_VERSION 1
 #define TBLD_USTAR_REPORT_INIT {TBLD_USTAR_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0}
+/** Sets *s to TBLD_USTAR_REPORT_INIT for version (1 <= version <= TBLD_USTAR_REPORT_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_ustar_report_init(tbld_ustar_report *s, unsigned int version);
 
 /** U*: both inputs are checked first (a self-intersecting one is TBLD_ESELFINTERSECT naming two faces and
  *  their objects, a non-manifold or inconsistently oriented one TBLD_ENONMANIFOLD). Keeps the part of A on side keep_a of B and the part of B on side keep_b of A (TBLD_SIDE_*). A and
@@ -55,6 +58,9 @@ typedef struct tbld_union_options {
 } tbld_union_options;
 #define TBLD_UNION_OPTIONS_VERSION 1
 #define TBLD_UNION_OPTIONS_INIT {TBLD_UNION_OPTIONS_VERSION, 0, 0.001, 3.0, 0.05}
+/** Sets *s to TBLD_UNION_OPTIONS_INIT for version (1 <= version <= TBLD_UNION_OPTIONS_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_union_options_init(tbld_union_options *s, unsigned int version);
 
 /** What tbld_solids_union() did. \since 0.1 */
 typedef struct tbld_union_report {
@@ -71,6 +77,9 @@ typedef struct tbld_union_report {
 } tbld_union_report;
 #define TBLD_UNION_REPORT_VERSION 1
 #define TBLD_UNION_REPORT_INIT {TBLD_UNION_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0}
+/** Sets *s to TBLD_UNION_REPORT_INIT for version (1 <= version <= TBLD_UNION_REPORT_VERSION; TBLD_EINVAL else).
+ *  \since 0.1 */
+TBLD_API int tbld_union_report_init(tbld_union_report *s, unsigned int version);
 
 /** The union of closed solids that may overlap or share walls (third-party building meshes, each made a
  *  solid by tbld_solid_from_mesh(), appended): each connected piece of solids is a solid; those whose boxes

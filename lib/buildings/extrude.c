@@ -8,13 +8,6 @@
 #include "ground.h"
 #include "solids.h"
 
-int tbld_extrude_options_init(tbld_extrude_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_EXTRUDE_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_extrude_options d = TBLD_EXTRUDE_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 /* One closed solid: base copies of the ring points at zb, roof copies at zr, CDT roof and base, walls. */
 static int solid(tbld_context *ctx, tbld__lmesh *b, const tbld__footprint *f, double zb, double zr, int32_t object) {
   size_t n = 0;

@@ -7,13 +7,6 @@
 #include "../shim/shim.h"
 #include "ctin.h"
 
-int tbld_contour_terrain_options_init(tbld_contour_terrain_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_contour_terrain_options d = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 static int dbl_cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return x < y ? -1 : x > y;

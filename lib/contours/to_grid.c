@@ -8,13 +8,6 @@
 #include "kriging.h"
 #include "ctin.h"
 
-int tbld_contours_grid_options_init(tbld_contours_grid_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_CONTOURS_GRID_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_contours_grid_options d = TBLD_CONTOURS_GRID_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 /* Linear interpolation in every triangle at the samples it covers (edges included). */
 static void sample_tin(const tbld_mesh *m, const tbld_grid_geometry *G, double *z) {
   for (size_t t = 0; t < m->nt; t++) {

@@ -9,13 +9,6 @@
 #include "strbuf.h"
 #include "topo.h"
 
-int tbld_check_options_init(tbld_check_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_CHECK_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_check_options d = TBLD_CHECK_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 #define VALUE(x, user) (x)
 TBLD__SELECT(select_double, double, VALUE)
 /* k-th smallest of a[0..n) (reorders a). */

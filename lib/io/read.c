@@ -9,13 +9,6 @@
 #include "io_internal.h"
 #include "locale_c.h"
 
-int tbld_read_options_init(tbld_read_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_READ_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_read_options d = TBLD_READ_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   memset(b, 0, sizeof *b);
   struct stat st;

@@ -9,13 +9,6 @@
 #include "io_internal.h"
 #include "locale_c.h"
 
-int tbld_contours_read_options_init(tbld_contours_read_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_CONTOURS_READ_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_contours_read_options d = TBLD_CONTOURS_READ_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 /* The numbers of one line (up to 3 wanted): count read, -1 if something else is on the line. */
 static int numbers(tbld__lex *L, double v[4]) {
   int n = 0;

@@ -10,13 +10,6 @@
 #include "../model/footprints_internal.h"
 #include "io_internal.h"
 
-int tbld_footprints_read_options_init(tbld_footprints_read_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_FOOTPRINTS_READ_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_footprints_read_options d = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 #ifdef TBLD_HAVE_GDAL
 #include <cpl_conv.h>
 #include <cpl_error.h>

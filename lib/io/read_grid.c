@@ -8,13 +8,6 @@
 #include "../model/grid_internal.h"
 #include "io_internal.h"
 
-int tbld_grid_read_options_init(tbld_grid_read_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_GRID_READ_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_grid_read_options d = TBLD_GRID_READ_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 static int has_ext(const char *path, const char *ext) {
   size_t n = strlen(path), m = strlen(ext);
   return n > m && !strcasecmp(path + n - m, ext);

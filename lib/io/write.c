@@ -9,13 +9,6 @@
 #include "io_internal.h"
 #include "locale_c.h"
 
-int tbld_write_options_init(tbld_write_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_WRITE_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_write_options d = TBLD_WRITE_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 int tbld_format_from_path(const char *path) {
   if (!path) return TBLD_FORMAT_AUTO;
   const char *dot = strrchr(path, '.');

@@ -19,8 +19,7 @@ int tbld_mesh_simplify(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simp
   tbld_polyset *ps = NULL;
   int rc = tbld_mesh_cluster(ctx, mesh, &o.cluster, &ps);
   double t1 = tbld__now();
-  tbld_simplify_report r;
-  memset(&r, 0, sizeof r);
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_polyset_triangulate(ctx, ps, mesh, &o.quality, out, &r);
   tbld_polyset_free(ps);
   if (rc != TBLD_OK) return rc;

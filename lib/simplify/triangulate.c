@@ -585,8 +585,7 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   tbld_mesh *m = NULL;
   size_t steiner = 0;
   if (rc == TBLD_OK && !(m = compact(&s, &steiner))) rc = TBLD_ENOMEM;
-  tbld_simplify_report r;
-  memset(&r, 0, sizeof r);
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
   if (m) {
     r.faces_in = mesh->nt, r.faces_out = m->nt, r.polygons = ps->n, r.contours = ps->ncontours, r.steiner = steiner;
     r.min_angle = 180;

@@ -5,13 +5,6 @@
 
 #include "terrain_internal.h"
 
-int tbld_terrain_options_init(tbld_terrain_options *opts, unsigned int version) {
-  if (!opts || version != TBLD_TERRAIN_OPTIONS_VERSION) return TBLD_EINVAL;
-  tbld_terrain_options d = TBLD_TERRAIN_OPTIONS_INIT;
-  *opts = d;
-  return TBLD_OK;
-}
-
 /* Copies the samples inside the window (or all) into L and marks the valid cells. */
 static int make_lattice(tbld_context *ctx, const tbld_grid *g, const tbld_terrain_options *o, tbld__lattice *L) {
   const tbld_grid_geometry *G = &g->geom;

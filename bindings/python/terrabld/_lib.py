@@ -140,7 +140,7 @@ class SimplifyOptions(ctypes.Structure):
 
 
 class SimplifyReport(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_size_t) for n in ("faces_in", "faces_out", "polygons", "contours", "heightfields",
+    _fields_ = [("version", ctypes.c_uint)] + [(n, ctypes.c_size_t) for n in ("faces_in", "faces_out", "polygons", "contours", "heightfields",
                                                  "kept", "steiner")] + [
         ("min_angle", ctypes.c_double), ("below_min_angle", ctypes.c_size_t), ("capped", ctypes.c_size_t),
         ("tin_max_err", ctypes.c_double), ("seconds_cluster", ctypes.c_double), ("seconds_triangulate", ctypes.c_double),
