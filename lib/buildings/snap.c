@@ -31,26 +31,33 @@ static void cells_of(const hgrid *g, double xa, double ya, double xb, double yb,
   c[2] = clampi(floor((xb - g->x0) / g->cell), g->nx), c[3] = clampi(floor((yb - g->y0) / g->cell), g->ny);
 }
 
-int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
-  if (n < 2 || !(tol > 0)) return 1;
+static size_t npoints(const tbld__footprint *f) {
+  size_t m = 0;
+  for (size_t r = 0; r < f->nrings; r++) m += f->sizes[r];
+  return m;
+}
+
+/* The grid over all footprints' edges (by their first point), each in every cell its box grown by tol touches;
+ * 0 on out of memory (g then holds nothing). */
+static int grid_build(const tbld__footprint *fs, size_t n, double tol, hgrid *g) {
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   size_t total = 0;
   for (size_t f = 0; f < n; f++) {
-    size_t m = 0;
-    for (size_t r = 0; r < fs[f].nrings; r++) m += fs[f].sizes[r];
+    size_t m = npoints(fs + f);
     for (size_t k = 0; k < m; k++) {
       x0 = fmin(x0, fs[f].xy[2 * k]), x1 = fmax(x1, fs[f].xy[2 * k]);
       y0 = fmin(y0, fs[f].xy[2 * k + 1]), y1 = fmax(y1, fs[f].xy[2 * k + 1]);
     }
     total += m;
   }
-  hgrid g = {x0 - tol, y0 - tol, fmax(tol * 200.0, sqrt((x1 - x0 + 1) * (y1 - y0 + 1) / (double)total) * 2), 0, 0, NULL, NULL};
-  g.nx = (size_t)((x1 - x0 + 2 * tol) / g.cell) + 1, g.ny = (size_t)((y1 - y0 + 2 * tol) / g.cell) + 1;
-  if (g.nx * g.ny > 4 * total + 64) g.cell *= sqrt((double)(g.nx * g.ny) / (double)(4 * total + 64)) + 1,
-                                    g.nx = (size_t)((x1 - x0 + 2 * tol) / g.cell) + 1, g.ny = (size_t)((y1 - y0 + 2 * tol) / g.cell) + 1;
-  /* Edges (by their first point) in every cell their box (grown by tol) touches. */
-  g.off = tbld__calloc(g.nx * g.ny + 1, sizeof(size_t));
-  if (!g.off) return 0;
+  *g = (hgrid){x0 - tol, y0 - tol, fmax(tol * 200.0, sqrt((x1 - x0 + 1) * (y1 - y0 + 1) / (double)total) * 2), 0, 0,
+               NULL, NULL};
+  g->nx = (size_t)((x1 - x0 + 2 * tol) / g->cell) + 1, g->ny = (size_t)((y1 - y0 + 2 * tol) / g->cell) + 1;
+  if (g->nx * g->ny > 4 * total + 64)
+    g->cell *= sqrt((double)(g->nx * g->ny) / (double)(4 * total + 64)) + 1,
+        g->nx = (size_t)((x1 - x0 + 2 * tol) / g->cell) + 1, g->ny = (size_t)((y1 - y0 + 2 * tol) / g->cell) + 1;
+  g->off = tbld__calloc(g->nx * g->ny + 1, sizeof(size_t));
+  if (!g->off) return 0;
   size_t *fill = NULL;
   for (int pass = 0; pass < 2; pass++) {
     for (size_t f = 0; f < n; f++) {
@@ -59,36 +66,47 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
         for (size_t k = 0; k < fs[f].sizes[r]; k++) {
           const double *a = fs[f].xy + 2 * (off + k), *b = fs[f].xy + 2 * (off + (k + 1) % fs[f].sizes[r]);
           size_t c[4];
-          cells_of(&g, fmin(a[0], b[0]) - tol, fmin(a[1], b[1]) - tol, fmax(a[0], b[0]) + tol, fmax(a[1], b[1]) + tol, c);
+          cells_of(g, fmin(a[0], b[0]) - tol, fmin(a[1], b[1]) - tol, fmax(a[0], b[0]) + tol, fmax(a[1], b[1]) + tol,
+                   c);
           for (size_t cy = c[1]; cy <= c[3]; cy++)
             for (size_t cx = c[0]; cx <= c[2]; cx++) {
-              size_t i = cy * g.nx + cx;
-              if (pass == 0) g.off[i + 1]++;
-              else g.items[fill[i]++] = (ref){f, off + k};
+              size_t i = cy * g->nx + cx;
+              if (pass == 0) g->off[i + 1]++;
+              else g->items[fill[i]++] = (ref){f, off + k};
             }
         }
     }
     if (pass == 0) {
-      for (size_t i = 0; i < g.nx * g.ny; i++) g.off[i + 1] += g.off[i];
-      g.items = tbld__malloc(g.off[g.nx * g.ny] + 1, sizeof(ref));
-      fill = tbld__malloc(g.nx * g.ny + 1, sizeof(size_t));
-      if (!g.items || !fill) {
-        free(g.off), free(g.items), free(fill);
+      for (size_t i = 0; i < g->nx * g->ny; i++) g->off[i + 1] += g->off[i];
+      g->items = tbld__malloc(g->off[g->nx * g->ny] + 1, sizeof(ref));
+      fill = tbld__malloc(g->nx * g->ny + 1, sizeof(size_t));
+      if (!g->items || !fill) {
+        free(g->off), free(g->items), free(fill);
+        g->off = NULL, g->items = NULL;
         return 0;
       }
-      memcpy(fill, g.off, g.nx * g.ny * sizeof(size_t));
+      memcpy(fill, g->off, g->nx * g->ny * sizeof(size_t));
     }
   }
   free(fill);
-  /* 1. points onto nearby points of other footprints (the earlier footprint's position wins) */
+  return 1;
+}
+
+/* The references in the cell of point p. */
+static const ref *cell_refs(const hgrid *g, const double *p, const ref **end) {
+  size_t c[4];
+  cells_of(g, p[0], p[1], p[0], p[1], c);
+  *end = g->items + g->off[c[1] * g->nx + c[0] + 1];
+  return g->items + g->off[c[1] * g->nx + c[0]];
+}
+
+/* Step 1: points onto nearby points of other footprints (the earlier footprint's position wins). */
+static void snap_points(tbld__footprint *fs, size_t n, double tol, const hgrid *g) {
   for (size_t f = 1; f < n; f++) {
-    size_t m = 0;
-    for (size_t r = 0; r < fs[f].nrings; r++) m += fs[f].sizes[r];
+    size_t m = npoints(fs + f);
     for (size_t k = 0; k < m; k++) {
       double *p = fs[f].xy + 2 * k;
-      size_t c[4];
-      cells_of(&g, p[0], p[1], p[0], p[1], c);
-      const ref *it = g.items + g.off[c[1] * g.nx + c[0]], *end = g.items + g.off[c[1] * g.nx + c[0] + 1];
+      const ref *end, *it = cell_refs(g, p, &end);
       for (; it < end; it++) {
         if (it->f >= f) continue;
         const double *q = fs[it->f].xy + 2 * it->k;
@@ -99,19 +117,35 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
       }
     }
   }
-  /* 2. points onto nearby edges of other footprints: inserted there */
-  insertion *ins = NULL;
-  size_t nins = 0, capins = 0;
-  size_t *insf = NULL;
-  int ok = 1;
-  for (size_t f = 0; f < n && ok; f++) {
-    size_t m = 0;
-    for (size_t r = 0; r < fs[f].nrings; r++) m += fs[f].sizes[r];
-    for (size_t k = 0; k < m && ok; k++) {
+}
+
+/* The points to insert into other footprints' edges, and each one's footprint (insf). */
+typedef struct {
+  insertion *ins;
+  size_t *insf, n, cap;
+} insertions;
+
+static int insertion_add(insertions *I, insertion x, size_t f) {
+  if (I->n == I->cap) {
+    size_t cap = I->cap ? 2 * I->cap : 64;
+    insertion *q = realloc(I->ins, cap * sizeof *q);
+    size_t *qf = realloc(I->insf, cap * sizeof *qf);
+    if (q) I->ins = q;
+    if (qf) I->insf = qf;
+    if (!q || !qf) return 0;
+    I->cap = cap;
+  }
+  I->ins[I->n] = x, I->insf[I->n++] = f;
+  return 1;
+}
+
+/* Step 2: points within tol of another footprint's edge (away from its ends) found; 0 on out of memory. */
+static int find_insertions(const tbld__footprint *fs, size_t n, double tol, const hgrid *g, insertions *I) {
+  for (size_t f = 0; f < n; f++) {
+    size_t m = npoints(fs + f);
+    for (size_t k = 0; k < m; k++) {
       const double *p = fs[f].xy + 2 * k;
-      size_t c[4];
-      cells_of(&g, p[0], p[1], p[0], p[1], c);
-      const ref *it = g.items + g.off[c[1] * g.nx + c[0]], *end = g.items + g.off[c[1] * g.nx + c[0] + 1];
+      const ref *end, *it = cell_refs(g, p, &end);
       for (; it < end; it++) {
         if (it->f == f) continue;
         const tbld__footprint *o = fs + it->f;
@@ -124,72 +158,74 @@ int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
         if (t * L <= tol || (1 - t) * L <= tol) continue; /* near an end: step 1's business */
         double d = fabs((p[0] - a[0]) * uy - (p[1] - a[1]) * ux) / L;
         if (d > tol) continue;
-        if (nins == capins) {
-          capins = capins ? 2 * capins : 64;
-          insertion *q = realloc(ins, capins * sizeof *q);
-          size_t *qf = realloc(insf, capins * sizeof *qf);
-          if (q) ins = q;
-          if (qf) insf = qf;
-          if (!q || !qf) {
-            ok = 0;
-            break;
-          }
-        }
-        ins[nins] = (insertion){t, p[0], p[1], it->k};
-        insf[nins++] = it->f;
+        if (!insertion_add(I, (insertion){t, p[0], p[1], it->k}, it->f)) return 0;
       }
     }
   }
-  /* Rebuild the rings that received points, each edge's insertions in order along it. */
+  return 1;
+}
+
+/* Rebuilds footprint f's rings with its insertions (cnt of them), each edge's in order along it; 0 on out of
+ * memory. */
+static int insert_into(tbld__footprint *fp, size_t f, insertions *I, size_t cnt) {
+  size_t m = npoints(fp);
+  double *nxy = tbld__malloc(2 * (m + cnt), sizeof(double));
+  if (!nxy) return 0;
+  size_t w = 0, off = 0;
+  for (size_t r = 0; r < fp->nrings; r++) {
+    size_t start = w, old = fp->sizes[r]; /* the ring's size before its insertions */
+    for (size_t k = off; k < off + old; k++) {
+      nxy[2 * w] = fp->xy[2 * k], nxy[2 * w + 1] = fp->xy[2 * k + 1], w++;
+      for (;;) { /* the next insertion on edge k by increasing t */
+        size_t best = SIZE_MAX;
+        double bt = 2;
+        for (size_t i = 0; i < I->n; i++)
+          if (I->insf[i] == f && I->ins[i].at == k && I->ins[i].t < bt) bt = I->ins[i].t, best = i;
+        if (best == SIZE_MAX) break;
+        const double *prev = nxy + 2 * (w - 1);
+        if (prev[0] != I->ins[best].x || prev[1] != I->ins[best].y)
+          nxy[2 * w] = I->ins[best].x, nxy[2 * w + 1] = I->ins[best].y, w++;
+        I->ins[best].at = SIZE_MAX;
+      }
+    }
+    fp->sizes[r] = w - start;
+    off += old;
+  }
+  free(fp->xy);
+  fp->xy = nxy;
+  return 1;
+}
+
+/* Points snapped together within one ring: one kept (the ring's closing repeat too). */
+static void drop_repeats(tbld__footprint *fp) {
+  size_t w = 0, off = 0;
+  for (size_t r = 0; r < fp->nrings; r++) {
+    size_t start = w, old = fp->sizes[r];
+    for (size_t k = off; k < off + old; k++) {
+      const double *p = fp->xy + 2 * k;
+      if (w > start && fp->xy[2 * (w - 1)] == p[0] && fp->xy[2 * (w - 1) + 1] == p[1]) continue;
+      fp->xy[2 * w] = p[0], fp->xy[2 * w + 1] = p[1], w++;
+    }
+    const double *first = fp->xy + 2 * start;
+    while (w - start > 1 && fp->xy[2 * (w - 1)] == first[0] && fp->xy[2 * (w - 1) + 1] == first[1]) w--;
+    fp->sizes[r] = w - start;
+    off += old;
+  }
+}
+
+int tbld__snap_footprints(tbld__footprint *fs, size_t n, double tol) {
+  if (n < 2 || !(tol > 0)) return 1;
+  hgrid g;
+  if (!grid_build(fs, n, tol, &g)) return 0;
+  snap_points(fs, n, tol, &g);
+  insertions I = {NULL, NULL, 0, 0};
+  int ok = find_insertions(fs, n, tol, &g, &I);
   for (size_t f = 0; f < n && ok; f++) {
     size_t cnt = 0;
-    for (size_t i = 0; i < nins; i++) cnt += insf[i] == f;
-    if (!cnt) continue;
-    size_t m = 0;
-    for (size_t r = 0; r < fs[f].nrings; r++) m += fs[f].sizes[r];
-    double *nxy = tbld__malloc(2 * (m + cnt), sizeof(double));
-    if (!nxy) {
-      ok = 0;
-      break;
-    }
-    size_t w = 0, off = 0;
-    for (size_t r = 0; r < fs[f].nrings; r++) {
-      size_t start = w, old = fs[f].sizes[r]; /* the ring's size before its insertions */
-      for (size_t k = off; k < off + old; k++) {
-        nxy[2 * w] = fs[f].xy[2 * k], nxy[2 * w + 1] = fs[f].xy[2 * k + 1], w++;
-        for (;;) { /* the next insertion on edge k by increasing t */
-          size_t best = SIZE_MAX;
-          double bt = 2;
-          for (size_t i = 0; i < nins; i++)
-            if (insf[i] == f && ins[i].at == k && ins[i].t < bt) bt = ins[i].t, best = i;
-          if (best == SIZE_MAX) break;
-          const double *prev = nxy + 2 * (w - 1);
-          if (prev[0] != ins[best].x || prev[1] != ins[best].y)
-            nxy[2 * w] = ins[best].x, nxy[2 * w + 1] = ins[best].y, w++;
-          ins[best].at = SIZE_MAX;
-        }
-      }
-      fs[f].sizes[r] = w - start;
-      off += old;
-    }
-    free(fs[f].xy);
-    fs[f].xy = nxy;
+    for (size_t i = 0; i < I.n; i++) cnt += I.insf[i] == f;
+    if (cnt) ok = insert_into(fs + f, f, &I, cnt);
   }
-  free(ins), free(insf), free(g.off), free(g.items);
-  for (size_t f = 0; f < n && ok; f++) { /* points snapped together within one ring: keep one */
-    size_t w = 0, off = 0;
-    for (size_t r = 0; r < fs[f].nrings; r++) {
-      size_t start = w, old = fs[f].sizes[r];
-      for (size_t k = off; k < off + old; k++) {
-        const double *p = fs[f].xy + 2 * k;
-        if (w > start && fs[f].xy[2 * (w - 1)] == p[0] && fs[f].xy[2 * (w - 1) + 1] == p[1]) continue;
-        fs[f].xy[2 * w] = p[0], fs[f].xy[2 * w + 1] = p[1], w++;
-      }
-      while (w - start > 1 && fs[f].xy[2 * (w - 1)] == fs[f].xy[2 * start] && fs[f].xy[2 * (w - 1) + 1] == fs[f].xy[2 * start + 1])
-        w--;
-      fs[f].sizes[r] = w - start;
-      off += old;
-    }
-  }
+  free(I.ins), free(I.insf), free(g.off), free(g.items);
+  for (size_t f = 0; f < n && ok; f++) drop_repeats(fs + f);
   return ok;
 }
