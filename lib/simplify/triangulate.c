@@ -252,27 +252,36 @@ static size_t keep_between(tri_state *s, size_t c0, const size_t *sizes, size_t 
   return back;
 }
 
-/* Meshes polygon i once with the chains' current points; refine: with the quality options; requests: and
- * split the ring edges of faces left below min_angle (it is meshed again then, and so are its neighbours). */
-static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
+/* One call of mesh_polygon: polygon i's rings (s->rp[0..nring), sizes per contour), the points handed to the
+ * shim (npts: the rings, then for a height field its ncand inner vertices and its dropped contour vertices) in
+ * the plane's frame (xy, z), and a height field's faces over them (in_tris). */
+typedef struct {
+  size_t i, c0, nr, nring, npts, ncand, f0, nf;
+  int hf;
+  uint32_t tag; /* marks the mesh vertices this call numbered */
+  size_t *sizes;
+  uint32_t *in_tris;
+  double *xy, *z, u[3], v[3];
+  const double *nrm, *org;
+} pjob;
+
+/* Mesh vertex w of face k of the polygon. */
+static uint32_t corner(const tri_state *s, const pjob *J, size_t k, int j) {
+  return s->mesh->tri[3 * (size_t)s->ps->faces[J->f0 + k] + j];
+}
+
+/* The rings: each contour's kept vertices and the split points between them, into s->rp; a contour of fewer
+ * than three, or a ring edge on no segment, gives the polygon up. */
+static int rings_of(tri_state *s, pjob *J) {
   const tbld_polyset *ps = s->ps;
-  if (s->force[i]) return keep_own(s, i);
-  size_t c0 = ps->contour_off[i], c1 = ps->contour_off[i + 1], nr = c1 - c0;
-  size_t np = ps->pt_off[c1] - ps->pt_off[c0];
-  uint32_t *kv = tbld__malloc(np + 1, sizeof(uint32_t));
-  size_t *sizes = tbld__malloc(nr + 1, sizeof(size_t));
-  if (!kv || !sizes) {
-    free(kv), free(sizes);
-    return TBLD_ENOMEM;
-  }
-  /* the rings: kept vertices and the split points between them */
-  size_t n = 0, thin = 0;
-  int rc = TBLD_OK;
-  uint32_t tag = ++s->calls; /* marks the mesh vertices this call numbered */
-  for (size_t c = c0; c < c1 && rc == TBLD_OK; c++) {
+  size_t c1 = J->c0 + J->nr, n = 0;
+  uint32_t *kv = tbld__malloc(ps->pt_off[c1] - ps->pt_off[J->c0] + 1, sizeof(uint32_t));
+  if (!kv) return TBLD_ENOMEM;
+  int thin = 0;
+  for (size_t c = J->c0; c < c1; c++) {
     size_t m = kept_of(s, c, kv), before = n;
     thin |= m < 3;
-    for (size_t j = 0; j < m && rc == TBLD_OK; j++) {
+    for (size_t j = 0; j < m; j++) {
       uint32_t a = kv[j], b = kv[(j + 1) % m];
       size_t g = seg_find(s, seg_key(a, b));
       if (g == SIZE_MAX) {
@@ -280,138 +289,167 @@ static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
         continue;
       }
       const splits *l = &s->sp[g];
-      if (!tbld__grow((void **)&s->rp, &s->cap_rp, n + l->n + 1, sizeof(ringpt))) rc = TBLD_ENOMEM;
-      for (size_t q = 0; rc == TBLD_OK && q <= l->n; q++) { /* a, then the splits from a towards b */
+      if (!tbld__grow((void **)&s->rp, &s->cap_rp, n + l->n + 1, sizeof(ringpt))) {
+        free(kv);
+        return TBLD_ENOMEM;
+      }
+      for (size_t q = 0; q <= l->n; q++) { /* a, then the splits from a towards b */
         ringpt *r = &s->rp[n++];
         r->seg = g, r->v = point_at(l, a < b, q, a), r->t0 = place(l, a < b, q), r->t1 = place(l, a < b, q + 1);
       }
     }
-    sizes[c - c0] = n - before;
+    J->sizes[c - J->c0] = n - before;
   }
   free(kv);
-  int hf = ps->hf[i];
-  if (rc == TBLD_OK && thin) give_up(s, i);
-  /* number the points: the rings, then (height field) the inner vertices, then the contour vertices dropped */
-  size_t nring = n, npts = n, ncand = 0;
+  J->nring = J->npts = n;
+  if (thin) give_up(s, J->i);
+  return TBLD_OK;
+}
+
+/* Numbers the points: the rings (a plane met twice by its rings is given up: its inside is ambiguous), then for
+ * a height field the inner vertices and the contour vertices dropped, and its faces over those numbers. */
+static int number_points(tri_state *s, pjob *J) {
+  const tbld_polyset *ps = s->ps;
   int pinched = 0;
-  for (size_t q = 0; rc == TBLD_OK && !s->force[i] && q < nring; q++) {
+  for (size_t q = 0; q < J->nring; q++) {
     uint32_t v = s->rp[q].v;
     if (v < s->mesh->nv) {
-      if (s->stamp[v] == tag) pinched = 1;
-      s->stamp[v] = tag, s->local[v] = (uint32_t)q;
+      if (s->stamp[v] == J->tag) pinched = 1;
+      s->stamp[v] = J->tag, s->local[v] = (uint32_t)q;
     }
   }
-  if (pinched && !hf) give_up(s, i); /* the inside is ambiguous for a plane's triangulation */
-  size_t f0 = ps->face_off[i], nf = ps->face_off[i + 1] - f0;
-  uint32_t *in_tris = NULL;
-  if (rc == TBLD_OK && !s->force[i] && hf) {
-    in_tris = tbld__malloc(3 * nf + 1, sizeof(uint32_t));
-    if (!in_tris) rc = TBLD_ENOMEM;
-    /* candidates: face corners not on a contour (numbered first), then dropped contour vertices */
-    for (size_t q = ps->pt_off[c0]; rc == TBLD_OK && q < ps->pt_off[c1]; q++)
-      if (s->stamp[ps->pts[q]] != tag) s->stamp[ps->pts[q]] = tag, s->local[ps->pts[q]] = UINT32_MAX;
-    for (size_t k = 0; rc == TBLD_OK && k < nf; k++)
-      for (int j = 0; j < 3; j++) {
-        uint32_t v = s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j];
-        if (s->stamp[v] != tag) number(s, tag, v, &npts), ncand++;
-      }
-    for (size_t q = ps->pt_off[c0]; rc == TBLD_OK && q < ps->pt_off[c1]; q++)
-      if (s->local[ps->pts[q]] == UINT32_MAX) s->local[ps->pts[q]] = (uint32_t)npts++;
-    for (size_t k = 0; rc == TBLD_OK && k < nf; k++)
-      for (int j = 0; j < 3; j++) in_tris[3 * k + j] = s->local[s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j]];
-  }
-  double *xy = NULL, *z = NULL, u[3], v[3];
-  const double *nrm = ps->plane[i].normal, *org = ps->plane[i].point;
-  frame(nrm, u, v);
-  if (rc == TBLD_OK && !s->force[i]) {
-    xy = tbld__malloc(2 * npts + 1, sizeof(double));
-    z = tbld__malloc(npts + 1, sizeof(double));
-    if (!xy || !z) rc = TBLD_ENOMEM;
-  }
-  if (rc == TBLD_OK && !s->force[i]) {
-    for (size_t q = 0; q < nring; q++) {
-      double r[3];
-      tbld__sub(s->X + 3 * (size_t)s->rp[q].v, org, r);
-      xy[2 * q] = tbld__dot(r, u), xy[2 * q + 1] = tbld__dot(r, v), z[q] = tbld__dot(r, nrm);
+  if (pinched && !J->hf) give_up(s, J->i);
+  if (s->force[J->i] || !J->hf) return TBLD_OK;
+  if (!(J->in_tris = tbld__malloc(3 * J->nf + 1, sizeof(uint32_t)))) return TBLD_ENOMEM;
+  size_t q0 = ps->pt_off[J->c0], q1 = ps->pt_off[J->c0 + J->nr];
+  /* candidates: face corners not on a contour (numbered first), then dropped contour vertices */
+  for (size_t q = q0; q < q1; q++)
+    if (s->stamp[ps->pts[q]] != J->tag) s->stamp[ps->pts[q]] = J->tag, s->local[ps->pts[q]] = UINT32_MAX;
+  for (size_t k = 0; k < J->nf; k++)
+    for (int j = 0; j < 3; j++)
+      if (s->stamp[corner(s, J, k, j)] != J->tag) number(s, J->tag, corner(s, J, k, j), &J->npts), J->ncand++;
+  for (size_t q = q0; q < q1; q++)
+    if (s->local[ps->pts[q]] == UINT32_MAX) s->local[ps->pts[q]] = (uint32_t)J->npts++;
+  for (size_t k = 0; k < J->nf; k++)
+    for (int j = 0; j < 3; j++) J->in_tris[3 * k + j] = s->local[corner(s, J, k, j)];
+  return TBLD_OK;
+}
+
+static void to_frame(const pjob *J, const double *p, double *xy, double *z) {
+  double r[3];
+  tbld__sub(p, J->org, r);
+  xy[0] = tbld__dot(r, J->u), xy[1] = tbld__dot(r, J->v), *z = tbld__dot(r, J->nrm);
+}
+
+/* The points in the polygon's frame: the rings, and a height field's other face corners. */
+static int frame_points(const tri_state *s, pjob *J) {
+  J->xy = tbld__malloc(2 * J->npts + 1, sizeof(double));
+  J->z = tbld__malloc(J->npts + 1, sizeof(double));
+  if (!J->xy || !J->z) return TBLD_ENOMEM;
+  for (size_t q = 0; q < J->nring; q++) to_frame(J, s->X + 3 * (size_t)s->rp[q].v, J->xy + 2 * q, J->z + q);
+  for (size_t k = 0; J->hf && k < J->nf; k++)
+    for (int j = 0; j < 3; j++) {
+      uint32_t w = corner(s, J, k, j), q = s->local[w];
+      if (q >= J->nring) to_frame(J, s->mesh->xyz + 3 * (size_t)w, J->xy + 2 * (size_t)q, J->z + q);
     }
-    if (hf) /* the inner vertices and the dropped contour vertices: all corners of the polygon's faces */
-      for (size_t k = 0; k < nf; k++)
-        for (int j = 0; j < 3; j++) {
-          uint32_t w = s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j], q = s->local[w];
-          if (q < nring) continue; /* a ring point, done above */
-          double r[3];
-          tbld__sub(s->mesh->xyz + 3 * (size_t)w, org, r);
-          xy[2 * (size_t)q] = tbld__dot(r, u), xy[2 * (size_t)q + 1] = tbld__dot(r, v), z[q] = tbld__dot(r, nrm);
-        }
+  return TBLD_OK;
+}
+
+/* Ring edges a face below min_angle asks to split: in the middle, for both sides, once per call. */
+static int split_requests(tri_state *s, const pjob *J, const tbld_shim_pmesh_out *out) {
+  if (!out->nsplit) return TBLD_OK;
+  uint8_t *asked = tbld__calloc(J->nring + 1, 1);
+  if (!asked) return TBLD_ENOMEM;
+  int rc = TBLD_OK;
+  for (size_t k = 0; k < out->nsplit && rc == TBLD_OK; k++) {
+    uint32_t e1 = out->split[2 * k], e2 = out->split[2 * k + 1];
+    size_t j = SIZE_MAX;
+    if (ring_next(J->sizes, J->nr, e1) == e2) j = e1;
+    else if (ring_next(J->sizes, J->nr, e2) == e1) j = e2;
+    if (j == SIZE_MAX || asked[j]) continue;
+    asked[j] = 1;
+    const ringpt *rj = &s->rp[j];
+    if (frozen(s, rj->seg)) continue;
+    if (add_split(s, rj->seg, 0.5 * (rj->t0 + rj->t1), J->i) == UINT32_MAX) rc = TBLD_ENOMEM;
+    s->next_dirty[J->i] = 1;
+  }
+  free(asked);
+  return rc;
+}
+
+/* The shim's mesh of the polygon taken: its new inner points added, the contour points it wants back kept
+ * (all meshed again), its split requests made, its faces and figures stored. */
+static int take_mesh(tri_state *s, const pjob *J, const tbld_shim_pmesh_out *out) {
+  uint32_t *gid = tbld__malloc(J->npts + out->nnew + 1, sizeof(uint32_t));
+  if (!gid) return TBLD_ENOMEM;
+  for (size_t k = 0; k < J->nring; k++) gid[k] = s->rp[k].v;
+  for (size_t k = J->nring; k < J->npts; k++) gid[k] = UINT32_MAX;
+  for (size_t k = 0; k < J->nf && J->hf; k++)
+    for (int j = 0; j < 3; j++) {
+      uint32_t w = corner(s, J, k, j);
+      if (s->local[w] >= J->nring) gid[s->local[w]] = w;
+    }
+  int rc = TBLD_OK;
+  for (size_t k = 0; k < out->nnew && rc == TBLD_OK; k++) { /* inside: on the plane (on the TIN) */
+    double p[3];
+    const double *q = out->new_xyz + 3 * k;
+    for (int d = 0; d < 3; d++) p[d] = J->org[d] + q[0] * J->u[d] + q[1] * J->v[d] + q[2] * J->nrm[d];
+    if ((gid[J->npts + k] = add_vertex(s, p)) == UINT32_MAX) rc = TBLD_ENOMEM;
+  }
+  for (size_t k = 0; k < out->nkeep; k++) /* back on their chains, for both sides: all meshed again */
+    s->keep[gid[out->keep[k]]] = 1, s->rekeep = 1;
+  if (rc == TBLD_OK) rc = split_requests(s, J, out);
+  size_t i = J->i;
+  if (rc == TBLD_OK) {
+    free(s->res[i]);
+    s->res[i] = tbld__malloc(3 * out->ntri + 1, sizeof(uint32_t));
+    if (!s->res[i]) rc = TBLD_ENOMEM;
+    for (size_t k = 0; rc == TBLD_OK && k < 3 * out->ntri; k++) s->res[i][k] = gid[out->tri[k]];
+    s->res_n[i] = rc == TBLD_OK ? out->ntri : 0;
+    polystat st = {out->min_angle, out->max_err, out->below, out->slivers, out->slivers_forced, out->capped};
+    s->stat[i] = st;
+  }
+  free(gid);
+  return rc;
+}
+
+/* Meshes polygon i once with the chains' current points; refine: with the quality options; requests: and
+ * split the ring edges of faces left below min_angle (it is meshed again then, and so are its neighbours). */
+static int mesh_polygon(tri_state *s, size_t i, int refine, int requests) {
+  const tbld_polyset *ps = s->ps;
+  if (s->force[i]) return keep_own(s, i);
+  pjob J = {i, ps->contour_off[i], ps->contour_off[i + 1] - ps->contour_off[i], 0, 0, 0, ps->face_off[i],
+            ps->face_off[i + 1] - ps->face_off[i], ps->hf[i], ++s->calls, NULL, NULL, NULL, NULL, {0, 0, 0}, {0, 0, 0},
+            ps->plane[i].normal, ps->plane[i].point};
+  frame(J.nrm, J.u, J.v);
+  J.sizes = tbld__malloc(J.nr + 1, sizeof(size_t));
+  int rc = J.sizes ? rings_of(s, &J) : TBLD_ENOMEM;
+  if (rc == TBLD_OK && !s->force[i]) rc = number_points(s, &J);
+  if (rc == TBLD_OK && !s->force[i]) rc = frame_points(s, &J);
+  if (rc == TBLD_OK && !s->force[i]) {
     int q = refine;
     /* a TIN gets the whole tolerance vertically: it is exact along its (simplified) chains */
-    tbld_shim_pmesh_in in = {npts, nr, ncand, hf ? nf : 0, xy, hf ? z : NULL, sizes, in_tris, 2 * ps->tol[i],
-                             q ? s->o.min_angle : 0, q ? s->o.max_edge : 0, q ? s->o.max_area : 0, 10 * npts + 100,
-                             q && requests, 2 * ps->tol[i], hf && s->attempt < 8};
+    tbld_shim_pmesh_in in = {J.npts, J.nr, J.ncand, J.hf ? J.nf : 0, J.xy, J.hf ? J.z : NULL, J.sizes, J.in_tris,
+                             2 * ps->tol[i], q ? s->o.min_angle : 0, q ? s->o.max_edge : 0, q ? s->o.max_area : 0,
+                             10 * J.npts + 100, q && requests, 2 * ps->tol[i], J.hf && s->attempt < 8};
     tbld_shim_pmesh_out out;
     int crc = tbld_shim_polygon_mesh(s->ctx, &in, &out);
     if (crc == TBLD_ENOMEM) rc = crc;
     else if (crc != TBLD_OK || out.ntri == 0) { /* contours that cross in the plane: the points between them back */
       size_t back = 0;
-      for (size_t k = 0; k < out.ncross && s->attempt < 8; k++) back += keep_between(s, c0, sizes, nr, out.cross[k]);
+      for (size_t k = 0; k < out.ncross && s->attempt < 8; k++)
+        back += keep_between(s, J.c0, J.sizes, J.nr, out.cross[k]);
       if (back) {
         s->rekeep = 1;
         tbld__log(s->ctx, TBLD_LOG_DEBUG, "triangulation: %zu contour point(s) back where simplified chains cross in "
                   "a polygon's plane (attempt %d)", back, s->attempt);
       } else give_up(s, i);
     }
-    uint32_t *gid = NULL;
-    if (rc == TBLD_OK && !s->force[i]) {
-      gid = tbld__malloc(npts + out.nnew + 1, sizeof(uint32_t));
-      if (!gid) rc = TBLD_ENOMEM;
-    }
-    if (rc == TBLD_OK && !s->force[i]) {
-      for (size_t k = 0; k < nring; k++) gid[k] = s->rp[k].v;
-      for (size_t k = nring; k < npts; k++) gid[k] = UINT32_MAX;
-      for (size_t k = 0; k < nf && hf; k++)
-        for (int j = 0; j < 3; j++) {
-          uint32_t w = s->mesh->tri[3 * (size_t)ps->faces[f0 + k] + j];
-          if (s->local[w] >= nring) gid[s->local[w]] = w;
-        }
-      for (size_t k = 0; k < out.nnew && rc == TBLD_OK; k++) { /* inside: on the plane (on the TIN) */
-        double p[3];
-        for (int d = 0; d < 3; d++)
-          p[d] = org[d] + out.new_xyz[3 * k] * u[d] + out.new_xyz[3 * k + 1] * v[d] + out.new_xyz[3 * k + 2] * nrm[d];
-        if ((gid[npts + k] = add_vertex(s, p)) == UINT32_MAX) rc = TBLD_ENOMEM;
-      }
-      for (size_t k = 0; k < out.nkeep; k++) /* back on their chains, for both sides: all meshed again */
-        s->keep[gid[out.keep[k]]] = 1, s->rekeep = 1;
-      /* ring edges a face below min_angle asks to split: in the middle, for both sides, once per call */
-      uint8_t *asked = out.nsplit ? tbld__calloc(nring + 1, 1) : NULL;
-      if (out.nsplit && !asked) rc = TBLD_ENOMEM;
-      for (size_t k = 0; k < out.nsplit && rc == TBLD_OK; k++) {
-        uint32_t e1 = out.split[2 * k], e2 = out.split[2 * k + 1];
-        size_t j = SIZE_MAX;
-        if (ring_next(sizes, nr, e1) == e2) j = e1;
-        else if (ring_next(sizes, nr, e2) == e1) j = e2;
-        if (j == SIZE_MAX || asked[j]) continue;
-        asked[j] = 1;
-        const ringpt *rj = &s->rp[j];
-        if (frozen(s, rj->seg)) continue;
-        if (add_split(s, rj->seg, 0.5 * (rj->t0 + rj->t1), i) == UINT32_MAX) rc = TBLD_ENOMEM;
-        s->next_dirty[i] = 1;
-      }
-      free(asked);
-    }
-    if (rc == TBLD_OK && !s->force[i]) {
-      free(s->res[i]);
-      s->res[i] = tbld__malloc(3 * out.ntri + 1, sizeof(uint32_t));
-      if (!s->res[i]) rc = TBLD_ENOMEM;
-      for (size_t k = 0; rc == TBLD_OK && k < 3 * out.ntri; k++) s->res[i][k] = gid[out.tri[k]];
-      s->res_n[i] = rc == TBLD_OK ? out.ntri : 0;
-      polystat st = {out.min_angle, out.max_err, out.below, out.slivers, out.slivers_forced, out.capped};
-      s->stat[i] = st;
-    }
-    free(gid);
+    if (rc == TBLD_OK && !s->force[i]) rc = take_mesh(s, &J, &out);
     tbld_shim_pmesh_free(&out);
   }
   if (rc == TBLD_OK && s->force[i]) rc = keep_own(s, i);
-  free(sizes), free(in_tris), free(xy), free(z);
+  free(J.sizes), free(J.in_tris), free(J.xy), free(J.z);
   return rc;
 }
 
