@@ -22,7 +22,7 @@ set(TBLD_C_SOURCES
   simplify/pca.c simplify/cluster.c simplify/polyset.c simplify/triangulate.c simplify/chains.c simplify/simplify.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp
-  shim/corefine.cpp shim/pmesh.cpp shim/contour_cdt.cpp shim/wrap.cpp)
+  shim/corefine.cpp shim/pmesh.cpp shim/contour_cdt.cpp shim/wrap.cpp shim/predicates.cpp)
 
 add_library(terrabld_objects OBJECT ${TBLD_C_SOURCES} ${TBLD_SHIM_SOURCES})
 set_target_properties(terrabld_objects PROPERTIES

@@ -132,8 +132,6 @@ void tbld__flat_first_free(tbld__flat_first *F);
  * to r. */
 int tbld__ctin_remove_flat(tbld_context *ctx, tbld__ctin *T, const tbld__seg_index *ix, int remove,
                            tbld__flat_first *F, tbld_contour_terrain_report *r);
-/* Whether p is strictly inside the circle through a, b, c (counter-clockwise). */
-int tbld__in_circle(const double *a, const double *b, const double *c, const double *p);
 /* Heights of points [first, np) (not on contours) from their regions' rules (vreg must be set for them);
  * hint (NULL: none) gives for point first + i a level and an upper bound on its distance to it (2i, 2i + 1);
  * beside (when not NULL) runs on one of the threads meanwhile, on user. */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "../core/topo.h"
+#include "../shim/shim.h"
 #include "ctin.h"
 
 static int flat(const tbld__ctin *T, size_t t) {
@@ -85,7 +86,7 @@ static size_t choose(const tbld__ctin *T, const uint32_t *cand, size_t n, double
         int64_t g = T->nbr[3 * (size_t)f + k];
         if (g < 0 || (T->cons[f] >> k & 1) || taken[g]) continue;
         const uint32_t *w = T->tri + 3 * (size_t)g;
-        if (!tbld__in_circle(T->xy + 2 * (size_t)w[0], T->xy + 2 * (size_t)w[1], T->xy + 2 * (size_t)w[2], p)) continue;
+        if (!tbld_shim_in_circle(T->xy + 2 * (size_t)w[0], T->xy + 2 * (size_t)w[1], T->xy + 2 * (size_t)w[2], p)) continue;
         taken[g] = 1;
         stack[sp++] = (uint32_t)g;
       }

@@ -1,18 +1,9 @@
 /* Points inserted into the contour triangulation in place (Bowyer-Watson, constraints kept): the points
- * that remove flat faces, without going back to CGAL. */
+ * that remove flat faces, with exact predicates (through the shim) but without a CGAL triangulation. */
 #include <stdlib.h>
 
+#include "../shim/shim.h"
 #include "ctin.h"
-
-int tbld__in_circle(const double *a, const double *b, const double *c, const double *p) {
-  double ax = a[0] - p[0], ay = a[1] - p[1], bx = b[0] - p[0], by = b[1] - p[1], cx = c[0] - p[0], cy = c[1] - p[1];
-  return (ax * ax + ay * ay) * (bx * cy - cx * by) - (bx * bx + by * by) * (ax * cy - cx * ay) +
-             (cx * cx + cy * cy) * (ax * by - bx * ay) > 0;
-}
-
-static double orient(const double *a, const double *b, const double *p) {
-  return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-}
 
 /* A border edge of a cavity: its ends (counter-clockwise seen from inside), the face outside, constrained. */
 typedef struct {
@@ -53,7 +44,7 @@ static int cavity(inserter *s, const double *p, uint32_t t0, uint32_t tag) {
       int64_t n = T->nbr[3 * (size_t)f + k];
       if (n < 0 || (T->cons[f] >> k & 1) || s->stamp[n] == tag) continue;
       const uint32_t *w = T->tri + 3 * (size_t)n;
-      if (tbld__in_circle(T->xy + 2 * (size_t)w[0], T->xy + 2 * (size_t)w[1], T->xy + 2 * (size_t)w[2], p) &&
+      if (tbld_shim_in_circle(T->xy + 2 * (size_t)w[0], T->xy + 2 * (size_t)w[1], T->xy + 2 * (size_t)w[2], p) &&
           !cav_push(s, (uint32_t)n, tag))
         return -1;
     }
@@ -68,7 +59,7 @@ static int cavity(inserter *s, const double *p, uint32_t t0, uint32_t tag) {
         if (n >= 0 && s->stamp[n] == tag) continue;
         border++;
         const uint32_t *v = T->tri + 3 * (size_t)f;
-        if (orient(T->xy + 2 * (size_t)v[(k + 1) % 3], T->xy + 2 * (size_t)v[(k + 2) % 3], p) > 0) continue;
+        if (tbld_shim_orient2d(T->xy + 2 * (size_t)v[(k + 1) % 3], T->xy + 2 * (size_t)v[(k + 2) % 3], p) > 0) continue;
         if (n < 0 || (T->cons[f] >> k & 1)) return 0; /* on or past a constraint or the hull */
         if (!cav_push(s, (uint32_t)n, tag)) return -1;
         grown = 1;

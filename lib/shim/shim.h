@@ -158,6 +158,11 @@ int tbld_shim_segments_cross(tbld_context *ctx, const double *xy, const uint32_t
 int tbld_shim_alpha_wrap(tbld_context *ctx, const tbld_mesh *in, double alpha, double offset, double simplify_dist,
                          double **xyz, size_t *nv, uint32_t **tri, size_t *nt);
 
+/* Exact 2D predicates (lib/shim/predicates.cpp): the sign of the orientation of a, b, c (+1 counter-clockwise,
+ * 0 collinear, -1 clockwise), and whether p is strictly inside the circle through a, b, c (counter-clockwise). */
+int tbld_shim_orient2d(const double *a, const double *b, const double *c);
+int tbld_shim_in_circle(const double *a, const double *b, const double *c, const double *p);
+
 #ifdef __cplusplus
 }
 #endif
