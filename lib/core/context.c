@@ -135,8 +135,8 @@ char *tbld__strdup(const char *s) {
 int tbld_test_set(tbld_context *ctx, int knob, long value) {
   if (!ctx || value < 0) return TBLD_EINVAL;
   switch (knob) {
-    case TBLD_TEST_USTAR_BATCH_FACES: ctx->test_batch_faces = value; return TBLD_OK;
-    case TBLD_TEST_GREEDY_NO_AVX2: ctx->test_no_avx2 = value != 0; return TBLD_OK;
+    case TBLD_TEST_USTAR_BATCH_FACES: ctx->test.batch_faces = value; return TBLD_OK;
+    case TBLD_TEST_GREEDY_NO_AVX2: ctx->test.no_avx2 = value != 0; return TBLD_OK;
     default: return TBLD_EINVAL;
   }
 }

@@ -19,8 +19,10 @@ struct tbld_context {
   tbld_progress_fn progress_fn;
   void *progress_user;
   int threads;
-  long test_batch_faces; /* test knobs (test_knobs.h): 0 unless a test sets them */
-  int test_no_avx2;
+  struct {
+    long batch_faces; /* TBLD_TEST_USTAR_BATCH_FACES */
+    int no_avx2;      /* TBLD_TEST_GREEDY_NO_AVX2 */
+  } test;             /* test knobs (test_knobs.h): 0 unless a test sets them; worker contexts copy them */
 };
 
 struct tbld_mesh {

@@ -88,7 +88,7 @@ int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *, s
   for (size_t w = 0; w < nt; w++) {
     p.ctx[w]->threads = 1;
     p.ctx[w]->log_level = ctx->log_level;
-    p.ctx[w]->test_batch_faces = ctx->test_batch_faces, p.ctx[w]->test_no_avx2 = ctx->test_no_avx2;
+    p.ctx[w]->test = ctx->test;
     args[w][0] = &p, args[w][1] = (void *)(uintptr_t)w;
     if (w == 0 || pthread_create(&th[w], NULL, worker, args[w]) == 0) started = w + 1;
     else break;

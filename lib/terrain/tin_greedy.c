@@ -762,7 +762,7 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
     T->g.nx = w, T->g.ny = ny, T->g.zf = T->zf, T->g.ze = T->ze, T->g.thr = thr;
     T->g.wide = w > 29000 || ny > 29000;
 #ifdef TBLD_GREEDY_AVX2
-    T->g.avx2 = __builtin_cpu_supports("avx2") && !ctx->test_no_avx2; /* the tests compare both */
+    T->g.avx2 = __builtin_cpu_supports("avx2") && !ctx->test.no_avx2; /* the tests compare both */
 #endif
     T->max_triangles = max_triangles, T->me = (int)k, T->sync = npiece > 1 ? &S : NULL;
   }

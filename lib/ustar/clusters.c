@@ -197,7 +197,7 @@ int tbld__ustar_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh 
   int threads = tbld_context_threads(ctx);
   size_t target = total / (size_t)(8 * (threads > 0 ? threads : 2)) + 1;
   if (target < 20000) target = 20000;
-  if (ctx->test_batch_faces > 0) target = (size_t)ctx->test_batch_faces; /* smaller batches, for the tests */
+  if (ctx->test.batch_faces > 0) target = (size_t)ctx->test.batch_faces; /* smaller batches, for the tests */
   size_t acc = 0;
   for (size_t q = 0; q < n; q++) {
     batch_of[q] = SIZE_MAX;
