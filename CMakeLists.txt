@@ -20,6 +20,7 @@ option(TBLD_WITH_GDAL "Read rasters and vectors through GDAL (GeoTIFF, DTED, Geo
 option(TBLD_BUILD_STATIC "Also build libterrabld.a" OFF)
 option(TBLD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TBLD_WERROR "Treat warnings as errors" OFF)
+option(TBLD_ABI_APPEND_TEST "With the tests: build the library again as a later ABI version, for tests/abi" ON)
 
 include(GNUInstallDirs)
 include(cmake/TbldHelpers.cmake)

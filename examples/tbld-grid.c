@@ -60,7 +60,7 @@ int main(int argc, char **argv) {
     }
   }
   const char *src = ca.path;
-  go.terrain = ca.terrain;
+  go.terrain = &ca.terrain;
   if (ca.terrain.use_bounds) go.use_bounds = 1, memcpy(go.bounds, ca.terrain.bounds, sizeof go.bounds);
   if (!src || !outp || !(go.cell > 0)) {
     fputs(usage, stderr);

@@ -41,7 +41,9 @@ int main(int argc, char **argv) {
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
-  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
+  tbld_cluster_options co = TBLD_CLUSTER_OPTIONS_INIT;
+  tbld_triangulate_options qo = TBLD_TRIANGULATE_OPTIONS_INIT;
+  tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, &co, &qo};
   double tol_terrain = 0, tol_buildings = 0.1;
   int quiet = 0, demo = 0, simplify = 1;
   for (int i = 1; i < argc; i++) {
@@ -77,7 +79,7 @@ int main(int argc, char **argv) {
     } else if ((!strcmp(a, "--tol-terrain") || !strcmp(a, "--tol-buildings")) && num && d > 0) {
       *(a[6] == 't' ? &tol_terrain : &tol_buildings) = d;
     } else if (!strcmp(a, "--min-angle") && num && d >= 0 && d <= 35) {
-      so.quality.min_angle = d;
+      qo.min_angle = d;
     } else if ((!strcmp(a, "--max-error") || !strcmp(a, "--floor-height") || !strcmp(a, "--default-height") ||
                 !strcmp(a, "--base-margin")) && num && d > 0) {
       if (a[2] == 'm') to.max_error = d;
@@ -146,11 +148,10 @@ int main(int argc, char **argv) {
   }
   t[3] = cli_now();
   /* simplified: terrain within its own error bound, walls and roofs within centimetres */
-  tbld_simplify_report sr;
-  memset(&sr, 0, sizeof sr);
-  so.cluster.label_tol[TBLD_LABEL_TERRAIN] = tol_terrain > 0 ? tol_terrain : to.max_error > 0 ? to.max_error : 0.5;
-  so.cluster.label_tol[TBLD_LABEL_WALL] = so.cluster.label_tol[TBLD_LABEL_ROOF] = tol_buildings;
-  so.cluster.label_tol[TBLD_LABEL_BASE] = so.cluster.dist_tol = tol_buildings;
+  tbld_simplify_report sr = TBLD_SIMPLIFY_REPORT_INIT;
+  co.label_tol[TBLD_LABEL_TERRAIN] = tol_terrain > 0 ? tol_terrain : to.max_error > 0 ? to.max_error : 0.5;
+  co.label_tol[TBLD_LABEL_WALL] = co.label_tol[TBLD_LABEL_ROOF] = tol_buildings;
+  co.label_tol[TBLD_LABEL_BASE] = co.dist_tol = tol_buildings;
   if (rc == TBLD_OK && simplify) {
     tbld_mesh *s = NULL;
     stage = "simplification";
@@ -180,7 +181,7 @@ int main(int argc, char **argv) {
     if (simplify)
       cli_info(&c, "simplify  %zu -> %zu triangles (%.1f %%; terrain within %g m, buildings %g m; %zu polygons, %zu "
                "terrain TINs; %zu slivers below 1 degree, %zu more forced by the input) (%.2f s)", sr.faces_in,
-               sr.faces_out, 100.0 * (double)sr.faces_out / (double)sr.faces_in, so.cluster.label_tol[TBLD_LABEL_TERRAIN],
+               sr.faces_out, 100.0 * (double)sr.faces_out / (double)sr.faces_in, co.label_tol[TBLD_LABEL_TERRAIN],
                tol_buildings, sr.polygons, sr.heightfields, sr.slivers, sr.slivers_forced, t[4] - t[3]);
     cli_info(&c, "check     %zu triangles, %llu component(s), %llu border loop(s): %s (%.2f s); written to %s",
              tbld_mesh_num_triangles(c.ctx, scene), (unsigned long long)r.components,

@@ -27,8 +27,9 @@ static const char *usage =
 int main(int argc, char **argv) {
   const char *in = NULL, *outp = NULL;
   int quiet = 0;
-  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
-  tbld_cluster_options *o = &so.cluster;
+  tbld_cluster_options co = TBLD_CLUSTER_OPTIONS_INIT, *o = &co;
+  tbld_triangulate_options qo = TBLD_TRIANGULATE_OPTIONS_INIT;
+  tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, &co, &qo};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -47,8 +48,8 @@ int main(int argc, char **argv) {
       const char *v = argv[++i];
       double *dst = !strcmp(a, "--tol") ? &o->dist_tol : !strcmp(a, "--angle") ? &o->angle_tol
                     : !strcmp(a, "--tol-terrain") ? &o->label_tol[TBLD_LABEL_TERRAIN]
-                    : !strcmp(a, "--min-angle") ? &so.quality.min_angle : !strcmp(a, "--max-area") ? &so.quality.max_area
-                    : !strcmp(a, "--max-edge") ? &so.quality.max_edge : &o->label_tol[TBLD_LABEL_WALL];
+                    : !strcmp(a, "--min-angle") ? &qo.min_angle : !strcmp(a, "--max-area") ? &qo.max_area
+                    : !strcmp(a, "--max-edge") ? &qo.max_edge : &o->label_tol[TBLD_LABEL_WALL];
       int label = dst == &o->label_tol[TBLD_LABEL_TERRAIN] || dst == &o->label_tol[TBLD_LABEL_WALL];
       if (!strcmp(a, "-o")) outp = v;
       else if (!cli_parse_double(v, dst) || (label && *dst <= 0)) {
@@ -73,8 +74,7 @@ int main(int argc, char **argv) {
   cli c;
   if (cli_init(&c, "tbld-simplify", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_mesh *m = NULL, *s = NULL;
-  tbld_simplify_report sr;
-  memset(&sr, 0, sizeof sr);
+  tbld_simplify_report sr = TBLD_SIMPLIFY_REPORT_INIT;
   int rc = tbld_mesh_read(c.ctx, in, NULL, &m);
   if (rc == TBLD_OK) rc = tbld_mesh_simplify(c.ctx, m, &so, &s, &sr);
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
@@ -88,7 +88,7 @@ int main(int argc, char **argv) {
              "below 1 degree, %zu more forced by the input; TIN error %.3f m), %llu border loop(s), %s -> %s (cluster %.2f s, triangulate %.2f s)", in, sr.faces_in,
              sr.polygons, sr.heightfields, sr.contours, sr.faces_out,
              sr.faces_in ? 100.0 * (double)sr.faces_out / (double)sr.faces_in : 0.0, sr.kept, sr.steiner,
-             sr.min_angle, sr.below_min_angle, so.quality.min_angle, sr.slivers, sr.slivers_forced, sr.tin_max_err,
+             sr.min_angle, sr.below_min_angle, qo.min_angle, sr.slivers, sr.slivers_forced, sr.tin_max_err,
              (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", outp, sr.seconds_cluster,
              sr.seconds_triangulate);
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the simplified shell is not valid (run tbld-check)");

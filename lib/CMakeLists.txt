@@ -6,7 +6,7 @@ if(TBLD_WITH_GDAL)
 endif()
 
 set(TBLD_C_SOURCES
-  core/builder.c core/crs.c core/init.c core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
+  core/builder.c core/crs.c core/init.c core/versioned.c core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
   core/parallel.c
   model/grid.c model/contours.c model/footprints.c model/untangle.c
   io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c io/lex.c
@@ -24,23 +24,29 @@ set(TBLD_C_SOURCES
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp
   shim/corefine.cpp shim/pmesh.cpp shim/contour_cdt.cpp shim/wrap.cpp shim/predicates.cpp)
 
-add_library(terrabld_objects OBJECT ${TBLD_C_SOURCES} ${TBLD_SHIM_SOURCES})
-set_target_properties(terrabld_objects PROPERTIES
-  POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
-  VISIBILITY_INLINES_HIDDEN ON)
-target_include_directories(terrabld_objects PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_definitions(terrabld_objects PRIVATE TBLD_BUILDING $<$<COMPILE_LANGUAGE:C>:_POSIX_C_SOURCE=200809L>)
-target_compile_options(terrabld_objects PRIVATE ${TBLD_WARN_FLAGS})
-# CGAL's interval filters need IEEE rounding-mode control.
-target_compile_options(terrabld_objects PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-frounding-math>)
-target_link_libraries(terrabld_objects PRIVATE CGAL::CGAL)
-if(TBLD_WITH_GDAL)
-  target_compile_definitions(terrabld_objects PRIVATE TBLD_HAVE_GDAL)
-  target_link_libraries(terrabld_objects PRIVATE GDAL::GDAL)
-endif()
+# The C sources and the CGAL shim as two object libraries: the ABI test builds the C part again (below).
+function(tbld_library_objects target)
+  add_library(${target} OBJECT ${ARGN})
+  set_target_properties(${target} PROPERTIES
+    POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_definitions(${target} PRIVATE TBLD_BUILDING $<$<COMPILE_LANGUAGE:C>:_POSIX_C_SOURCE=200809L>)
+  target_compile_options(${target} PRIVATE ${TBLD_WARN_FLAGS})
+  # CGAL's interval filters need IEEE rounding-mode control.
+  target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-frounding-math>)
+  target_link_libraries(${target} PRIVATE CGAL::CGAL)
+  if(TBLD_WITH_GDAL)
+    target_compile_definitions(${target} PRIVATE TBLD_HAVE_GDAL)
+    target_link_libraries(${target} PRIVATE GDAL::GDAL)
+  endif()
+endfunction()
+tbld_library_objects(terrabld_objects ${TBLD_C_SOURCES})
+tbld_library_objects(terrabld_shim_objects ${TBLD_SHIM_SOURCES})
+set(TBLD_ALL_OBJECTS $<TARGET_OBJECTS:terrabld_objects> $<TARGET_OBJECTS:terrabld_shim_objects>)
 
-add_library(terrabld SHARED $<TARGET_OBJECTS:terrabld_objects>)
+add_library(terrabld SHARED ${TBLD_ALL_OBJECTS})
 add_library(terrabld::terrabld ALIAS terrabld)
 target_include_directories(terrabld PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -56,7 +62,7 @@ target_link_options(terrabld PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE
   -Wl,--no-undefined -Wl,--exclude-libs,ALL)
 
 if(TBLD_BUILD_STATIC)
-  add_library(terrabld_static STATIC $<TARGET_OBJECTS:terrabld_objects>)
+  add_library(terrabld_static STATIC ${TBLD_ALL_OBJECTS})
   set_target_properties(terrabld_static PROPERTIES OUTPUT_NAME terrabld)
   target_include_directories(terrabld_static PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -66,6 +72,24 @@ if(TBLD_BUILD_STATIC)
     target_link_libraries(terrabld_static PRIVATE GDAL::GDAL)
   endif()
   install(TARGETS terrabld_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
+
+# For tests/abi/test_appended.c: the library as a later version would be, one field appended to every versioned
+# struct (TBLD_ABI_TEST_APPEND in terrabld/common.h), with the same shim (which sees none of those structs).
+if(TBLD_BUILD_TESTS AND TBLD_ABI_APPEND_TEST)
+  tbld_library_objects(terrabld_appended_objects ${TBLD_C_SOURCES})
+  target_compile_definitions(terrabld_appended_objects PRIVATE TBLD_ABI_TEST_APPEND)
+  # the INIT macros do not name the appended field (a real later version would): it starts at zero
+  target_compile_options(terrabld_appended_objects PRIVATE -Wno-missing-field-initializers)
+  add_library(terrabld_appended STATIC $<TARGET_OBJECTS:terrabld_appended_objects>
+              $<TARGET_OBJECTS:terrabld_shim_objects>)
+  target_include_directories(terrabld_appended PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_compile_definitions(terrabld_appended INTERFACE TBLD_STATIC)
+  target_link_libraries(terrabld_appended PUBLIC CGAL::CGAL Threads::Threads m)
+  if(TBLD_WITH_GDAL)
+    target_link_libraries(terrabld_appended PUBLIC GDAL::GDAL)
+  endif()
+  set_target_properties(terrabld_appended PROPERTIES LINKER_LANGUAGE CXX)
 endif()
 
 install(TARGETS terrabld EXPORT terrabldTargets

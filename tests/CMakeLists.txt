@@ -31,6 +31,21 @@ add_test(NAME abi_types COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/abi/check_abi.sh 
          ${CMAKE_CURRENT_SOURCE_DIR}/abi/libterrabld.abi ${PROJECT_SOURCE_DIR}/include)
 set_tests_properties(abi_types PROPERTIES LABELS "abi")
 
+# Every entry point with version-1 structs, against the library built as a later version (lib/CMakeLists.txt).
+if(TBLD_ABI_APPEND_TEST)
+  add_executable(test_appended abi/test_appended.c)
+  target_link_libraries(test_appended PRIVATE terrabld_appended PkgConfig::CMOCKA m)
+  target_compile_options(test_appended PRIVATE ${TBLD_WARN_FLAGS})
+  target_compile_definitions(test_appended PRIVATE _POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+  set_target_properties(test_appended PROPERTIES LINKER_LANGUAGE CXX)
+  add_test(NAME abi_appended COMMAND test_appended)
+  set_tests_properties(abi_appended PROPERTIES LABELS "unit" ENVIRONMENT "TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp")
+endif()
+
+# Every versioned struct's size, for the Python binding's test of its ctypes mirrors (bindings/python).
+add_executable(tbld_struct_sizes abi/struct_sizes.c)
+target_link_libraries(tbld_struct_sizes PRIVATE terrabld::terrabld)
+
 # Build examples/minimal.c against the installed tree, with find_package and with pkg-config.
 set(_tbld_san "")
 if(TBLD_SANITIZE)

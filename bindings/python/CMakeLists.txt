@@ -4,7 +4,7 @@ if(TBLD_BUILD_PYTHON)
           FILES_MATCHING PATTERN "*.py")
 endif()
 if(TBLD_BUILD_TESTS)
-  set(_env "TERRABLD_LIBRARY=$<TARGET_FILE:terrabld>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp")
+  set(_env "TERRABLD_LIBRARY=$<TARGET_FILE:terrabld>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_STRUCT_SIZES=$<TARGET_FILE:tbld_struct_sizes>")
   if(TBLD_SANITIZE)
     # the interpreter is not instrumented: preload the sanitizer runtimes, and ignore its own leaks
     execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan OUTPUT_STRIP_TRAILING_WHITESPACE)

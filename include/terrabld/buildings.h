@@ -68,6 +68,7 @@ typedef struct tbld_footprints_read_options {
                                     crosses or touches itself is cut into its simple loops ("id", "id#2", ...), a
                                     hole not in degrees in a lon/lat file is dropped, the rest skipped; 0: fail */
   int keep_geographic;         /**< 1: leave footprints in degrees; 0: without target_crs they go to their UTM zone */
+  TBLD_ABI_TEST_FIELD
 } tbld_footprints_read_options;
 #define TBLD_FOOTPRINTS_READ_OPTIONS_VERSION 1
 #define TBLD_FOOTPRINTS_READ_OPTIONS_INIT \
@@ -114,6 +115,7 @@ typedef struct tbld_extrude_options {
   double snap;          /**< neighbours' points closer than this (m) are snapped together (0.01; 0: off) */
   double roof_tol;      /**< cells of a block whose roofs differ by less than this (m) share the highest of them,
                              so no wall a few centimetres high stands between them (0.1; 0: off) \since 0.1 */
+  TBLD_ABI_TEST_FIELD
 } tbld_extrude_options;
 #define TBLD_EXTRUDE_OPTIONS_VERSION 1
 #define TBLD_EXTRUDE_OPTIONS_INIT {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0, 0.01, 0.1}
@@ -137,6 +139,7 @@ typedef struct tbld_solid_options {
   int extend_bottom;    /**< 1: a downward-facing hole is first extended down to bottom_z: its walls go on in
                              their own planes (a vertical skirt where a wall is flatter than 45 degrees) */
   double bottom_z;      /**< where the skirt ends (below the terrain) */
+  TBLD_ABI_TEST_FIELD
 } tbld_solid_options;
 #define TBLD_SOLID_OPTIONS_VERSION 1
 #define TBLD_SOLID_OPTIONS_INIT {TBLD_SOLID_OPTIONS_VERSION, 0.05, 0, 0.0}
@@ -151,6 +154,7 @@ typedef struct tbld_solid_report {
   size_t closed_holes;   /**< of them, closed by a planar cap */
   size_t open_holes;     /**< left open: not planar within plane_tol, not a closed walk, or not simple */
   int flipped;           /**< 1 if every face was reversed to make the normals point outward */
+  TBLD_ABI_TEST_FIELD
 } tbld_solid_report;
 #define TBLD_SOLID_REPORT_VERSION 1
 #define TBLD_SOLID_REPORT_INIT {TBLD_SOLID_REPORT_VERSION, 0, 0, 0, 0}

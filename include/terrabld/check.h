@@ -14,6 +14,7 @@ typedef struct tbld_check_options {
   unsigned int version;       /**< TBLD_CHECK_OPTIONS_VERSION */
   int self_intersections;     /**< 1 (default): run the exact self-intersection test; 0: skip it */
   uint64_t max_intersections; /**< stop counting intersecting pairs past this (0: no limit; default 1e6) */
+  TBLD_ABI_TEST_FIELD
 } tbld_check_options;
 #define TBLD_CHECK_OPTIONS_VERSION 1
 #define TBLD_CHECK_OPTIONS_INIT {TBLD_CHECK_OPTIONS_VERSION, 1, 1000000u}
@@ -61,6 +62,7 @@ typedef struct tbld_check_report {
   uint32_t ex_tjunction[3];        /**< example: vertex, and the edge (two vertices) it lies on */
   uint64_t slivers;                /**< non-degenerate faces with a corner below TBLD_SLIVER_DEG (not a defect:
                                         where a ray tracer's float arithmetic misses) \since 0.1 */
+  TBLD_ABI_TEST_FIELD
 } tbld_check_report;
 /** The corner angle (degrees) below which a face counts as a sliver in tbld_check_report. \since 0.1 */
 #define TBLD_SLIVER_DEG 1.0

@@ -27,4 +27,13 @@
 #  define TBLD_END_DECLS
 #endif
 
+/* The library's own ABI test builds a copy of it with TBLD_ABI_TEST_APPEND defined, which appends this field
+ * to every versioned struct, as a later version of the library would, to check that a caller built against
+ * this version still works with it (tests/abi). Never define it: it changes every struct. */
+#ifdef TBLD_ABI_TEST_APPEND
+#  define TBLD_ABI_TEST_FIELD double tbld_abi_test_appended;
+#else
+#  define TBLD_ABI_TEST_FIELD
+#endif
+
 #endif /* TERRABLD_COMMON_H */

@@ -63,6 +63,7 @@ typedef struct tbld_contours_read_options {
   const char *layer;     /**< only this layer (DXF layer or OGR layer name, any case); NULL: all */
   const char *elev_attr; /**< OGR: the attribute holding the elevation; NULL: Z, else elev, elevation,
                               elev_m, propertyValue, contour, height, level, altitude, alt, z, value */
+  TBLD_ABI_TEST_FIELD
 } tbld_contours_read_options;
 #define TBLD_CONTOURS_READ_OPTIONS_VERSION 1
 #define TBLD_CONTOURS_READ_OPTIONS_INIT {TBLD_CONTOURS_READ_OPTIONS_VERSION, TBLD_CONTOURS_AUTO, NULL, NULL}
@@ -90,6 +91,7 @@ typedef struct tbld_contour_terrain_options {
   const double *boundary; /**< a boundary polygon instead (x, y pairs, either orientation, not repeating its first
                                point; simple), or NULL; borrowed for the call */
   size_t boundary_points; /**< its points (0: no polygon) */
+  TBLD_ABI_TEST_FIELD
 } tbld_contour_terrain_options;
 #define TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION 1
 #define TBLD_CONTOUR_TERRAIN_OPTIONS_INIT \
@@ -115,6 +117,7 @@ typedef struct tbld_contour_terrain_report {
   size_t inserted;          /**< points inserted (flat removal) */
   double interval;          /**< contour interval found (the most common step between levels) */
   double seconds_clean, seconds_cdt, seconds_heights;
+  TBLD_ABI_TEST_FIELD
 } tbld_contour_terrain_report;
 #define TBLD_CONTOUR_TERRAIN_REPORT_VERSION 1
 #define TBLD_CONTOUR_TERRAIN_REPORT_INIT \
@@ -170,11 +173,13 @@ typedef struct tbld_contours_grid_options {
                               0: over the bounding rectangle of the contours */
   double bounds[4];      /**< xmin, ymin, xmax, ymax */
   size_t neighbours;     /**< kriging: points taken per quadrant around each sample (default 4, so 16) */
-  tbld_contour_terrain_options terrain; /**< the TIN (both methods use its cleaning and checks) */
+  const tbld_contour_terrain_options *terrain; /**< the TIN (both methods use its cleaning and checks); NULL:
+                                                    TBLD_CONTOUR_TERRAIN_OPTIONS_INIT (borrowed for the call) */
+  TBLD_ABI_TEST_FIELD
 } tbld_contours_grid_options;
 #define TBLD_CONTOURS_GRID_OPTIONS_VERSION 1
 #define TBLD_CONTOURS_GRID_OPTIONS_INIT \
-  {TBLD_CONTOURS_GRID_OPTIONS_VERSION, TBLD_GRID_BY_TIN, 0.0, 0, {0.0, 0.0, 0.0, 0.0}, 4, TBLD_CONTOUR_TERRAIN_OPTIONS_INIT}
+  {TBLD_CONTOURS_GRID_OPTIONS_VERSION, TBLD_GRID_BY_TIN, 0.0, 0, {0.0, 0.0, 0.0, 0.0}, 4, NULL}
 /** Sets *opts to the defaults of the given version. \since 0.1 */
 TBLD_API int tbld_contours_grid_options_init(tbld_contours_grid_options *opts, unsigned int version);
 
@@ -187,6 +192,7 @@ typedef struct tbld_contours_grid_report {
   double nugget, sill, range, exponent; /**< gamma(h) = nugget + sill * f(h / range) (exponent: power model) */
   double fit_rms;        /**< RMS misfit of the model to the empirical semivariogram */
   double seconds;
+  TBLD_ABI_TEST_FIELD
 } tbld_contours_grid_report;
 #define TBLD_CONTOURS_GRID_REPORT_VERSION 1
 #define TBLD_CONTOURS_GRID_REPORT_INIT {TBLD_CONTOURS_GRID_REPORT_VERSION, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}

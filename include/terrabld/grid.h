@@ -18,6 +18,7 @@ typedef struct tbld_grid_geometry {
   size_t ny;            /**< rows */
   double x0, y0;        /**< position of the south-west sample */
   double dx, dy;        /**< spacing, > 0 */
+  TBLD_ABI_TEST_FIELD
 } tbld_grid_geometry;
 #define TBLD_GRID_GEOMETRY_VERSION 1
 #define TBLD_GRID_GEOMETRY_INIT {TBLD_GRID_GEOMETRY_VERSION, 0, 0, 0.0, 0.0, 1.0, 1.0}
@@ -68,6 +69,7 @@ typedef struct tbld_grid_read_options {
   const char *assume_crs; /**< CRS of a file that has none (NULL: none; degree-like extents then assume EPSG:4326) */
   const char *target_crs; /**< reproject to this CRS (NULL: geographic grids go to the UTM zone of their centre) */
   int keep_geographic;    /**< 1: leave a geographic grid in degrees */
+  TBLD_ABI_TEST_FIELD
 } tbld_grid_read_options;
 #define TBLD_GRID_READ_OPTIONS_VERSION 1
 #define TBLD_GRID_READ_OPTIONS_INIT {TBLD_GRID_READ_OPTIONS_VERSION, 1, 0, NULL, NULL, 0}

@@ -28,6 +28,7 @@ typedef struct tbld_write_options {
   int float32;          /**< PLY: 1 stores vertex coordinates as float32 (default 0: double) */
   int use_origin;       /**< 1: subtract origin from every vertex and record it in the file (default 0) */
   double origin[3];     /**< the local origin used when use_origin is 1 */
+  TBLD_ABI_TEST_FIELD
 } tbld_write_options;
 #define TBLD_WRITE_OPTIONS_VERSION 1
 #define TBLD_WRITE_OPTIONS_INIT {TBLD_WRITE_OPTIONS_VERSION, TBLD_FORMAT_AUTO, 0, 0, {0.0, 0.0, 0.0}}
@@ -45,6 +46,7 @@ typedef struct tbld_read_options {
   int format;           /**< TBLD_FORMAT_*, AUTO (default) from the extension */
   int weld;             /**< 1: merge exactly coincident vertices (always done for STL); default 0 */
   int apply_origin;     /**< 1 (default): add back a local origin recorded by tbld_mesh_write() */
+  TBLD_ABI_TEST_FIELD
 } tbld_read_options;
 #define TBLD_READ_OPTIONS_VERSION 1
 #define TBLD_READ_OPTIONS_INIT {TBLD_READ_OPTIONS_VERSION, TBLD_FORMAT_AUTO, 0, 1}

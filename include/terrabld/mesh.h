@@ -21,6 +21,9 @@ enum {
 };
 /** Number of defined labels (one more than the largest). \since 0.1 */
 #define TBLD_LABEL_COUNT 5
+/** Room in per-label arrays of options (label_tol): labels 0 to 15, so that new labels leave the structs' sizes
+ *  as they are. \since 0.1 */
+#define TBLD_LABEL_SLOTS 16
 
 /** Lower-case name of a label ("terrain", "wall", ...; "unknown" for undefined values). Static. \since 0.1 */
 TBLD_API const char *tbld_label_name(int label);

@@ -33,14 +33,16 @@ typedef struct tbld_cluster_options {
   double dist_tol;      /**< metres: the deviation allowed (0.1): corners within half of it of the plane, and
                              the contour chains simplified within the other half */
   int by_object;        /**< 1: faces of different object ids never share a cluster (the default) */
-  double label_tol[TBLD_LABEL_COUNT]; /**< > 0: dist_tol for the faces of that label (TBLD_LABEL_*), say 1 m
-                                           for terrain from a 25 m DEM and 0.05 m for walls and roofs; 0: dist_tol */
+  double label_tol[TBLD_LABEL_SLOTS]; /**< indexed by label (TBLD_LABEL_*): > 0, dist_tol for the faces of that
+                                           label, say 1 m for terrain from a 25 m DEM and 0.05 m for walls and
+                                           roofs; 0: dist_tol */
   int terrain_tin;      /**< 1 (the default): each connected region of terrain faces that all face up (a height
                              field) is one polygon, re-triangulated as a greedy TIN within half its tolerance
                              vertically (far fewer faces than planes on a DEM); 0: terrain clustered in planes */
+  TBLD_ABI_TEST_FIELD
 } tbld_cluster_options;
 #define TBLD_CLUSTER_OPTIONS_VERSION 1
-#define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1, {0, 0, 0, 0, 0}, 1}
+#define TBLD_CLUSTER_OPTIONS_INIT {TBLD_CLUSTER_OPTIONS_VERSION, 2.0, 0.1, 1, {0}, 1}
 /** Sets *s to TBLD_CLUSTER_OPTIONS_INIT for version (1 <= version <= TBLD_CLUSTER_OPTIONS_VERSION; TBLD_EINVAL else).
  *  \since 0.1 */
 TBLD_API int tbld_cluster_options_init(tbld_cluster_options *s, unsigned int version);
@@ -92,6 +94,7 @@ typedef struct tbld_triangulate_options {
                              in 3D (a steep slope) */
   double max_area;      /**< m^2: largest new face (terrain: in plan); 0: no limit */
   double max_edge;      /**< m: longest new edge (terrain: in plan); 0: no limit */
+  TBLD_ABI_TEST_FIELD
 } tbld_triangulate_options;
 #define TBLD_TRIANGULATE_OPTIONS_VERSION 1
 #define TBLD_TRIANGULATE_OPTIONS_INIT {TBLD_TRIANGULATE_OPTIONS_VERSION, 1.0, 0, 0}
@@ -101,7 +104,7 @@ TBLD_API int tbld_triangulate_options_init(tbld_triangulate_options *s, unsigned
 
 /** What a simplification did and measured. \since 0.1 */
 typedef struct tbld_simplify_report {
-  unsigned int version; /**< TBLD_SIMPLIFY_REPORT_VERSION (set by the library) */
+  unsigned int version; /**< TBLD_SIMPLIFY_REPORT_VERSION: set by the caller (TBLD_SIMPLIFY_REPORT_INIT) */
   size_t faces_in, faces_out;
   size_t polygons, contours; /**< the paper's two counts */
   size_t heightfields;       /**< polygons re-triangulated as terrain TINs */
@@ -122,6 +125,7 @@ typedef struct tbld_simplify_report {
                                   of the polygon's contour edges, or the face spans a part of its polygon narrower
                                   than the polygon's tolerance (a footprint or a gap a few millimetres wide), or
                                   it is one of the faces a polygon kept \since 0.1 */
+  TBLD_ABI_TEST_FIELD
 } tbld_simplify_report;
 #define TBLD_SIMPLIFY_REPORT_VERSION 1
 #define TBLD_SIMPLIFY_REPORT_INIT {TBLD_SIMPLIFY_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}
@@ -150,12 +154,14 @@ TBLD_API int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps,
 
 /** Options of tbld_mesh_simplify(). \since 0.1 */
 typedef struct tbld_simplify_options {
-  unsigned int version; /**< TBLD_SIMPLIFY_OPTIONS_VERSION */
-  tbld_cluster_options cluster;
-  tbld_triangulate_options quality;
+  unsigned int version;                     /**< TBLD_SIMPLIFY_OPTIONS_VERSION */
+  const tbld_cluster_options *cluster;     /**< the clustering; NULL: TBLD_CLUSTER_OPTIONS_INIT (borrowed for the
+                                                call) */
+  const tbld_triangulate_options *quality; /**< the triangulation; NULL: TBLD_TRIANGULATE_OPTIONS_INIT (borrowed) */
+  TBLD_ABI_TEST_FIELD
 } tbld_simplify_options;
 #define TBLD_SIMPLIFY_OPTIONS_VERSION 1
-#define TBLD_SIMPLIFY_OPTIONS_INIT {TBLD_SIMPLIFY_OPTIONS_VERSION, TBLD_CLUSTER_OPTIONS_INIT, TBLD_TRIANGULATE_OPTIONS_INIT}
+#define TBLD_SIMPLIFY_OPTIONS_INIT {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, NULL}
 /** Sets *s to TBLD_SIMPLIFY_OPTIONS_INIT for version (1 <= version <= TBLD_SIMPLIFY_OPTIONS_VERSION; TBLD_EINVAL else).
  *  \since 0.1 */
 TBLD_API int tbld_simplify_options_init(tbld_simplify_options *s, unsigned int version);

@@ -23,6 +23,7 @@ typedef struct tbld_terrain_options {
   int voids;             /**< TBLD_VOIDS_HOLES or TBLD_VOIDS_FILL */
   int use_window;        /**< 1: keep only the samples inside window */
   double window[4];      /**< xmin, ymin, xmax, ymax in the grid's coordinates (inclusive) */
+  TBLD_ABI_TEST_FIELD
 } tbld_terrain_options;
 #define TBLD_TERRAIN_OPTIONS_VERSION 1
 #define TBLD_TERRAIN_OPTIONS_INIT {TBLD_TERRAIN_OPTIONS_VERSION, 0.0, 0, TBLD_VOIDS_HOLES, 0, {0.0, 0.0, 0.0, 0.0}}
@@ -50,6 +51,7 @@ typedef struct tbld_grid_deviation {
   size_t worst_sample;   /**< index (row-major, southern row first) of the sample with max_error */
   size_t covered;        /**< samples inside some triangle */
   size_t uncovered;      /**< non-void samples inside no triangle */
+  TBLD_ABI_TEST_FIELD
 } tbld_grid_deviation;
 #define TBLD_GRID_DEVIATION_VERSION 1
 #define TBLD_GRID_DEVIATION_INIT {TBLD_GRID_DEVIATION_VERSION, 0.0, 0.0, 0, 0, 0}

@@ -19,6 +19,7 @@ typedef struct tbld_ustar_report {
   size_t faces_a, faces_b;       /**< faces kept from A and from B */
   size_t b_untouched_kept;       /**< connected pieces of B meeting A nowhere, kept whole (floating) */
   size_t b_untouched_dropped;    /**< connected pieces of B meeting A nowhere, dropped whole (buried) */
+  TBLD_ABI_TEST_FIELD
 } tbld_ustar_report;
 #define TBLD_USTAR_REPORT_VERSION 1
 #define TBLD_USTAR_REPORT_INIT {TBLD_USTAR_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0}
@@ -55,6 +56,7 @@ typedef struct tbld_union_options {
                              by its 3D alpha wrap: a closed 2-manifold that enters no gap or cavity narrower
                              than this (m; 3.0); 0: no repair. \since 0.1 */
   double repair_offset; /**< the wrap lies this far outside the solid's faces (m; 0.05). \since 0.1 */
+  TBLD_ABI_TEST_FIELD
 } tbld_union_options;
 #define TBLD_UNION_OPTIONS_VERSION 1
 #define TBLD_UNION_OPTIONS_INIT {TBLD_UNION_OPTIONS_VERSION, 0, 0.001, 3.0, 0.05}
@@ -74,6 +76,7 @@ typedef struct tbld_union_report {
   size_t not_joined;    /**< solids of the groups left out because their join was not valid */
   size_t grown;         /**< solids joined only once grown by touch_gap (walls nearly coinciding) */
   size_t repaired;      /**< unfit solids replaced by their alpha wrap (repair_alpha) \since 0.1 */
+  TBLD_ABI_TEST_FIELD
 } tbld_union_report;
 #define TBLD_UNION_REPORT_VERSION 1
 #define TBLD_UNION_REPORT_INIT {TBLD_UNION_REPORT_VERSION, 0, 0, 0, 0, 0, 0, 0, 0, 0}

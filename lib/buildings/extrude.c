@@ -7,6 +7,7 @@
 #include "../shim/shim.h"
 #include "ground.h"
 #include "solids.h"
+#include "../core/versioned.h"
 
 /* One closed solid: base copies of the ring points at zb, roof copies at zr, CDT roof and base, walls. */
 static int solid(tbld_context *ctx, tbld__lmesh *b, const tbld__footprint *f, double zb, double zr, int32_t object) {
@@ -45,8 +46,6 @@ static int solid(tbld_context *ctx, tbld__lmesh *b, const tbld__footprint *f, do
 }
 
 static int check_options(tbld_context *ctx, const tbld_extrude_options *o) {
-  if (o->version != TBLD_EXTRUDE_OPTIONS_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "extrude options version %u is not %u", o->version, TBLD_EXTRUDE_OPTIONS_VERSION);
   if (o->ground < TBLD_GROUND_MIN || o->ground > TBLD_GROUND_ABSOLUTE)
     return tbld__error(ctx, TBLD_EINVAL, "unknown ground reference %d", o->ground);
   if (o->ground == TBLD_GROUND_PERCENTILE && !(o->percentile >= 0 && o->percentile <= 100))
@@ -67,9 +66,9 @@ int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const t
   *out = NULL;
   TBLD_CHECK_ARG(ctx, fp, "footprints is NULL");
   TBLD_CHECK_ARG(ctx, !(grid && mesh), "give the terrain as a grid or as a mesh, not both");
-  tbld_extrude_options o = TBLD_EXTRUDE_OPTIONS_INIT;
-  if (opts) o = *opts;
-  int rc = check_options(ctx, &o);
+  tbld_extrude_options o;
+  int rc = tbld__take_extrude_options(ctx, opts, &o);
+  if (rc == TBLD_OK) rc = check_options(ctx, &o);
   if (rc != TBLD_OK) return rc;
   tbld__sampler s;
   if (!tbld__sampler_init(&s, grid, mesh)) return tbld__error(ctx, TBLD_ENOMEM, "out of memory indexing the terrain");

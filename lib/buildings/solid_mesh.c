@@ -6,6 +6,7 @@
 #include "../core/geom.h"
 #include "../shim/shim.h"
 #include "solids.h"
+#include "../core/versioned.h"
 
 /* Newell normal (unnormalised) of the points ids[0..n) of xyz, in that order. */
 static void newell(const double *xyz, const uint32_t *ids, size_t n, double N[3]) {
@@ -93,13 +94,12 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, parts, "mesh is NULL");
-  tbld_solid_options o = TBLD_SOLID_OPTIONS_INIT;
-  if (opts) o = *opts;
-  if (o.version != TBLD_SOLID_OPTIONS_VERSION || !(o.plane_tol >= 0) || !isfinite(o.bottom_z))
-    return tbld__error(ctx, TBLD_EINVAL, "solid options: version %u (want %u), plane_tol %g, bottom_z %g", o.version,
-                       TBLD_SOLID_OPTIONS_VERSION, o.plane_tol, o.bottom_z);
-  if (report && report->version != TBLD_SOLID_REPORT_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "solid report version %u is not %u", report->version, TBLD_SOLID_REPORT_VERSION);
+  tbld_solid_options o;
+  if (tbld__take_solid_options(ctx, opts, &o) != TBLD_OK || tbld__check_solid_report(ctx, report) != TBLD_OK)
+    return TBLD_EINVAL;
+  if (!(o.plane_tol >= 0) || !isfinite(o.bottom_z))
+    return tbld__error(ctx, TBLD_EINVAL, "solid options: plane_tol %g (want >= 0), bottom_z %g (want finite)",
+                       o.plane_tol, o.bottom_z);
   tbld_solid_report rep = TBLD_SOLID_REPORT_INIT;
   tbld_mesh *w = NULL;
   if (tbld__mesh_weld(parts, &w) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "out of memory welding the parts");
@@ -182,7 +182,7 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
   }
   tbld__lmesh_free(&b);
   tbld_mesh_free(w);
-  if (report && rc == TBLD_OK) *report = rep;
+  if (rc == TBLD_OK) tbld__give_solid_report(report, &rep);
   if (rc == TBLD_OK && rep.open_holes)
     tbld__log(ctx, TBLD_LOG_WARNING, "solid from mesh: %zu of %zu holes left open (not planar within %g m, or not "
                                      "simple)", rep.open_holes, rep.holes, o.plane_tol);

@@ -6,6 +6,7 @@
 
 #include "../shim/shim.h"
 #include "ctin.h"
+#include "../core/versioned.h"
 
 static int dbl_cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -349,16 +350,10 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, c, "contours is NULL");
-  if (report && report->version != TBLD_CONTOUR_TERRAIN_REPORT_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: report version %u is not %u", report->version,
-                       TBLD_CONTOUR_TERRAIN_REPORT_VERSION);
-  tbld_contour_terrain_options o = TBLD_CONTOUR_TERRAIN_OPTIONS_INIT;
-  if (opts) {
-    if (opts->version != TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION)
-      return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: options version %u is not %u", opts->version,
-                         TBLD_CONTOUR_TERRAIN_OPTIONS_VERSION);
-    o = *opts;
-  }
+  tbld_contour_terrain_options o;
+  if (tbld__check_contour_terrain_report(ctx, report) != TBLD_OK ||
+      tbld__take_contour_terrain_options(ctx, opts, &o) != TBLD_OK)
+    return TBLD_EINVAL;
   if (!(o.snap >= 0) || isinf(o.snap) || !(o.densify >= 0) || isinf(o.densify))
     return tbld__error(ctx, TBLD_EINVAL, "tbld_terrain_from_contours: snap %g and densify %g must be finite and >= 0",
                        o.snap, o.densify);
@@ -427,6 +422,6 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
             "interval %g, %zu regions (%zu one-level), %zu flat faces -> %zu left, %zu points inserted; %.3f + %.3f + "
             "%.3f s", r.contours_in, r.contours, r.joined, r.closed, r.open, r.dangling, r.interval, r.regions,
             r.summits, r.flat_found, r.flat_left, r.inserted, r.seconds_clean, r.seconds_cdt, r.seconds_heights);
-  if (report) *report = r;
+  tbld__give_contour_terrain_report(report, &r);
   return tbld__ok(ctx);
 }

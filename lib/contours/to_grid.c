@@ -7,6 +7,7 @@
 #include "../model/grid_internal.h"
 #include "kriging.h"
 #include "ctin.h"
+#include "../core/versioned.h"
 
 /* Linear interpolation in every triangle at the samples it covers (edges included). */
 static void sample_tin(const tbld_mesh *m, const tbld_grid_geometry *G, double *z) {
@@ -37,33 +38,32 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, c && opts, "contours or options is NULL");
-  if (opts->version != TBLD_CONTOURS_GRID_OPTIONS_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_to_grid: options version %u is not %u", opts->version,
-                       TBLD_CONTOURS_GRID_OPTIONS_VERSION);
-  if (report && report->version != TBLD_CONTOURS_GRID_REPORT_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_to_grid: report version %u is not %u", report->version,
-                       TBLD_CONTOURS_GRID_REPORT_VERSION);
-  if (opts->method != TBLD_GRID_BY_TIN && opts->method != TBLD_GRID_BY_KRIGING)
-    return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_to_grid: unknown method %d", opts->method);
-  if (!(opts->cell > 0) || isinf(opts->cell))
-    return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_to_grid: cell size %g must be positive and finite", opts->cell);
+  tbld_contours_grid_options o;
+  tbld_contour_terrain_options to;
+  if (tbld__take_contours_grid_options(ctx, opts, &o) != TBLD_OK ||
+      tbld__take_contour_terrain_options(ctx, o.terrain, &to) != TBLD_OK ||
+      tbld__check_contours_grid_report(ctx, report) != TBLD_OK)
+    return TBLD_EINVAL;
+  if (o.method != TBLD_GRID_BY_TIN && o.method != TBLD_GRID_BY_KRIGING)
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_to_grid: unknown method %d", o.method);
+  if (!(o.cell > 0) || isinf(o.cell))
+    return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_to_grid: cell size %g must be positive and finite", o.cell);
   double t0 = tbld__now();
-  tbld_contour_terrain_options to = opts->terrain;
-  if (opts->use_bounds) to.use_bounds = 1, memcpy(to.bounds, opts->bounds, sizeof to.bounds);
+  if (o.use_bounds) to.use_bounds = 1, memcpy(to.bounds, o.bounds, sizeof to.bounds);
   tbld_mesh *tin = NULL;
   int rc = tbld_terrain_from_contours(ctx, c, &to, &tin, NULL);
   if (rc != TBLD_OK) return rc;
   double box[6];
   tbld_mesh_bbox(ctx, tin, box);
-  if (opts->use_bounds) box[0] = opts->bounds[0], box[1] = opts->bounds[1], box[3] = opts->bounds[2], box[4] = opts->bounds[3];
+  if (o.use_bounds) box[0] = o.bounds[0], box[1] = o.bounds[1], box[3] = o.bounds[2], box[4] = o.bounds[3];
   tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
-  double nx = floor((box[3] - box[0]) / opts->cell + 1e-9) + 1, ny = floor((box[4] - box[1]) / opts->cell + 1e-9) + 1;
+  double nx = floor((box[3] - box[0]) / o.cell + 1e-9) + 1, ny = floor((box[4] - box[1]) / o.cell + 1e-9) + 1;
   if (nx * ny > 4e9) {
     tbld_mesh_free(tin);
     return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_to_grid: cell %g gives %.0f x %.0f samples; too many",
-                       opts->cell, nx, ny);
+                       o.cell, nx, ny);
   }
-  G.nx = (size_t)nx, G.ny = (size_t)ny, G.x0 = box[0], G.y0 = box[1], G.dx = G.dy = opts->cell;
+  G.nx = (size_t)nx, G.ny = (size_t)ny, G.x0 = box[0], G.y0 = box[1], G.dx = G.dy = o.cell;
   tbld_grid *g = NULL;
   if ((rc = tbld__grid_alloc(ctx, &G, &g)) != TBLD_OK) {
     tbld_mesh_free(tin);
@@ -72,14 +72,14 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
   size_t n = G.nx * G.ny;
   for (size_t i = 0; i < n; i++) g->z[i] = NAN;
   tbld__variogram_model vm = {0, 0, 0, 0, 0, 0};
-  if (opts->method == TBLD_GRID_BY_TIN) {
+  if (o.method == TBLD_GRID_BY_TIN) {
     sample_tin(tin, &G, g->z);
   } else { /* the TIN's vertices: contour points, corners and the points that lift flat triangles */
     double *xy = tbld__malloc(2 * tin->nv + 1, sizeof(double)), *z = tbld__malloc(tin->nv + 1, sizeof(double));
     if (!xy || !z) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for kriging");
     for (size_t v = 0; xy && z && v < tin->nv; v++)
       xy[2 * v] = tin->xyz[3 * v], xy[2 * v + 1] = tin->xyz[3 * v + 1], z[v] = tin->xyz[3 * v + 2];
-    if (rc == TBLD_OK) rc = tbld__krige(ctx, xy, z, tin->nv, &G, opts->neighbours, g->z, &vm);
+    if (rc == TBLD_OK) rc = tbld__krige(ctx, xy, z, tin->nv, &G, o.neighbours, g->z, &vm);
     free(xy), free(z);
     const double *P = to.boundary;
     for (size_t j = 0; rc == TBLD_OK && P && j < G.ny; j++) /* outside the boundary polygon: voids */
@@ -98,15 +98,13 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
     return rc;
   }
   static const char *const names[] = {"spherical", "exponential", "power"};
-  if (opts->method == TBLD_GRID_BY_KRIGING)
+  if (o.method == TBLD_GRID_BY_KRIGING)
     tbld__log(ctx, TBLD_LOG_INFO, "kriging: %zu points, %s variogram nugget %g sill %g range %g exponent %g (fit rms %g)",
               npts, names[vm.model % 3], vm.nugget, vm.sill, vm.range, vm.exponent, vm.fit_rms);
-  if (report) {
-    tbld_contours_grid_report r = TBLD_CONTOURS_GRID_REPORT_INIT;
-    r.nx = G.nx, r.ny = G.ny, r.points = npts, r.model = vm.model, r.nugget = vm.nugget, r.sill = vm.sill;
-    r.range = vm.range, r.exponent = vm.exponent, r.fit_rms = vm.fit_rms, r.seconds = tbld__now() - t0;
-    *report = r;
-  }
+  tbld_contours_grid_report r = TBLD_CONTOURS_GRID_REPORT_INIT;
+  r.nx = G.nx, r.ny = G.ny, r.points = npts, r.model = vm.model, r.nugget = vm.nugget, r.sill = vm.sill;
+  r.range = vm.range, r.exponent = vm.exponent, r.fit_rms = vm.fit_rms, r.seconds = tbld__now() - t0;
+  tbld__give_contours_grid_report(report, &r);
   *out = g;
   return tbld__ok(ctx);
 }

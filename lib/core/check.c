@@ -8,6 +8,7 @@
 #include "select.h"
 #include "strbuf.h"
 #include "topo.h"
+#include "versioned.h"
 
 #define VALUE(x, user) (x)
 TBLD__SELECT(select_double, double, VALUE)
@@ -199,20 +200,12 @@ static void measures(const tbld_mesh *m, const uint8_t *deg, double *angles, siz
 }
 
 int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_options *opts,
-                    tbld_check_report *r) {
-  TBLD_CHECK_ARG(ctx, m && r, "mesh or report is NULL");
-  if (r->version != TBLD_CHECK_REPORT_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_check: report version %u is not %u (use TBLD_CHECK_REPORT_INIT)",
-                       r->version, TBLD_CHECK_REPORT_VERSION);
-  tbld_check_options o = TBLD_CHECK_OPTIONS_INIT;
-  if (opts) {
-    if (opts->version != TBLD_CHECK_OPTIONS_VERSION)
-      return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_check: options version %u is not %u", opts->version,
-                         TBLD_CHECK_OPTIONS_VERSION);
-    o = *opts;
-  }
-  tbld_check_report init = TBLD_CHECK_REPORT_INIT;
-  *r = init;
+                    tbld_check_report *report) {
+  TBLD_CHECK_ARG(ctx, m && report, "mesh or report is NULL");
+  tbld_check_options o;
+  if (tbld__check_check_report(ctx, report) != TBLD_OK || tbld__take_check_options(ctx, opts, &o) != TBLD_OK)
+    return TBLD_EINVAL;
+  tbld_check_report full = TBLD_CHECK_REPORT_INIT, *r = &full; /* given back at the caller's version */
   r->ex_nonmanifold_edge[0] = r->ex_nonmanifold_edge[1] = TBLD_NONE;
   r->ex_nonmanifold_vertex = r->ex_degenerate_face = TBLD_NONE;
   r->ex_inconsistent_edge[0] = r->ex_inconsistent_edge[1] = TBLD_NONE;
@@ -327,6 +320,7 @@ int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opti
 oom:
   rc = tbld__error(ctx, TBLD_ENOMEM, "tbld_mesh_check: out of memory for %zu vertices, %zu triangles", m->nv, m->nt);
 out:
+  tbld__give_check_report(report, r);
   tbld__edges_free(&e);
   free(deg);
   free(angles);
@@ -348,9 +342,11 @@ static void defect(tbld__strbuf *b, int *first, const char *kind, uint64_t count
   *first = 0;
 }
 
-int tbld_check_report_json(tbld_context *ctx, const tbld_check_report *r, char **out) {
-  TBLD_CHECK_ARG(ctx, r && out, "report or out is NULL");
+int tbld_check_report_json(tbld_context *ctx, const tbld_check_report *report, char **out) {
+  TBLD_CHECK_ARG(ctx, report && out, "report or out is NULL");
   *out = NULL;
+  tbld_check_report full, *r = &full; /* the fields of the caller's version, the defaults for the rest */
+  if (tbld__take_check_report(ctx, report, &full) != TBLD_OK) return TBLD_EINVAL;
   tbld__strbuf b = {0};
   const char *si = r->self_intersections_checked == 0 ? "false" : r->self_intersections_checked == 2 ? "\"stopped at limit\"" : "true";
 #define U(x) (unsigned long long)(x)

@@ -8,6 +8,7 @@
 #include "../core/geom.h"
 #include "io_internal.h"
 #include "locale_c.h"
+#include "../core/versioned.h"
 
 int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   memset(b, 0, sizeof *b);
@@ -68,13 +69,8 @@ static int sniff(const tbld__blob *b) {
 int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options *opts, tbld_mesh **out) {
   TBLD_CHECK_ARG(ctx, path && out, "path or out is NULL");
   *out = NULL;
-  tbld_read_options o = TBLD_READ_OPTIONS_INIT;
-  if (opts) {
-    if (opts->version != TBLD_READ_OPTIONS_VERSION)
-      return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_read: options version %u is not %u", opts->version,
-                         TBLD_READ_OPTIONS_VERSION);
-    o = *opts;
-  }
+  tbld_read_options o;
+  if (tbld__take_read_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int fmt = o.format != TBLD_FORMAT_AUTO ? o.format : tbld_format_from_path(path);
   if (fmt == TBLD_FORMAT_VRML)
     return tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: VRML is an output format only; read PLY, OBJ, OFF or STL", path);

@@ -8,6 +8,7 @@
 #include "../model/contours_internal.h"
 #include "io_internal.h"
 #include "locale_c.h"
+#include "../core/versioned.h"
 
 /* The numbers of one line (up to 3 wanted): count read, -1 if something else is on the line. */
 static int numbers(tbld__lex *L, double v[4]) {
@@ -126,13 +127,8 @@ int tbld_contours_read(tbld_context *ctx, const char *path, const tbld_contours_
                        tbld_contours **out) {
   TBLD_CHECK_ARG(ctx, path && out, "path or out is NULL");
   *out = NULL;
-  tbld_contours_read_options o = TBLD_CONTOURS_READ_OPTIONS_INIT;
-  if (opts) {
-    if (opts->version != TBLD_CONTOURS_READ_OPTIONS_VERSION)
-      return tbld__error(ctx, TBLD_EINVAL, "tbld_contours_read: options version %u is not %u", opts->version,
-                         TBLD_CONTOURS_READ_OPTIONS_VERSION);
-    o = *opts;
-  }
+  tbld_contours_read_options o;
+  if (tbld__take_contours_read_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int fmt = o.format == TBLD_CONTOURS_AUTO ? format_of(path) : o.format;
   if (fmt == TBLD_CONTOURS_GEOJSON) fmt = TBLD_CONTOURS_OGR;
   if (fmt != TBLD_CONTOURS_DXF && fmt != TBLD_CONTOURS_TEXT && fmt != TBLD_CONTOURS_OGR)

@@ -9,6 +9,7 @@
 
 #include "../model/footprints_internal.h"
 #include "io_internal.h"
+#include "../core/versioned.h"
 
 #ifdef TBLD_HAVE_GDAL
 #include <cpl_conv.h>
@@ -352,11 +353,8 @@ int tbld_footprints_read(tbld_context *ctx, const char *path, const tbld_footpri
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, path, "path is NULL");
-  tbld_footprints_read_options o = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
-  if (opts) o = *opts;
-  if (o.version != TBLD_FOOTPRINTS_READ_OPTIONS_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "footprint read options version %u is not %u", o.version,
-                       TBLD_FOOTPRINTS_READ_OPTIONS_VERSION);
+  tbld_footprints_read_options o;
+  if (tbld__take_footprints_read_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   if (!(o.floor_height > 0 && o.floor_height < 100))
     return tbld__error(ctx, TBLD_EINVAL, "floor height %g m is not usable", o.floor_height);
   FILE *f = fopen(path, "rb");

@@ -7,6 +7,7 @@
 
 #include "../model/grid_internal.h"
 #include "io_internal.h"
+#include "../core/versioned.h"
 
 static int has_ext(const char *path, const char *ext) {
   size_t n = strlen(path), m = strlen(ext);
@@ -22,11 +23,8 @@ int tbld_grid_read(tbld_context *ctx, const char *path, const tbld_grid_read_opt
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, path, "path is NULL");
-  tbld_grid_read_options o = TBLD_GRID_READ_OPTIONS_INIT;
-  if (opts) o = *opts;
-  if (o.version != TBLD_GRID_READ_OPTIONS_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "grid read options version %u is not %u", o.version,
-                       TBLD_GRID_READ_OPTIONS_VERSION);
+  tbld_grid_read_options o;
+  if (tbld__take_grid_read_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   FILE *f = fopen(path, "rb");
   if (!f) return tbld__error(ctx, TBLD_EIO, "%s: cannot open: %s", path, strerror(errno));
   fclose(f);

@@ -8,6 +8,7 @@
 
 #include "io_internal.h"
 #include "locale_c.h"
+#include "../core/versioned.h"
 
 int tbld_format_from_path(const char *path) {
   if (!path) return TBLD_FORMAT_AUTO;
@@ -27,13 +28,8 @@ int tbld_format_from_path(const char *path) {
 
 int tbld_mesh_write(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_write_options *opts) {
   TBLD_CHECK_ARG(ctx, mesh && path, "mesh or path is NULL");
-  tbld_write_options o = TBLD_WRITE_OPTIONS_INIT;
-  if (opts) {
-    if (opts->version != TBLD_WRITE_OPTIONS_VERSION)
-      return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_write: options version %u is not %u", opts->version,
-                         TBLD_WRITE_OPTIONS_VERSION);
-    o = *opts;
-  }
+  tbld_write_options o;
+  if (tbld__take_write_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int fmt = o.format == TBLD_FORMAT_AUTO ? tbld_format_from_path(path) : o.format;
   int (*writer)(tbld_context *, const tbld__wjob *) = NULL;
   switch (fmt) {

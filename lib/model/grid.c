@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "grid_internal.h"
+#include "../core/versioned.h"
 
 void tbld_grid_free(tbld_grid *g) {
   if (!g) return;
@@ -12,12 +13,11 @@ void tbld_grid_free(tbld_grid *g) {
   free(g);
 }
 
-int tbld__grid_alloc(tbld_context *ctx, const tbld_grid_geometry *geom, tbld_grid **out) {
+int tbld__grid_alloc(tbld_context *ctx, const tbld_grid_geometry *caller_geom, tbld_grid **out) {
   *out = NULL;
-  TBLD_CHECK_ARG(ctx, geom, "geometry is NULL");
-  if (geom->version != TBLD_GRID_GEOMETRY_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "grid geometry version %u is not %u (use TBLD_GRID_GEOMETRY_INIT)",
-                       geom->version, TBLD_GRID_GEOMETRY_VERSION);
+  TBLD_CHECK_ARG(ctx, caller_geom, "geometry is NULL");
+  tbld_grid_geometry G, *geom = &G;
+  if (tbld__take_grid_geometry(ctx, caller_geom, &G) != TBLD_OK) return TBLD_EINVAL;
   if (geom->nx == 0 || geom->ny == 0 || geom->nx > UINT32_MAX / geom->ny)
     return tbld__error(ctx, TBLD_EINVAL, "grid of %zu x %zu samples: sizes must be positive and nx*ny < 2^32",
                        geom->nx, geom->ny);
@@ -31,7 +31,7 @@ int tbld__grid_alloc(tbld_context *ctx, const tbld_grid_geometry *geom, tbld_gri
     tbld_grid_free(g);
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory for a %zu x %zu grid", geom->nx, geom->ny);
   }
-  g->geom = *geom;
+  g->geom = G;
   *out = g;
   return TBLD_OK;
 }
@@ -93,9 +93,8 @@ int tbld_grid_new_f32(tbld_context *ctx, const tbld_grid_geometry *geom, const f
 
 int tbld_grid_get_geometry(tbld_context *ctx, const tbld_grid *g, tbld_grid_geometry *out) {
   TBLD_CHECK_ARG(ctx, g && out, "grid or out is NULL");
-  if (out->version != TBLD_GRID_GEOMETRY_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "grid geometry version %u is not %u", out->version, TBLD_GRID_GEOMETRY_VERSION);
-  *out = g->geom;
+  if (tbld__check_grid_geometry(ctx, out) != TBLD_OK) return TBLD_EINVAL;
+  tbld__give_grid_geometry(out, &g->geom);
   return tbld__ok(ctx);
 }
 

@@ -7,6 +7,7 @@
 #include "../core/topo.h"
 #include "pca.h"
 #include "polyset.h"
+#include "../core/versioned.h"
 
 typedef struct {
   const tbld_mesh *m;
@@ -14,12 +15,12 @@ typedef struct {
   const int64_t *adj;
   int32_t *owner;    /* cluster of each face, -1 none yet */
   uint32_t *queue;   /* the cluster's faces in the order they joined */
-  double cos_tol, dist_tol[TBLD_LABEL_COUNT + 1]; /* per label (the last: any other label), already halved */
+  double cos_tol, dist_tol[TBLD_LABEL_SLOTS + 1]; /* per label (the last: any other label), already halved */
   int by_object;
 } grower;
 
 static double tol_of(const grower *g, uint8_t label) {
-  return g->dist_tol[label < TBLD_LABEL_COUNT ? label : TBLD_LABEL_COUNT];
+  return g->dist_tol[label < TBLD_LABEL_SLOTS ? label : TBLD_LABEL_SLOTS];
 }
 
 static int fits(const grower *g, size_t f, size_t seed, const tbld_plane *p) {
@@ -115,14 +116,13 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
-  tbld_cluster_options o = TBLD_CLUSTER_OPTIONS_INIT;
-  if (opts) o = *opts;
+  tbld_cluster_options o;
+  if (tbld__take_cluster_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int bad_label = 0;
-  for (int l = 0; l < TBLD_LABEL_COUNT; l++) bad_label |= !(o.label_tol[l] >= 0) || !isfinite(o.label_tol[l]);
-  if (o.version != TBLD_CLUSTER_OPTIONS_VERSION || !(o.angle_tol >= 0 && o.angle_tol < 90) || !(o.dist_tol >= 0) ||
-      !isfinite(o.dist_tol) || bad_label)
-    return tbld__error(ctx, TBLD_EINVAL, "cluster options: version %u (want %u), angle_tol %g (want 0 to 90 degrees), "
-                       "dist_tol %g and label_tol (want >= 0)", o.version, TBLD_CLUSTER_OPTIONS_VERSION, o.angle_tol, o.dist_tol);
+  for (int l = 0; l < TBLD_LABEL_SLOTS; l++) bad_label |= !(o.label_tol[l] >= 0) || !isfinite(o.label_tol[l]);
+  if (!(o.angle_tol >= 0 && o.angle_tol < 90) || !(o.dist_tol >= 0) || !isfinite(o.dist_tol) || bad_label)
+    return tbld__error(ctx, TBLD_EINVAL, "cluster options: angle_tol %g (want 0 to 90 degrees), dist_tol %g and "
+                       "label_tol (want >= 0)", o.angle_tol, o.dist_tol);
   int rc = TBLD_OK;
   size_t nt = mesh->nt;
   double *fn = tbld__malloc(3 * nt + 1, sizeof(double));
@@ -138,8 +138,8 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
     /* half the tolerance for the planes, half for the chains: the old and the new surface then both lie within
      * half of it of each plane */
     grower g = {mesh, fn, adj, owner, queue, cos(o.angle_tol * 3.14159265358979323846 / 180.0), {0}, o.by_object};
-    for (int l = 0; l <= TBLD_LABEL_COUNT; l++)
-      g.dist_tol[l] = 0.5 * (l < TBLD_LABEL_COUNT && o.label_tol[l] > 0 ? o.label_tol[l] : o.dist_tol);
+    for (int l = 0; l <= TBLD_LABEL_SLOTS; l++)
+      g.dist_tol[l] = 0.5 * (l < TBLD_LABEL_SLOTS && o.label_tol[l] > 0 ? o.label_tol[l] : o.dist_tol);
     int32_t nc = 0;
     /* terrain height fields first: one polygon per region of 8 faces or more (smaller ones go to the planes) */
     for (size_t seed = 0; seed < nt && rc == TBLD_OK && o.terrain_tin; seed++) {

@@ -3,6 +3,7 @@
 #define TBLD_SIMPLIFY_POLYSET_H
 
 #include "../core/internal.h"
+#include "../core/versioned.h"
 #include "terrabld/simplify.h"
 
 struct tbld_polyset {
@@ -42,6 +43,6 @@ void tbld__polyset_builder_free(tbld__polyset_builder *b);
 int tbld__polyset_chains(const tbld_polyset *ps, const tbld_mesh *mesh, uint8_t *keep);
 
 /* TBLD_EINVAL (with the message) for options out of range. */
-int tbld__triangulate_options_check(tbld_context *ctx, const tbld_triangulate_options *o);
+int tbld__triangulate_options_take(tbld_context *ctx, const tbld_triangulate_options *in, tbld_triangulate_options *o);
 
 #endif /* TBLD_SIMPLIFY_POLYSET_H */

@@ -8,22 +8,21 @@ int tbld_mesh_simplify(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simp
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
-  tbld_simplify_options o = TBLD_SIMPLIFY_OPTIONS_INIT;
-  if (opts) o = *opts;
-  if (o.version != TBLD_SIMPLIFY_OPTIONS_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "simplify options: version %u (want %u)", o.version,
-                       TBLD_SIMPLIFY_OPTIONS_VERSION);
-  if (tbld__triangulate_options_check(ctx, &o.quality) != TBLD_OK) return TBLD_EINVAL;
+  tbld_simplify_options o;
+  tbld_triangulate_options q;
+  if (tbld__take_simplify_options(ctx, opts, &o) != TBLD_OK || tbld__triangulate_options_take(ctx, o.quality, &q) != TBLD_OK ||
+      tbld__check_simplify_report(ctx, report) != TBLD_OK)
+    return TBLD_EINVAL;
   if (mesh->nt == 0) return tbld__error(ctx, TBLD_EINVAL, "simplification: the mesh is empty");
   double t0 = tbld__now();
   tbld_polyset *ps = NULL;
-  int rc = tbld_mesh_cluster(ctx, mesh, &o.cluster, &ps);
+  int rc = tbld_mesh_cluster(ctx, mesh, o.cluster, &ps);
   double t1 = tbld__now();
   tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
-  if (rc == TBLD_OK) rc = tbld_polyset_triangulate(ctx, ps, mesh, &o.quality, out, &r);
+  if (rc == TBLD_OK) rc = tbld_polyset_triangulate(ctx, ps, mesh, &q, out, &r);
   tbld_polyset_free(ps);
   if (rc != TBLD_OK) return rc;
   r.seconds_cluster = t1 - t0;
-  if (report) *report = r;
+  tbld__give_simplify_report(report, &r);
   return tbld__ok(ctx);
 }

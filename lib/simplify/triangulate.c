@@ -581,12 +581,12 @@ static tbld_mesh *compact(const tri_state *s, size_t *steiner) {
   return m;
 }
 
-int tbld__triangulate_options_check(tbld_context *ctx, const tbld_triangulate_options *o) {
-  if (o->version != TBLD_TRIANGULATE_OPTIONS_VERSION || !(o->min_angle >= 0 && o->min_angle <= 35) ||
-      !(o->max_area >= 0) || !isfinite(o->max_area) || !(o->max_edge >= 0) || !isfinite(o->max_edge))
-    return tbld__error(ctx, TBLD_EINVAL, "triangulate options: version %u (want %u), min_angle %g (want 0 to 35 "
-                       "degrees), max_area %g and max_edge %g (want >= 0)", o->version, TBLD_TRIANGULATE_OPTIONS_VERSION,
-                       o->min_angle, o->max_area, o->max_edge);
+int tbld__triangulate_options_take(tbld_context *ctx, const tbld_triangulate_options *in, tbld_triangulate_options *o) {
+  if (tbld__take_triangulate_options(ctx, in, o) != TBLD_OK) return TBLD_EINVAL;
+  if (!(o->min_angle >= 0 && o->min_angle <= 35) || !(o->max_area >= 0) || !isfinite(o->max_area) ||
+      !(o->max_edge >= 0) || !isfinite(o->max_edge))
+    return tbld__error(ctx, TBLD_EINVAL, "triangulate options: min_angle %g (want 0 to 35 degrees), max_area %g and "
+                       "max_edge %g (want >= 0)", o->min_angle, o->max_area, o->max_edge);
   return TBLD_OK;
 }
 
@@ -595,9 +595,9 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, ps && mesh, "polyset or mesh is NULL");
-  tbld_triangulate_options o = TBLD_TRIANGULATE_OPTIONS_INIT;
-  if (opts) o = *opts;
-  if (tbld__triangulate_options_check(ctx, &o) != TBLD_OK) return TBLD_EINVAL;
+  tbld_triangulate_options o;
+  if (tbld__triangulate_options_take(ctx, opts, &o) != TBLD_OK || tbld__check_simplify_report(ctx, report) != TBLD_OK)
+    return TBLD_EINVAL;
   if (ps->mesh_nv != mesh->nv || ps->mesh_nt != mesh->nt)
     return tbld__error(ctx, TBLD_EINVAL, "tbld_polyset_triangulate: the polyset comes from a mesh of %zu vertices and "
                        "%zu faces, not this one (%zu, %zu)", ps->mesh_nv, ps->mesh_nt, mesh->nv, mesh->nt);
@@ -647,7 +647,7 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
   free(s.next_dirty), free(s.stamp), free(s.local), free(s.X), free(s.rp);
   if (rc != TBLD_OK) return tbld__error(ctx, rc, "tbld_polyset_triangulate: out of memory");
   *out = m;
-  if (report) *report = r;
+  tbld__give_simplify_report(report, &r);
   if (r.kept)
     tbld__log(ctx, TBLD_LOG_INFO, "triangulation: %zu polygon(s) pinched at a vertex, whose contours cross in "
               "their plane or whose new faces would cross others keep their own faces", r.kept);

@@ -4,12 +4,11 @@
 #include <string.h>
 
 #include "../model/grid_internal.h"
+#include "../core/versioned.h"
 
 int tbld_grid_deviation_measure(tbld_context *ctx, const tbld_grid *g, const tbld_mesh *m, tbld_grid_deviation *out) {
   TBLD_CHECK_ARG(ctx, g && m && out, "grid, mesh or out is NULL");
-  if (out->version != TBLD_GRID_DEVIATION_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "deviation version %u is not %u (use TBLD_GRID_DEVIATION_INIT)", out->version,
-                       TBLD_GRID_DEVIATION_VERSION);
+  if (tbld__check_grid_deviation(ctx, out) != TBLD_OK) return TBLD_EINVAL;
   const tbld_grid_geometry *G = &g->geom;
   size_t nx = G->nx, ny = G->ny;
   double *best = tbld__malloc(nx * ny, sizeof(double));
@@ -59,6 +58,6 @@ int tbld_grid_deviation_measure(tbld_context *ctx, const tbld_grid *g, const tbl
   }
   d.rms_error = d.covered ? sqrt(sum2 / (double)d.covered) : 0.0;
   free(best);
-  *out = d;
+  tbld__give_grid_deviation(out, &d);
   return tbld__ok(ctx);
 }

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "terrain_internal.h"
+#include "../core/versioned.h"
 
 /* Copies the samples inside the window (or all) into L and marks the valid cells. */
 static int make_lattice(tbld_context *ctx, const tbld_grid *g, const tbld_terrain_options *o, tbld__lattice *L) {
@@ -169,9 +170,6 @@ int tbld__lattice_mesh(tbld_context *ctx, const tbld_grid *g, const tbld__lattic
 }
 
 static int check_options(tbld_context *ctx, const tbld_grid *g, const tbld_terrain_options *o) {
-  if (o->version != TBLD_TERRAIN_OPTIONS_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "terrain options version %u is not %u (use TBLD_TERRAIN_OPTIONS_INIT)",
-                       o->version, TBLD_TERRAIN_OPTIONS_VERSION);
   if (!(o->max_error >= 0) || isinf(o->max_error))
     return tbld__error(ctx, TBLD_EINVAL, "max_error %g must be zero (full resolution) or positive", o->max_error);
   if (o->voids != TBLD_VOIDS_HOLES && o->voids != TBLD_VOIDS_FILL)
@@ -188,9 +186,9 @@ int tbld_terrain_from_grid(tbld_context *ctx, const tbld_grid *g, const tbld_ter
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, g, "grid is NULL");
-  tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
-  if (opts) o = *opts;
-  int rc = check_options(ctx, g, &o);
+  tbld_terrain_options o;
+  int rc = tbld__take_terrain_options(ctx, opts, &o);
+  if (rc == TBLD_OK) rc = check_options(ctx, g, &o);
   if (rc != TBLD_OK) return rc;
   tbld__lattice L;
   tbld__lattice_tin T = {0, 0, NULL, NULL};

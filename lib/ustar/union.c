@@ -8,6 +8,7 @@
 #include "../core/geom.h"
 #include "../core/topo.h"
 #include "ustar_internal.h"
+#include "../core/versioned.h"
 
 typedef struct {
   tbld_mesh **solid;    /* per solid, in group order (kept to the end: a failed join of halves retries them) */
@@ -250,15 +251,13 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, solids, "solids is NULL");
-  tbld_union_options o = TBLD_UNION_OPTIONS_INIT;
-  if (opts) o = *opts;
-  if (o.version != TBLD_UNION_OPTIONS_VERSION || !(o.touch_gap > 0) || !isfinite(o.touch_gap) ||
-      !(o.repair_alpha >= 0) || !isfinite(o.repair_alpha) || !(o.repair_offset > 0) || !isfinite(o.repair_offset))
-    return tbld__error(ctx, TBLD_EINVAL, "union options: version %u (want %u), touch_gap %g (want > 0), repair_alpha %g "
-                       "(want >= 0), repair_offset %g (want > 0)", o.version, TBLD_UNION_OPTIONS_VERSION, o.touch_gap,
-                       o.repair_alpha, o.repair_offset);
-  if (report && report->version != TBLD_UNION_REPORT_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "union report version %u is not %u", report->version, TBLD_UNION_REPORT_VERSION);
+  tbld_union_options o;
+  if (tbld__take_union_options(ctx, opts, &o) != TBLD_OK || tbld__check_union_report(ctx, report) != TBLD_OK)
+    return TBLD_EINVAL;
+  if (!(o.touch_gap > 0) || !isfinite(o.touch_gap) || !(o.repair_alpha >= 0) || !isfinite(o.repair_alpha) ||
+      !(o.repair_offset > 0) || !isfinite(o.repair_offset))
+    return tbld__error(ctx, TBLD_EINVAL, "union options: touch_gap %g (want > 0), repair_alpha %g (want >= 0), "
+                       "repair_offset %g (want > 0)", o.touch_gap, o.repair_alpha, o.repair_offset);
   tbld_union_report rep = TBLD_UNION_REPORT_INIT;
   groups G;
   memset(&G, 0, sizeof G);
@@ -362,7 +361,7 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   }
   if (rc == TBLD_OK) {
     *out = joined, joined = NULL;
-    if (report) *report = rep;
+    tbld__give_union_report(report, &rep);
     tbld__log(ctx, TBLD_LOG_INFO, "solid union: %zu solids (%zu unfit repaired, %zu left out), %zu in %zu overlapping groups joined (%zu "
               "of them grown by %g to overlap clearly, %zu left out) -> %zu pieces; %zu vertex copies where solids touch "
               "along an edge or at a corner", rep.solids, rep.repaired, rep.left_out, rep.joined, rep.groups, rep.grown, o.touch_gap,

@@ -6,6 +6,7 @@
 #include "../core/geom.h"
 #include "../shim/shim.h"
 #include "ustar_internal.h"
+#include "../core/versioned.h"
 
 static int cmp_u64(const void *a, const void *b) {
   uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
@@ -180,8 +181,7 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
   TBLD_CHECK_ARG(ctx, a && b, "a or b is NULL");
   TBLD_CHECK_ARG(ctx, (keep_a == TBLD_SIDE_POS || keep_a == TBLD_SIDE_NEG) && (keep_b == TBLD_SIDE_POS || keep_b == TBLD_SIDE_NEG),
                  "keep_a and keep_b must be TBLD_SIDE_POS or TBLD_SIDE_NEG");
-  if (report && report->version != TBLD_USTAR_REPORT_VERSION)
-    return tbld__error(ctx, TBLD_EINVAL, "U* report version %u is not %u", report->version, TBLD_USTAR_REPORT_VERSION);
+  if (tbld__check_ustar_report(ctx, report) != TBLD_OK) return TBLD_EINVAL;
   TBLD_CHECK_ARG(ctx, a->nt && b->nt, "a or b has no face");
   tbld_ustar_report rep = TBLD_USTAR_REPORT_INIT;
   tbld_shim_corefined c[2];
@@ -269,7 +269,7 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
   if (rc == TBLD_OK) {
     *out = joined;
     joined = NULL;
-    if (report) *report = rep;
+    tbld__give_ustar_report(report, &rep);
     tbld__log(ctx, TBLD_LOG_INFO, "U*: kept %zu of %zu patches of A (%zu faces), %zu of %zu of B (%zu faces)",
               rep.kept_a, rep.patches_a, rep.faces_a, rep.kept_b, rep.patches_b, rep.faces_b);
     tbld__log(ctx, TBLD_LOG_DEBUG, "U*: %.2f s checking the inputs, %.2f s skirt and corefinement, %.2f s "

@@ -10,10 +10,18 @@ inc=$3
 for t in abidw abidiff; do
   command -v "$t" >/dev/null || { echo "$t not found: install abigail-tools (scripts/setup-deps does)" >&2; exit 1; }
 done
-opts="--drop-private-types --exported-interfaces-only"
+# Every type the exported functions reach, but the handles the headers keep opaque (typedef struct tbld_x tbld_x;):
+# their insides are the library's own. (--headers-dir would drop every type of the baseline, which keeps no
+# source locations, and so hide every change of a public struct.)
+supp=$(mktemp)
+trap 'rm -f "$supp"' EXIT
+opaque=$(grep -ho 'typedef struct tbld_[a-z0-9_]* tbld_[a-z0-9_]*;' "$inc"/terrabld/*.h | awk '{print $3}' | sort -u |
+  paste -sd'|' -)
+printf '[suppress_type]\n  name_regexp = ^(struct )?(%s)$\n' "$opaque" >"$supp"
+opts="--exported-interfaces-only"
 if [ "${4:-}" = --update ]; then
   # shellcheck disable=SC2086
-  abidw --headers-dir "$inc" $opts --no-show-locs --no-corpus-path --no-comp-dir-path --out-file "$base" "$lib"
+  abidw $opts --no-show-locs --no-corpus-path --no-comp-dir-path --out-file "$base" "$lib"
   root=$(cd "$inc/.." && pwd) # translation units by their path in the tree, not on this machine
   sed -i "s#path='$root/#path='#" "$base"
   echo "ABI baseline written to $base"
@@ -21,7 +29,7 @@ if [ "${4:-}" = --update ]; then
 fi
 set +e
 # shellcheck disable=SC2086
-abidiff --fail-no-debug-info --headers-dir2 "$inc" $opts --no-show-locs "$base" "$lib"
+abidiff --fail-no-debug-info --suppressions "$supp" $opts --no-show-locs "$base" "$lib"
 rc=$?
 set -e
 if [ $rc -ne 0 ]; then

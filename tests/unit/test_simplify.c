@@ -231,7 +231,7 @@ static void expect_retriangulated(tbld_context *ctx, const tbld_mesh *m, const t
                                   size_t max_faces) {
   tbld_polyset *ps = NULL;
   tbld_mesh *t = NULL;
-  tbld_simplify_report rep;
+  tbld_simplify_report rep = TBLD_SIMPLIFY_REPORT_INIT;
   rep.kept = 99;
   assert_int_equal(tbld_mesh_cluster(ctx, m, o, &ps), TBLD_OK);
   assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, NULL, &t, &rep), TBLD_OK);
@@ -388,7 +388,7 @@ static void terrain_tin(void **state) {
   tbld_polygon_info info;
   assert_int_equal(tbld_polyset_polygon(ctx, ps, 0, &info), TBLD_OK);
   assert_true(info.heightfield && info.plane.normal[2] == 1 && info.contours == 1);
-  tbld_simplify_report r;
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
   assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, NULL, &t, &r), TBLD_OK);
   assert_true(r.heightfields == 1 && r.kept == 0 && r.faces_in == tbld_mesh_num_triangles(ctx, m));
   assert_true(r.faces_out == tbld_mesh_num_triangles(ctx, t) && r.faces_out < r.faces_in / 4);
@@ -412,7 +412,7 @@ static void terrain_tin(void **state) {
   /* planes instead: more faces for the same tolerance */
   o.terrain_tin = 0;
   assert_int_equal(tbld_mesh_cluster(ctx, m, &o, &ps), TBLD_OK);
-  tbld_simplify_report p;
+  tbld_simplify_report p = TBLD_SIMPLIFY_REPORT_INIT;
   assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, NULL, &t, &p), TBLD_OK);
   assert_true(p.heightfields == 0 && p.faces_out > r.faces_out);
   tbld_polyset_free(ps), tbld_mesh_free(t), tbld_mesh_free(m), tbld_mesh_free(g);
@@ -437,7 +437,7 @@ static void seeded_random_terrain(void **state) {
   for (int quality = 0; quality < 2; quality++) {
     tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
     q.min_angle = quality ? 20 : 0;
-    tbld_simplify_report r;
+    tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
     assert_int_equal(tbld_polyset_triangulate(ctx, ps, m, &q, &t, &r), TBLD_OK);
     tbld_check_report c = TBLD_CHECK_REPORT_INIT;
     assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
@@ -493,7 +493,7 @@ static void quality_refinement(void **state) {
   assert_int_equal(tbld_mesh_cluster(ctx, box, NULL, &ps), TBLD_OK);
   tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
   q.min_angle = 20;
-  tbld_simplify_report r;
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
   assert_int_equal(tbld_polyset_triangulate(ctx, ps, box, &q, &t, &r), TBLD_OK);
   tbld_check_report c = TBLD_CHECK_REPORT_INIT;
   assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
@@ -512,8 +512,8 @@ static void quality_refinement(void **state) {
   assert_true(tbld_mesh_check(ctx, t, NULL, &c) == TBLD_OK && c.valid && c.closed);
   assert_true(longest_edge(ctx, t) <= 1 + 1e-9);
   tbld_mesh_free(t), t = NULL;
-  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT; /* one call */
-  so.quality.min_angle = 20;
+  q.max_edge = 0;
+  tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, &q}; /* one call */
   assert_int_equal(tbld_mesh_simplify(ctx, box, &so, &t, &r), TBLD_OK);
   assert_true(smallest_angle(ctx, t) >= 20 - 1e-9 && r.polygons == 6);
   tbld_mesh_free(t), t = NULL;
@@ -538,9 +538,10 @@ static void narrow_strips_are_reported(void **state) {
     memcpy(xyz, tbld_mesh_vertices(ctx, cube), sizeof xyz);
     for (int k = 0; k < 8; k++) xyz[3 * k] *= 10, xyz[3 * k + 1] *= 10, xyz[3 * k + 2] *= thick ? 0.5 : 0.02;
     assert_int_equal(tbld_mesh_new(ctx, xyz, 8, tbld_mesh_triangles(ctx, cube), 12, NULL, NULL, &slab), TBLD_OK);
-    tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
-    so.quality.min_angle = 20;
-    tbld_simplify_report r;
+    tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+    tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, &q};
+    q.min_angle = 20;
+    tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
     assert_int_equal(tbld_mesh_simplify(ctx, slab, &so, &t, &r), TBLD_OK);
     tbld_check_report c = TBLD_CHECK_REPORT_INIT;
     assert_int_equal(tbld_mesh_check(ctx, t, NULL, &c), TBLD_OK);
@@ -583,14 +584,15 @@ static size_t count_slivers(tbld_context *ctx, const tbld_mesh *m) {
 static void default_quality_has_no_slivers(void **state) {
   tbld_context *ctx = *state;
   tbld_mesh *slab = box_of(ctx, 30, 10, 0.3), *t = NULL;
-  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
-  assert_true(so.quality.min_angle == 1.0);
-  tbld_simplify_report r;
+  tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+  tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, &q};
+  assert_true(q.min_angle == 1.0);
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
   assert_int_equal(tbld_mesh_simplify(ctx, slab, &so, &t, &r), TBLD_OK);
   assert_true(smallest_angle(ctx, t) >= 1 - 1e-9 && count_slivers(ctx, t) == 0);
   assert_true(r.slivers == 0 && r.slivers_forced == 0);
   tbld_mesh_free(t), t = NULL;
-  so.quality.min_angle = 0;
+  q.min_angle = 0;
   assert_int_equal(tbld_mesh_simplify(ctx, slab, &so, &t, &r), TBLD_OK);
   assert_true(smallest_angle(ctx, t) < 1 && count_slivers(ctx, t) == 4); /* the two 30 m sides */
   assert_true(r.slivers == 4 && r.slivers_forced == 0);
@@ -615,14 +617,15 @@ static void steep_tin_refined_in_3d(void **state) {
   tbld_mesh *m = NULL, *t = NULL;
   assert_int_equal(tbld_mesh_new(ctx, xyz, 22, tri, 20, lab, NULL, &m), TBLD_OK);
   assert_true(smallest_angle(ctx, m) < 1);
-  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
-  tbld_simplify_report r;
+  tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+  tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, &q};
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
   assert_int_equal(tbld_mesh_simplify(ctx, m, &so, &t, &r), TBLD_OK);
   assert_true(r.heightfields == 1);
   assert_true(smallest_angle(ctx, t) >= 1 - 1e-9 && r.slivers == 0);
   assert_true(fabs(vertical_gap(ctx, t, m)) < 1e-6); /* still the same plane */
   tbld_mesh_free(t), t = NULL;
-  so.quality.min_angle = 0;
+  q.min_angle = 0;
   assert_int_equal(tbld_mesh_simplify(ctx, m, &so, &t, &r), TBLD_OK);
   assert_true(smallest_angle(ctx, t) < 1 && r.slivers > 0);
   tbld_mesh_free(t), tbld_mesh_free(m);
@@ -642,8 +645,9 @@ static void refined_beside_kept_faces(void **state) {
   tbld_mesh *m = NULL, *t = NULL;
   assert_int_equal(tbld_mesh_new(ctx, xyz, 12, tri, 20, NULL, NULL, &m), TBLD_OK);
   assert_true(count_slivers(ctx, m) == 6); /* the ends, and the bottom's two faces (0.86 degree) */
-  tbld_simplify_options so = TBLD_SIMPLIFY_OPTIONS_INIT;
-  tbld_simplify_report r;
+  tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+  tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, &q};
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
   assert_int_equal(tbld_mesh_simplify(ctx, m, &so, &t, &r), TBLD_OK);
   assert_true(r.kept == 1);
   tbld_check_report c = TBLD_CHECK_REPORT_INIT;

@@ -75,7 +75,7 @@ class ContourTerrainReport(ctypes.Structure):
 class ContoursGridOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("method", ctypes.c_int), ("cell", ctypes.c_double),
                 ("use_bounds", ctypes.c_int), ("bounds", ctypes.c_double * 4), ("neighbours", ctypes.c_size_t),
-                ("terrain", ContourTerrainOptions)]
+                ("terrain", ctypes.POINTER(ContourTerrainOptions))]
 
 
 class ContoursGridReport(ctypes.Structure):
@@ -123,11 +123,12 @@ class UnionReport(ctypes.Structure):
 
 
 LABELS = {"unknown": 0, "terrain": 1, "wall": 2, "roof": 3, "base": 4}
+LABEL_SLOTS = 16  # TBLD_LABEL_SLOTS
 
 
 class ClusterOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("angle_tol", ctypes.c_double), ("dist_tol", ctypes.c_double),
-                ("by_object", ctypes.c_int), ("label_tol", ctypes.c_double * 5), ("terrain_tin", ctypes.c_int)]
+                ("by_object", ctypes.c_int), ("label_tol", ctypes.c_double * LABEL_SLOTS), ("terrain_tin", ctypes.c_int)]
 
 
 class TriangulateOptions(ctypes.Structure):
@@ -136,7 +137,8 @@ class TriangulateOptions(ctypes.Structure):
 
 
 class SimplifyOptions(ctypes.Structure):
-    _fields_ = [("version", ctypes.c_uint), ("cluster", ClusterOptions), ("quality", TriangulateOptions)]
+    _fields_ = [("version", ctypes.c_uint), ("cluster", ctypes.POINTER(ClusterOptions)),
+                ("quality", ctypes.POINTER(TriangulateOptions))]
 
 
 class SimplifyReport(ctypes.Structure):

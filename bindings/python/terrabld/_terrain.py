@@ -195,7 +195,9 @@ VARIOGRAMS = {0: "spherical", 1: "exponential", 2: "power"}
 def contours_to_grid(contours, cell, method="tin", bounds=None, neighbours=4):
     """(grid, report dict): a grid sampled every cell from the contour TIN or by ordinary kriging."""
     o = ContoursGridOptions(version=1, method=GRID_METHODS[method], cell=cell, use_bounds=int(bounds is not None),
-                            neighbours=neighbours, terrain=_terrain_options(None, 0.0, 0.0, True))
+                            neighbours=neighbours)
+    to = _terrain_options(None, 0.0, 0.0, True)  # kept alive for the call
+    o.terrain = ctypes.pointer(to)
     if bounds is not None:
         o.bounds[:] = [float(x) for x in bounds]
     r = ContoursGridReport(version=1)

@@ -87,6 +87,36 @@ class Bindings(unittest.TestCase):
             m.check()
 
 
+class TestStructMirrors(unittest.TestCase):
+    """Each ctypes mirror of a versioned C struct has the C struct's size, and its version."""
+
+    NOT_MIRRORED = {"check_options"}  # the binding passes NULL: the defaults
+
+    def test_sizes_match_c(self):
+        import ctypes
+        import re
+        import subprocess
+        from terrabld import _lib
+        exe = os.environ.get("TBLD_STRUCT_SIZES")
+        if not exe:
+            self.skipTest("TBLD_STRUCT_SIZES (the tbld_struct_sizes program) is not set")
+        c = {}
+        for line in subprocess.run([exe], check=True, capture_output=True, text=True).stdout.split("\n"):
+            if line:
+                name, size, version = line.split()
+                c[name] = (int(size), int(version))
+        self.assertGreaterEqual(len(c), 24)
+        mirrors = {re.sub(r"(?<!^)([A-Z])", r"_\1", n).lower(): t for n, t in vars(_lib).items()
+                   if isinstance(t, type) and issubclass(t, ctypes.Structure)}
+        for name, (size, version) in c.items():
+            if name in self.NOT_MIRRORED:
+                continue
+            with self.subTest(struct=name):
+                self.assertIn(name, mirrors, "tbld_%s has no ctypes mirror in terrabld/_lib.py" % name)
+                self.assertEqual(ctypes.sizeof(mirrors[name]), size, "sizeof(tbld_%s)" % name)
+                self.assertEqual(version, 1, "the binding fills version 1 of tbld_%s" % name)
+
+
 class TestTerrain(unittest.TestCase):
     def grid(self):
         import numpy as np
