@@ -11,8 +11,7 @@
 
 /* One closed solid: base copies of the ring points at zb, roof copies at zr, CDT roof and base, walls. */
 static int solid(tbld_context *ctx, tbld__lmesh *b, const tbld__footprint *f, double zb, double zr, int32_t object) {
-  size_t n = 0;
-  for (size_t r = 0; r < f->nrings; r++) n += f->sizes[r];
+  size_t n = tbld__footprint_npoints(f);
   uint32_t *ct = NULL;
   size_t nct = 0;
   int rc = tbld_shim_polygon_cdt(ctx, f->xy, f->sizes, f->nrings, &ct, &nct);

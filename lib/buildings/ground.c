@@ -124,12 +124,7 @@ int tbld__sampler_z(const tbld__sampler *s, double x, double y, double *z) {
 }
 
 static int push(tbld__sampler *s, double z) {
-  if (s->nz == s->capz) {
-    size_t cap = s->capz ? 2 * s->capz : 256;
-    double *p = realloc(s->zs, cap * sizeof *p);
-    if (!p) return 0;
-    s->zs = p, s->capz = cap;
-  }
+  if (!tbld__grow((void **)&s->zs, &s->capz, s->nz + 1, sizeof *s->zs)) return 0;
   s->zs[s->nz++] = z;
   return 1;
 }
@@ -137,9 +132,8 @@ static int push(tbld__sampler *s, double z) {
 
 int tbld__sampler_polygon(tbld__sampler *s, const tbld__footprint *f, double *zlow) {
   s->nz = 0;
-  size_t n = 0;
+  size_t n = tbld__footprint_npoints(f);
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  for (size_t r = 0; r < f->nrings; r++) n += f->sizes[r];
   for (size_t k = 0; k < n; k++) { /* the footprint's own points */
     double x = f->xy[2 * k], y = f->xy[2 * k + 1], z;
     x0 = fmin(x0, x), y0 = fmin(y0, y), x1 = fmax(x1, x), y1 = fmax(y1, y);

@@ -29,12 +29,7 @@ typedef struct {
 static uint32_t copy_of(blocks *B, uint32_t v, int32_t block, double z) {
   for (int32_t k = B->head[v]; k >= 0; k = B->c[k].next)
     if (B->c[k].block == block && B->c[k].z == z) return B->c[k].index;
-  if (B->nc == B->capc) {
-    size_t cap = B->capc ? 2 * B->capc : 1024;
-    vcopy *p = realloc(B->c, cap * sizeof *p);
-    if (!p) return UINT32_MAX;
-    B->c = p, B->capc = cap;
-  }
+  if (!tbld__grow((void **)&B->c, &B->capc, B->nc + 1, sizeof *B->c)) return UINT32_MAX;
   if (!tbld__lmesh_reserve(B->b, 1, 0)) return UINT32_MAX;
   vcopy *e = B->c + B->nc;
   e->block = block, e->z = z, e->index = (uint32_t)B->b->nv, e->next = B->head[v];
@@ -125,8 +120,7 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   if (!xy || !sizes || !nrings || !rz || !work) goto done;
   for (size_t i = 0; i < n; i++) {
     const tbld__footprint *f = fp->items + which[i];
-    size_t m = 0;
-    for (size_t r = 0; r < f->nrings; r++) m += f->sizes[r];
+    size_t m = tbld__footprint_npoints(f);
     work[i].nrings = f->nrings;
     work[i].xy = tbld__malloc(2 * m, sizeof(double));
     work[i].sizes = tbld__malloc(f->nrings, sizeof(size_t));

@@ -31,11 +31,6 @@ static void cells_of(const hgrid *g, double xa, double ya, double xb, double yb,
   c[2] = clampi(floor((xb - g->x0) / g->cell), g->nx), c[3] = clampi(floor((yb - g->y0) / g->cell), g->ny);
 }
 
-static size_t npoints(const tbld__footprint *f) {
-  size_t m = 0;
-  for (size_t r = 0; r < f->nrings; r++) m += f->sizes[r];
-  return m;
-}
 
 /* The grid over all footprints' edges (by their first point), each in every cell its box grown by tol touches;
  * 0 on out of memory (g then holds nothing). */
@@ -43,7 +38,7 @@ static int grid_build(const tbld__footprint *fs, size_t n, double tol, hgrid *g)
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   size_t total = 0;
   for (size_t f = 0; f < n; f++) {
-    size_t m = npoints(fs + f);
+    size_t m = tbld__footprint_npoints(fs + f);
     for (size_t k = 0; k < m; k++) {
       x0 = fmin(x0, fs[f].xy[2 * k]), x1 = fmax(x1, fs[f].xy[2 * k]);
       y0 = fmin(y0, fs[f].xy[2 * k + 1]), y1 = fmax(y1, fs[f].xy[2 * k + 1]);
@@ -103,7 +98,7 @@ static const ref *cell_refs(const hgrid *g, const double *p, const ref **end) {
 /* Step 1: points onto nearby points of other footprints (the earlier footprint's position wins). */
 static void snap_points(tbld__footprint *fs, size_t n, double tol, const hgrid *g) {
   for (size_t f = 1; f < n; f++) {
-    size_t m = npoints(fs + f);
+    size_t m = tbld__footprint_npoints(fs + f);
     for (size_t k = 0; k < m; k++) {
       double *p = fs[f].xy + 2 * k;
       const ref *end, *it = cell_refs(g, p, &end);
@@ -126,15 +121,9 @@ typedef struct {
 } insertions;
 
 static int insertion_add(insertions *I, insertion x, size_t f) {
-  if (I->n == I->cap) {
-    size_t cap = I->cap ? 2 * I->cap : 64;
-    insertion *q = realloc(I->ins, cap * sizeof *q);
-    size_t *qf = realloc(I->insf, cap * sizeof *qf);
-    if (q) I->ins = q;
-    if (qf) I->insf = qf;
-    if (!q || !qf) return 0;
-    I->cap = cap;
-  }
+  void **const p[] = {(void **)&I->ins, (void **)&I->insf};
+  const size_t elem[] = {sizeof *I->ins, sizeof *I->insf};
+  if (!tbld__grow_arrays(&I->cap, I->n + 1, p, elem, 2)) return 0;
   I->ins[I->n] = x, I->insf[I->n++] = f;
   return 1;
 }
@@ -142,7 +131,7 @@ static int insertion_add(insertions *I, insertion x, size_t f) {
 /* Step 2: points within tol of another footprint's edge (away from its ends) found; 0 on out of memory. */
 static int find_insertions(const tbld__footprint *fs, size_t n, double tol, const hgrid *g, insertions *I) {
   for (size_t f = 0; f < n; f++) {
-    size_t m = npoints(fs + f);
+    size_t m = tbld__footprint_npoints(fs + f);
     for (size_t k = 0; k < m; k++) {
       const double *p = fs[f].xy + 2 * k;
       const ref *end, *it = cell_refs(g, p, &end);
@@ -168,7 +157,7 @@ static int find_insertions(const tbld__footprint *fs, size_t n, double tol, cons
 /* Rebuilds footprint f's rings with its insertions (cnt of them), each edge's in order along it; 0 on out of
  * memory. */
 static int insert_into(tbld__footprint *fp, size_t f, insertions *I, size_t cnt) {
-  size_t m = npoints(fp);
+  size_t m = tbld__footprint_npoints(fp);
   double *nxy = tbld__malloc(2 * (m + cnt), sizeof(double));
   if (!nxy) return 0;
   size_t w = 0, off = 0;

@@ -38,12 +38,7 @@ typedef struct {
 } line;
 
 static int line_push(line *l, double x, double y) {
-  if (l->n == l->cap) {
-    size_t c = l->cap ? 2 * l->cap : 16;
-    double *q = realloc(l->xy, 2 * c * sizeof(double));
-    if (!q) return 0;
-    l->xy = q, l->cap = c;
-  }
+  if (!tbld__grow((void **)&l->xy, &l->cap, l->n + 1, 2 * sizeof(double))) return 0;
   l->xy[2 * l->n] = x, l->xy[2 * l->n + 1] = y;
   l->n++;
   return 1;
@@ -51,12 +46,7 @@ static int line_push(line *l, double x, double y) {
 
 /* Records cleaned point `point` as lying on boundary edge e at t (t == 1 is the next edge's corner); 0 on OOM. */
 static int record_on(tbld__clean *out, size_t *cap, size_t point, size_t e, double t) {
-  if (out->non == *cap) {
-    size_t c = *cap ? 2 * *cap : 64;
-    tbld__on_edge *q = realloc(out->on, c * sizeof *q);
-    if (!q) return 0;
-    out->on = q, *cap = c;
-  }
+  if (!tbld__grow((void **)&out->on, cap, out->non + 1, sizeof *out->on)) return 0;
   if (t >= 1) e = (e + 1) % out->npoly, t = 0;
   out->on[out->non++] = (tbld__on_edge){(uint32_t)point, (uint32_t)e, t};
   return 1;

@@ -4,18 +4,9 @@
 #include "ctin.h"
 
 int tbld__ctin_add_point(tbld__ctin *T, double x, double y, double z, int32_t kind) {
-  if (T->np == T->cap) {
-    size_t c = T->cap ? 2 * T->cap : 1024;
-    double *xy = realloc(T->xy, 2 * c * sizeof(double));
-    if (xy) T->xy = xy;
-    double *zz = xy ? realloc(T->z, c * sizeof(double)) : NULL;
-    if (zz) T->z = zz;
-    int32_t *k = zz ? realloc(T->kind, c * sizeof(int32_t)) : NULL;
-    if (k) T->kind = k;
-    uint32_t *vr = k ? realloc(T->vreg, c * sizeof(uint32_t)) : NULL;
-    if (!vr) return 0;
-    T->vreg = vr, T->cap = c;
-  }
+  void **const p[] = {(void **)&T->xy, (void **)&T->z, (void **)&T->kind, (void **)&T->vreg};
+  const size_t elem[] = {2 * sizeof(double), sizeof(double), sizeof(int32_t), sizeof(uint32_t)};
+  if (!tbld__grow_arrays(&T->cap, T->np + 1, p, elem, 4)) return 0;
   T->xy[2 * T->np] = x, T->xy[2 * T->np + 1] = y, T->z[T->np] = z, T->kind[T->np] = kind;
   T->vreg[T->np] = UINT32_MAX;
   T->np++;

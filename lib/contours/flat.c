@@ -141,12 +141,7 @@ static int run_insert(void *u) {
 
 /* Appends t to a growing face list. 0: out of memory. */
 static int push(uint32_t **list, size_t *n, size_t *cap, uint32_t t) {
-  if (*n == *cap) {
-    size_t c = *cap ? 2 * *cap : 1024;
-    uint32_t *q = realloc(*list, c * sizeof *q);
-    if (!q) return 0;
-    *list = q, *cap = c;
-  }
+  if (!tbld__grow((void **)list, cap, *n + 1, sizeof **list)) return 0;
   (*list)[(*n)++] = t;
   return 1;
 }

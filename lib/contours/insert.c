@@ -22,12 +22,7 @@ typedef struct {
 } inserter;
 
 static int cav_push(inserter *s, uint32_t f, uint32_t tag) {
-  if (s->ncav == s->capcav) {
-    size_t c = s->capcav ? 2 * s->capcav : 64;
-    uint32_t *q = realloc(s->cav, c * sizeof *q);
-    if (!q) return 0;
-    s->cav = q, s->capcav = c;
-  }
+  if (!tbld__grow((void **)&s->cav, &s->capcav, s->ncav + 1, sizeof *s->cav)) return 0;
   s->cav[s->ncav++] = f, s->stamp[f] = tag;
   return 1;
 }
@@ -74,11 +69,7 @@ static int cavity(inserter *s, const double *p, uint32_t t0, uint32_t tag) {
 static int fan(inserter *s, uint32_t v) {
   tbld__ctin *T = s->T;
   size_t m = s->ncav, nb = 0;
-  if (s->capedge < m + 2) {
-    border_edge *q = realloc(s->edge, 2 * (m + 2) * sizeof *q);
-    if (!q) return 0;
-    s->edge = q, s->capedge = 2 * (m + 2);
-  }
+  if (!tbld__grow((void **)&s->edge, &s->capedge, m + 2, sizeof *s->edge)) return 0;
   for (size_t i = 0; i < m; i++) { /* the border, read before any slot is rewritten */
     uint32_t f = s->cav[i];
     for (int k = 0; k < 3; k++) {

@@ -87,14 +87,9 @@ int tbld__ctin_regions(tbld_context *ctx, tbld__ctin *T, const tbld__clean *K, t
       if (h == g || !(T->lo[h] == T->hi[h]) || (nl && L[nl - 1].a == g && L[nl - 1].b == h)) continue;
       uint32_t a = T->tri[3 * t + (k + 1) % 3], b = T->tri[3 * t + (k + 2) % 3];
       if (!tbld__ctin_is_segment(T, K, a, b)) continue;
-      if (nl == capl) {
-        capl = capl ? 2 * capl : 256;
-        link *q = realloc(L, capl * sizeof *L);
-        if (!q) {
-          free(L);
-          return TBLD_ENOMEM;
-        }
-        L = q;
+      if (!tbld__grow((void **)&L, &capl, nl + 1, sizeof *L)) {
+        free(L);
+        return TBLD_ENOMEM;
       }
       L[nl++] = (link){g, h, T->z[a]};
     }

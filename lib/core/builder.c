@@ -14,20 +14,26 @@ int tbld__grow(void **p, size_t *cap, size_t need, size_t elem) {
   return 1;
 }
 
+int tbld__grow_arrays(size_t *cap, size_t need, void **const p[], const size_t elem[], size_t n) {
+  if (need <= *cap) return 1;
+  size_t c = *cap ? *cap : 16;
+  while (c < need) c *= 2;
+  for (size_t i = 0; i < n; i++) {
+    void *q = realloc(*p[i], c * elem[i]);
+    if (!q) return 0;
+    *p[i] = q;
+  }
+  *cap = c;
+  return 1;
+}
+
 int tbld__lmesh_reserve(tbld__lmesh *b, size_t nv, size_t nt) {
   size_t cx = 3 * b->capv; /* in doubles; a vertex is three */
   if (!tbld__grow((void **)&b->xyz, &cx, 3 * (b->nv + nv), sizeof(double))) return 0;
   b->capv = cx / 3;
-  if (b->nt + nt <= b->capt) return 1;
-  size_t cap = 2 * (b->nt + nt); /* the three face arrays share one capacity */
-  uint32_t *t = realloc(b->tri, 3 * cap * sizeof *t);
-  if (t) b->tri = t;
-  uint8_t *l = realloc(b->label, cap);
-  if (l) b->label = l;
-  int32_t *o = realloc(b->object, cap * sizeof *o);
-  if (o) b->object = o;
-  if (!t || !l || !o) return 0;
-  b->capt = cap;
+  void **const faces[] = {(void **)&b->tri, (void **)&b->label, (void **)&b->object};
+  const size_t elem[] = {3 * sizeof *b->tri, sizeof *b->label, sizeof *b->object};
+  if (!tbld__grow_arrays(&b->capt, b->nt + nt, faces, elem, 3)) return 0;
   return 1;
 }
 

@@ -1,12 +1,8 @@
-/* Internal: growable arrays, and a labelled mesh grown vertex by vertex and face by face (readers, solids). */
+/* Internal: a labelled mesh grown vertex by vertex and face by face (readers, solids). */
 #ifndef TBLD_CORE_BUILDER_H
 #define TBLD_CORE_BUILDER_H
 
 #include "internal.h"
-
-/* Room for need elements of elem bytes in *p (capacity *cap, doubled as it grows); 0 on out of memory, *p
- * then unchanged. */
-int tbld__grow(void **p, size_t *cap, size_t need, size_t elem);
 
 /* The arrays of a tbld_mesh, growing: nv vertices (xyz), nt faces (tri, label, object). Zero it to start. */
 typedef struct {

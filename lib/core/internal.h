@@ -45,6 +45,14 @@ struct tbld_lists {
 #  define TBLD_PRINTF(a, b)
 #endif
 
+/* Growable arrays (lib/core/builder.c). */
+/* Room for need elements of elem bytes in *p (capacity *cap, doubled as it grows); 0 on out of memory, *p
+ * then unchanged. */
+int tbld__grow(void **p, size_t *cap, size_t need, size_t elem);
+/* The same for n parallel arrays *p[i] of elem[i] bytes per element sharing capacity *cap; 0 on out of memory,
+ * *cap then unchanged (the arrays that grew keep their new room). */
+int tbld__grow_arrays(size_t *cap, size_t need, void **const p[], const size_t elem[], size_t n);
+
 /* Records an error on ctx (code and formatted message, also logged) and returns code. */
 int tbld__error(tbld_context *ctx, int code, const char *fmt, ...) TBLD_PRINTF(3, 4);
 /* Clears the last error and returns TBLD_OK. */

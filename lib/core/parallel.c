@@ -15,15 +15,9 @@ typedef struct {
 
 static void keep_line(void *user, int level, const char *msg) {
   job_log *l = user;
-  if (l->n == l->cap) {
-    size_t cap = l->cap ? 2 * l->cap : 8;
-    int *lv = realloc(l->level, cap * sizeof *lv);
-    if (lv) l->level = lv;
-    char **m = realloc(l->msg, cap * sizeof *m);
-    if (m) l->msg = m;
-    if (!lv || !m) return; /* a line lost to a lack of memory */
-    l->cap = cap;
-  }
+  void **const p[] = {(void **)&l->level, (void **)&l->msg};
+  const size_t elem[] = {sizeof *l->level, sizeof *l->msg};
+  if (!tbld__grow_arrays(&l->cap, l->n + 1, p, elem, 2)) return; /* a line lost to a lack of memory */
   char *d = tbld__strdup(msg);
   if (d) l->level[l->n] = level, l->msg[l->n++] = d;
 }

@@ -8,17 +8,9 @@
 
 static int grow(tbld__strbuf *b, size_t need) {
   if (b->oom) return 0;
-  if (b->len + need + 1 <= b->cap) return 1;
-  size_t cap = b->cap ? b->cap : 256;
-  while (cap < b->len + need + 1) cap *= 2;
-  char *s = realloc(b->s, cap);
-  if (!s) {
-    b->oom = 1;
-    return 0;
-  }
-  b->s = s;
-  b->cap = cap;
-  return 1;
+  if (tbld__grow((void **)&b->s, &b->cap, b->len + need + 1, 1)) return 1;
+  b->oom = 1;
+  return 0;
 }
 
 void tbld__sb_printf(tbld__strbuf *b, const char *fmt, ...) {

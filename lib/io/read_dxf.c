@@ -77,12 +77,7 @@ typedef struct {
 } entity;
 
 static int push(double **a, size_t *n, size_t *cap, double x, double y, double z) {
-  if (*n == *cap) {
-    size_t c = *cap ? 2 * *cap : 16;
-    double *q = realloc(*a, 3 * c * sizeof(double));
-    if (!q) return 0;
-    *a = q, *cap = c;
-  }
+  if (!tbld__grow((void **)a, cap, *n + 1, 3 * sizeof(double))) return 0;
   (*a)[3 * *n] = x, (*a)[3 * *n + 1] = y, (*a)[3 * *n + 2] = z;
   (*n)++;
   return 1;

@@ -145,16 +145,9 @@ static int add_polygon(reader *R, OGRGeometryH poly, const char *id, double heig
   if (nr < 1) return TBLD_OK;
   size_t total = 0;
   for (int r = 0; r < nr; r++) total += (size_t)OGR_G_GetPointCount(OGR_G_GetGeometryRef(poly, r));
-  if (total > R->capxy) {
-    double *p = realloc(R->xy, 2 * total * sizeof(double));
-    if (!p) return tbld__error(R->ctx, TBLD_ENOMEM, "out of memory");
-    R->xy = p, R->capxy = total;
-  }
-  if ((size_t)nr > R->capr) {
-    size_t *q = realloc(R->sizes, (size_t)nr * sizeof(size_t));
-    if (!q) return tbld__error(R->ctx, TBLD_ENOMEM, "out of memory");
-    R->sizes = q, R->capr = (size_t)nr;
-  }
+  if (!tbld__grow((void **)&R->xy, &R->capxy, total, 2 * sizeof(double)) ||
+      !tbld__grow((void **)&R->sizes, &R->capr, (size_t)nr, sizeof(size_t)))
+    return tbld__error(R->ctx, TBLD_ENOMEM, "out of memory");
   size_t k = 0, kept = 0; /* points and rings kept */
   int rc = TBLD_OK;
   for (int r = 0; r < nr && rc == TBLD_OK; r++) {

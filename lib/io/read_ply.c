@@ -206,14 +206,9 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
         break;
       }
       size_t cnt = (size_t)c;
-      if (k == pidx && cnt > pcap) {
-        uint32_t *np2 = realloc(poly, cnt * sizeof *poly);
-        if (!np2) {
-          rc = tbld__error(P->ctx, TBLD_ENOMEM, "%s: out of memory", P->path);
-          break;
-        }
-        poly = np2;
-        pcap = cnt;
+      if (k == pidx && !tbld__grow((void **)&poly, &pcap, cnt, sizeof *poly)) {
+        rc = tbld__error(P->ctx, TBLD_ENOMEM, "%s: out of memory", P->path);
+        break;
       }
       for (size_t j = 0; j < cnt; j++) {
         if (!scalar(P, pr->type, &x)) {

@@ -24,14 +24,7 @@ static int32_t object_from_name(const char *s, size_t n) {
 }
 
 static int grow_poly(uint32_t **poly, size_t *cap, size_t need) {
-  if (need <= *cap) return 1;
-  size_t c = *cap ? 2 * *cap : 16;
-  while (c < need) c *= 2;
-  uint32_t *p = realloc(*poly, c * sizeof *p);
-  if (!p) return 0;
-  *poly = p;
-  *cap = c;
-  return 1;
+  return tbld__grow((void **)poly, cap, need, sizeof **poly);
 }
 
 int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {

@@ -57,13 +57,12 @@ int tbld_contours_set_crs(tbld_context *ctx, tbld_contours *c, const char *crs) 
 int tbld__cb_init(tbld_context *ctx, tbld__cbuild *b) {
   memset(b, 0, sizeof *b);
   b->c = tbld__calloc(1, sizeof *b->c);
-  size_t one = 0;
-  if (!b->c || !tbld__grow((void **)&b->c->off, &one, 1, sizeof(size_t))) {
+  if (!b->c || !tbld__grow((void **)&b->c->off, &b->cap_off, 1, sizeof(size_t))) {
     free(b->c);
     b->c = NULL;
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory for a contour set");
   }
-  b->c->off[0] = 0; /* off has room for 1 entry, elev and closed for none */
+  b->c->off[0] = 0; /* off has one entry more than elev and closed */
   return TBLD_OK;
 }
 
@@ -80,17 +79,11 @@ int tbld__cb_point(tbld_context *ctx, tbld__cbuild *b, double x, double y, doubl
 int tbld__cb_end(tbld_context *ctx, tbld__cbuild *b, double elev, int closed) {
   tbld_contours *c = b->c;
   if (!b->start) return TBLD_OK;
-  if (c->n + 1 > b->cap_lines) {
-    size_t n = b->cap_lines ? 2 * b->cap_lines : 64;
-    size_t *off = realloc(c->off, (n + 1) * sizeof *off);
-    if (off) c->off = off;
-    double *e = off ? realloc(c->elev, n * sizeof *e) : NULL;
-    if (e) c->elev = e;
-    uint8_t *cl = e ? realloc(c->closed, n) : NULL;
-    if (cl) c->closed = cl;
-    if (!cl) return tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu contours", c->n + 1);
-    b->cap_lines = n;
-  }
+  void **const lines[] = {(void **)&c->elev, (void **)&c->closed};
+  const size_t elem[] = {sizeof *c->elev, sizeof *c->closed};
+  if (!tbld__grow((void **)&c->off, &b->cap_off, c->n + 2, sizeof *c->off) ||
+      !tbld__grow_arrays(&b->cap_lines, c->n + 1, lines, elem, 2))
+    return tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu contours", c->n + 1);
   c->elev[c->n] = elev;
   c->closed[c->n] = (uint8_t)(closed != 0);
   c->off[c->n + 1] = c->off[c->n] + b->start;

@@ -19,7 +19,7 @@ struct tbld_contours {
 /* A contour set grown point by point: points go to the open polyline until tbld__cb_end closes it. */
 typedef struct {
   tbld_contours *c;
-  size_t cap_lines, cap_pts, cap_spots;
+  size_t cap_lines, cap_off, cap_pts, cap_spots;
   size_t start; /* points of the polyline being built (after off[n]) */
 } tbld__cbuild;
 

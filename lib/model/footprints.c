@@ -125,8 +125,7 @@ static int split_bridges(tbld__footprint *f) {
     if (!found) return TBLD_OK;
     size_t ci = bj - bi - 1, co = n - bj - 1 + bi; /* inner: p[i+1 .. j-1]; outer: p[j+1 .. n-1], p[0 .. i-1] */
     if (ci < 3 || co < 3) return TBLD_OK;
-    size_t total = 0;
-    for (size_t r = 0; r < f->nrings; r++) total += f->sizes[r];
+    size_t total = tbld__footprint_npoints(f);
     double *nxy = tbld__malloc(2 * total, sizeof(double));
     size_t *ns = tbld__malloc(f->nrings + 1, sizeof(size_t));
     if (!nxy || !ns) {
@@ -164,14 +163,14 @@ int tbld__point_in_footprint(const tbld__footprint *f, double x, double y) {
   return 1;
 }
 
+size_t tbld__footprint_npoints(const tbld__footprint *f) {
+  size_t n = 0;
+  for (size_t r = 0; r < f->nrings; r++) n += f->sizes[r];
+  return n;
+}
+
 static int grow_items(tbld_footprints *fp) {
-  if (fp->n < fp->cap) return 1;
-  size_t cap = fp->cap ? 2 * fp->cap : 64;
-  tbld__footprint *it = realloc(fp->items, cap * sizeof *it);
-  if (!it) return 0;
-  fp->items = it;
-  fp->cap = cap;
-  return 1;
+  return tbld__grow((void **)&fp->items, &fp->cap, fp->n + 1, sizeof *fp->items);
 }
 
 int tbld_footprints_add(tbld_context *ctx, tbld_footprints *fp, const char *id, const double *xy,

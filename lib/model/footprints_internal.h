@@ -22,6 +22,8 @@ struct tbld_footprints {
   char *crs;      /* WKT or NULL */
 };
 
+/* Points of f, all rings. */
+size_t tbld__footprint_npoints(const tbld__footprint *f);
 /* Signed area of a ring (CCW positive). */
 double tbld__ring_area(const double *p, size_t n);
 /* Ring p (n points) cut at the points where its segments cross into simple loops (lib/model/untangle.c):

@@ -27,13 +27,9 @@ static int crossing(const double *a0, const double *a1, const double *b0, const 
 
 /* Room for need cuts. */
 static int grow(cut **c, size_t **seg, size_t *cap, size_t need) {
-  if (need <= *cap) return 1;
-  *cap = 2 * need;
-  cut *c2 = realloc(*c, *cap * sizeof **c);
-  if (c2) *c = c2;
-  size_t *s2 = realloc(*seg, *cap * sizeof **seg);
-  if (s2) *seg = s2;
-  return c2 && s2;
+  void **const p[] = {(void **)c, (void **)seg};
+  const size_t elem[] = {sizeof **c, sizeof **seg};
+  return tbld__grow_arrays(cap, need, p, elem, 2);
 }
 
 int tbld__ring_loops(const double *p, size_t n, double **out, size_t **sizes, size_t *nloops) {

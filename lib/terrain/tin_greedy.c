@@ -55,42 +55,24 @@ typedef struct greedy {
   size_t npend, nstk;
 } greedy;
 
-static int grow(void **p, size_t elem, size_t cap) {
-  void *q = realloc(*p, cap * elem);
-  if (!q) return 0;
-  *p = q;
-  return 1;
-}
-
 static int grow_tris(greedy *g, size_t need) {
-  if (need <= g->cap_t) return 1;
-  size_t cap = g->cap_t ? g->cap_t : 1024;
-  while (cap < need) cap *= 2;
-  if (!grow((void **)&g->V, 3 * sizeof(uint32_t), cap) || !grow((void **)&g->H, 3 * sizeof(int32_t), cap) ||
-      !grow((void **)&g->cand, sizeof(gcand), cap) || !grow((void **)&g->ver, sizeof(uint32_t), cap) ||
-      !grow((void **)&g->pend, sizeof(int32_t), cap) || !grow((void **)&g->stk, sizeof(int32_t), 3 * cap))
-    return 0;
-  g->cap_t = cap;
-  return 1;
+  void **const p[] = {(void **)&g->V, (void **)&g->H, (void **)&g->cand, (void **)&g->ver, (void **)&g->pend,
+                      (void **)&g->stk};
+  const size_t elem[] = {3 * sizeof(uint32_t), 3 * sizeof(int32_t), sizeof(gcand), sizeof(uint32_t), sizeof(int32_t),
+                         3 * sizeof(int32_t)};
+  return tbld__grow_arrays(&g->cap_t, need, p, elem, 6);
 }
 
 static int grow_points(greedy *g) {
-  if (g->np < g->cap_p) return 1;
-  size_t cap = g->cap_p ? 2 * g->cap_p : 1024;
-  if (!grow((void **)&g->P, sizeof(gpoint), cap) || !grow((void **)&g->ps, sizeof(uint32_t), cap))
-    return 0;
-  g->cap_p = cap;
-  return 1;
+  void **const p[] = {(void **)&g->P, (void **)&g->ps};
+  const size_t elem[] = {sizeof(gpoint), sizeof(uint32_t)};
+  return tbld__grow_arrays(&g->cap_p, g->np + 1, p, elem, 2);
 }
 
 /* ---- heap ---- */
 
 static int heap_push(greedy *g, int32_t t, double e) {
-  if (g->nheap == g->cap_h) {
-    size_t cap = g->cap_h ? 2 * g->cap_h : 4096;
-    if (!grow((void **)&g->heap, sizeof(hentry), cap)) return 0;
-    g->cap_h = cap;
-  }
+  if (!tbld__grow((void **)&g->heap, &g->cap_h, g->nheap + 1, sizeof(hentry))) return 0;
   hentry h = {e, t, g->ver[t]};
   size_t i = g->nheap++;
   while (i > 0) {
