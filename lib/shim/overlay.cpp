@@ -241,6 +241,204 @@ size_t add_pinch_cells(const Arr &arr, const std::vector<int> &fp, std::vector<d
   return found.size();
 }
 
+// The ring edges of every footprint, as curves tagged with their footprint.
+std::vector<Traits::Curve_2> ring_curves(size_t nfp, const double *const *xy, const size_t *const *sizes,
+                                         const size_t *nrings) {
+  std::vector<Traits::Curve_2> curves;
+  for (size_t f = 0; f < nfp; ++f) {
+    size_t off = 0;
+    for (size_t r = 0; r < nrings[f]; off += sizes[f][r], ++r)
+      for (size_t k = 0; k < sizes[f][r]; ++k) {
+        size_t a = off + k, b = off + (k + 1) % sizes[f][r];
+        K::Point_2 p(xy[f][2 * a], xy[f][2 * a + 1]), q(xy[f][2 * b], xy[f][2 * b + 1]);
+        curves.push_back(Traits::Curve_2(Seg_traits::Curve_2(p, q), (int)f));
+      }
+  }
+  return curves;
+}
+
+// The arrangement of the curves and the coverage of its faces (cover_faces), made again with the pinch cells
+// when some are needed (their footprints aliased in alias).
+std::vector<int> arrange(Arr &arr, std::vector<Traits::Curve_2> &curves, std::vector<double> &roofs,
+                         std::vector<int> &alias) {
+  CGAL::insert(arr, curves.begin(), curves.end());
+  std::vector<int> fp = cover_faces(arr, roofs);
+  if (add_pinch_cells(arr, fp, roofs, alias, curves)) {
+    arr.clear();
+    CGAL::insert(arr, curves.begin(), curves.end());
+    fp = cover_faces(arr, roofs);
+  }
+  return fp;
+}
+
+// Numbers the vertices (their data); their coordinates rounded, (x, y) per vertex id.
+std::vector<double> number_vertices(Arr &arr) {
+  int nv = 0;
+  for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) v->set_data(nv++);
+  std::vector<double> xyv(2 * (size_t)nv);
+  for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
+    xyv[2 * v->data()] = CGAL::to_double(v->point().x());
+    xyv[2 * v->data() + 1] = CGAL::to_double(v->point().y());
+  }
+  return xyv;
+}
+
+// Whether a bounded face is covered by a footprint.
+struct coverage {
+  const std::vector<int> &fp;
+  bool operator()(Arr::Face_const_handle f) const { return !f->is_unbounded() && fp[f->data().id] >= 0; }
+};
+
+// (vertex id, face id) -> the id of the vertex's copy for that face
+typedef std::map<std::pair<int, int>, uint32_t> copies;
+
+// Where covered cells meet around vertex v only in separate wedges (buildings touching at a corner), each
+// wedge but the first gets its own copy of the vertex, 1 mm into the wedge (appended to xyv), so no shell
+// pinches or touches.
+void wedge_copies(Arr::Vertex_handle v, const coverage &covered, std::vector<double> &xyv, copies &remap) {
+  std::vector<Arr::Halfedge_handle> hs;
+  Arr::Halfedge_around_vertex_circulator c = v->incident_halfedges(), h = c;
+  do hs.push_back(h);
+  while (++h != c);
+  size_t k = hs.size(), ncov = 0, start = k;
+  for (size_t i = 0; i < k; ++i) {
+    if (covered(hs[i]->face())) ++ncov;
+    else if (start == k) start = i;
+  }
+  if (ncov < 2 || ncov == k) return;
+  double px = xyv[2 * v->data()], py = xyv[2 * v->data() + 1], shortest = HUGE_VAL;
+  std::vector<double> ang(k);
+  for (size_t i = 0; i < k; ++i) {
+    double dx = CGAL::to_double(hs[i]->source()->point().x()) - px, dy = CGAL::to_double(hs[i]->source()->point().y()) - py;
+    ang[i] = std::atan2(dy, dx);
+    shortest = std::min(shortest, std::hypot(dx, dy));
+  }
+  int run = 0;
+  for (size_t n = 1; n <= k; ++n) { // sector i lies clockwise from edge i to edge i+1
+    size_t i = (start + n) % k;
+    if (!covered(hs[i]->face())) continue;
+    size_t j = i;
+    std::vector<int> faces;
+    while (covered(hs[j % k]->face())) faces.push_back(hs[j % k]->face()->data().id), ++j;
+    n += faces.size() - 1;
+    if (run++ == 0) continue;
+    double sweep = std::fmod(ang[i] - ang[j % k] + 4 * M_PI, 2 * M_PI);
+    if (sweep <= 0) sweep = 2 * M_PI;
+    double mid = ang[i] - 0.5 * sweep, d = std::min(1e-3, 0.01 * shortest);
+    uint32_t id = (uint32_t)(xyv.size() / 2);
+    xyv.push_back(px + d * std::cos(mid));
+    xyv.push_back(py + d * std::sin(mid));
+    for (int f : faces) remap[{v->data(), f}] = id;
+  }
+}
+
+// The id a face uses for a vertex: its copy for that face, else its own.
+struct vertex_ids {
+  const copies &remap;
+  uint32_t operator()(Arr::Vertex_const_handle v, int face) const {
+    auto it = remap.find({v->data(), face});
+    return it == remap.end() ? (uint32_t)v->data() : it->second;
+  }
+};
+
+// What the overlay gives, before it is flattened into tbld_shim_overlay.
+struct pieces {
+  std::vector<std::vector<std::vector<uint32_t>>> rings; // per face: its rings, as vertex ids
+  std::vector<uint32_t> tris;                            // the faces' CDTs, one after another
+  std::vector<size_t> face_tri_count;
+  std::vector<uint32_t> edges; // u, v per edge with a covered side
+  std::vector<int32_t> sides;  // its left and right faces (-1: not covered)
+  std::vector<int> up;         // union-find of the faces into blocks
+};
+
+// The rings and the exact CDT of every covered face.
+void covered_faces(Arr &arr, const coverage &covered, const vertex_ids &vid, pieces &P) {
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    if (!covered(f)) continue;
+    int fid = f->data().id;
+    auto ring = [&](Arr::Ccb_halfedge_circulator c) {
+      std::vector<uint32_t> r;
+      Arr::Ccb_halfedge_circulator h = c;
+      do r.push_back(vid(h->source(), fid));
+      while (++h != c);
+      P.rings[fid].push_back(r);
+    };
+    ring(f->outer_ccb());
+    for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) ring(*i);
+    size_t before = P.tris.size();
+    triangulate_face(f, P.tris, [&](Arr::Vertex_const_handle v) { return vid(v, fid); });
+    P.face_tri_count[fid] = (P.tris.size() - before) / 3;
+  }
+}
+
+// The edges with a covered side; covered faces across an edge join one block.
+void covered_edges(Arr &arr, const std::vector<int> &fp, const vertex_ids &vid, pieces &P) {
+  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+    Arr::Halfedge_handle h = e;
+    int l = h->face()->is_unbounded() ? -1 : h->face()->data().id;
+    int r = h->twin()->face()->is_unbounded() ? -1 : h->twin()->face()->data().id;
+    bool cl = l >= 0 && fp[l] >= 0, cr = r >= 0 && fp[r] >= 0;
+    if (cl && cr) {
+      int a = find(P.up, l), b = find(P.up, r);
+      if (a != b) P.up[a] = b;
+    }
+    if (!cl && !cr) continue;
+    P.edges.push_back(vid(h->source(), cl ? l : r));
+    P.edges.push_back(vid(h->target(), cl ? l : r));
+    P.sides.push_back(cl ? l : -1);
+    P.sides.push_back(cr ? r : -1);
+  }
+}
+
+template <class T>
+T *copy_out(const std::vector<T> &v) {
+  T *p = (T *)tbld__malloc(v.size() + 1, sizeof(T));
+  if (!p) throw std::bad_alloc();
+  std::copy(v.begin(), v.end(), p);
+  return p;
+}
+
+// The pieces into out's arrays: per face its footprint (through its alias), its block, rings and triangles.
+void flatten(const pieces &P, const std::vector<int> &fp, const std::vector<int> &alias, tbld_shim_overlay *out) {
+  const int nb = (int)fp.size();
+  out->nf = (size_t)nb;
+  out->face_fp = (int32_t *)tbld__malloc((size_t)nb + 1, sizeof(int32_t));
+  out->face_block = (int32_t *)tbld__malloc((size_t)nb + 1, sizeof(int32_t));
+  out->face_rings = (size_t *)tbld__calloc((size_t)nb + 2, sizeof(size_t));
+  size_t nr = 0, nrv = 0;
+  for (auto &fr : P.rings) {
+    nr += fr.size();
+    for (auto &r : fr) nrv += r.size();
+  }
+  out->ring_off = (size_t *)tbld__calloc(nr + 2, sizeof(size_t));
+  out->ring_v = (uint32_t *)tbld__malloc(nrv + 1, sizeof(uint32_t));
+  out->face_tris = (size_t *)tbld__calloc((size_t)nb + 2, sizeof(size_t));
+  if (!out->face_fp || !out->face_block || !out->face_rings || !out->ring_off || !out->ring_v || !out->face_tris)
+    throw std::bad_alloc();
+  std::vector<int> up = P.up;
+  std::map<int, int> block_ids;
+  size_t ri = 0, vi = 0;
+  for (int i = 0; i < nb; ++i) {
+    out->face_fp[i] = fp[i] >= 0 ? alias[fp[i]] : -1;
+    out->face_block[i] = -1;
+    if (fp[i] >= 0) {
+      int root = find(up, i);
+      auto it = block_ids.find(root);
+      if (it == block_ids.end()) it = block_ids.emplace(root, (int)block_ids.size()).first;
+      out->face_block[i] = it->second;
+    }
+    for (auto &r : P.rings[i]) {
+      for (uint32_t v : r) out->ring_v[vi++] = v;
+      out->ring_off[++ri] = vi;
+    }
+    out->face_rings[i + 1] = ri;
+    out->face_tris[i + 1] = out->face_tris[i] + P.face_tri_count[i];
+  }
+  out->nblocks = block_ids.size();
+  out->ne = P.edges.size() / 2;
+  out->tri = copy_out(P.tris), out->edge_uv = copy_out(P.edges), out->edge_lr = copy_out(P.sides);
+}
+
 }  // namespace
 
 extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const double *const *xy,
@@ -248,166 +446,25 @@ extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const doub
                                        tbld_shim_overlay *out) {
   std::memset(out, 0, sizeof *out);
   return tbld_shim::guard(ctx, "footprint overlay", [&] {
-    std::vector<Traits::Curve_2> curves;
-    for (size_t f = 0; f < nfp; ++f) {
-      size_t off = 0;
-      for (size_t r = 0; r < nrings[f]; off += sizes[f][r], ++r)
-        for (size_t k = 0; k < sizes[f][r]; ++k) {
-          size_t a = off + k, b = off + (k + 1) % sizes[f][r];
-          K::Point_2 p(xy[f][2 * a], xy[f][2 * a + 1]), q(xy[f][2 * b], xy[f][2 * b + 1]);
-          curves.push_back(Traits::Curve_2(Seg_traits::Curve_2(p, q), (int)f));
-        }
-    }
+    std::vector<Traits::Curve_2> curves = ring_curves(nfp, xy, sizes, nrings);
     std::vector<double> roofs(roof, roof + nfp);
     std::vector<int> alias(nfp);
     for (size_t f = 0; f < nfp; ++f) alias[f] = (int)f;
     Arr arr;
-    CGAL::insert(arr, curves.begin(), curves.end());
-    std::vector<int> fp = cover_faces(arr, roofs);
-    if (add_pinch_cells(arr, fp, roofs, alias, curves)) { // again with the cells that make the pinches manifold
-      arr.clear();
-      CGAL::insert(arr, curves.begin(), curves.end());
-      fp = cover_faces(arr, roofs);
-    }
-    const int nb = (int)fp.size();
-    std::vector<int> up(nb);
-    // Vertices.
-    int nv = 0;
-    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) v->set_data(nv++);
-    std::vector<double> xyv(2 * (size_t)nv);
-    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
-      xyv[2 * v->data()] = CGAL::to_double(v->point().x());
-      xyv[2 * v->data() + 1] = CGAL::to_double(v->point().y());
-    }
-    auto covered = [&](Arr::Face_const_handle f) { return !f->is_unbounded() && fp[f->data().id] >= 0; };
-    // Where covered cells meet around a vertex only in separate wedges (buildings touching at a corner), each
-    // wedge but the first gets its own copy of the vertex, 1 mm into the wedge, so no shell pinches or touches.
-    std::map<std::pair<int, int>, uint32_t> remap;
-    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
-      std::vector<Arr::Halfedge_handle> hs;
-      Arr::Halfedge_around_vertex_circulator c = v->incident_halfedges(), h = c;
-      do hs.push_back(h);
-      while (++h != c);
-      size_t k = hs.size(), ncov = 0, start = k;
-      for (size_t i = 0; i < k; ++i) {
-        if (covered(hs[i]->face())) ++ncov;
-        else if (start == k) start = i;
-      }
-      if (ncov < 2 || ncov == k) continue;
-      double px = xyv[2 * v->data()], py = xyv[2 * v->data() + 1], shortest = HUGE_VAL;
-      std::vector<double> ang(k);
-      for (size_t i = 0; i < k; ++i) {
-        double dx = CGAL::to_double(hs[i]->source()->point().x()) - px, dy = CGAL::to_double(hs[i]->source()->point().y()) - py;
-        ang[i] = std::atan2(dy, dx);
-        shortest = std::min(shortest, std::hypot(dx, dy));
-      }
-      int run = 0;
-      for (size_t n = 1; n <= k; ++n) { // sector i lies clockwise from edge i to edge i+1
-        size_t i = (start + n) % k;
-        if (!covered(hs[i]->face())) continue;
-        size_t j = i;
-        std::vector<int> faces;
-        while (covered(hs[j % k]->face())) faces.push_back(hs[j % k]->face()->data().id), ++j;
-        n += faces.size() - 1;
-        if (run++ == 0) continue;
-        double sweep = std::fmod(ang[i] - ang[j % k] + 4 * M_PI, 2 * M_PI);
-        if (sweep <= 0) sweep = 2 * M_PI;
-        double mid = ang[i] - 0.5 * sweep, d = std::min(1e-3, 0.01 * shortest);
-        uint32_t id = (uint32_t)(xyv.size() / 2);
-        xyv.push_back(px + d * std::cos(mid));
-        xyv.push_back(py + d * std::sin(mid));
-        for (int f : faces) remap[{v->data(), f}] = id;
-      }
-    }
-    auto vid = [&](Arr::Vertex_const_handle v, int face) {
-      auto it = remap.find({v->data(), face});
-      return it == remap.end() ? (uint32_t)v->data() : it->second;
-    };
+    std::vector<int> fp = arrange(arr, curves, roofs, alias);
+    std::vector<double> xyv = number_vertices(arr);
+    coverage covered{fp};
+    copies remap;
+    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) wedge_copies(v, covered, xyv, remap);
+    vertex_ids vid{remap};
     out->nv = xyv.size() / 2;
-    out->xy = (double *)tbld__malloc(xyv.size() + 1, sizeof(double));
-    if (!out->xy) throw std::bad_alloc();
-    std::copy(xyv.begin(), xyv.end(), out->xy);
-    // Rings and triangles of the covered faces; blocks through edges between covered faces.
-    std::vector<std::vector<std::vector<uint32_t>>> rings(nb);
-    std::vector<uint32_t> tris;
-    std::vector<size_t> face_tri_count(nb, 0);
-    for (int i = 0; i < nb; ++i) up[i] = i;
-    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-      if (!covered(f)) continue;
-      int fid = f->data().id;
-      auto ring = [&](Arr::Ccb_halfedge_circulator c) {
-        std::vector<uint32_t> r;
-        Arr::Ccb_halfedge_circulator h = c;
-        do r.push_back(vid(h->source(), fid));
-        while (++h != c);
-        rings[fid].push_back(r);
-      };
-      ring(f->outer_ccb());
-      for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) ring(*i);
-      size_t before = tris.size();
-      triangulate_face(f, tris, [&](Arr::Vertex_const_handle v) { return vid(v, fid); });
-      face_tri_count[fid] = (tris.size() - before) / 3;
-    }
-    std::vector<uint32_t> edges;
-    std::vector<int32_t> sides;
-    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
-      Arr::Halfedge_handle h = e;
-      int l = h->face()->is_unbounded() ? -1 : h->face()->data().id;
-      int r = h->twin()->face()->is_unbounded() ? -1 : h->twin()->face()->data().id;
-      bool cl = l >= 0 && fp[l] >= 0, cr = r >= 0 && fp[r] >= 0;
-      if (cl && cr) {
-        int a = find(up, l), b = find(up, r);
-        if (a != b) up[a] = b;
-      }
-      if (!cl && !cr) continue;
-      edges.push_back(vid(h->source(), cl ? l : r));
-      edges.push_back(vid(h->target(), cl ? l : r));
-      sides.push_back(cl ? l : -1);
-      sides.push_back(cr ? r : -1);
-    }
-    // Flatten.
-    out->nf = (size_t)nb;
-    out->face_fp = (int32_t *)tbld__malloc((size_t)nb + 1, sizeof(int32_t));
-    out->face_block = (int32_t *)tbld__malloc((size_t)nb + 1, sizeof(int32_t));
-    out->face_rings = (size_t *)tbld__calloc((size_t)nb + 2, sizeof(size_t));
-    size_t nr = 0, nrv = 0;
-    for (auto &fr : rings) {
-      nr += fr.size();
-      for (auto &r : fr) nrv += r.size();
-    }
-    out->ring_off = (size_t *)tbld__calloc(nr + 2, sizeof(size_t));
-    out->ring_v = (uint32_t *)tbld__malloc(nrv + 1, sizeof(uint32_t));
-    out->ne = edges.size() / 2;
-    out->edge_uv = (uint32_t *)tbld__malloc(edges.size() + 1, sizeof(uint32_t));
-    out->edge_lr = (int32_t *)tbld__malloc(sides.size() + 1, sizeof(int32_t));
-    if (!out->face_fp || !out->face_block || !out->face_rings || !out->ring_off || !out->ring_v || !out->edge_uv ||
-        !out->edge_lr)
-      throw std::bad_alloc();
-    std::map<int, int> block_ids;
-    size_t ri = 0, vi = 0;
-    for (int i = 0; i < nb; ++i) {
-      out->face_fp[i] = fp[i] >= 0 ? alias[fp[i]] : -1;
-      out->face_block[i] = -1;
-      if (fp[i] >= 0) {
-        int root = find(up, i);
-        auto it = block_ids.find(root);
-        if (it == block_ids.end()) it = block_ids.emplace(root, (int)block_ids.size()).first;
-        out->face_block[i] = it->second;
-      }
-      for (auto &r : rings[i]) {
-        for (uint32_t v : r) out->ring_v[vi++] = v;
-        out->ring_off[++ri] = vi;
-      }
-      out->face_rings[i + 1] = ri;
-    }
-    out->nblocks = block_ids.size();
-    out->face_tris = (size_t *)tbld__calloc((size_t)nb + 2, sizeof(size_t));
-    out->tri = (uint32_t *)tbld__malloc(tris.size() + 1, sizeof(uint32_t));
-    if (!out->face_tris || !out->tri) throw std::bad_alloc();
-    for (int i = 0; i < nb; ++i) out->face_tris[i + 1] = out->face_tris[i] + face_tri_count[i];
-    std::copy(tris.begin(), tris.end(), out->tri);
-    std::copy(edges.begin(), edges.end(), out->edge_uv);
-    std::copy(sides.begin(), sides.end(), out->edge_lr);
+    out->xy = copy_out(xyv);
+    pieces P;
+    P.rings.resize(fp.size()), P.face_tri_count.assign(fp.size(), 0), P.up.resize(fp.size());
+    for (size_t i = 0; i < fp.size(); ++i) P.up[i] = (int)i;
+    covered_faces(arr, covered, vid, P);
+    covered_edges(arr, fp, vid, P);
+    flatten(P, fp, alias, out);
     return TBLD_OK;
   });
 }
