@@ -4,8 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int tbld__grow(void **p, size_t *cap, size_t need, size_t elem) {
-  if (need <= *cap) return 1;
+int tbld__grow_slow(void **p, size_t *cap, size_t need, size_t elem) {
   size_t c = *cap ? *cap : 16;
   while (c < need) c *= 2;
   void *q = realloc(*p, c * elem);
@@ -14,8 +13,7 @@ int tbld__grow(void **p, size_t *cap, size_t need, size_t elem) {
   return 1;
 }
 
-int tbld__grow_arrays(size_t *cap, size_t need, void **const p[], const size_t elem[], size_t n) {
-  if (need <= *cap) return 1;
+int tbld__grow_arrays_slow(size_t *cap, size_t need, void **const p[], const size_t elem[], size_t n) {
   size_t c = *cap ? *cap : 16;
   while (c < need) c *= 2;
   for (size_t i = 0; i < n; i++) {

@@ -48,10 +48,16 @@ struct tbld_lists {
 /* Growable arrays (lib/core/builder.c). */
 /* Room for need elements of elem bytes in *p (capacity *cap, doubled as it grows); 0 on out of memory, *p
  * then unchanged. */
-int tbld__grow(void **p, size_t *cap, size_t need, size_t elem);
+int tbld__grow_slow(void **p, size_t *cap, size_t need, size_t elem);
+static inline int tbld__grow(void **p, size_t *cap, size_t need, size_t elem) {
+  return need <= *cap || tbld__grow_slow(p, cap, need, elem);
+}
 /* The same for n parallel arrays *p[i] of elem[i] bytes per element sharing capacity *cap; 0 on out of memory,
  * *cap then unchanged (the arrays that grew keep their new room). */
-int tbld__grow_arrays(size_t *cap, size_t need, void **const p[], const size_t elem[], size_t n);
+int tbld__grow_arrays_slow(size_t *cap, size_t need, void **const p[], const size_t elem[], size_t n);
+static inline int tbld__grow_arrays(size_t *cap, size_t need, void **const p[], const size_t elem[], size_t n) {
+  return need <= *cap || tbld__grow_arrays_slow(cap, need, p, elem, n);
+}
 
 /* Records an error on ctx (code and formatted message, also logged) and returns code. */
 int tbld__error(tbld_context *ctx, int code, const char *fmt, ...) TBLD_PRINTF(3, 4);
