@@ -595,156 +595,182 @@ extern "C" void tbld_shim_pmesh_free(tbld_shim_pmesh_out *o) {
   o->tri = NULL, o->new_xyz = NULL, o->split = NULL, o->keep = NULL, o->cross = NULL;
 }
 
+namespace {
+
+template <class T>
+T *copy_out(const std::vector<T> &v) {
+  T *p = (T *)tbld__malloc(v.size() + 1, sizeof(T));
+  if (!p) throw std::bad_alloc();
+  std::copy(v.begin(), v.end(), p);
+  return p;
+}
+
+// The rings into the CDT, as constraints (ring_vh: each ring point's vertex); returns the ring points' count.
+// Rings that cross in the plane: the crossing input edges into out, and a TBLD_EDEGENERATE error.
+size_t insert_rings(CDT &cdt, const tbld_shim_pmesh_in *in, std::vector<Vertex> &ring_vh, tbld_shim_pmesh_out *out) {
+  size_t base = 0;
+  for (size_t r = 0; r < in->nrings; ++r) {
+    std::vector<Vertex> v;
+    for (size_t i = 0; i < in->sizes[r]; ++i) {
+      size_t before = cdt.number_of_vertices(), k = base + i;
+      Vertex h = cdt.insert(P2(in->xy[2 * k], in->xy[2 * k + 1]));
+      if (cdt.number_of_vertices() > before) h->info().id = (uint32_t)k, h->info().z = in->z ? in->z[k] : 0;
+      v.push_back(h), ring_vh[k] = h;
+    }
+    try {
+      for (size_t i = 0; i < v.size(); ++i)
+        if (v[i] != v[(i + 1) % v.size()]) cdt.insert_constraint(v[i], v[(i + 1) % v.size()]);
+    } catch (const CDT::Intersection_of_constraints_exception &) { // the caller may keep points that part them
+      std::vector<uint32_t> c = crossing_edges(in);
+      out->ncross = c.size();
+      out->cross = copy_out(c);
+      throw tbld_shim::error{TBLD_EDEGENERATE, "rings that cross in the plane"};
+    }
+    base += in->sizes[r];
+  }
+  return base;
+}
+
+// Delaunay refinement to the options' angle, edge and area; on a height field the greedy check runs again
+// after each pass (a TIN refined is another surface: the flips change it), a few times.
+void refine_all(CDT &cdt, greedy &g, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out) {
+  double s = std::sin(std::min(in->min_angle, 34.0) * M_PI / 180.0);
+  double shortest = HUGE_VAL; // the shortest ring edge: no new edge shorter than half of it for the shape
+  for (size_t r = 0, b0 = 0; r < in->nrings; b0 += in->sizes[r++])
+    for (size_t i = 0; i < in->sizes[r]; ++i) {
+      size_t j = b0 + (i + 1) % in->sizes[r], k = b0 + i;
+      double l = std::hypot(in->xy[2 * j] - in->xy[2 * k], in->xy[2 * j + 1] - in->xy[2 * k + 1]);
+      if (l > 0) shortest = std::min(shortest, l);
+    }
+  double min_edge = std::isfinite(shortest) ? 0.5 * shortest : 0;
+  // its new points take their heights on the TIN as it was, then the greedy check puts back the candidates
+  // it needs
+  for (int pass = 0; pass < 4; ++pass) {
+    CDT before;
+    if (in->z) before = cdt;
+    criteria crit(s * s, in->max_edge, in->max_area, min_edge, in->z ? &before : nullptr);
+    out->capped |= refine(cdt, crit, in->max_steiner);
+    drop_caps(cdt);
+    if (!in->z) break;
+    Face hint;
+    for (Vertex v : cdt.finite_vertex_handles()) give_height(before, v, &hint);
+    size_t had = g.inserted;
+    g.run();
+    if (g.inserted == had) break;
+  }
+}
+
+// Numbers the refinement's new points (all inside: this mesher never splits a ring edge) into out.
+void new_points(CDT &cdt, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out) {
+  std::vector<Vertex> added;
+  for (Vertex v : cdt.finite_vertex_handles())
+    if (v->info().id >= UINT32_MAX - 1) v->info().id = (uint32_t)(in->npts + added.size()), added.push_back(v);
+  out->nnew = added.size();
+  out->new_xyz = (double *)tbld__malloc(3 * added.size() + 1, sizeof(double));
+  if (!out->new_xyz) throw std::bad_alloc();
+  for (size_t k = 0; k < added.size(); ++k) {
+    const P2 &p = added[k]->point();
+    out->new_xyz[3 * k] = p.x(), out->new_xyz[3 * k + 1] = p.y(), out->new_xyz[3 * k + 2] = in->z ? added[k]->info().z : 0;
+  }
+}
+
+// A face still bad whose smallest angle is not between two ring edges: the ring edge to split for it (in the
+// middle, on both sides of the chain), appended to req as its two ends.
+void split_request(const CDT &cdt, Face f, const tbld_shim_pmesh_in *in, size_t nring, std::vector<uint32_t> &req) {
+  double ang[3], a3[3];
+  for (int k = 0; k < 3; ++k)
+    ang[k] = corner_angle(f->vertex(k)->point(), f->vertex(CDT::ccw(k))->point(), f->vertex(CDT::cw(k))->point());
+  angles3(f, a3);
+  int k = smallest(ang), k3 = smallest(a3);
+  // on a height field, a sliver in 3D on a slope counts as bad as one in plan (below PLAN_FLOOR_DEG)
+  bool bad3 = in->z && a3[k3] < SLIVER_DEG && ang[k] < PLAN_FLOOR_DEG, bad2 = ang[k] < in->min_angle;
+  if (bad3 && !bad2) k = k3;
+  const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+  double l2[3] = {CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)};
+  double lmax = std::max({l2[0], l2[1], l2[2]}), lmin = std::min({l2[0], l2[1], l2[2]});
+  bool big = (in->max_edge > 0 && lmax > in->max_edge * in->max_edge) ||
+             (in->max_area > 0 && std::fabs(CGAL::area(a, b, c)) > in->max_area);
+  // a face narrower than split_floor lies in a strip of the polygon thinner than its tolerance (a wall a
+  // few centimetres high where two roof heights meet): ring points would not mend it, only cut the rings
+  // (and the neighbours' faces) again and again; it is reported instead. On a TIN only when its corners
+  // are all ring points (as sliver() counts it forced): its tolerance is metres, and a needle to an inner
+  // point (beside a ring edge a few millimetres long, say) is no strip of it
+  bool narrow = (all_ring(f, nring) || !in->z) && 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
+  bool thin = (bad2 || bad3) && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) && !narrow;
+  if (!big && !thin) return;
+  int best = -1; // the longest ring edge: for the shape, when at least 1.2 times the face's shortest edge
+  double len = big ? 0 : 1.44 * lmin;
+  for (int e = 0; e < 3; ++e) {
+    Vertex u = f->vertex(CDT::ccw(e)), w = f->vertex(CDT::cw(e));
+    if (!f->is_constrained(e) || u->info().id >= nring || w->info().id >= nring) continue;
+    double l = CGAL::squared_distance(u->point(), w->point());
+    if (l > len) len = l, best = e;
+  }
+  if (best >= 0) {
+    req.push_back(f->vertex(CDT::ccw(best))->info().id), req.push_back(f->vertex(CDT::cw(best))->info().id);
+    return;
+  }
+  // a sliver with none of its own (the end of a thin strip, its long edges diagonals): the longest ring
+  // edge at one of its corners
+  uint32_t ends[2] = {UINT32_MAX, UINT32_MAX};
+  for (int c3 = 0; c3 < 3 && thin && std::min(ang[k], a3[k3]) < SLIVER_DEG; ++c3) {
+    Vertex u = f->vertex(c3);
+    if (u->info().id >= nring) continue;
+    CDT::Edge_circulator ec = cdt.incident_edges(u), ed = ec;
+    do {
+      if (cdt.is_infinite(*ec) || !cdt.is_constrained(*ec)) continue;
+      Vertex x = ec->first->vertex(CDT::ccw(ec->second)), y = ec->first->vertex(CDT::cw(ec->second));
+      if (x->info().id >= nring || y->info().id >= nring) continue;
+      double l = CGAL::squared_distance(x->point(), y->point());
+      if (l > len) len = l, ends[0] = x->info().id, ends[1] = y->info().id;
+    } while (++ec != ed);
+  }
+  if (ends[0] != UINT32_MAX) req.push_back(ends[0]), req.push_back(ends[1]);
+}
+
+// The faces inside the polygon into out, with their smallest angle and slivers.
+void faces_out(CDT &cdt, const tbld_shim_pmesh_in *in, size_t nring, tbld_shim_pmesh_out *out) {
+  std::vector<uint32_t> tri;
+  double amin = 180;
+  size_t below = 0;
+  for (Face f : cdt.finite_face_handles())
+    if (f->is_in_domain()) {
+      for (int k = 0; k < 3; ++k) tri.push_back(f->vertex(k)->info().id);
+      double a = min_angle_deg(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+      amin = std::min(amin, a);
+      below += a < in->min_angle;
+      int sl = sliver(f, nring, in->split_floor, in->z != nullptr);
+      out->slivers += sl == 1, out->slivers_forced += sl == 2;
+    }
+  out->tri = copy_out(tri);
+  out->ntri = tri.size() / 3, out->min_angle = tri.empty() ? 0 : amin, out->below = below;
+}
+
+}  // namespace
+
 extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out) {
   *out = tbld_shim_pmesh_out();
   return tbld_shim::guard(ctx, "polygon meshing", [&] {
     CDT cdt;
-    size_t base = 0;
     std::vector<Vertex> ring_vh(in->npts);
-    for (size_t r = 0; r < in->nrings; ++r) {
-      std::vector<Vertex> v;
-      for (size_t i = 0; i < in->sizes[r]; ++i) {
-        size_t before = cdt.number_of_vertices(), k = base + i;
-        Vertex h = cdt.insert(P2(in->xy[2 * k], in->xy[2 * k + 1]));
-        if (cdt.number_of_vertices() > before) h->info().id = (uint32_t)k, h->info().z = in->z ? in->z[k] : 0;
-        v.push_back(h), ring_vh[k] = h;
-      }
-      try {
-        for (size_t i = 0; i < v.size(); ++i)
-          if (v[i] != v[(i + 1) % v.size()]) cdt.insert_constraint(v[i], v[(i + 1) % v.size()]);
-      } catch (const CDT::Intersection_of_constraints_exception &) { // the caller may keep points that part them
-        std::vector<uint32_t> c = crossing_edges(in);
-        out->ncross = c.size();
-        out->cross = (uint32_t *)tbld__malloc(c.size() + 1, sizeof(uint32_t));
-        if (!out->cross) throw std::bad_alloc();
-        std::copy(c.begin(), c.end(), out->cross);
-        throw tbld_shim::error{TBLD_EDEGENERATE, "rings that cross in the plane"};
-      }
-      base += in->sizes[r];
-    }
-    size_t nring = base;
+    size_t nring = insert_rings(cdt, in, ring_vh, out);
     tbld_shim::mark_nesting(cdt);
     for (Face f : cdt.all_face_handles()) f->set_in_domain(!cdt.is_infinite(f) && f->info().nesting % 2 == 1);
     size_t nz = in->z ? in->npts : 0; // the greedy state: height fields only
     greedy g{in, nring, cdt, ring_vh, std::vector<Face>(nz), std::vector<double>(nz, 0)};
     if (in->z) g.run();
     if (in->min_angle > 0 || in->max_edge > 0 || in->max_area > 0) {
-      double s = std::sin(std::min(in->min_angle, 34.0) * M_PI / 180.0);
-      double shortest = HUGE_VAL; // the shortest ring edge: no new edge shorter than half of it for the shape
-      for (size_t r = 0, b0 = 0; r < in->nrings; b0 += in->sizes[r++])
-        for (size_t i = 0; i < in->sizes[r]; ++i) {
-          size_t j = b0 + (i + 1) % in->sizes[r], k = b0 + i;
-          double l = std::hypot(in->xy[2 * j] - in->xy[2 * k], in->xy[2 * j + 1] - in->xy[2 * k + 1]);
-          if (l > 0) shortest = std::min(shortest, l);
-        }
-      double min_edge = std::isfinite(shortest) ? 0.5 * shortest : 0;
-      // A TIN refined is another surface (the flips change it): its new points take their heights on the TIN
-      // as it was, then the greedy check runs again and puts back the candidates it needs; a few times.
-      for (int pass = 0; pass < 4; ++pass) {
-        CDT before;
-        if (in->z) before = cdt;
-        criteria crit(s * s, in->max_edge, in->max_area, min_edge, in->z ? &before : nullptr);
-        out->capped |= refine(cdt, crit, in->max_steiner);
-        drop_caps(cdt);
-        if (!in->z) break;
-        Face hint;
-        for (Vertex v : cdt.finite_vertex_handles()) give_height(before, v, &hint);
-        size_t had = g.inserted;
-        g.run();
-        if (g.inserted == had) break;
-      }
-      // number the new points (all inside: this mesher never splits a ring edge)
-      std::vector<Vertex> added;
-      for (Vertex v : cdt.finite_vertex_handles())
-        if (v->info().id >= UINT32_MAX - 1) v->info().id = (uint32_t)(in->npts + added.size()), added.push_back(v);
-      out->nnew = added.size();
-      out->new_xyz = (double *)tbld__malloc(3 * added.size() + 1, sizeof(double));
-      if (!out->new_xyz) throw std::bad_alloc();
-      for (size_t k = 0; k < added.size(); ++k) {
-        const P2 &p = added[k]->point();
-        out->new_xyz[3 * k] = p.x(), out->new_xyz[3 * k + 1] = p.y(), out->new_xyz[3 * k + 2] = in->z ? added[k]->info().z : 0;
-      }
-      // a face still bad whose smallest angle is not between two ring edges: ask for its longest ring edge
-      // to be split (in the middle, on both sides of the chain)
+      refine_all(cdt, g, in, out);
+      new_points(cdt, in, out);
       std::vector<uint32_t> req;
-      for (Face f : cdt.finite_face_handles()) {
-        if (!in->split_requests || !f->is_in_domain()) continue;
-        double ang[3], a3[3];
-        for (int k = 0; k < 3; ++k)
-          ang[k] = corner_angle(f->vertex(k)->point(), f->vertex(CDT::ccw(k))->point(), f->vertex(CDT::cw(k))->point());
-        angles3(f, a3);
-        int k = smallest(ang), k3 = smallest(a3);
-        // on a height field, a sliver in 3D on a slope counts as bad as one in plan (below PLAN_FLOOR_DEG)
-        bool bad3 = in->z && a3[k3] < SLIVER_DEG && ang[k] < PLAN_FLOOR_DEG, bad2 = ang[k] < in->min_angle;
-        if (bad3 && !bad2) k = k3;
-        const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
-        double l2[3] = {CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)};
-        double lmax = std::max({l2[0], l2[1], l2[2]}), lmin = std::min({l2[0], l2[1], l2[2]});
-        bool big = (in->max_edge > 0 && lmax > in->max_edge * in->max_edge) ||
-                   (in->max_area > 0 && std::fabs(CGAL::area(a, b, c)) > in->max_area);
-        // a face narrower than split_floor lies in a strip of the polygon thinner than its tolerance (a wall a
-        // few centimetres high where two roof heights meet): ring points would not mend it, only cut the rings
-        // (and the neighbours' faces) again and again; it is reported instead. On a TIN only when its corners
-        // are all ring points (as sliver() counts it forced): its tolerance is metres, and a needle to an inner
-        // point (beside a ring edge a few millimetres long, say) is no strip of it
-        bool narrow = (all_ring(f, nring) || !in->z) && 2 * std::fabs(CGAL::area(a, b, c)) < in->split_floor * std::sqrt(lmax);
-        bool thin = (bad2 || bad3) && !(f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) &&
-                    !narrow;
-        if (!big && !thin) continue;
-        int best = -1; // the longest ring edge: for the shape, when at least 1.2 times the face's shortest edge
-        double len = big ? 0 : 1.44 * lmin;
-        for (int e = 0; e < 3; ++e) {
-          Vertex u = f->vertex(CDT::ccw(e)), w = f->vertex(CDT::cw(e));
-          if (!f->is_constrained(e) || u->info().id >= nring || w->info().id >= nring) continue;
-          double l = CGAL::squared_distance(u->point(), w->point());
-          if (l > len) len = l, best = e;
-        }
-        if (best >= 0) {
-          req.push_back(f->vertex(CDT::ccw(best))->info().id), req.push_back(f->vertex(CDT::cw(best))->info().id);
-          continue;
-        }
-        // a sliver with none of its own (the end of a thin strip, its long edges diagonals): the longest ring
-        // edge at one of its corners
-        uint32_t ends[2] = {UINT32_MAX, UINT32_MAX};
-        for (int c3 = 0; c3 < 3 && thin && std::min(ang[k], a3[k3]) < SLIVER_DEG; ++c3) {
-          Vertex u = f->vertex(c3);
-          if (u->info().id >= nring) continue;
-          CDT::Edge_circulator ec = cdt.incident_edges(u), ed = ec;
-          do {
-            if (cdt.is_infinite(*ec) || !cdt.is_constrained(*ec)) continue;
-            Vertex x = ec->first->vertex(CDT::ccw(ec->second)), y = ec->first->vertex(CDT::cw(ec->second));
-            if (x->info().id >= nring || y->info().id >= nring) continue;
-            double l = CGAL::squared_distance(x->point(), y->point());
-            if (l > len) len = l, ends[0] = x->info().id, ends[1] = y->info().id;
-          } while (++ec != ed);
-        }
-        if (ends[0] != UINT32_MAX) req.push_back(ends[0]), req.push_back(ends[1]);
-      }
+      for (Face f : cdt.finite_face_handles())
+        if (in->split_requests && f->is_in_domain()) split_request(cdt, f, in, nring, req);
       out->nsplit = req.size() / 2;
-      out->split = (uint32_t *)tbld__malloc(req.size() + 1, sizeof(uint32_t));
-      if (!out->split) throw std::bad_alloc();
-      std::copy(req.begin(), req.end(), out->split);
+      out->split = copy_out(req);
     }
     out->inserted = g.inserted, out->max_err = g.max_err, out->nkeep = g.keep_req.size();
-    out->keep = (uint32_t *)tbld__malloc(g.keep_req.size() + 1, sizeof(uint32_t));
-    if (!out->keep) throw std::bad_alloc();
-    std::copy(g.keep_req.begin(), g.keep_req.end(), out->keep);
-    std::vector<uint32_t> tri;
-    double amin = 180;
-    size_t below = 0;
-    for (Face f : cdt.finite_face_handles())
-      if (f->is_in_domain()) {
-        for (int k = 0; k < 3; ++k) tri.push_back(f->vertex(k)->info().id);
-        double a = min_angle_deg(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-        amin = std::min(amin, a);
-        below += a < in->min_angle;
-        int sl = sliver(f, nring, in->split_floor, in->z != nullptr);
-        out->slivers += sl == 1, out->slivers_forced += sl == 2;
-      }
-    out->tri = (uint32_t *)tbld__malloc(tri.size() + 1, sizeof(uint32_t));
-    if (!out->tri) throw std::bad_alloc();
-    std::copy(tri.begin(), tri.end(), out->tri);
-    out->ntri = tri.size() / 3, out->min_angle = tri.empty() ? 0 : amin, out->below = below;
+    out->keep = copy_out(g.keep_req);
+    faces_out(cdt, in, nring, out);
     return TBLD_OK;
   });
 }
