@@ -229,6 +229,33 @@ PROTOTYPES = {
 }
 
 
+def _c_size(lib, name):
+    """The size libterrabld writes for version 1 of struct tbld_<name>: what tbld_<name>_init(s, 1) changes
+    in a buffer filled with a marker byte, taking two markers (a written byte may equal one of them)."""
+    init = getattr(lib, "tbld_%s_init" % name)
+    init.argtypes, init.restype = [ctypes.c_void_p, ctypes.c_uint], ctypes.c_int
+    room, size = 4096, 0  # far more than any of these structs
+    for mark in (0xA5, 0x5A):
+        buf = (ctypes.c_ubyte * room)(*([mark] * room))
+        if init(buf, 1) != 0:
+            raise ImportError("libterrabld refuses version 1 of tbld_%s" % name)
+        size = max(size, len(bytes(buf).rstrip(bytes([mark]))))
+    return size
+
+
+def check_struct_sizes(lib, mirrors=None):
+    """Raises ImportError when a ctypes mirror of a versioned C struct (the Structure classes of this module,
+    named as the C struct in CamelCase) does not have the size the loaded library uses for it."""
+    if mirrors is None:
+        mirrors = [t for t in globals().values() if isinstance(t, type) and issubclass(t, ctypes.Structure)]
+    for t in mirrors:
+        name = "".join("_" + c.lower() if c.isupper() else c for c in t.__name__).lstrip("_")
+        got = _c_size(lib, name)
+        if got != ctypes.sizeof(t):
+            raise ImportError("terrabld: the binding's tbld_%s has %d bytes, the loaded libterrabld's %d: the package "
+                              "and the library do not match" % (name, ctypes.sizeof(t), got))
+
+
 def _candidates():
     env = os.environ.get("TERRABLD_LIBRARY")
     if env:
@@ -261,6 +288,7 @@ def load():
     if major != EXPECTED_MAJOR_MINOR[0] or minor < EXPECTED_MAJOR_MINOR[1]:
         raise ImportError("libterrabld %s is loaded but this package needs %d.%d or a later 0.x" % (
             lib.tbld_version_string().decode(), *EXPECTED_MAJOR_MINOR))
+    check_struct_sizes(lib)
     return lib
 
 

@@ -117,6 +117,17 @@ class TestStructMirrors(unittest.TestCase):
                 self.assertEqual(version, 1, "the binding fills version 1 of tbld_%s" % name)
 
 
+    def test_binding_checks_sizes_at_load(self):
+        import ctypes
+        from terrabld import _lib
+        _lib.check_struct_sizes(_lib.lib)  # the real mirrors: what import terrabld ran
+
+        class TerrainOptions(ctypes.Structure):  # a mirror out of step: its window missing
+            _fields_ = _lib.TerrainOptions._fields_[:-1]
+        with self.assertRaisesRegex(ImportError, "tbld_terrain_options has 32 bytes, the loaded libterrabld's 64"):
+            _lib.check_struct_sizes(_lib.lib, [TerrainOptions])
+
+
 class TestTerrain(unittest.TestCase):
     def grid(self):
         import numpy as np
