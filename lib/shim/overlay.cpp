@@ -17,6 +17,7 @@
 #include <map>
 #include <vector>
 
+#include "copy_out.hpp"
 #include "firewall.hpp"
 #include "shim.h"
 
@@ -390,14 +391,6 @@ void covered_edges(Arr &arr, const std::vector<int> &fp, const vertex_ids &vid, 
   }
 }
 
-template <class T>
-T *copy_out(const std::vector<T> &v) {
-  T *p = (T *)tbld__malloc(v.size() + 1, sizeof(T));
-  if (!p) throw std::bad_alloc();
-  std::copy(v.begin(), v.end(), p);
-  return p;
-}
-
 // The pieces into out's arrays: per face its footprint (through its alias), its block, rings and triangles.
 void flatten(const pieces &P, const std::vector<int> &fp, const std::vector<int> &alias, tbld_shim_overlay *out) {
   const int nb = (int)fp.size();
@@ -436,7 +429,8 @@ void flatten(const pieces &P, const std::vector<int> &fp, const std::vector<int>
   }
   out->nblocks = block_ids.size();
   out->ne = P.edges.size() / 2;
-  out->tri = copy_out(P.tris), out->edge_uv = copy_out(P.edges), out->edge_lr = copy_out(P.sides);
+  out->tri = tbld_shim::copy_out(P.tris);
+  out->edge_uv = tbld_shim::copy_out(P.edges), out->edge_lr = tbld_shim::copy_out(P.sides);
 }
 
 }  // namespace
@@ -458,7 +452,7 @@ extern "C" int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const doub
     for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) wedge_copies(v, covered, xyv, remap);
     vertex_ids vid{remap};
     out->nv = xyv.size() / 2;
-    out->xy = copy_out(xyv);
+    out->xy = tbld_shim::copy_out(xyv);
     pieces P;
     P.rings.resize(fp.size()), P.face_tri_count.assign(fp.size(), 0), P.up.resize(fp.size());
     for (size_t i = 0; i < fp.size(); ++i) P.up[i] = (int)i;

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <vector>
 
+#include "copy_out.hpp"
 #include "firewall.hpp"
 #include "nesting.hpp"
 #include "shim.h"
@@ -597,14 +598,6 @@ extern "C" void tbld_shim_pmesh_free(tbld_shim_pmesh_out *o) {
 
 namespace {
 
-template <class T>
-T *copy_out(const std::vector<T> &v) {
-  T *p = (T *)tbld__malloc(v.size() + 1, sizeof(T));
-  if (!p) throw std::bad_alloc();
-  std::copy(v.begin(), v.end(), p);
-  return p;
-}
-
 // The rings into the CDT, as constraints (ring_vh: each ring point's vertex); returns the ring points' count.
 // Rings that cross in the plane: the crossing input edges into out, and a TBLD_EDEGENERATE error.
 size_t insert_rings(CDT &cdt, const tbld_shim_pmesh_in *in, std::vector<Vertex> &ring_vh, tbld_shim_pmesh_out *out) {
@@ -623,7 +616,7 @@ size_t insert_rings(CDT &cdt, const tbld_shim_pmesh_in *in, std::vector<Vertex> 
     } catch (const CDT::Intersection_of_constraints_exception &) { // the caller may keep points that part them
       std::vector<uint32_t> c = crossing_edges(in);
       out->ncross = c.size();
-      out->cross = copy_out(c);
+      out->cross = tbld_shim::copy_out(c);
       throw tbld_shim::error{TBLD_EDEGENERATE, "rings that cross in the plane"};
     }
     base += in->sizes[r];
@@ -742,7 +735,7 @@ void faces_out(CDT &cdt, const tbld_shim_pmesh_in *in, size_t nring, tbld_shim_p
       int sl = sliver(f, nring, in->split_floor, in->z != nullptr);
       out->slivers += sl == 1, out->slivers_forced += sl == 2;
     }
-  out->tri = copy_out(tri);
+  out->tri = tbld_shim::copy_out(tri);
   out->ntri = tri.size() / 3, out->min_angle = tri.empty() ? 0 : amin, out->below = below;
 }
 
@@ -766,10 +759,10 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
       for (Face f : cdt.finite_face_handles())
         if (in->split_requests && f->is_in_domain()) split_request(cdt, f, in, nring, req);
       out->nsplit = req.size() / 2;
-      out->split = copy_out(req);
+      out->split = tbld_shim::copy_out(req);
     }
     out->inserted = g.inserted, out->max_err = g.max_err, out->nkeep = g.keep_req.size();
-    out->keep = copy_out(g.keep_req);
+    out->keep = tbld_shim::copy_out(g.keep_req);
     faces_out(cdt, in, nring, out);
     return TBLD_OK;
   });
