@@ -6,7 +6,7 @@ if(TBLD_WITH_GDAL)
 endif()
 
 set(TBLD_C_SOURCES
-  core/builder.c core/crs.c core/init.c core/versioned.c core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
+  core/builder.c core/crs.c core/versioned.c core/context.c core/mesh.c core/topo.c core/locator.c core/check.c core/strbuf.c
   core/parallel.c
   model/grid.c model/contours.c model/footprints.c model/untangle.c
   io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c io/lex.c

@@ -1,4 +1,5 @@
-/* Public structs at the caller's version: the generic copy and check, and one typed wrapper per struct. */
+/* Public structs at the caller's version: every _init(), the generic copy and check, and one typed wrapper per
+ * struct, all from one table (structs.h) with one size list and one static copy of the defaults per struct. */
 #include <string.h>
 
 #include "versioned.h"
@@ -33,6 +34,15 @@ static int take(tbld_context *ctx, const char *name, const char *macro, const vo
   return TBLD_OK;
 }
 
+/* The public tbld_NAME_init(s, version): exactly that version's size written, from the static defaults
+ * (padding zero, so a binding can measure it: bindings/python/terrabld/_lib.py), with version set. */
+static int init(void *s, unsigned int version, const void *defaults, const size_t *sizes, unsigned int current) {
+  if (!s || version < 1 || version > current) return TBLD_EINVAL;
+  memcpy(s, defaults, sizes[version - 1]);
+  memcpy(s, &version, sizeof version);
+  return TBLD_OK;
+}
+
 static void give(void *s, const void *full, const size_t *sizes) {
   unsigned int v;
   if (!s) return;
@@ -43,9 +53,14 @@ static void give(void *s, const void *full, const size_t *sizes) {
 
 #define TBLD__VERSIONED_FN(NAME, MACRO, ...)                                                               \
   static const size_t NAME##_sizes[] = TBLD__SIZES(NAME, __VA_ARGS__);                                     \
+  _Static_assert(sizeof NAME##_sizes / sizeof(size_t) == TBLD__CURRENT(MACRO),                             \
+                 "tbld_" #NAME ": one size per version");                                                 \
+  static const tbld_##NAME NAME##_defaults = TBLD_##MACRO##_INIT;                                          \
+  int tbld_##NAME##_init(tbld_##NAME *s, unsigned int version) {                                           \
+    return init(s, version, &NAME##_defaults, NAME##_sizes, TBLD__CURRENT(MACRO));                         \
+  }                                                                                                        \
   int tbld__take_##NAME(tbld_context *ctx, const tbld_##NAME *in, tbld_##NAME *out) {                      \
-    static const tbld_##NAME defaults = TBLD_##MACRO##_INIT;                                               \
-    return take(ctx, #NAME, #MACRO, in, out, &defaults, NAME##_sizes, TBLD__CURRENT(MACRO));                     \
+    return take(ctx, #NAME, #MACRO, in, out, &NAME##_defaults, NAME##_sizes, TBLD__CURRENT(MACRO));        \
   }                                                                                                        \
   int tbld__check_##NAME(tbld_context *ctx, const tbld_##NAME *s) {                                        \
     return check(ctx, #NAME, #MACRO, s, TBLD__CURRENT(MACRO));                                                   \
