@@ -6,6 +6,7 @@
 #include "../shim/shim.h"
 #include "geom.h"
 #include "select.h"
+#include "selfint.h"
 #include "strbuf.h"
 #include "topo.h"
 #include "versioned.h"
@@ -120,56 +121,6 @@ static int bowties(const tbld_mesh *m, tbld_check_report *r) {
   free(start);
   free(vf);
   return TBLD_OK;
-}
-
-/* The exact self-intersection test split in x for two threads: with L the faces wholly left of the median
- * x, R wholly right and M across it, pairs(L+M) + pairs(R+M) - pairs(M) counts every pair once. */
-typedef struct {
-  const tbld_mesh *m;
-  uint8_t *skip[3];
-  uint64_t max;
-  tbld_shim_si si[3];
-} si_split;
-
-static int si_job(tbld_context *ctx, size_t i, void *user) {
-  si_split *s = user;
-  return tbld_shim_self_intersections(ctx, s->m->xyz, s->m->tri, s->m->nt, s->skip[i], s->max, &s->si[i]);
-}
-
-static int self_intersections(tbld_context *ctx, const tbld_mesh *m, const uint8_t *deg, uint64_t max, tbld_shim_si *out) {
-  if (m->nt < 20000 || ctx->threads == 1)
-    return tbld_shim_self_intersections(ctx, m->xyz, m->tri, m->nt, deg, max, out);
-  si_split s;
-  memset(&s, 0, sizeof s);
-  s.m = m, s.max = max;
-  double *cx = tbld__malloc(m->nt, sizeof(double));
-  for (int k = 0; k < 3; k++) s.skip[k] = tbld__malloc(m->nt, 1);
-  if (!cx || !s.skip[0] || !s.skip[1] || !s.skip[2]) {
-    free(cx), free(s.skip[0]), free(s.skip[1]), free(s.skip[2]);
-    return tbld__error(ctx, TBLD_ENOMEM, "check: out of memory");
-  }
-  for (size_t f = 0; f < m->nt; f++) cx[f] = m->xyz[3 * (size_t)m->tri[3 * f]];
-  double xm = kth(cx, m->nt, m->nt / 2);
-  for (size_t f = 0; f < m->nt; f++) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (int k = 0; k < 3; k++) {
-      double x = m->xyz[3 * (size_t)m->tri[3 * f + k]];
-      lo = fmin(lo, x), hi = fmax(hi, x);
-    }
-    uint8_t d = deg[f], left = hi < xm, right = lo > xm;
-    s.skip[0][f] = d || right, s.skip[1][f] = d || left, s.skip[2][f] = d || left || right;
-  }
-  free(cx);
-  int rc = tbld__parallel(ctx, 3, si_job, &s);
-  if (rc == TBLD_OK) {
-    out->stopped = s.si[0].stopped || s.si[1].stopped || s.si[2].stopped;
-    out->pairs = out->stopped ? (s.si[0].pairs > s.si[1].pairs ? s.si[0].pairs : s.si[1].pairs)
-                              : s.si[0].pairs + s.si[1].pairs - s.si[2].pairs;
-    const tbld_shim_si *ex = s.si[0].first[0] != UINT32_MAX ? &s.si[0] : &s.si[1];
-    out->first[0] = ex->first[0], out->first[1] = ex->first[1];
-  }
-  for (int k = 0; k < 3; k++) free(s.skip[k]);
-  return rc;
 }
 
 static void measures(const tbld_mesh *m, const uint8_t *deg, double *angles, size_t *nang, tbld_check_report *r) {
@@ -293,7 +244,7 @@ int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opti
   if (o.self_intersections) {
     if ((rc = tbld__progress(ctx, 0.4, "check: self-intersections")) != TBLD_OK) goto out;
     tbld_shim_si si;
-    if ((rc = self_intersections(ctx, m, deg, o.max_intersections, &si)) != TBLD_OK)
+    if ((rc = tbld__self_intersections(ctx, m->xyz, m->nv, m->tri, m->nt, deg, o.max_intersections, &si)) != TBLD_OK)
       goto out;
     r->self_intersections = si.pairs;
     r->self_intersections_checked = si.stopped ? 2 : 1;

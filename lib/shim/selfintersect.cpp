@@ -3,6 +3,7 @@
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
+#include <cmath>
 #include <vector>
 
 #include "firewall.hpp"
@@ -31,6 +32,21 @@ bool faces_meet(const double *xyz, const uint32_t *ta, const uint32_t *tb) {
       }
   P a[3] = {pt(xyz, ta[0]), pt(xyz, ta[1]), pt(xyz, ta[2])};
   P b[3] = {pt(xyz, tb[0]), pt(xyz, tb[1]), pt(xyz, tb[2])};
+  // the cheap exit of almost every pair: one face strictly on one side of the other's plane, but for what they
+  // share (their vertex, or nothing)
+  if (shared < 2) {
+    for (int side = 0; side < 2; ++side) {
+      const P *u = side ? b : a, *w = side ? a : b;
+      const int *sw = side ? sa : sb;
+      int pos = 0, neg = 0;
+      for (int k = 0; k < 3; ++k) {
+        if (sw[k] >= 0) continue;
+        CGAL::Orientation o = CGAL::orientation(u[0], u[1], u[2], w[k]);
+        pos += o == CGAL::POSITIVE, neg += o == CGAL::NEGATIVE;
+      }
+      if ((pos == 3 - shared && !neg) || (neg == 3 - shared && !pos)) return false;
+    }
+  }
   if (shared == 0) return CGAL::do_intersect(K::Triangle_3(a[0], a[1], a[2]), K::Triangle_3(b[0], b[1], b[2]));
   if (shared == 1) {
     int ia = 0;
@@ -46,6 +62,14 @@ bool faces_meet(const double *xyz, const uint32_t *ta, const uint32_t *tb) {
     int ib = 0;
     while (sb[ib] >= 0) ++ib;
     const P &p = a[(ia + 1) % 3], &q = a[(ia + 2) % 3];
+    // apexes on either side of the edge seen along the axis a's plane is least steep to: not folded (coplanar,
+    // they would be on either side in the plane too), without the exact coplanarity test
+    K::Vector_3 n = CGAL::cross_product(q - p, a[ia] - p);
+    double nx = std::fabs(n.x()), ny = std::fabs(n.y()), nz = std::fabs(n.z());
+    int drop = nz >= nx && nz >= ny ? 2 : ny >= nx ? 1 : 0;
+    auto flat = [&](const P &u) { return K::Point_2(drop == 0 ? u.y() : u.x(), drop == 2 ? u.y() : u.z()); };
+    CGAL::Orientation sr = CGAL::orientation(flat(p), flat(q), flat(a[ia])), ss = CGAL::orientation(flat(p), flat(q), flat(b[ib]));
+    if (sr != CGAL::COLLINEAR && ss != CGAL::COLLINEAR && sr != ss) return false;
     return CGAL::coplanar(p, q, a[ia], b[ib]) && CGAL::coplanar_orientation(p, q, a[ia], b[ib]) == CGAL::POSITIVE;
   }
   return false;  // same three vertices: a duplicate face, counted by the topology pass
@@ -65,72 +89,12 @@ extern "C" int tbld_shim_degenerate_faces(tbld_context *ctx, const double *xyz, 
   });
 }
 
-namespace {
-
-// Calls fn(fa, fb) for every pair of non-degenerate faces (deg may be NULL) that meet other than in what they
-// share.
-template <class F>
-void each_pair(const double *xyz, const uint32_t *tri, size_t nt, const uint8_t *deg, F &&fn) {
-  std::vector<Box> boxes;
-  boxes.reserve(nt);
-  for (size_t f = 0; f < nt; ++f) {
-    if (deg && deg[f]) continue;
-    const uint32_t *t = tri + 3 * f;
-    boxes.push_back(Box(pt(xyz, t[0]).bbox() + pt(xyz, t[1]).bbox() + pt(xyz, t[2]).bbox(), f));
-  }
-  auto report = [&](const Box &x, const Box &y) {
-    uint32_t fa = (uint32_t)x.handle(), fb = (uint32_t)y.handle();
-    if (!faces_meet(xyz, tri + 3 * (size_t)fa, tri + 3 * (size_t)fb)) return;
-    if (fa > fb) std::swap(fa, fb);
-    fn(fa, fb);
-  };
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), report);
-}
-
-}  // namespace
-
-extern "C" int tbld_shim_self_intersections(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
-                                            const uint8_t *deg, uint64_t max_pairs, tbld_shim_si *out) {
+extern "C" int tbld_shim_faces_meet(tbld_context *ctx, const double *xyz, const uint32_t *tri, const uint32_t *pairs,
+                                    size_t n, uint8_t *meet) {
   return tbld_shim::guard(ctx, "self-intersection test", [&] {
-    out->pairs = 0;
-    out->stopped = 0;
-    out->first[0] = out->first[1] = UINT32_MAX;
-    try {
-      each_pair(xyz, tri, nt, deg, [&](uint32_t fa, uint32_t fb) {
-        if (out->pairs == 0 || fa < out->first[0] || (fa == out->first[0] && fb < out->first[1])) {
-          out->first[0] = fa;
-          out->first[1] = fb;
-        }
-        if (++out->pairs == max_pairs && max_pairs) throw stop_counting();
-      });
-    } catch (const stop_counting &) {
-      out->stopped = 1;
-    }
+    for (size_t k = 0; k < n; ++k)
+      meet[k] = faces_meet(xyz, tri + 3 * (size_t)pairs[2 * k], tri + 3 * (size_t)pairs[2 * k + 1]);
     return TBLD_OK;
-  });
-}
-
-extern "C" int tbld_shim_intersecting_faces(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
-                                            const uint8_t *deg, const uint8_t *focus, uint8_t *hit) {
-  return tbld_shim::guard(ctx, "self-intersection test", [&] {
-    if (!focus) {
-      each_pair(xyz, tri, nt, deg, [&](uint32_t fa, uint32_t fb) { hit[fa] = hit[fb] = 1; });
-      return (int)TBLD_OK;
-    }
-    std::vector<Box> all, some; // the focus faces against all: pairs of faces outside it are not looked at
-    all.reserve(nt);
-    for (size_t f = 0; f < nt; ++f) {
-      if (deg && deg[f]) continue;
-      const uint32_t *t = tri + 3 * f;
-      all.push_back(Box(pt(xyz, t[0]).bbox() + pt(xyz, t[1]).bbox() + pt(xyz, t[2]).bbox(), f));
-      if (focus[f]) some.push_back(all.back());
-    }
-    auto report = [&](const Box &x, const Box &y) {
-      uint32_t fa = (uint32_t)x.handle(), fb = (uint32_t)y.handle();
-      if (fa != fb && faces_meet(xyz, tri + 3 * (size_t)fa, tri + 3 * (size_t)fb)) hit[fa] = hit[fb] = 1;
-    };
-    CGAL::box_intersection_d(some.begin(), some.end(), all.begin(), all.end(), report);
-    return (int)TBLD_OK;
   });
 }
 

@@ -12,22 +12,18 @@ extern "C" {
 int tbld_shim_degenerate_faces(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
                                uint8_t *deg);
 
-/* Result of the exact self-intersection test. */
+/* Result of the exact self-intersection test (tbld__self_intersections). */
 typedef struct {
   uint64_t pairs;     /* intersecting face pairs found */
   int stopped;        /* 1 if counting stopped at max_pairs */
   uint32_t first[2];  /* the first pair found (UINT32_MAX if none) */
 } tbld_shim_si;
 
-/* Counts pairs of non-degenerate faces that meet other than in their shared vertices or edge, with exact
- * predicates (CGAL box intersection + Epick). Faces with deg[f] set are skipped. max_pairs 0: no limit. */
-int tbld_shim_self_intersections(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
-                                 const uint8_t *deg, uint64_t max_pairs, tbld_shim_si *out);
-
-/* Sets hit[f] = 1 for each face of a pair found as above (faces with deg[f] set skipped); hit has nt entries.
- * focus (NULL: all faces): only pairs with at least one face f where focus[f] is set are looked at. */
-int tbld_shim_intersecting_faces(tbld_context *ctx, const double *xyz, const uint32_t *tri, size_t nt,
-                                 const uint8_t *deg, const uint8_t *focus, uint8_t *hit);
+/* For each of the n face pairs (two indices each), whether the two faces meet other than in the vertices or the
+ * edge they share (exact predicates): meet[k] = 1. Both faces non-degenerate. The narrow phase of
+ * tbld__self_intersections (core/selfint.h). */
+int tbld_shim_faces_meet(tbld_context *ctx, const double *xyz, const uint32_t *tri, const uint32_t *pairs, size_t n,
+                         uint8_t *meet);
 
 /* Counts boundary vertices lying strictly inside a boundary edge they are not an end of (T-junctions).
  * bedges holds 2 vertex indices per edge; example: vertex, edge start, edge end. */

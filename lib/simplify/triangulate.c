@@ -5,6 +5,7 @@
 
 #include "../core/builder.h"
 #include "../core/geom.h"
+#include "../core/selfint.h"
 #include "../core/topo.h"
 #include "../shim/shim.h"
 #include "polyset.h"
@@ -501,7 +502,7 @@ static int crossings(tri_state *s, const uint32_t *tri, const uint32_t *poly, si
   for (size_t q = 0; ring && q < ps->pt_off[ps->contour_off[ps->n]]; q++) ring[ps->pts[q]] = 1;
   for (size_t f = 0; rc == TBLD_OK && f < nt; f++)
     focus[f] = !ps->hf[poly[f]] || ring[tri[3 * f]] || ring[tri[3 * f + 1]] || ring[tri[3 * f + 2]];
-  if (rc == TBLD_OK) rc = tbld_shim_intersecting_faces(s->ctx, s->X, tri, nt, deg, focus, hit);
+  if (rc == TBLD_OK) rc = tbld__intersecting_faces(s->ctx, s->X, s->nX, tri, nt, deg, focus, hit);
   for (size_t f = 0; rc == TBLD_OK && f < nt; f++)
     if (hit[f] && !s->force[poly[f]]) give_up(s, poly[f]), ++*bad;
   free(hit), free(deg), free(focus), free(ring);

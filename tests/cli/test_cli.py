@@ -2,6 +2,7 @@
 import glob
 import json
 import os
+import random
 import re
 import subprocess
 import tempfile
@@ -145,6 +146,42 @@ class TbldConvert(unittest.TestCase):
         self.assertFalse(any(".tmp." in n for n in os.listdir(TMP)))
 
 
+def random_soup(seed, path):
+    """A seeded triangle soup that stresses the self-intersection test: a grid whose heights are flat, small or
+    steep (shared edges, coplanar neighbours), extra faces over nearby grid points (shared vertices, folds,
+    crossings), free triangles of their own (some exactly touching), on a quarter-metre lattice, and for odd
+    seeds far from the origin (UTM-sized coordinates)."""
+    rng = random.Random(seed)
+    n, off = rng.randint(4, 12), (350000.0, 5800000.0, 400.0) if seed % 2 else (0.0, 0.0, 0.0)
+    mode = rng.choice(["flat", "small", "steep"])
+    pts = []
+    for j in range(n):
+        for i in range(n):
+            z = 0 if mode == "flat" else rng.randint(-1, 1) * 0.25 if mode == "small" else rng.randint(-8, 8) * 0.25
+            pts.append((i, j, z))
+    faces = []
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a, b, c, d = j * n + i, j * n + i + 1, (j + 1) * n + i, (j + 1) * n + i + 1
+            faces += [(a, b, d), (a, d, c)] if rng.random() < 0.5 else [(a, b, c), (b, d, c)]
+    for _ in range(rng.randint(0, 3 * n)):  # over nearby grid points
+        i, j = rng.randrange(n - 2), rng.randrange(n - 2)
+        cand = [(j + dj) * n + i + di for dj in range(3) for di in range(3)]
+        t = rng.sample(cand, 3)
+        faces.append(tuple(t))
+    for _ in range(rng.randint(0, n)):  # free triangles, on the lattice
+        base = len(pts)
+        for _ in range(3):
+            pts.append((rng.randint(0, 4 * n) * 0.25, rng.randint(0, 4 * n) * 0.25, rng.randint(-8, 8) * 0.25))
+        faces.append((base, base + 1, base + 2))
+    with open(path, "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(pts), len(faces)))
+        for p in pts:
+            f.write("%.17g %.17g %.17g\n" % (p[0] + off[0], p[1] + off[1], p[2] + off[2]))
+        for t in faces:
+            f.write("3 %d %d %d\n" % t)
+
+
 def meshcheck_path():
     script = os.path.join(SHARED, "tools", "meshcheck", "build.sh")
     if not os.path.exists(script):
@@ -179,6 +216,23 @@ class AgreesWithMeshcheck(unittest.TestCase):
                 self.assertAlmostEqual(ours["area"], theirs["area"], places=5)
                 for key in ("degenerate_faces", "duplicate_faces", "inconsistent_edges", "nonmanifold_edges"):
                     self.assertEqual(ours[key] > 0, theirs[key] > 0, key)
+
+    def test_random_soups_agree(self):
+        """The same count of self-intersecting pairs as meshcheck on seeded random soups (the seed is printed)."""
+        if not self.meshcheck:
+            self.skipTest("../shared/tools/meshcheck not available")
+        hits = 0
+        for seed in range(60):
+            path = os.path.join(TMP, "soup_%d.off" % seed)
+            random_soup(seed, path)
+            p = subprocess.run([self.meshcheck, path], capture_output=True, text=True)
+            theirs = json.loads(re.sub(r"\b(-?inf|nan)\b", "null", p.stdout))
+            _, out, _ = run("tbld-check", "-q", path)
+            ours = json.loads(out)
+            self.assertEqual(ours["self_intersections"], theirs["self_intersections"], "seed %d (%s)" % (seed, path))
+            hits += ours["self_intersections"] > 0
+            os.remove(path)
+        self.assertGreater(hits, 20)  # the soups do intersect: the test can fail
 
 
 if __name__ == "__main__":

@@ -226,13 +226,13 @@ static void unwelded_copy_is_caught(void **state) {
   tbld_mesh_free(m);
 }
 
-/* A 23,562-face grid pierced by thin vertical triangles (one across the median x, where the test splits for
- * two threads, one on each side): as many intersecting pairs on two threads as on one, and none without. */
+/* A 23,562-face grid pierced by thin vertical triangles (in different parts of the box tree's pairs, which the
+ * test shares out over the threads): as many intersecting pairs on two threads as on one, and none without. */
 static void self_intersections_split_for_threads(void **state) {
   tbld_context *ctx = *state;
   TT_SKIP_UNDER_VALGRIND();
   tbld_mesh *g = tt_grid(ctx, 120, 100, wave), *all = NULL, *stick = NULL;
-  const double at[3] = {58.6, 10.3, 101.7}; /* across the median x (59), left, right */
+  const double at[3] = {58.6, 10.3, 101.7}; /* the middle, left, right */
   double xyz[27];
   uint32_t tri[9];
   for (int k = 0; k < 3; k++) {
