@@ -10,21 +10,46 @@
 #include <time.h>
 #include <unistd.h>
 
-static int progress_bar(void *user, double fraction, const char *stage) {
-  (void)user;
+/* One bar per stage on stderr: drawn again as its fraction grows, left with its time when the stage ends (1) or
+ * another one starts. */
+static struct {
+  char stage[64];
+  int shown; /* a bar is on the line */
+  double t0, fraction;
+} bar;
+
+static void bar_draw(double fraction, int done) {
   int width = 30, filled = (int)(fraction * width + 0.5);
-  fprintf(stderr, "\r%-28.28s [", stage);
+  fprintf(stderr, "\r%-24.24s [", bar.stage);
   for (int i = 0; i < width; i++) fputc(i < filled ? '#' : '.', stderr);
   fprintf(stderr, "] %3d%%", (int)(fraction * 100 + 0.5));
-  if (fraction >= 1.0) fprintf(stderr, "\r%*s\r", 70, "");
+  if (done) fprintf(stderr, " %.2f s\n", cli_now() - bar.t0);
   fflush(stderr);
+  bar.shown = !done, bar.fraction = fraction;
+}
+
+static int progress_bar(void *user, double fraction, const char *stage) {
+  (void)user;
+  if (strncmp(bar.stage, stage, sizeof bar.stage - 1)) { /* a new stage: the last one's bar stays as it was */
+    if (bar.shown) bar_draw(bar.fraction, 1);
+    snprintf(bar.stage, sizeof bar.stage, "%s", stage);
+    bar.t0 = cli_now();
+  }
+  bar_draw(fraction, fraction >= 1.0);
+  if (fraction >= 1.0) bar.stage[0] = 0;
   return 0;
+}
+
+/* A line under the bar (which is drawn again at the next progress). */
+static void bar_clear(void) {
+  if (bar.shown) fprintf(stderr, "\r%*s\r", 72, ""), bar.shown = 0;
 }
 
 /* Warnings and notes of the library on stderr (errors come back through the context instead). */
 static void log_line(void *user, int level, const char *msg) {
   const cli *c = user;
   if (level == TBLD_LOG_ERROR) return;
+  bar_clear();
   fprintf(stderr, "%s: %s%s\n", c->prog, level == TBLD_LOG_WARNING ? "warning: " : "", msg);
 }
 
@@ -53,6 +78,7 @@ void cli_done(cli *c) {
 }
 
 static void vmessage(const cli *c, const char *fmt, va_list ap) {
+  bar_clear();
   fprintf(stderr, "%s: ", c->prog);
   vfprintf(stderr, fmt, ap);
   fputc('\n', stderr);

@@ -186,6 +186,9 @@ int main(int argc, char **argv) {
     cli_info(&c, "check     %zu triangles, %llu component(s), %llu border loop(s): %s (%.2f s); written to %s",
              tbld_mesh_num_triangles(c.ctx, scene), (unsigned long long)r.components,
              (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", t[5] - t[4], outp);
+    cli_info(&c, "time      terrain %.2f s, buildings %.2f s, U* %.2f s, simplification %.2f s, check %.2f s, writing "
+             "%.2f s: %.2f s in all", t[1] - t[0], t[2] - t[1], t[3] - t[2], t[4] - t[3], t[5] - t[4], t[6] - t[5],
+             t[6] - t[0]);
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the joined shell is not valid (run tbld-check)");
   }
   tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);

@@ -59,8 +59,8 @@ static int check_options(tbld_context *ctx, const tbld_extrude_options *o) {
   return TBLD_OK;
 }
 
-int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const tbld_grid *grid, const tbld_mesh *mesh,
-                           const tbld_extrude_options *opts, tbld_mesh **out) {
+static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld_grid *grid, const tbld_mesh *mesh,
+                        const tbld_extrude_options *opts, tbld_mesh **out) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, fp, "footprints is NULL");
@@ -130,4 +130,9 @@ int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const t
   if (rc == TBLD_OK && skipped)
     tbld__log(ctx, TBLD_LOG_WARNING, "%zu of %zu footprints skipped: not wholly over the terrain", skipped, fp->n);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_buildings_extrude(tbld_context *ctx, const tbld_footprints *fp, const tbld_grid *grid, const tbld_mesh *mesh,
+                           const tbld_extrude_options *opts, tbld_mesh **out) {
+  return TBLD__STAGE(ctx, "buildings", extrude_body(ctx, fp, grid, mesh, opts, out));
 }

@@ -345,8 +345,8 @@ static int check_polygon(tbld_context *ctx, const double *p, size_t n) {
   return rc;
 }
 
-int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *opts,
-                               tbld_mesh **out, tbld_contour_terrain_report *report) {
+static int contour_terrain_body(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *opts,
+                                tbld_mesh **out, tbld_contour_terrain_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, c, "contours is NULL");
@@ -424,4 +424,9 @@ int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const 
             r.summits, r.flat_found, r.flat_left, r.inserted, r.seconds_clean, r.seconds_cdt, r.seconds_heights);
   tbld__give_contour_terrain_report(report, &r);
   return tbld__ok(ctx);
+}
+
+int tbld_terrain_from_contours(tbld_context *ctx, const tbld_contours *c, const tbld_contour_terrain_options *opts,
+                               tbld_mesh **out, tbld_contour_terrain_report *report) {
+  return TBLD__STAGE(ctx, "terrain from contours", contour_terrain_body(ctx, c, opts, out, report));
 }

@@ -150,12 +150,39 @@ static void measures(const tbld_mesh *m, const uint8_t *deg, double *angles, siz
   *nang = na;
 }
 
-int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_options *opts,
-                    tbld_check_report *report) {
-  TBLD_CHECK_ARG(ctx, m && report, "mesh or report is NULL");
+/* A mesh's last full check (self-intersections counted up to max). */
+struct tbld__verdict {
+  uint64_t max;
+  tbld_check_report report;
+};
+
+/* The report kept with m for these options into *r: 1, or 0 when there is none. */
+static int cached(const tbld_mesh *m, const tbld_check_options *o, tbld_check_report *r) {
+  const struct tbld__verdict *v = __atomic_load_n(&m->verdict, __ATOMIC_ACQUIRE);
+  if (!v || !o->self_intersections || v->max != o->max_intersections) return 0;
+  *r = v->report;
+  return 1;
+}
+
+/* Keeps report r with m (the first one stays when two threads check m at once; a lack of memory keeps none). */
+static void keep(const tbld_mesh *m, const tbld_check_options *o, const tbld_check_report *r) {
+  struct tbld__verdict *v = o->self_intersections ? malloc(sizeof *v) : NULL, *none = NULL;
+  if (!v) return;
+  v->max = o->max_intersections, v->report = *r;
+  tbld_mesh *w = (tbld_mesh *)m; /* the verdict is no part of the mesh's value */
+  if (!__atomic_compare_exchange_n(&w->verdict, &none, v, 0, __ATOMIC_ACQ_REL, __ATOMIC_ACQUIRE)) free(v);
+}
+
+static int check_run(tbld_context *ctx, const tbld_mesh *m, const tbld_check_options *opts,
+                     tbld_check_report *report) {
   tbld_check_options o;
   if (tbld__check_check_report(ctx, report) != TBLD_OK || tbld__take_check_options(ctx, opts, &o) != TBLD_OK)
     return TBLD_EINVAL;
+  tbld_check_report known;
+  if (cached(m, &o, &known)) { /* checked before, and unchanged since */
+    tbld__give_check_report(report, &known);
+    return tbld__ok(ctx);
+  }
   tbld_check_report full = TBLD_CHECK_REPORT_INIT, *r = &full; /* given back at the caller's version */
   r->ex_nonmanifold_edge[0] = r->ex_nonmanifold_edge[1] = TBLD_NONE;
   r->ex_nonmanifold_vertex = r->ex_degenerate_face = TBLD_NONE;
@@ -174,8 +201,7 @@ int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opti
   unsigned char *refd = tbld__calloc(m->nv, 1), *onb = tbld__calloc(m->nv, 1);
   uint32_t *bverts = NULL, *bedges = NULL;
   if (!deg || !angles || !comp || !refd || !onb) goto oom;
-  if ((rc = tbld__progress(ctx, 0.0, "check: topology")) != TBLD_OK) goto out;
-  if (tbld__edges_build(m, &e) != TBLD_OK) goto oom;
+    if (tbld__edges_build(m, &e) != TBLD_OK) goto oom;
   r->edges = e.nedges;
   size_t nb = 0;
   for (size_t k = 0; k < e.nedges; k++) {
@@ -219,7 +245,7 @@ int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opti
   if (nc == SIZE_MAX) goto oom;
   r->components = nc;
 
-  if ((rc = tbld__progress(ctx, 0.2, "check: degenerate faces")) != TBLD_OK) goto out;
+  if ((rc = tbld__progress(ctx, 0.2)) != TBLD_OK) goto out;
   if ((rc = tbld_shim_degenerate_faces(ctx, m->xyz, m->tri, m->nt, deg)) != TBLD_OK) goto out;
   for (size_t f = 0; f < m->nt; f++)
     if (deg[f] && r->degenerate_faces++ == 0) r->ex_degenerate_face = (uint32_t)f;
@@ -242,10 +268,11 @@ int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opti
     goto out;
 
   if (o.self_intersections) {
-    if ((rc = tbld__progress(ctx, 0.4, "check: self-intersections")) != TBLD_OK) goto out;
+    if ((rc = tbld__progress(ctx, 0.3)) != TBLD_OK) goto out;
     tbld_shim_si si;
-    if ((rc = tbld__self_intersections(ctx, m->xyz, m->nv, m->tri, m->nt, deg, o.max_intersections, &si)) != TBLD_OK)
-      goto out;
+    tbld__progress_jobs(ctx, 0.3, 0.95);
+    rc = tbld__self_intersections(ctx, m->xyz, m->nv, m->tri, m->nt, deg, o.max_intersections, &si);
+      if (rc != TBLD_OK) goto out;
     r->self_intersections = si.pairs;
     r->self_intersections_checked = si.stopped ? 2 : 1;
     r->ex_intersection[0] = si.first[0];
@@ -265,8 +292,8 @@ int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opti
              r->tjunctions == 0;
   r->closed = r->valid && r->boundary_edges == 0 && m->nt > 0;
   r->single_border = r->valid && r->boundary_loops == 1;
-  rc = tbld__progress(ctx, 1.0, "check: done");
-  if (rc == TBLD_OK) rc = tbld__ok(ctx);
+  keep(m, &o, r);
+  rc = tbld__ok(ctx);
   goto out;
 oom:
   rc = tbld__error(ctx, TBLD_ENOMEM, "tbld_mesh_check: out of memory for %zu vertices, %zu triangles", m->nv, m->nt);
@@ -281,6 +308,12 @@ out:
   free(bverts);
   free(bedges);
   return rc;
+}
+
+int tbld_mesh_check(tbld_context *ctx, const tbld_mesh *m, const tbld_check_options *opts,
+                    tbld_check_report *report) {
+  TBLD_CHECK_ARG(ctx, m && report, "mesh or report is NULL");
+  return TBLD__STAGE(ctx, "check", check_run(ctx, m, opts, report));
 }
 
 static void defect(tbld__strbuf *b, int *first, const char *kind, uint64_t count, const char *what,

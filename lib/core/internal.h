@@ -19,6 +19,13 @@ struct tbld_context {
   tbld_progress_fn progress_fn;
   void *progress_user;
   int threads;
+  /* The outermost stage running (tbld__stage_begin): only it reports progress, so a stage called inside
+   * another (a check inside U*) draws no bar; jobs: the next tbld__parallel's jobs fill [lo, hi] of it. */
+  struct {
+    int depth, jobs;
+    const char *name;
+    double lo, hi;
+  } stage;
   struct {
     long batch_faces; /* TBLD_TEST_USTAR_BATCH_FACES */
     int no_avx2;      /* TBLD_TEST_GREEDY_NO_AVX2 */
@@ -31,6 +38,10 @@ struct tbld_mesh {
   uint32_t *tri;    /* 3*nt */
   uint8_t *label;   /* nt */
   int32_t *object;  /* nt */
+  /* The verdict of its last full check (core/check.c), so that the next stage reads it instead of checking
+   * again: set once (atomically), freed with the mesh. A mesh is not changed once it is handed on; code that
+   * changes one in place after that first calls tbld__mesh_changed. */
+  struct tbld__verdict *verdict;
 };
 
 struct tbld_lists {
@@ -72,10 +83,28 @@ double tbld__now(void);
  * lowest failed job's code with its message recorded on ctx. */
 int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *wctx, size_t i, void *user), void *user);
 /* Reports progress; returns TBLD_ECANCELED (recorded) when the callback asks to stop. */
-int tbld__progress(tbld_context *ctx, double fraction, const char *stage);
+/* Progress of the stage running: the fraction (0..1) of it done; only the outermost stage reports (a stage
+ * inside another, or a worker's context, says nothing). TBLD_ECANCELED when the callback cancels. */
+int tbld__progress(tbld_context *ctx, double fraction);
+/* A public entry point's work as one stage named name (0 reported when it is the outermost one), and its end
+ * (1 reported when rc is TBLD_OK): returns rc, or TBLD_ECANCELED. Every begin has its end. */
+int tbld__stage_begin(tbld_context *ctx, const char *name);
+int tbld__stage_end(tbld_context *ctx, int rc);
+/* The part [lo, hi] of its stage that the next tbld__parallel call fills as its jobs are done (other calls of
+ * tbld__parallel report nothing). */
+void tbld__progress_jobs(tbld_context *ctx, double lo, double hi);
+/* For tbld__parallel: whether its jobs report, and into which part (taken: the next call reports nothing). */
+int tbld__progress_take_jobs(tbld_context *ctx, double *lo, double *hi);
+/* The stage named name around the call expression (not evaluated when the start is canceled): returns its code. */
+#define TBLD__STAGE(ctx, name, call) \
+  tbld__stage_end((ctx), tbld__stage_begin((ctx), (name)) == TBLD_OK ? (call) : TBLD_ECANCELED)
+/* Whether ctx reports progress (the outermost stage runs on it and a callback is set). */
+int tbld__progress_on(const tbld_context *ctx);
 
 /* Allocates a mesh with room for nv vertices and nt faces (labels UNKNOWN, objects -1); NULL on OOM. */
 tbld_mesh *tbld__mesh_alloc(size_t nv, size_t nt);
+/* Drops m's check verdict: its geometry is about to change. */
+void tbld__mesh_changed(tbld_mesh *m);
 /* Closed mesh m made to face outward (every face reversed when its signed volume is negative), and its faces
  * of label UNKNOWN labelled by their normal: ROOF within 60 degrees of up, BASE of down, WALL otherwise.
  * Returns 1 when the faces were reversed. */

@@ -60,7 +60,13 @@ void tbld_mesh_free(tbld_mesh *m) {
   free(m->tri);
   free(m->label);
   free(m->object);
+  free(m->verdict);
   free(m);
+}
+
+void tbld__mesh_changed(tbld_mesh *m) {
+  free(m->verdict);
+  m->verdict = NULL;
 }
 
 int tbld_mesh_new(tbld_context *ctx, const double *xyz, size_t nverts, const uint32_t *tris, size_t ntris,
@@ -214,6 +220,7 @@ int tbld_mesh_translate(tbld_context *ctx, const tbld_mesh *mesh, double dx, dou
   TBLD_CHECK_ARG(ctx, isfinite(dx) && isfinite(dy) && isfinite(dz), "offset is not finite");
   int rc = tbld_mesh_append(ctx, mesh, NULL, 0, out);
   if (rc != TBLD_OK) return rc;
+  tbld__mesh_changed(*out);
   for (size_t i = 0; i < mesh->nv; i++) {
     (*out)->xyz[3 * i] += dx;
     (*out)->xyz[3 * i + 1] += dy;

@@ -31,6 +31,10 @@ typedef struct {
   tbld_context **ctx;     /* per worker */
   size_t *failed_at;      /* per worker: the first job that failed there */
   job_log *logs;          /* per job, when the caller logs */
+  tbld_context *caller;   /* when it reports progress: the jobs done, from this thread (worker 0), into [lo, hi] */
+  double lo, hi;
+  size_t done;
+  int canceled;
 } pool;
 
 static void *worker(void *arg) {
@@ -45,6 +49,16 @@ static void *worker(void *arg) {
     if (i == SIZE_MAX) break;
     if (p->logs) tbld_context_set_log(p->ctx[w], keep_line, &p->logs[i], p->ctx[w]->log_level);
     p->rc[i] = p->job(p->ctx[w], i, p->user);
+    pthread_mutex_lock(&p->lock);
+    size_t done = ++p->done;
+    pthread_mutex_unlock(&p->lock);
+    if (w == 0 && p->caller && p->rc[i] == TBLD_OK && tbld__progress(p->caller, p->lo + (p->hi - p->lo) * (double)done / (double)p->njobs) != TBLD_OK) {
+      p->canceled = 1;
+      pthread_mutex_lock(&p->lock);
+      p->next = p->njobs;
+      pthread_mutex_unlock(&p->lock);
+      break;
+    }
     if (p->rc[i] != TBLD_OK) {
       p->failed_at[w] = i;
       pthread_mutex_lock(&p->lock);
@@ -57,6 +71,8 @@ static void *worker(void *arg) {
 }
 
 int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *, size_t, void *), void *user) {
+  double lo = 0, hi = 1;
+  int report = tbld__progress_take_jobs(ctx, &lo, &hi);
   if (!njobs) return TBLD_OK;
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   size_t nt = ctx->threads > 0 ? (size_t)ctx->threads : cores > 0 ? (size_t)cores : 1;
@@ -64,7 +80,7 @@ int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *, s
   if (nt > 64) nt = 64;
   pool p;
   memset(&p, 0, sizeof p);
-  p.njobs = njobs, p.job = job, p.user = user;
+  p.njobs = njobs, p.job = job, p.user = user, p.caller = report ? ctx : NULL, p.lo = lo, p.hi = hi;
   p.rc = tbld__calloc(njobs, sizeof(int));
   p.ctx = tbld__calloc(nt, sizeof(tbld_context *));
   p.failed_at = tbld__calloc(nt, sizeof(size_t));
@@ -102,8 +118,8 @@ int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *, s
     free(p.logs[i].level), free(p.logs[i].msg);
   }
   free(p.logs);
-  rc = TBLD_OK;
-  if (first != SIZE_MAX) rc = tbld__error(ctx, p.rc[first], "%s", p.ctx[fw]->msg);
+  rc = p.canceled ? TBLD_ECANCELED : TBLD_OK; /* the caller's context says so already */
+  if (first != SIZE_MAX && !p.canceled) rc = tbld__error(ctx, p.rc[first], "%s", p.ctx[fw]->msg);
   for (size_t w = 0; w < nt; w++) tbld_context_free(p.ctx[w]);
   free(p.rc), free(p.ctx), free(p.failed_at), free(th), free(args);
   return rc;

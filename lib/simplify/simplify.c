@@ -3,8 +3,8 @@
 
 #include "polyset.h"
 
-int tbld_mesh_simplify(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simplify_options *opts, tbld_mesh **out,
-                       tbld_simplify_report *report) {
+static int simplify_body(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simplify_options *opts, tbld_mesh **out,
+                         tbld_simplify_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
@@ -19,10 +19,16 @@ int tbld_mesh_simplify(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simp
   int rc = tbld_mesh_cluster(ctx, mesh, o.cluster, &ps);
   double t1 = tbld__now();
   tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
+  if (rc == TBLD_OK) rc = tbld__progress(ctx, 0.3); /* the triangulation: the rest */
   if (rc == TBLD_OK) rc = tbld_polyset_triangulate(ctx, ps, mesh, &q, out, &r);
   tbld_polyset_free(ps);
   if (rc != TBLD_OK) return rc;
   r.seconds_cluster = t1 - t0;
   tbld__give_simplify_report(report, &r);
   return tbld__ok(ctx);
+}
+
+int tbld_mesh_simplify(tbld_context *ctx, const tbld_mesh *mesh, const tbld_simplify_options *opts, tbld_mesh **out,
+                       tbld_simplify_report *report) {
+  return TBLD__STAGE(ctx, "simplification", simplify_body(ctx, mesh, opts, out, report));
 }

@@ -58,6 +58,7 @@ typedef struct {
   uint8_t *force, *dirty, *next_dirty;
   int restart;
   int attempt, rekeep; /* run()'s attempt; a height field asked for dropped contour points back (keep) */
+  double done;         /* the progress reported */
   /* scratch */
   ringpt *rp;
   size_t cap_rp;
@@ -474,7 +475,7 @@ static int assemble(const tri_state *s, uint32_t **tri, uint32_t **poly, size_t 
  * gets more than two faces or two faces the same way round: those polygons keep their faces. Returns how
  * many were given up, or SIZE_MAX on OOM. */
 static size_t overlaps(tri_state *s, const uint32_t *tri, const uint32_t *poly, size_t nt) {
-  tbld_mesh view = {s->nX, nt, s->X, (uint32_t *)tri, NULL, NULL};
+  tbld_mesh view = {s->nX, nt, s->X, (uint32_t *)tri, NULL, NULL, NULL};
   tbld__edges e;
   if (tbld__edges_build(&view, &e) != TBLD_OK) return SIZE_MAX;
   size_t bad = 0;
@@ -524,6 +525,8 @@ static int run(tri_state *s) {
      * asks for no more, so that ends); the planes may ask for three rounds after the TINs' one (round 5): the
      * TINs' requests cut walls that then need cuts of their own */
     for (int round = 0; round < 10 && rc == TBLD_OK && !s->restart; round++) {
+      s->done = fmax(s->done, round / 10.0); /* the rounds of the attempts: never back */
+      if ((rc = tbld__progress(s->ctx, 0.3 + 0.7 * s->done)) != TBLD_OK) break; /* after clustering's 30 % */
       memset(s->next_dirty, 0, ps->n);
       size_t any = 0;
       for (int big = 0; big < 2; big++) /* the height fields last: a polygon given up starts all again */

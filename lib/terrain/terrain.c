@@ -182,7 +182,7 @@ static int check_options(tbld_context *ctx, const tbld_grid *g, const tbld_terra
   return TBLD_OK;
 }
 
-int tbld_terrain_from_grid(tbld_context *ctx, const tbld_grid *g, const tbld_terrain_options *opts, tbld_mesh **out) {
+static int grid_terrain_body(tbld_context *ctx, const tbld_grid *g, const tbld_terrain_options *opts, tbld_mesh **out) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, g, "grid is NULL");
@@ -209,4 +209,8 @@ int tbld_terrain_from_grid(tbld_context *ctx, const tbld_grid *g, const tbld_ter
   free(T.pt), free(T.tri);
   free(L.z), free(L.cell_ok);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_terrain_from_grid(tbld_context *ctx, const tbld_grid *g, const tbld_terrain_options *opts, tbld_mesh **out) {
+  return TBLD__STAGE(ctx, "terrain", grid_terrain_body(ctx, g, opts, out));
 }

@@ -539,7 +539,7 @@ static int greedy_start(greedy *g) {
  * cancellation there (or an error in any strip) stops them all. */
 static int tile_progress(tile *T, double f) {
   tile_sync *S = T->sync;
-  if (!S) return tbld__progress(T->ctx, f, "adaptive terrain");
+  if (!S) return tbld__progress(T->ctx, f);
   pthread_mutex_lock(&S->lock);
   S->done[T->me] = f;
   double mean = 0;
@@ -547,7 +547,7 @@ static int tile_progress(tile *T, double f) {
   int stop = S->stop;
   pthread_mutex_unlock(&S->lock);
   if (stop) return TBLD_ECANCELED;
-  int rc = T->ctx ? tbld__progress(T->ctx, mean, "adaptive terrain") : TBLD_OK;
+  int rc = T->ctx ? tbld__progress(T->ctx, mean) : TBLD_OK;
   if (rc != TBLD_OK) {
     pthread_mutex_lock(&S->lock);
     S->stop = 1;

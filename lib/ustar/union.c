@@ -109,10 +109,12 @@ static int mend_all(tbld_context *ctx, const tbld_union_options *o, tbld_mesh **
   size_t n = 0;
   for (size_t s = 0; s < ns && rc == TBLD_OK; s++) {
     int ok = 0;
+    if (s % 64 == 0 && (rc = tbld__progress(ctx, 0.1 * (double)s / (double)ns)) != TBLD_OK) break;
     rc = solid_ok(ctx, piece[s], &ok, &M.why[n]);
     if (rc == TBLD_OK && !ok) M.unfit[n++] = s;
   }
   double t0 = tbld__now();
+  tbld__progress_jobs(ctx, 0.1, 0.4);
   if (rc == TBLD_OK) rc = tbld__parallel(ctx, n, mend_unfit, &M);
   if (rc == TBLD_OK && n) tbld__log(ctx, TBLD_LOG_INFO, "solid union: %zu unfit solids mended in %.2f s", n, tbld__now() - t0);
   for (size_t i = 0; rc == TBLD_OK && i < n; i++) rep->repaired += M.fate[i] == 1, rep->left_out += M.fate[i] == 2;
@@ -143,6 +145,7 @@ static int grown(tbld_context *ctx, const tbld_mesh *s, double d, tbld_mesh **ou
   double *n = tbld__malloc(3 * s->nv + 1, sizeof(double));
   int rc = n ? tbld_mesh_vertex_normals(ctx, s, n, 3 * s->nv) : tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   if (rc == TBLD_OK) rc = tbld_mesh_append(ctx, s, NULL, 0, out);
+  if (rc == TBLD_OK) tbld__mesh_changed(*out);
   for (size_t v = 0; rc == TBLD_OK && v < s->nv; v++) {
     double *q = n + 3 * v;
     tbld__normalize(q);
@@ -246,7 +249,7 @@ static tbld_mesh *concat(tbld_mesh *const *m, size_t n) {
   return c;
 }
 
-int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_union_options *opts, tbld_mesh **out,
+static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_union_options *opts, tbld_mesh **out,
                       tbld_union_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
@@ -335,8 +338,9 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
       size_t at = G.goff[order[find(up, byx[i].s)] + 1]++;
       G.gsol[at] = byx[i].s, G.solid[at] = piece[byx[i].s], piece[byx[i].s] = NULL;
     }
+    tbld__progress_jobs(ctx, 0.4, 0.98);
     rc = tbld__parallel(ctx, ngroups, union_group, &G);
-    if (rc != TBLD_OK) {
+      if (rc != TBLD_OK) {
       char why[TBLD_ERRMSG_MAX];
       snprintf(why, sizeof why, "%s", tbld_context_errmsg(ctx));
       rc = tbld__error(ctx, rc, "solid union: %s", why);
@@ -375,4 +379,9 @@ int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   free(comp), free(faces), free(off), free(order), free(up), free(box), free(piece);
   tbld__edges_free(&e);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_solids_union(tbld_context *ctx, const tbld_mesh *solids, const tbld_union_options *opts, tbld_mesh **out,
+                      tbld_union_report *report) {
+  return TBLD__STAGE(ctx, "union", union_body(ctx, solids, opts, out, report));
 }

@@ -27,7 +27,7 @@ static size_t find(size_t *up, size_t a) {
 static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, size_t nreal, const tbld__sider *other, int keep,
                         int on_same, int on_opp, uint8_t *keepf, size_t *npatch, size_t *nkept) {
   *npatch = *nkept = 0;
-  tbld_mesh view = {c->nv, c->nt, c->xyz, c->tri, NULL, NULL};
+  tbld_mesh view = {c->nv, c->nt, c->xyz, c->tri, NULL, NULL, NULL};
   int64_t *adj = tbld__malloc(3 * c->nt + 1, sizeof(int64_t));
   uint64_t *cut = tbld__malloc(c->ncut + 1, sizeof(uint64_t));
   size_t *up = tbld__malloc(c->nt + 1, sizeof(size_t)), *best = tbld__malloc(c->nt + 1, sizeof(size_t));
@@ -174,8 +174,8 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   return tbld__ustar_run(ctx, a, b, keep_a, keep_b, 0, out, report);
 }
 
-int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
-                    tbld_mesh **out, tbld_ustar_report *report) {
+static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
+                      tbld_mesh **out, tbld_ustar_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, a && b, "a or b is NULL");
@@ -190,8 +190,10 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
   memset(c, 0, sizeof c);
   double t0 = tbld__now(), tc, tk, ts;
   inputs in = {{a, b}}; /* both at once, on two threads (B alone when A is known valid) */
+  tbld__progress_jobs(ctx, 0, 0.25);
   int rc = a_checked ? check_input(ctx, b, "B") : tbld__parallel(ctx, 2, check_job, &in);
   tc = tbld__now();
+  tbld__progress_jobs(ctx, 0.25, 0.85);
   /* B beyond an open A's border: a skirt up (down) from the border cuts it off on the side B is kept on */
   if (rc == TBLD_OK) rc = tbld__ustar_skirt(ctx, a, b, keep_b, &skirted);
   const tbld_mesh *aa = skirted ? skirted : a;
@@ -205,6 +207,8 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
    * an intersection (keep_a == keep_b), where they are opposite for a difference; B's never. */
   int same = keep_a == keep_b;
   classify cl[2] = {{&c[0], a->nt, b, keep_a, same, !same, {0}, ka, 0, 0}, {&c[1], b->nt, aa, keep_b, 0, 0, {0}, kb, 0, 0}};
+  if (rc == TBLD_OK) rc = tbld__progress(ctx, 0.85);
+  tbld__progress_jobs(ctx, 0.85, 0.95);
   if (rc == TBLD_OK) rc = tbld__parallel(ctx, 2, classify_job, cl);
   rep.patches_a = cl[0].npatch, rep.kept_a = cl[0].nkept, rep.patches_b = cl[1].npatch, rep.kept_b = cl[1].nkept;
   if (rc == TBLD_OK) rc = untouched(ctx, &c[1], kb, &rep);
@@ -282,4 +286,9 @@ int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, i
   tbld_mesh_free(skirted);
   tbld_shim_corefined_free(&c[0]), tbld_shim_corefined_free(&c[1]);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
+                    tbld_mesh **out, tbld_ustar_report *report) {
+  return TBLD__STAGE(ctx, "U*", ustar_body(ctx, a, b, keep_a, keep_b, a_checked, out, report));
 }

@@ -1,7 +1,9 @@
 """The command-line drivers tbld-check and tbld-convert, and agreement with ../shared/tools/meshcheck."""
 import glob
 import json
+import itertools
 import os
+import pty
 import random
 import re
 import subprocess
@@ -233,6 +235,53 @@ class AgreesWithMeshcheck(unittest.TestCase):
             hits += ours["self_intersections"] > 0
             os.remove(path)
         self.assertGreater(hits, 20)  # the soups do intersect: the test can fail
+
+
+def on_terminal(*args):
+    """Runs a driver with its output streams on a pseudo-terminal; returns its exit code and what it wrote."""
+    master, slave = pty.openpty()
+    p = subprocess.Popen([os.path.join(BIN, args[0])] + list(args[1:]), stdin=subprocess.DEVNULL, stdout=slave,
+                         stderr=slave)
+    os.close(slave)
+    out = b""
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # the child closed the terminal
+            break
+        if not chunk:
+            break
+        out += chunk
+    os.close(master)
+    return p.wait(), out.decode(errors="replace")
+
+
+BAR = r"\r(\S[^\r\n\[]*?)\s*\[[#.]+\]\s+(\d+)%"
+
+
+class ProgressBars(unittest.TestCase):
+    """tbld-scene draws one bar per stage on a terminal (none for the stages inside another), and none when
+    quiet or not on a terminal; its summary ends with the time per stage."""
+
+    def test_one_bar_per_stage(self):
+        out = os.path.join(TMP, "bars.ply")
+        rc, text = on_terminal("tbld-scene", "--demo", "-o", out)
+        self.assertEqual(rc, 0, text[-2000:])
+        done = re.findall(r"\r(\S[^\r\n\[]*?)\s*\[#+\] 100% [\d.]+ s\r?\n", text)
+        self.assertEqual(done, ["terrain", "buildings", "U*", "simplification", "check"])
+        for stage, marks in itertools.groupby(re.findall(BAR, text), key=lambda m: m[0]):
+            pcts = [int(m[1]) for m in marks]
+            self.assertEqual(pcts, sorted(pcts), stage)
+            self.assertEqual((pcts[0], pcts[-1]), (0, 100), stage)
+        self.assertRegex(text, r"time +terrain [\d.]+ s, buildings [\d.]+ s, U\* [\d.]+ s, simplification [\d.]+ s, "
+                               r"check [\d.]+ s, writing [\d.]+ s: [\d.]+ s in all")
+        rc, text = on_terminal("tbld-scene", "--demo", "-q", "-o", out)
+        self.assertEqual((rc, text), (0, ""))
+        rc, _, err = run("tbld-scene", "--demo", "-o", out)
+        self.assertEqual(rc, 0)
+        self.assertNotRegex(err, BAR)
+        self.assertIn("s in all", err)
+        os.remove(out)
 
 
 if __name__ == "__main__":

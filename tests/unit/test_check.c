@@ -256,11 +256,47 @@ static void self_intersections_split_for_threads(void **state) {
   tbld_mesh_free(all), tbld_mesh_free(stick), tbld_mesh_free(g);
 }
 
+/* Counts the progress reports of a stage's work (its start, 0, and end, 1, come even with nothing to do). */
+static int count_progress(void *user, double fraction, const char *stage) {
+  (void)stage;
+  *(int *)user += fraction > 0 && fraction < 1;
+  return 0;
+}
+
+/* A mesh keeps its check's verdict: checked again with the same options it is not walked again (no progress),
+ * and gives the same report; other options, or a changed copy, are checked anew. */
+static void verdict_is_kept(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *g = tt_grid(ctx, 30, 20, wave), *moved = NULL;
+  int calls = 0;
+  tbld_context_set_progress(ctx, count_progress, &calls);
+  tbld_check_report a = check(ctx, g);
+  int first = calls;
+  assert_true(first > 0);
+  tbld_check_report b = check(ctx, g);
+  assert_int_equal(calls, first);
+  assert_memory_equal(&a, &b, sizeof a);
+  tbld_check_options o = TBLD_CHECK_OPTIONS_INIT;
+  o.max_intersections = 7;
+  tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, g, &o, &c), TBLD_OK);
+  assert_true(calls > first);
+  assert_true(c.valid);
+  int before = calls;
+  assert_int_equal(tbld_mesh_translate(ctx, g, 0, 0, 1, &moved), TBLD_OK);
+  tbld_check_report d = check(ctx, moved);
+  assert_true(calls > before);
+  assert_true(d.valid);
+  assert_true(d.bbox[2] == a.bbox[2] + 1);
+  tbld_context_set_progress(ctx, NULL, NULL);
+  tbld_mesh_free(moved), tbld_mesh_free(g);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       TT(closed_cube_is_valid_and_closed), TT(slivers_counted), TT(open_cube_is_valid_not_closed), TT(each_defect_is_named),
       TT(examples_point_at_the_defect), TT(options_skip_and_limit), TT(report_version_is_checked),
-      TT(terrain_grid_and_empty_mesh), TT(unwelded_copy_is_caught), TT(self_intersections_split_for_threads),
+      TT(terrain_grid_and_empty_mesh), TT(unwelded_copy_is_caught), TT(self_intersections_split_for_threads), TT(verdict_is_kept),
   };
   return cmocka_run_group_tests_name("check", tests, NULL, NULL);
 }

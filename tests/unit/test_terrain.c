@@ -213,7 +213,7 @@ static void adaptive_bound_and_budget(void **state) {
 static int cancel_adaptive(void *user, double f, const char *stage) {
   int *calls = user;
   assert_true(f >= 0 && f <= 1);
-  return strcmp(stage, "adaptive terrain") == 0 && ++*calls == 2; /* reported once, then cancelled */
+  return strcmp(stage, "terrain") == 0 && ++*calls == 2; /* started, reported once: cancelled */
 }
 
 /* A grid wide enough to be triangulated in strips (shared out between the threads) sharing their border

@@ -380,8 +380,49 @@ static void solids_union(void **state) {
   tbld_mesh_free(cut), tbld_mesh_free(all);
 }
 
+/* What the progress callback was told: the stages, in order, and whether each one's fractions rose from 0 to 1. */
+typedef struct {
+  char stage[8][32];
+  int n, ok;
+  double last;
+} progress_log;
+
+static int on_progress(void *user, double f, const char *stage) {
+  progress_log *p = user;
+  if (!p->n || strcmp(p->stage[p->n - 1], stage)) { /* a new stage: the last one ended at 1, this one starts at 0 */
+    if ((p->n && p->last != 1) || f != 0 || p->n == 8) p->ok = 0;
+    if (p->n < 8) snprintf(p->stage[p->n++], sizeof p->stage[0], "%s", stage);
+  } else if (f < p->last) p->ok = 0;
+  p->last = f;
+  return 0;
+}
+
+/* One bar per stage: U* and the union report as one stage each, 0 to 1, and the checks (and the U* joins
+ * of the union) inside them say nothing of their own. */
+static void progress_once_per_stage(void **state) {
+  tbld_context *ctx = *state;
+  TT_SKIP_UNDER_VALGRIND();
+  const double sq[8] = {1.5, 1.5, 3.5, 1.5, 3.5, 3.5, 1.5, 3.5}, h[1] = {5};
+  tbld_mesh *t = flat_terrain(ctx), *b = boxes(ctx, sq, 1, h), *u = NULL;
+  progress_log p = {.ok = 1};
+  tbld_context_set_progress(ctx, on_progress, &p);
+  assert_int_equal(tbld_ustar(ctx, t, b, TBLD_SIDE_POS, TBLD_SIDE_POS, &u, NULL), TBLD_OK);
+  assert_int_equal(p.n, 1);
+  assert_string_equal(p.stage[0], "U*");
+  assert_true(p.ok && p.last == 1);
+  tbld_mesh *two[2] = {box(ctx, 0, 0, 0, 2, 2, 2), box(ctx, 1, 1, 1, 3, 3, 3)}, *v = NULL;
+  tbld_mesh *all = solids(ctx, two, 2);
+  memset(&p, 0, sizeof p), p.ok = 1;
+  assert_int_equal(tbld_solids_union(ctx, all, NULL, &v, NULL), TBLD_OK);
+  assert_int_equal(p.n, 1);
+  assert_string_equal(p.stage[0], "union");
+  assert_true(p.ok && p.last == 1);
+  tbld_context_set_progress(ctx, NULL, NULL);
+  tbld_mesh_free(u), tbld_mesh_free(v), tbld_mesh_free(all), tbld_mesh_free(t), tbld_mesh_free(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(four_combinations), TT(coplanar), TT(over_the_border), TT(scene), TT(random_scenes), TT(refusals),
-                                     TT(solids_union), TT(unfit_repaired)};
+                                     TT(solids_union), TT(unfit_repaired), TT(progress_once_per_stage)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
