@@ -1,5 +1,7 @@
-/* bench_terrain: grid -> TIN against the anchors (bare loop, hmm counts), the bound verified per sample.
- * Usage: bench_terrain FUJI.asc [RAINIER.tif]   (Fuji is padded to 513 x 513 as the anchors were) */
+/* bench_terrain: grid -> TIN against the anchors, the bound verified per sample: a bare loop, and hmm's library
+ * call on the same grid (hmm_bench of ../shared/anchors/hmm, in its own process), the two alternating.
+ * Usage: bench_terrain FUJI.asc [RAINIER.tif] [--hmm DIR]   (Fuji is padded to 513 x 513 as hmm's grids are;
+ * DIR: what ../shared/anchors/hmm/build.sh prints) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +13,11 @@
 #include "bench_util.h"
 
 enum { REPEAT = 7 };
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
 
 static void die(tbld_context *ctx, const char *what) { bench_die("bench_terrain", ctx, what); }
 
@@ -66,8 +73,31 @@ typedef struct {
   size_t uncovered;
 } result;
 
-static result run(tbld_context *ctx, const tbld_grid *g, double max_error) {
-  result r = {1e30, 0, 0, 0};
+/* An anchor run alternating with ours: its command (NULL: none), and its median ms and triangles. */
+typedef struct {
+  const char *cmd; /* printf format of the command, taking the max error */
+  double ms;
+  size_t tris;
+} anchor;
+
+/* The anchor once: its ms (triangles into *tris), or -1 when it did not run. */
+static double anchor_once(const anchor *a, double max_error, size_t *tris) {
+  char cmd[1024], line[256];
+  snprintf(cmd, sizeof cmd, a->cmd, max_error);
+  FILE *p = popen(cmd, "r");
+  double ms = -1;
+  while (p && fgets(line, sizeof line, p)) {
+    size_t np = 0;
+    if (sscanf(line, "hmm lib err %*g: %zu points, %zu triangles, ms median %lf", &np, tris, &ms) != 3) ms = -1;
+  }
+  if (p) pclose(p);
+  return ms;
+}
+
+/* Our call REPEAT times (the median), alternating with the anchor's when there is one (its median too). */
+static result run(tbld_context *ctx, const tbld_grid *g, double max_error, anchor *a) {
+  result r = {0, 0, 0, 0};
+  double ours[REPEAT], theirs[REPEAT];
   tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
   o.max_error = max_error;
   tbld_mesh *m = NULL;
@@ -75,9 +105,15 @@ static result run(tbld_context *ctx, const tbld_grid *g, double max_error) {
     tbld_mesh_free(m);
     double t0 = now();
     if (tbld_terrain_from_grid(ctx, g, &o, &m) != TBLD_OK) die(ctx, "terrain");
-    double dt = 1e3 * (now() - t0);
-    if (dt < r.ms) r.ms = dt;
+    ours[k] = 1e3 * (now() - t0);
+    if (a && a->cmd && (theirs[k] = anchor_once(a, max_error, &a->tris)) < 0) {
+      fprintf(stderr, "bench_terrain: the anchor did not run: %s\n", a->cmd);
+      exit(2);
+    }
   }
+  qsort(ours, REPEAT, sizeof *ours, cmp_double);
+  r.ms = ours[REPEAT / 2];
+  if (a && a->cmd) qsort(theirs, REPEAT, sizeof *theirs, cmp_double), a->ms = theirs[REPEAT / 2];
   r.tris = tbld_mesh_num_triangles(ctx, m);
   tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
   if (tbld_grid_deviation_measure(ctx, g, m, &d) != TBLD_OK) die(ctx, "deviation");
@@ -87,72 +123,93 @@ static result run(tbld_context *ctx, const tbld_grid *g, double max_error) {
   return r;
 }
 
+/* The grid as hmm reads it: raw little-endian float32, row-major, north first. */
+static void write_f32(tbld_context *ctx, const tbld_grid *g, const char *path) {
+  tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
+  tbld_grid_get_geometry(ctx, g, &G);
+  const double *z = tbld_grid_values(ctx, g);
+  FILE *f = fopen(path, "wb");
+  if (!f) die(ctx, path);
+  for (size_t j = G.ny; j-- > 0;)
+    for (size_t i = 0; i < G.nx; i++) {
+      float v = (float)z[j * G.nx + i];
+      fwrite(&v, sizeof v, 1, f);
+    }
+  fclose(f);
+}
+
 static void line(const char *what, result r, const char *anchor) {
   printf("| %-30s | %9zu | %9.2f | %11.4f | %9zu | %-34s |\n", what, r.tris, r.ms, r.max_err, r.uncovered, anchor);
 }
 
 static void table_head(const char *title) {
   printf("\n%s\n\n", title);
-  printf("| %-30s | %9s | %9s | %11s | %9s | %-34s |\n", "run", "triangles", "ms (best)", "true max err",
+  printf("| %-30s | %9s | %9s | %11s | %9s | %-34s |\n", "run", "triangles", "ms (median)", "true max err",
          "uncovered", "anchor (same grid)");
   printf("|--------------------------------|-----------|-----------|-------------|-----------|------------------------------------|\n");
 }
 
 int main(int argc, char **argv) {
-  if (argc < 2) {
-    fprintf(stderr, "usage: bench_terrain FUJI.asc [RAINIER.tif]\n");
+  const char *paths[2] = {NULL, NULL}, *hmm = NULL;
+  for (int i = 1, n = 0; i < argc; i++)
+    if (!strcmp(argv[i], "--hmm") && i + 1 < argc) hmm = argv[++i];
+    else if (n < 2) paths[n++] = argv[i];
+  if (!paths[0]) {
+    fprintf(stderr, "usage: bench_terrain FUJI.asc [RAINIER.tif] [--hmm DIR]\n");
     return 2;
   }
   tbld_context *ctx = NULL;
   tbld_context_new(&ctx);
   tbld_grid *raw = NULL;
-  if (tbld_grid_read_asc(ctx, argv[1], &raw) != TBLD_OK) die(ctx, argv[1]);
+  if (tbld_grid_read_asc(ctx, paths[0], &raw) != TBLD_OK) die(ctx, paths[0]);
   tbld_grid *g = pad_513(ctx, raw);
   tbld_grid_free(raw);
+  char f32[256], cmd[1024];
+  anchor a = {NULL, 0, 0};
+  if (hmm) { /* hmm_bench on the same grid, one timed call per run (and one untimed before it) */
+    snprintf(f32, sizeof f32, "%s/fuji_513.f32", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+    write_f32(ctx, g, f32);
+    snprintf(cmd, sizeof cmd, "%s/hmm_bench %s 513 513 1 %%g", hmm, f32);
+    a.cmd = cmd;
+  }
 
   double sink = 0, bare = 1e30;
   for (int k = 0; k < REPEAT; k++) bare = fmin(bare, bare_loop(g, ctx, &sink));
   table_head("Fuji 513 x 513 (pixel units, heights in m)");
-  result f = run(ctx, g, 0.0);
+  result f = run(ctx, g, 0.0, NULL);
   char buf[64];
   snprintf(buf, sizeof buf, "bare loop %.2f ms (ratio %.2f)", 1e3 * bare, f.ms / (1e3 * bare));
   line("full resolution", f, buf);
   static const double err[3] = {1.0, 5.0, 20.0};
-  static const size_t hmm_tris[3] = {378237, 123966, 20554};
-  static const double hmm_ms[3] = {479.0, 170.0, 33.0};
-  for (int k = 0; k < 3; k++) {
-    result r = run(ctx, g, err[k]);
-    char what[48], anc[96];
-    snprintf(what, sizeof what, "adaptive, max error %g m", err[k]);
-    snprintf(anc, sizeof anc, "hmm %zu (%+.2f%%), %.0f ms (%.1fx)", hmm_tris[k],
-             100.0 * ((double)r.tris / (double)hmm_tris[k] - 1.0), hmm_ms[k], hmm_ms[k] / r.ms);
-    line(what, r, anc);
-  }
-  tbld_context_set_threads(ctx, 1); /* the same strips one after the other: the speed per core against hmm's */
-  for (int k = 0; k < 3; k++) {
-    result r = run(ctx, g, err[k]);
-    char what[48], anc[96];
-    snprintf(what, sizeof what, "one thread, max error %g m", err[k]);
-    snprintf(anc, sizeof anc, "hmm %.0f ms, one thread (%.1fx)", hmm_ms[k], hmm_ms[k] / r.ms);
-    line(what, r, anc);
+  for (int t = 0; t < 2; t++) { /* all threads; then one, the strips one after the other: the speed per core */
+    tbld_context_set_threads(ctx, t ? 1 : 0);
+    for (int k = 0; k < 3; k++) {
+      result r = run(ctx, g, err[k], &a);
+      char what[48], anc[96] = "";
+      snprintf(what, sizeof what, "%s, max error %g m", t ? "one thread" : "adaptive", err[k]);
+      if (a.cmd)
+        snprintf(anc, sizeof anc, "hmm %zu (%+.2f%%), %.1f ms (%.2fx)", a.tris,
+                 100.0 * ((double)r.tris / (double)a.tris - 1.0), a.ms, a.ms / r.ms);
+      line(what, r, anc);
+    }
   }
   tbld_context_set_threads(ctx, 0);
   tbld_grid_free(g);
 
-  if (argc > 2) {
+  if (paths[1]) {
     tbld_grid *rg = NULL;
-    if (tbld_grid_read(ctx, argv[2], NULL, &rg) != TBLD_OK) die(ctx, argv[2]);
+    if (tbld_grid_read(ctx, paths[1], NULL, &rg) != TBLD_OK) die(ctx, paths[1]);
     tbld_grid_geometry G = TBLD_GRID_GEOMETRY_INIT;
     tbld_grid_get_geometry(ctx, rg, &G);
     char title[128];
     snprintf(title, sizeof title, "SRTM Mt Rainier, reprojected to UTM: %zu x %zu samples, %.1f m cells", G.nx, G.ny,
              G.dx);
     table_head(title);
-    line("full resolution", run(ctx, rg, 0.0), "");
+    line("full resolution", run(ctx, rg, 0.0, NULL), "");
     for (int k = 0; k < 3; k++) {
       char what[48];
       snprintf(what, sizeof what, "adaptive, max error %g m", err[k]);
-      line(what, run(ctx, rg, err[k]), "");
+      line(what, run(ctx, rg, err[k], NULL), "");
     }
     tbld_grid_free(rg);
   }
