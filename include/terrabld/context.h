@@ -17,8 +17,8 @@ typedef void (*tbld_log_fn)(void *user, int level, const char *msg);
 /** Receives progress in [0, 1] and a stage name; return non-zero to cancel (the call then fails with
  *  TBLD_ECANCELED). Each long call is one stage, reported from 0 to 1 on the calling thread, its fraction never
  *  going back; a stage run inside another (the check inside tbld_ustar, the joins of tbld_solids_union) reports
- *  nothing of its own. The stages: "terrain", "terrain from contours", "buildings", "U*", "union",
- *  "simplification", "check". \since 0.1 */
+ *  nothing of its own. The stages: "grid", "contours", "footprints" (the readers), "terrain", "terrain from
+ *  contours", "buildings", "U*", "union", "simplification", "check". \since 0.1 */
 typedef int (*tbld_progress_fn)(void *user, double fraction, const char *stage);
 
 /** Creates a context; free it with tbld_context_free(). Returns TBLD_OK or TBLD_ENOMEM. \since 0.1 */

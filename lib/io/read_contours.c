@@ -123,8 +123,8 @@ static int format_of(const char *path) {
   return TBLD_CONTOURS_OGR;
 }
 
-int tbld_contours_read(tbld_context *ctx, const char *path, const tbld_contours_read_options *opts,
-                       tbld_contours **out) {
+static int contours_body(tbld_context *ctx, const char *path, const tbld_contours_read_options *opts,
+                         tbld_contours **out) {
   TBLD_CHECK_ARG(ctx, path && out, "path or out is NULL");
   *out = NULL;
   tbld_contours_read_options o;
@@ -161,4 +161,9 @@ int tbld_contours_read(tbld_context *ctx, const char *path, const tbld_contours_
     (*out)->crs = tbld__read_prj(ctx, path);
   }
   return tbld__ok(ctx);
+}
+
+int tbld_contours_read(tbld_context *ctx, const char *path, const tbld_contours_read_options *opts,
+                       tbld_contours **out) {
+  return TBLD__STAGE(ctx, "contours", contours_body(ctx, path, opts, out));
 }

@@ -341,8 +341,8 @@ static int read_dataset(reader *R, const char *file) {
   return rc;
 }
 
-int tbld_footprints_read(tbld_context *ctx, const char *path, const tbld_footprints_read_options *opts,
-                         tbld_footprints **out) {
+static int footprints_body(tbld_context *ctx, const char *path, const tbld_footprints_read_options *opts,
+                           tbld_footprints **out) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, path, "path is NULL");
@@ -399,6 +399,11 @@ int tbld_footprints_read(tbld_context *ctx, const char *path, const tbld_footpri
             R.rules[TBLD_HEIGHT_UNKNOWN], R.skipped, R.untangled, R.dropped_holes, R.nonpoly);
   *out = R.fp;
   return tbld__ok(ctx);
+}
+
+int tbld_footprints_read(tbld_context *ctx, const char *path, const tbld_footprints_read_options *opts,
+                         tbld_footprints **out) {
+  return TBLD__STAGE(ctx, "footprints", footprints_body(ctx, path, opts, out));
 }
 
 #else

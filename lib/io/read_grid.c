@@ -19,7 +19,7 @@ static int looks_geographic(const tbld_grid_geometry *G) {
   return G->dx < 0.5 && G->dy < 0.5 && G->x0 >= -180.5 && x1 <= 360.5 && G->y0 >= -90.5 && y1 <= 90.5;
 }
 
-int tbld_grid_read(tbld_context *ctx, const char *path, const tbld_grid_read_options *opts, tbld_grid **out) {
+static int grid_body(tbld_context *ctx, const char *path, const tbld_grid_read_options *opts, tbld_grid **out) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
   TBLD_CHECK_ARG(ctx, path, "path is NULL");
@@ -58,4 +58,8 @@ int tbld_grid_read(tbld_context *ctx, const char *path, const tbld_grid_read_opt
   }
   *out = g;
   return tbld__ok(ctx);
+}
+
+int tbld_grid_read(tbld_context *ctx, const char *path, const tbld_grid_read_options *opts, tbld_grid **out) {
+  return TBLD__STAGE(ctx, "grid", grid_body(ctx, path, opts, out));
 }
