@@ -201,7 +201,7 @@ static int check_run(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opt
   unsigned char *refd = tbld__calloc(m->nv, 1), *onb = tbld__calloc(m->nv, 1);
   uint32_t *bverts = NULL, *bedges = NULL;
   if (!deg || !angles || !comp || !refd || !onb) goto oom;
-    if (tbld__edges_build(m, &e) != TBLD_OK) goto oom;
+  if (tbld__edges_build(m, &e) != TBLD_OK) goto oom;
   r->edges = e.nedges;
   size_t nb = 0;
   for (size_t k = 0; k < e.nedges; k++) {
@@ -272,7 +272,7 @@ static int check_run(tbld_context *ctx, const tbld_mesh *m, const tbld_check_opt
     tbld_shim_si si;
     tbld__progress_jobs(ctx, 0.3, 0.95);
     rc = tbld__self_intersections(ctx, m->xyz, m->nv, m->tri, m->nt, deg, o.max_intersections, &si);
-      if (rc != TBLD_OK) goto out;
+    if (rc != TBLD_OK) goto out;
     r->self_intersections = si.pairs;
     r->self_intersections_checked = si.stopped ? 2 : 1;
     r->ex_intersection[0] = si.first[0];

@@ -107,16 +107,12 @@ int tbld__progress_on(const tbld_context *ctx) {
   return ctx && ctx->progress_fn && ctx->stage.depth == 1;
 }
 
-static int report(tbld_context *ctx, double f) {
+int tbld__progress(tbld_context *ctx, double f) {
   if (!tbld__progress_on(ctx)) return TBLD_OK;
   f = f < 0 ? 0 : f > 1 ? 1 : f;
   if (ctx->progress_fn(ctx->progress_user, f, ctx->stage.name))
     return tbld__error(ctx, TBLD_ECANCELED, "%s: canceled by the progress callback", ctx->stage.name);
   return TBLD_OK;
-}
-
-int tbld__progress(tbld_context *ctx, double fraction) {
-  return report(ctx, fraction);
 }
 
 void tbld__progress_jobs(tbld_context *ctx, double lo, double hi) {
@@ -132,12 +128,12 @@ int tbld__progress_take_jobs(tbld_context *ctx, double *lo, double *hi) {
 int tbld__stage_begin(tbld_context *ctx, const char *name) {
   if (!ctx || ctx->stage.depth++) return TBLD_OK;
   ctx->stage.name = name, ctx->stage.jobs = 0;
-  return report(ctx, 0);
+  return tbld__progress(ctx, 0);
 }
 
 int tbld__stage_end(tbld_context *ctx, int rc) {
   if (!ctx) return rc;
-  if (ctx->stage.depth == 1 && rc == TBLD_OK) rc = report(ctx, 1);
+  if (ctx->stage.depth == 1 && rc == TBLD_OK) rc = tbld__progress(ctx, 1);
   if (ctx->stage.depth > 0 && --ctx->stage.depth == 0) ctx->stage.name = NULL;
   return rc;
 }

@@ -49,10 +49,14 @@ static void *worker(void *arg) {
     if (i == SIZE_MAX) break;
     if (p->logs) tbld_context_set_log(p->ctx[w], keep_line, &p->logs[i], p->ctx[w]->log_level);
     p->rc[i] = p->job(p->ctx[w], i, p->user);
-    pthread_mutex_lock(&p->lock);
-    size_t done = ++p->done;
-    pthread_mutex_unlock(&p->lock);
-    if (w == 0 && p->caller && p->rc[i] == TBLD_OK && tbld__progress(p->caller, p->lo + (p->hi - p->lo) * (double)done / (double)p->njobs) != TBLD_OK) {
+    size_t done = 0;
+    if (p->caller) { /* the jobs done, counted only when they are reported */
+      pthread_mutex_lock(&p->lock);
+      done = ++p->done;
+      pthread_mutex_unlock(&p->lock);
+    }
+    double f = p->lo + (p->hi - p->lo) * (double)done / (double)p->njobs;
+    if (w == 0 && p->caller && p->rc[i] == TBLD_OK && tbld__progress(p->caller, f) != TBLD_OK) {
       p->canceled = 1;
       pthread_mutex_lock(&p->lock);
       p->next = p->njobs;
