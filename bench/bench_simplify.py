@@ -9,7 +9,7 @@ Usage: bench/bench_simplify.py BUILD_BIN_DIR SHARED_DATA_DIR [MESHCHECK]
 Faces before and after, polygons, contours, terrain TINs, the ratio, the Hausdorff distance and the smallest
 angle measured by meshcheck (when given), the faces left below the minimum angle and the time, beside the
 paper's 13.2 / 29.5 / 44.2 %; then OpenMesh's quadric Decimater at the same face count on the Cape Town
-shell (bench/om_decimate.cpp, built here when libopenmesh-dev is installed).
+shell (bench/om_decimate.cpp, built here when libopenmesh-dev is installed), its time alternating with ours.
 """
 import json
 import os
@@ -35,8 +35,10 @@ def measure(mc, src, out):
     return "%.3f" % h["hausdorff"], "%s (valid %s)" % (m.get("min_angle_deg"), "yes" if m.get("valid") else "NO")
 
 
-def openmesh(bindir, mc, tmp, name, src, args):
-    """OpenMesh's quadric Decimater at the face count tbld-simplify reaches: both meshes' deviation."""
+def openmesh(bindir, mc, tmp, name, src, args, runs=5):
+    """OpenMesh's quadric Decimater at the face count tbld-simplify reaches: both meshes' deviation, and both
+    times in-process (ours: cluster + triangulate from tbld-simplify's log; theirs: om_decimate's own), the two
+    alternating runs times, the ratio of medians."""
     here = os.path.dirname(os.path.abspath(__file__))
     tool = os.path.join(tmp, "om_decimate")
     if not os.path.exists(tool):
@@ -46,15 +48,21 @@ def openmesh(bindir, mc, tmp, name, src, args):
             print("\n(OpenMesh comparison skipped: libopenmesh-dev not installed)")
             return
     ours = src.replace(".ply", "_ours.ply")
-    rc, _, err = run(os.path.join(bindir, "tbld-simplify"), src, "-o", ours, *args)
-    m = LINE.search(err)
-    if rc != 0 or not m:
-        return
-    target = int(m.group(5))
     off = src.replace(".ply", ".off")
     run(os.path.join(bindir, "tbld-convert"), "-q", src, "-o", off)
     om = src.replace(".ply", "_om.off")
-    subprocess.run([tool, off, om, str(target)], capture_output=True)
+    t_ours, t_om, m = [], [], None
+    for _ in range(runs):
+        rc, _, err = run(os.path.join(bindir, "tbld-simplify"), src, "-o", ours, *args)
+        m = LINE.search(err)
+        if rc != 0 or not m:
+            return
+        t_ours.append(float(m.group(11)) + float(m.group(12)))
+        p = subprocess.run([tool, off, om, m.group(5)], capture_output=True, text=True)
+        t_om.append(float(p.stdout.split()[1]))
+    a, b = sorted(t_ours)[runs // 2], sorted(t_om)[runs // 2]
+    print("\nOpenMesh Decimater on %s, %d alternating runs: ours %.3f s, OpenMesh %.3f s (medians, in-process), "
+          "ratio ours / OpenMesh %.2f" % (name, runs, a, b, a / b))
     if not mc:
         return
     rows = []

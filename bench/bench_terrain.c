@@ -1,7 +1,9 @@
-/* bench_terrain: grid -> TIN against the anchors, the bound verified per sample: a bare loop, and hmm's library
- * call on the same grid (hmm_bench of ../shared/anchors/hmm, in its own process), the two alternating.
- * Usage: bench_terrain FUJI.asc [RAINIER.tif] [--hmm DIR]   (Fuji is padded to 513 x 513 as hmm's grids are;
- * DIR: what ../shared/anchors/hmm/build.sh prints) */
+/* bench_terrain: grid -> TIN against the anchors, the bound verified per sample: a bare loop, hmm's library
+ * call (hmm_bench of ../shared/anchors/hmm) and the npm packages martini and delatin (bench/tin_js.mjs under
+ * node) on the same grid, each in its own process, alternating with our call.
+ * Usage: bench_terrain FUJI.asc [RAINIER.tif] [--hmm DIR] [--js NODE_MODULES]   (Fuji is padded to 513 x 513
+ * as hmm's grids are; DIR: what ../shared/anchors/hmm/build.sh prints; NODE_MODULES: where
+ * `npm install @mapbox/martini delatin` put them) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -73,31 +75,34 @@ typedef struct {
   size_t uncovered;
 } result;
 
-/* An anchor run alternating with ours: its command (NULL: none), and its median ms and triangles. */
+/* An anchor run alternating with ours: its name, its command, and its median ms and triangles. */
 typedef struct {
-  const char *cmd; /* printf format of the command, taking the max error */
-  double ms;
+  const char *name;
+  char cmd[1024]; /* printf format of the command, taking the max error */
+  double ms[REPEAT], med;
   size_t tris;
 } anchor;
 
+enum { MAX_ANCHORS = 3 };
+
 /* The anchor once: its ms (triangles into *tris), or -1 when it did not run. */
 static double anchor_once(const anchor *a, double max_error, size_t *tris) {
-  char cmd[1024], line[256];
+  char cmd[1100], line[256];
   snprintf(cmd, sizeof cmd, a->cmd, max_error);
   FILE *p = popen(cmd, "r");
   double ms = -1;
   while (p && fgets(line, sizeof line, p)) {
     size_t np = 0;
-    if (sscanf(line, "hmm lib err %*g: %zu points, %zu triangles, ms median %lf", &np, tris, &ms) != 3) ms = -1;
+    if (sscanf(line, "%*s lib err %*g: %zu points, %zu triangles, ms median %lf", &np, tris, &ms) != 3) ms = -1;
   }
   if (p) pclose(p);
   return ms;
 }
 
-/* Our call REPEAT times (the median), alternating with the anchor's when there is one (its median too). */
-static result run(tbld_context *ctx, const tbld_grid *g, double max_error, anchor *a) {
+/* Our call REPEAT times (the median), each followed by one run of each anchor (their medians too). */
+static result run(tbld_context *ctx, const tbld_grid *g, double max_error, anchor *a, int na) {
   result r = {0, 0, 0, 0};
-  double ours[REPEAT], theirs[REPEAT];
+  double ours[REPEAT];
   tbld_terrain_options o = TBLD_TERRAIN_OPTIONS_INIT;
   o.max_error = max_error;
   tbld_mesh *m = NULL;
@@ -106,14 +111,15 @@ static result run(tbld_context *ctx, const tbld_grid *g, double max_error, ancho
     double t0 = now();
     if (tbld_terrain_from_grid(ctx, g, &o, &m) != TBLD_OK) die(ctx, "terrain");
     ours[k] = 1e3 * (now() - t0);
-    if (a && a->cmd && (theirs[k] = anchor_once(a, max_error, &a->tris)) < 0) {
-      fprintf(stderr, "bench_terrain: the anchor did not run: %s\n", a->cmd);
-      exit(2);
-    }
+    for (int i = 0; i < na; i++)
+      if ((a[i].ms[k] = anchor_once(&a[i], max_error, &a[i].tris)) < 0) {
+        fprintf(stderr, "bench_terrain: the anchor did not run: %s\n", a[i].cmd);
+        exit(2);
+      }
   }
   qsort(ours, REPEAT, sizeof *ours, cmp_double);
   r.ms = ours[REPEAT / 2];
-  if (a && a->cmd) qsort(theirs, REPEAT, sizeof *theirs, cmp_double), a->ms = theirs[REPEAT / 2];
+  for (int i = 0; i < na; i++) qsort(a[i].ms, REPEAT, sizeof(double), cmp_double), a[i].med = a[i].ms[REPEAT / 2];
   r.tris = tbld_mesh_num_triangles(ctx, m);
   tbld_grid_deviation d = TBLD_GRID_DEVIATION_INIT;
   if (tbld_grid_deviation_measure(ctx, g, m, &d) != TBLD_OK) die(ctx, "deviation");
@@ -139,23 +145,24 @@ static void write_f32(tbld_context *ctx, const tbld_grid *g, const char *path) {
 }
 
 static void line(const char *what, result r, const char *anchor) {
-  printf("| %-30s | %9zu | %9.2f | %11.4f | %9zu | %-34s |\n", what, r.tris, r.ms, r.max_err, r.uncovered, anchor);
+  printf("| %-30s | %9zu | %9.2f | %11.4f | %9zu | %s |\n", what, r.tris, r.ms, r.max_err, r.uncovered, anchor);
 }
 
 static void table_head(const char *title) {
   printf("\n%s\n\n", title);
-  printf("| %-30s | %9s | %9s | %11s | %9s | %-34s |\n", "run", "triangles", "ms (median)", "true max err",
-         "uncovered", "anchor (same grid)");
+  printf("| %-30s | %9s | %9s | %11s | %9s | %s |\n", "run", "triangles", "ms (median)", "true max err",
+         "uncovered", "anchors (same grid, same run): triangles (vs ours), ms median (their ms / ours)");
   printf("|--------------------------------|-----------|-----------|-------------|-----------|------------------------------------|\n");
 }
 
 int main(int argc, char **argv) {
-  const char *paths[2] = {NULL, NULL}, *hmm = NULL;
+  const char *paths[2] = {NULL, NULL}, *hmm = NULL, *js = NULL;
   for (int i = 1, n = 0; i < argc; i++)
     if (!strcmp(argv[i], "--hmm") && i + 1 < argc) hmm = argv[++i];
+    else if (!strcmp(argv[i], "--js") && i + 1 < argc) js = argv[++i];
     else if (n < 2) paths[n++] = argv[i];
   if (!paths[0]) {
-    fprintf(stderr, "usage: bench_terrain FUJI.asc [RAINIER.tif] [--hmm DIR]\n");
+    fprintf(stderr, "usage: bench_terrain FUJI.asc [RAINIER.tif] [--hmm DIR] [--js NODE_MODULES]\n");
     return 2;
   }
   tbld_context *ctx = NULL;
@@ -164,19 +171,26 @@ int main(int argc, char **argv) {
   if (tbld_grid_read_asc(ctx, paths[0], &raw) != TBLD_OK) die(ctx, paths[0]);
   tbld_grid *g = pad_513(ctx, raw);
   tbld_grid_free(raw);
-  char f32[256], cmd[1024];
-  anchor a = {NULL, 0, 0};
-  if (hmm) { /* hmm_bench on the same grid, one timed call per run (and one untimed before it) */
-    snprintf(f32, sizeof f32, "%s/fuji_513.f32", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-    write_f32(ctx, g, f32);
-    snprintf(cmd, sizeof cmd, "%s/hmm_bench %s 513 513 1 %%g", hmm, f32);
-    a.cmd = cmd;
+  char f32[256];
+  snprintf(f32, sizeof f32, "%s/fuji_513.f32", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+  if (hmm || js) write_f32(ctx, g, f32);
+  /* each anchor on the same grid, one timed call per run (and one untimed before it) */
+  static anchor a[MAX_ANCHORS];
+  int na = 0;
+  if (hmm) {
+    a[na].name = "hmm";
+    snprintf(a[na].cmd, sizeof a->cmd, "%s/hmm_bench %s 513 513 1 %%g", hmm, f32);
+    na++;
+  }
+  for (int t = 0; js && t < 2; t++, na++) {
+    a[na].name = t ? "delatin" : "martini";
+    snprintf(a[na].cmd, sizeof a->cmd, "node %s/tin_js.mjs %s %s %s 513 513 1 %%g", TBLD_BENCH_DIR, a[na].name, js, f32);
   }
 
   double sink = 0, bare = 1e30;
   for (int k = 0; k < REPEAT; k++) bare = fmin(bare, bare_loop(g, ctx, &sink));
   table_head("Fuji 513 x 513 (pixel units, heights in m)");
-  result f = run(ctx, g, 0.0, NULL);
+  result f = run(ctx, g, 0.0, NULL, 0);
   char buf[64];
   snprintf(buf, sizeof buf, "bare loop %.2f ms (ratio %.2f)", 1e3 * bare, f.ms / (1e3 * bare));
   line("full resolution", f, buf);
@@ -184,12 +198,12 @@ int main(int argc, char **argv) {
   for (int t = 0; t < 2; t++) { /* all threads; then one, the strips one after the other: the speed per core */
     tbld_context_set_threads(ctx, t ? 1 : 0);
     for (int k = 0; k < 3; k++) {
-      result r = run(ctx, g, err[k], &a);
-      char what[48], anc[96] = "";
+      result r = run(ctx, g, err[k], a, na);
+      char what[48], anc[512] = "";
       snprintf(what, sizeof what, "%s, max error %g m", t ? "one thread" : "adaptive", err[k]);
-      if (a.cmd)
-        snprintf(anc, sizeof anc, "hmm %zu (%+.2f%%), %.1f ms (%.2fx)", a.tris,
-                 100.0 * ((double)r.tris / (double)a.tris - 1.0), a.ms, a.ms / r.ms);
+      for (int i = 0, n = 0; i < na; i++)
+        n += snprintf(anc + n, sizeof anc - (size_t)n, "%s%s %zu (%+.1f%%), %.1f ms (%.2fx)", i ? "; " : "", a[i].name,
+                      a[i].tris, 100.0 * ((double)a[i].tris / (double)r.tris - 1.0), a[i].med, a[i].med / r.ms);
       line(what, r, anc);
     }
   }
@@ -205,11 +219,11 @@ int main(int argc, char **argv) {
     snprintf(title, sizeof title, "SRTM Mt Rainier, reprojected to UTM: %zu x %zu samples, %.1f m cells", G.nx, G.ny,
              G.dx);
     table_head(title);
-    line("full resolution", run(ctx, rg, 0.0, NULL), "");
+    line("full resolution", run(ctx, rg, 0.0, NULL, 0), "");
     for (int k = 0; k < 3; k++) {
       char what[48];
       snprintf(what, sizeof what, "adaptive, max error %g m", err[k]);
-      line(what, run(ctx, rg, err[k], NULL), "");
+      line(what, run(ctx, rg, err[k], NULL, 0), "");
     }
     tbld_grid_free(rg);
   }

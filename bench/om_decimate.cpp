@@ -1,9 +1,11 @@
 // om_decimate IN.off OUT.off FACES: OpenMesh's Decimater (quadric error, halfedge collapses) down to FACES
-// triangles, in double precision; the comparison bench_simplify.py makes at equal face count.
+// triangles, in double precision; the comparison bench_simplify.py makes at equal face count. Prints the faces
+// left and the decimation's time in seconds (initialize + decimate + garbage collection, in-process).
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -45,12 +47,14 @@ int main(int argc, char **argv) {
     m.add_face(vh[a], vh[b], vh[c]);
   }
   std::fclose(f);
+  auto t0 = std::chrono::steady_clock::now();
   OpenMesh::Decimater::DecimaterT<Mesh> dec(m);
   OpenMesh::Decimater::ModQuadricT<Mesh>::Handle quadric;
   dec.add(quadric);
   dec.initialize();
   dec.decimate_to_faces(0, (size_t)std::atol(argv[3]));
   m.garbage_collection();
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   FILE *o = std::fopen(argv[2], "w");
   if (!o) return 2;
   std::fprintf(o, "OFF\n%zu %zu 0\n", m.n_vertices(), m.n_faces());
@@ -64,6 +68,6 @@ int main(int argc, char **argv) {
     std::fprintf(o, "\n");
   }
   std::fclose(o);
-  std::printf("%zu\n", m.n_faces());
+  std::printf("%zu %.6f\n", m.n_faces(), secs);
   return 0;
 }

@@ -173,6 +173,14 @@ static void keep(const tbld_mesh *m, const tbld_check_options *o, const tbld_che
   if (!__atomic_compare_exchange_n(&w->verdict, &none, v, 0, __ATOMIC_ACQ_REL, __ATOMIC_ACQUIRE)) free(v);
 }
 
+void tbld__mesh_keep_verdict(const tbld_mesh *from, tbld_mesh *to) {
+  const struct tbld__verdict *v = __atomic_load_n(&from->verdict, __ATOMIC_ACQUIRE);
+  tbld_check_options o = TBLD_CHECK_OPTIONS_INIT;
+  if (!v) return;
+  o.max_intersections = v->max;
+  keep(to, &o, &v->report);
+}
+
 static int check_run(tbld_context *ctx, const tbld_mesh *m, const tbld_check_options *opts,
                      tbld_check_report *report) {
   tbld_check_options o;

@@ -29,6 +29,7 @@ struct tbld_context {
   struct {
     long batch_faces; /* TBLD_TEST_USTAR_BATCH_FACES */
     int no_avx2;      /* TBLD_TEST_GREEDY_NO_AVX2 */
+    long union_join_faces; /* TBLD_TEST_UNION_JOIN_FACES */
   } test;             /* test knobs (test_knobs.h): 0 unless a test sets them; worker contexts copy them */
 };
 
@@ -105,6 +106,8 @@ int tbld__progress_on(const tbld_context *ctx);
 tbld_mesh *tbld__mesh_alloc(size_t nv, size_t nt);
 /* Drops m's check verdict: its geometry is about to change. */
 void tbld__mesh_changed(tbld_mesh *m);
+/* Gives to (a copy of from, with no verdict yet) from's check verdict (lib/core/check.c). */
+void tbld__mesh_keep_verdict(const tbld_mesh *from, tbld_mesh *to);
 /* Closed mesh m made to face outward (every face reversed when its signed volume is negative), and its faces
  * of label UNKNOWN labelled by their normal: ROOF within 60 degrees of up, BASE of down, WALL otherwise.
  * Returns 1 when the faces were reversed. */

@@ -17,7 +17,53 @@ typedef struct {
   size_t *moved;        /* per group: vertex copies made where solids touch along an edge or at a corner */
   uint8_t *fate;        /* per solid, in group order: 1 joined once grown by gap, 2 left out (its join was not valid) */
   double gap;
+  /* group g's unions of ranges of solids made so far, by node of its tree of halves (root 0, children 2k + 1
+   * and 2k + 2), from memo[4 (goff[g] + g)]: a failed join of a range then adds its halves without making
+   * them again */
+  tbld_mesh **memo;
+  size_t *memo_moved;
 } groups;
+
+/* The node of range [lo, hi) in the tree of halves of a group of n solids. */
+static size_t node_of(size_t n, size_t lo, size_t hi) {
+  size_t k = 0, a = 0, b = n;
+  while (a != lo || b != hi) {
+    size_t mid = a + (b - a) / 2;
+    if (hi <= mid) k = 2 * k + 1, b = mid;
+    else k = 2 * k + 2, a = mid;
+  }
+  return k;
+}
+
+/* Group g's memo slot of range [lo, hi). */
+static size_t memo_at(const groups *G, size_t g, size_t lo, size_t hi) {
+  return 4 * (G->goff[g] + g) + node_of(G->goff[g + 1] - G->goff[g], lo, hi);
+}
+
+/* A copy of mesh m into *out (NULL: NULL), with its check verdict. */
+static int copy_checked(tbld_context *ctx, const tbld_mesh *m, tbld_mesh **out) {
+  *out = NULL;
+  if (!m) return TBLD_OK;
+  int rc = tbld_mesh_append(ctx, m, NULL, 0, out);
+  if (rc == TBLD_OK) tbld__mesh_keep_verdict(m, *out);
+  return rc;
+}
+
+/* Solid i of group g is left out: the unions made of ranges with it are dropped (made again, they pass it over). */
+static void memo_forget(groups *G, size_t g, size_t i) {
+  size_t k = 0, a = 0, b = G->goff[g + 1] - G->goff[g], base = 4 * (G->goff[g] + g);
+  while (b - a > 1) {
+    if (G->memo_moved[base + k] != SIZE_MAX) tbld_mesh_free(G->memo[base + k]), G->memo[base + k] = NULL, G->memo_moved[base + k] = SIZE_MAX;
+    size_t mid = a + (b - a) / 2;
+    if (i < mid) k = 2 * k + 1, b = mid;
+    else k = 2 * k + 2, a = mid;
+  }
+}
+
+/* Group g's memo freed (its union is made). */
+static void memo_free(groups *G, size_t g) {
+  for (size_t k = 4 * (G->goff[g] + g); k < 4 * (G->goff[g + 1] + g + 1); k++) tbld_mesh_free(G->memo[k]), G->memo[k] = NULL;
+}
 
 static size_t find(size_t *up, size_t a) {
   while (up[a] != a) a = up[a] = up[up[a]];
@@ -127,6 +173,7 @@ static int join(tbld_context *ctx, const tbld_mesh *x, const tbld_mesh *y, doubl
   tbld_mesh *next = NULL, *sep = NULL;
   int ok = 0;
   *out = NULL;
+  if (ctx->test.union_join_faces > 0 && y->nt > (size_t)ctx->test.union_join_faces) return TBLD_OK; /* tests */
   tbld_log_fn log = ctx->log_fn; /* U*'s own lines (floating pieces, patches kept) say nothing here */
   ctx->log_fn = NULL;
   int rc = tbld__ustar_run(ctx, x, y, TBLD_SIDE_POS, TBLD_SIDE_POS, 1, &next, NULL);
@@ -179,21 +226,34 @@ static int add_one(tbld_context *ctx, groups *G, size_t g, size_t i, tbld_mesh *
     tbld_mesh_free(*x), *x = u;
   } else if (rc == TBLD_OK) {
     *fate = 2;
+    memo_forget(G, g, i);
     tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d) left out: joined to the solids it overlaps "
               "it gives a defect (walls that nearly coincide)", G->gsol[G->goff[g] + i], (int)object_of(s));
   }
   return rc;
 }
 
+static int add_joined(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **x, size_t *moved,
+                      tbld_mesh *y, size_t my);
+
 /* The solids [lo, hi) of group g joined to *x: their union at once, else (the join is not valid: rounding
  * where walls nearly coincide) each half in turn, down to single solids. */
 static int add_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **x, size_t *moved) {
   if (hi - lo == 1) return add_one(ctx, G, g, lo, x, moved);
   if (!*x) return union_range(ctx, G, g, lo, hi, x, moved);
-  tbld_mesh *y = NULL, *u = NULL;
-  size_t mid = lo + (hi - lo) / 2, my = 0, more = 0;
+  tbld_mesh *y = NULL;
+  size_t my = 0;
   int rc = union_range(ctx, G, g, lo, hi, &y, &my);
-  if (rc == TBLD_OK && y) rc = join(ctx, *x, y, G->gap, &u, &more);
+  return rc == TBLD_OK ? add_joined(ctx, G, g, lo, hi, x, moved, y, my) : rc;
+}
+
+/* y (taken; NULL: all left out), the union of solids [lo, hi) with my vertex copies, joined to *x (not NULL):
+ * as a whole, else each half of [lo, hi) in turn. */
+static int add_joined(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, tbld_mesh **x, size_t *moved,
+                      tbld_mesh *y, size_t my) {
+  tbld_mesh *u = NULL;
+  size_t mid = lo + (hi - lo) / 2, more = 0;
+  int rc = y ? join(ctx, *x, y, G->gap, &u, &more) : TBLD_OK;
   tbld_mesh_free(y);
   if (rc == TBLD_OK && (u || !y)) {
     if (u) tbld_mesh_free(*x), *x = u, *moved += my + more;
@@ -209,16 +269,109 @@ static int union_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t
   *out = NULL;
   *moved = 0;
   if (hi - lo == 1) return add_one(ctx, G, g, lo, out, moved);
-  size_t mid = lo + (hi - lo) / 2;
+  size_t at = memo_at(G, g, lo, hi), mid = lo + (hi - lo) / 2;
+  if (G->memo_moved[at] != SIZE_MAX) return *moved = G->memo_moved[at], copy_checked(ctx, G->memo[at], out);
   int rc = union_range(ctx, G, g, lo, mid, out, moved);
   if (rc == TBLD_OK) rc = add_range(ctx, G, g, mid, hi, out, moved);
+  if (rc == TBLD_OK) rc = copy_checked(ctx, *out, &G->memo[at]);
+  if (rc == TBLD_OK) G->memo_moved[at] = *moved;
   if (rc != TBLD_OK) tbld_mesh_free(*out), *out = NULL;
   return rc;
 }
 
+/* A large group's union_range as a tree of halves TREE_DEPTH deep (the same halves, so the same result), each
+ * level's nodes on the worker threads, from the leaves up: node k's children are 2k + 1 and 2k + 2. */
+enum { TREE_DEPTH = 3, TREE_NODES = (2 << TREE_DEPTH) - 1, TREE_MIN = 4 };
+
+typedef struct {
+  groups *G;
+  size_t g, depth;            /* the level being made */
+  size_t lo[TREE_NODES], hi[TREE_NODES];
+  tbld_mesh *u[TREE_NODES];
+  size_t moved[TREE_NODES];
+} tree;
+
+static int inner(const tree *T, size_t k, size_t depth) { return depth < TREE_DEPTH && T->hi[k] - T->lo[k] >= TREE_MIN; }
+
+/* Node i of the level being made: a leaf's union_range, or an inner node's children joined as union_range does. */
+static int tree_node(tbld_context *ctx, size_t i, void *user) {
+  tree *T = user;
+  size_t k = ((size_t)1 << T->depth) - 1 + i, a = 2 * k + 1, b = a + 1;
+  if (T->hi[k] <= T->lo[k]) return TBLD_OK; /* below a leaf */
+  if (!inner(T, k, T->depth)) return union_range(ctx, T->G, T->g, T->lo[k], T->hi[k], &T->u[k], &T->moved[k]);
+  T->u[k] = T->u[a], T->moved[k] = T->moved[a], T->u[a] = NULL;
+  tbld_mesh *y = T->u[b];
+  T->u[b] = NULL;
+  if (!T->u[k]) { /* all of the first half left out */
+    size_t at = memo_at(T->G, T->g, T->lo[k], T->hi[k]);
+    T->u[k] = y, T->moved[k] = T->moved[b];
+    int rc = copy_checked(ctx, y, &T->G->memo[at]);
+    if (rc == TBLD_OK) T->G->memo_moved[at] = T->moved[k];
+    return rc;
+  }
+  int rc = add_joined(ctx, T->G, T->g, T->lo[b], T->hi[b], &T->u[k], &T->moved[k], y, T->moved[b]);
+  size_t at = memo_at(T->G, T->g, T->lo[k], T->hi[k]);
+  if (rc == TBLD_OK) rc = copy_checked(ctx, T->u[k], &T->G->memo[at]);
+  if (rc == TBLD_OK) T->G->memo_moved[at] = T->moved[k];
+  if (rc != TBLD_OK) tbld_mesh_free(T->u[k]), T->u[k] = NULL;
+  return rc;
+}
+
+/* Group g's union with its halves on the worker threads (and its top joins' own work on them). */
+static int union_tree(tbld_context *ctx, groups *G, size_t g, double lo, double hi) {
+  tree *T = tbld__calloc(1, sizeof *T);
+  if (!T) return tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+  T->G = G, T->g = g, T->lo[0] = 0, T->hi[0] = G->goff[g + 1] - G->goff[g];
+  for (size_t d = 0, k = 0; d < TREE_DEPTH; d++)
+    for (size_t i = 0; i < ((size_t)1 << d); i++, k++) {
+      size_t mid = T->lo[k] + (T->hi[k] - T->lo[k]) / 2;
+      size_t a = 2 * k + 1, b = a + 1;
+      T->lo[a] = T->lo[k], T->hi[a] = mid, T->lo[b] = mid, T->hi[b] = T->hi[k];
+      if (!inner(T, k, d)) T->lo[a] = T->hi[a] = T->lo[b] = T->hi[b] = 0; /* a leaf: nothing below it */
+    }
+  int rc = TBLD_OK;
+  for (size_t d = TREE_DEPTH + 1; d-- > 0 && rc == TBLD_OK;) {
+    T->depth = d;
+    double f = (double)(TREE_DEPTH - d) / (TREE_DEPTH + 1);
+    tbld__progress_jobs(ctx, lo + (hi - lo) * f, lo + (hi - lo) * (f + 1.0 / (TREE_DEPTH + 1)));
+    rc = tbld__parallel(ctx, (size_t)1 << d, tree_node, T);
+  }
+  if (rc == TBLD_OK) G->result[g] = T->u[0], G->moved[g] = T->moved[0], T->u[0] = NULL;
+  for (size_t k = 0; k < TREE_NODES; k++) tbld_mesh_free(T->u[k]);
+  memo_free(G, g);
+  free(T);
+  return rc;
+}
+
+enum { BIG_GROUP = 64 }; /* solids: such a group is made as a tree on the worker threads, after the others */
+
+static int big(const groups *G, size_t g) { return G->goff[g + 1] - G->goff[g] >= BIG_GROUP; }
+
 static int union_group(tbld_context *ctx, size_t g, void *user) {
   groups *G = user;
-  return union_range(ctx, G, g, 0, G->goff[g + 1] - G->goff[g], &G->result[g], &G->moved[g]);
+  if (big(G, g)) return TBLD_OK;
+  int rc = union_range(ctx, G, g, 0, G->goff[g + 1] - G->goff[g], &G->result[g], &G->moved[g]);
+  memo_free(G, g);
+  return rc;
+}
+
+/* Every group's union: the small ones each on a worker thread, then the big ones one by one, their halves on
+ * the worker threads (progress from lo to hi in proportion to the solids). */
+static int union_groups(tbld_context *ctx, groups *G, size_t ngroups, double lo, double hi) {
+  size_t nbig = 0, all = G->goff[ngroups], done = 0;
+  for (size_t g = 0; g < ngroups; g++)
+    if (big(G, g)) nbig += G->goff[g + 1] - G->goff[g];
+  double f = lo + (hi - lo) * (double)(all - nbig) / (double)(all ? all : 1);
+  tbld__progress_jobs(ctx, lo, f);
+  int rc = tbld__parallel(ctx, ngroups, union_group, G);
+  for (size_t g = 0; g < ngroups && rc == TBLD_OK; g++) {
+    if (!big(G, g)) continue;
+    size_t n = G->goff[g + 1] - G->goff[g];
+    double a = f + (hi - f) * (double)done / (double)nbig, b = f + (hi - f) * (double)(done + n) / (double)nbig;
+    rc = union_tree(ctx, G, g, a, b);
+    done += n;
+  }
+  return rc;
 }
 
 typedef struct {
@@ -325,7 +478,11 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     G.moved = tbld__calloc(ngroups + 1, sizeof(size_t));
     G.fate = tbld__calloc(nkept + 1, 1);
     G.gap = o.touch_gap;
-    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.fate) rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+    G.memo = tbld__calloc(4 * (nkept + ngroups) + 1, sizeof(tbld_mesh *));
+    G.memo_moved = tbld__malloc(4 * (nkept + ngroups) + 1, sizeof(size_t));
+    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.fate || !G.memo || !G.memo_moved)
+      rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
+    for (size_t k = 0; rc == TBLD_OK && k < 4 * (nkept + ngroups); k++) G.memo_moved[k] = SIZE_MAX;
   }
   if (rc == TBLD_OK) {
     for (size_t i = 0; i < nkept; i++) G.goff[order[find(up, byx[i].s)] + 2]++;
@@ -338,8 +495,7 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
       size_t at = G.goff[order[find(up, byx[i].s)] + 1]++;
       G.gsol[at] = byx[i].s, G.solid[at] = piece[byx[i].s], piece[byx[i].s] = NULL;
     }
-    tbld__progress_jobs(ctx, 0.4, 0.98);
-    rc = tbld__parallel(ctx, ngroups, union_group, &G);
+    rc = union_groups(ctx, &G, ngroups, 0.4, 0.98);
       if (rc != TBLD_OK) {
       char why[TBLD_ERRMSG_MAX];
       snprintf(why, sizeof why, "%s", tbld_context_errmsg(ctx));
@@ -375,7 +531,9 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   for (size_t s = 0; piece && s < ns; s++) tbld_mesh_free(piece[s]);
   for (size_t i = 0; G.solid && i < nkept; i++) tbld_mesh_free(G.solid[i]);
   for (size_t g = 0; G.result && g < ngroups; g++) tbld_mesh_free(G.result[g]);
+  for (size_t g = 0; G.memo && g < ngroups; g++) memo_free(&G, g);
   free(G.goff), free(G.gsol), free(G.moved), free(G.fate), free(G.solid), free(G.result), free(byx);
+  free(G.memo), free(G.memo_moved);
   free(comp), free(faces), free(off), free(order), free(up), free(box), free(piece);
   tbld__edges_free(&e);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

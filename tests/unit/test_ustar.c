@@ -380,6 +380,63 @@ static void solids_union(void **state) {
   tbld_mesh_free(cut), tbld_mesh_free(all);
 }
 
+/* A row of n boxes [i, i + 1 + over_i] x [0, 1] x [0, 1] (seeded: overlaps of 0.5 m, and some of 1e-9 m, walls
+ * that nearly coincide) in a shuffled order: one group of n solids, made as a tree of halves on the threads. */
+static tbld_mesh *box_row(tbld_context *ctx, size_t n, unsigned seed, double *length) {
+  tbld_mesh *m[96];
+  size_t order[96];
+  assert_true(n <= 96);
+  for (size_t i = 0; i < n; i++) order[i] = i;
+  srand(seed);
+  for (size_t i = n; i-- > 1;) {
+    size_t j = (size_t)rand() % (i + 1), t = order[i];
+    order[i] = order[j], order[j] = t;
+  }
+  *length = 0;
+  for (size_t k = 0; k < n; k++) {
+    double i = (double)order[k], over = rand() % 4 ? 0.5 : 1e-9;
+    m[k] = box(ctx, i, 0, 0, i + 1 + over, 1, 1);
+    if (order[k] == n - 1) *length = i + 1 + over;
+  }
+  return solids(ctx, m, n);
+}
+
+/* A group of 96 solids (a tree of halves, its levels on the worker threads): one bar of the exact size, and the
+ * same bytes with one thread as with two; also when every join of more than one box fails (a test knob), so
+ * that each range is added half by half down to single boxes. */
+static void big_group(void **state) {
+  tbld_context *ctx = *state;
+  TT_SKIP_UNDER_VALGRIND();
+  const size_t n = 96;
+  for (unsigned seed = 1; seed <= 4; seed++) {
+    assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_JOIN_FACES, seed == 4 ? 12 : 0), TBLD_OK);
+    double len = 0;
+    tbld_mesh *all = box_row(ctx, n, seed, &len), *u[2] = {NULL, NULL};
+    for (int t = 0; t < 2; t++) {
+      tbld_union_report rep = TBLD_UNION_REPORT_INIT;
+      tbld_context_set_threads(ctx, t + 1);
+      assert_int_equal(tbld_solids_union(ctx, all, NULL, &u[t], &rep), TBLD_OK);
+      if (rep.groups != 1 || rep.joined != n || rep.not_joined || rep.pieces != 1)
+        fail_msg("seed %u: %zu groups, %zu joined, %zu not joined, %zu pieces", seed, rep.groups, rep.joined,
+                 rep.not_joined, rep.pieces);
+    }
+    tbld_context_set_threads(ctx, 0);
+    tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+    assert_int_equal(tbld_mesh_check(ctx, u[0], NULL, &r), TBLD_OK);
+    if (!r.valid || !r.closed || fabs(r.signed_volume - len) > 1e-6 || fabs(r.area - (4 * len + 2)) > 1e-6)
+      fail_msg("seed %u: valid %d closed %d volume %.9g (want %.9g) area %.9g", seed, r.valid, r.closed,
+               r.signed_volume, len, r.area);
+    size_t nv = tbld_mesh_num_vertices(ctx, u[0]), nt = tbld_mesh_num_triangles(ctx, u[0]);
+    assert_int_equal(nv, tbld_mesh_num_vertices(ctx, u[1]));
+    assert_int_equal(nt, tbld_mesh_num_triangles(ctx, u[1]));
+    if (memcmp(tbld_mesh_vertices(ctx, u[0]), tbld_mesh_vertices(ctx, u[1]), 3 * nv * sizeof(double)) ||
+        memcmp(tbld_mesh_triangles(ctx, u[0]), tbld_mesh_triangles(ctx, u[1]), 3 * nt * sizeof(uint32_t)))
+      fail_msg("seed %u: one thread and two give different unions", seed);
+    tbld_mesh_free(u[0]), tbld_mesh_free(u[1]), tbld_mesh_free(all);
+  }
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_JOIN_FACES, 0), TBLD_OK);
+}
+
 /* What the progress callback was told: the stages, in order, and whether each one's fractions rose from 0 to 1. */
 typedef struct {
   char stage[8][32];
@@ -423,6 +480,6 @@ static void progress_once_per_stage(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(four_combinations), TT(coplanar), TT(over_the_border), TT(scene), TT(random_scenes), TT(refusals),
-                                     TT(solids_union), TT(unfit_repaired), TT(progress_once_per_stage)};
+                                     TT(solids_union), TT(big_group), TT(unfit_repaired), TT(progress_once_per_stage)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
