@@ -23,7 +23,8 @@ from bench_ustar import munich_join
 
 LINE = re.compile(r"(\d+) triangles -> (\d+) polygons \((\d+) terrain TINs\), (\d+) contours -> (\d+) triangles "
                   r"\([0-9.]+ %; (\d+) polygons kept their faces; (\d+) points added, smallest angle ([0-9.]+) degrees, "
-                  r"(\d+) faces below [0-9.]+; TIN error ([0-9.]+) m\).*cluster ([0-9.]+) s, triangulate ([0-9.]+) s")
+                  r"(\d+) faces below [0-9.]+; (?:\d+ slivers below [0-9.]+ degrees?, \d+ more forced by the input; )?"
+                  r"TIN error ([0-9.]+) m\).*cluster ([0-9.]+) s, triangulate ([0-9.]+) s")
 
 
 def measure(mc, src, out):

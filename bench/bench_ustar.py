@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """bench_ustar: U* of terrain + buildings; prints a table (no assertions).
 
-Usage: bench/bench_ustar.py BUILD_BIN_DIR SHARED_DATA_DIR
+Usage: bench/bench_ustar.py BUILD_BIN_DIR SHARED_DATA_DIR [KEEP_DIR]
 Sionna Munich: tbld-solids (1,188 building meshes made solids, overlapping ones joined), then tbld-ustar on a
 seeded bumpy terrain of 5 m cells under them.
 Cape Town: the bundled demo (tbld-scene --demo, 305 buildings on the 110 x 129 DEM at full resolution).
 Boston: the 22k footprints extruded on flat ground (tbld-buildings), then joined by tbld-ustar to a seeded
 synthetic terrain of about 1M triangles over their extent (full resolution, bumps of 0.4 m so every base
-stays below it and every roof above); 1k, 5k and all buildings, taken nearest the centre first.
+stays below it and every roof above); 1k, 5k, 10k and all buildings, taken nearest the centre first (the inputs
+stay in KEEP_DIR as terrain.ply and b1000.ply, b5000.ply, b10000.ply, b1000000000.ply when it is given).
 """
 import math
 import os
@@ -38,7 +39,7 @@ def subset(v, faces, objects):
 
 def main():
     bindir, real = sys.argv[1], sys.argv[2]
-    tmp = tempfile.mkdtemp()
+    tmp = sys.argv[3] if len(sys.argv) > 3 else tempfile.mkdtemp()  # keeps the inputs there (bench_city.py)
     print("| case | footprints | terrain triangles | output triangles | valid | U* s | s per 1k buildings |")
     print("|---|---|---|---|---|---|---|")
     demo = os.path.join(tmp, "demo.ply")
@@ -124,7 +125,7 @@ def main():
     nobj = {}
     for fi, (t, lab, obj) in enumerate(read_ply(solids)[1]):
         nobj.setdefault(faces[fi][2], set()).add(obj)
-    for k in (1000, 5000, 10 ** 9):  # and all
+    for k in (1000, 5000, 10000, 10 ** 9):  # and all
         sel, nfp = set(), 0   # blocks nearest the centre until k footprints
         for o in order:
             if nfp >= k:
