@@ -30,6 +30,7 @@ struct tbld_context {
     long batch_faces; /* TBLD_TEST_USTAR_BATCH_FACES */
     int no_avx2;      /* TBLD_TEST_GREEDY_NO_AVX2 */
     long union_join_faces; /* TBLD_TEST_UNION_JOIN_FACES */
+    long union_big_group;  /* TBLD_TEST_UNION_BIG_GROUP */
   } test;             /* test knobs (test_knobs.h): 0 unless a test sets them; worker contexts copy them */
 };
 

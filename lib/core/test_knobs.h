@@ -7,7 +7,8 @@
 enum {
   TBLD_TEST_USTAR_BATCH_FACES = 1, /* U*'s batches of about this many faces (0: the default size) */
   TBLD_TEST_GREEDY_NO_AVX2 = 2,    /* 1: the adaptive terrain's rasteriser in its SSE2 version even on AVX2 */
-  TBLD_TEST_UNION_JOIN_FACES = 3   /* the union's joins with more faces than this on the side added fail (0: none) */
+  TBLD_TEST_UNION_JOIN_FACES = 3,  /* the union's joins with more faces than this on the side added fail (0: none) */
+  TBLD_TEST_UNION_BIG_GROUP = 4    /* the union makes groups of this many solids or more as trees (0: 64) */
 };
 
 /* Sets test knob `knob` of ctx (and of the worker contexts made from it) to value. TBLD_EINVAL for an unknown

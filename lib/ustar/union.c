@@ -17,6 +17,7 @@ typedef struct {
   size_t *moved;        /* per group: vertex copies made where solids touch along an edge or at a corner */
   uint8_t *fate;        /* per solid, in group order: 1 joined once grown by gap, 2 left out (its join was not valid) */
   double gap;
+  size_t big;           /* a group of this many solids or more is made as a tree on the worker threads */
   /* group g's unions of ranges of solids made so far, by node of its tree of halves (root 0, children 2k + 1
    * and 2k + 2), from memo[4 (goff[g] + g)]: a failed join of a range then adds its halves without making
    * them again */
@@ -345,7 +346,7 @@ static int union_tree(tbld_context *ctx, groups *G, size_t g, double lo, double 
 
 enum { BIG_GROUP = 64 }; /* solids: such a group is made as a tree on the worker threads, after the others */
 
-static int big(const groups *G, size_t g) { return G->goff[g + 1] - G->goff[g] >= BIG_GROUP; }
+static int big(const groups *G, size_t g) { return G->goff[g + 1] - G->goff[g] >= G->big; }
 
 static int union_group(tbld_context *ctx, size_t g, void *user) {
   groups *G = user;
@@ -478,6 +479,7 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     G.moved = tbld__calloc(ngroups + 1, sizeof(size_t));
     G.fate = tbld__calloc(nkept + 1, 1);
     G.gap = o.touch_gap;
+    G.big = ctx->test.union_big_group > 0 ? (size_t)ctx->test.union_big_group : BIG_GROUP;
     G.memo = tbld__calloc(4 * (nkept + ngroups) + 1, sizeof(tbld_mesh *));
     G.memo_moved = tbld__malloc(4 * (nkept + ngroups) + 1, sizeof(size_t));
     if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.fate || !G.memo || !G.memo_moved)

@@ -383,9 +383,9 @@ static void solids_union(void **state) {
 /* A row of n boxes [i, i + 1 + over_i] x [0, 1] x [0, 1] (seeded: overlaps of 0.5 m, and some of 1e-9 m, walls
  * that nearly coincide) in a shuffled order: one group of n solids, made as a tree of halves on the threads. */
 static tbld_mesh *box_row(tbld_context *ctx, size_t n, unsigned seed, double *length) {
-  tbld_mesh *m[96];
-  size_t order[96];
-  assert_true(n <= 96);
+  tbld_mesh *m[64];
+  size_t order[64];
+  assert_true(n <= 64);
   for (size_t i = 0; i < n; i++) order[i] = i;
   srand(seed);
   for (size_t i = n; i-- > 1;) {
@@ -401,13 +401,15 @@ static tbld_mesh *box_row(tbld_context *ctx, size_t n, unsigned seed, double *le
   return solids(ctx, m, n);
 }
 
-/* A group of 96 solids (a tree of halves, its levels on the worker threads): one bar of the exact size, and the
- * same bytes with one thread as with two; also when every join of more than one box fails (a test knob), so
- * that each range is added half by half down to single boxes. */
+/* A group of 24 solids made as a tree of halves (a test knob: such groups are 64 solids or more), its levels
+ * on the worker threads: one bar of the exact size, and the same bytes with one thread as with two; also when
+ * every join of more than one box fails (another knob), so that each range is added half by half down to
+ * single boxes, from the halves' unions already made. */
 static void big_group(void **state) {
   tbld_context *ctx = *state;
   TT_SKIP_UNDER_VALGRIND();
-  const size_t n = 96;
+  const size_t n = 24;
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_BIG_GROUP, 8), TBLD_OK);
   for (unsigned seed = 1; seed <= 4; seed++) {
     assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_JOIN_FACES, seed == 4 ? 12 : 0), TBLD_OK);
     double len = 0;
@@ -435,6 +437,7 @@ static void big_group(void **state) {
     tbld_mesh_free(u[0]), tbld_mesh_free(u[1]), tbld_mesh_free(all);
   }
   assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_JOIN_FACES, 0), TBLD_OK);
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_BIG_GROUP, 0), TBLD_OK);
 }
 
 /* What the progress callback was told: the stages, in order, and whether each one's fractions rose from 0 to 1. */
