@@ -50,6 +50,16 @@ static int copy_checked(tbld_context *ctx, const tbld_mesh *m, tbld_mesh **out) 
   return rc;
 }
 
+/* Keeps a copy of m (with moved vertex copies), the union of group g's range [lo, hi), for a failed join
+ * above it; not for the whole group, which no join asks for again. */
+static int memo_keep(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t hi, const tbld_mesh *m, size_t moved) {
+  if (lo == 0 && hi == G->goff[g + 1] - G->goff[g]) return TBLD_OK;
+  size_t at = memo_at(G, g, lo, hi);
+  int rc = copy_checked(ctx, m, &G->memo[at]);
+  if (rc == TBLD_OK) G->memo_moved[at] = moved;
+  return rc;
+}
+
 /* Solid i of group g is left out: the unions made of ranges with it are dropped (made again, they pass it over). */
 static void memo_forget(groups *G, size_t g, size_t i) {
   size_t k = 0, a = 0, b = G->goff[g + 1] - G->goff[g], base = 4 * (G->goff[g] + g);
@@ -274,8 +284,7 @@ static int union_range(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t
   if (G->memo_moved[at] != SIZE_MAX) return *moved = G->memo_moved[at], copy_checked(ctx, G->memo[at], out);
   int rc = union_range(ctx, G, g, lo, mid, out, moved);
   if (rc == TBLD_OK) rc = add_range(ctx, G, g, mid, hi, out, moved);
-  if (rc == TBLD_OK) rc = copy_checked(ctx, *out, &G->memo[at]);
-  if (rc == TBLD_OK) G->memo_moved[at] = *moved;
+  if (rc == TBLD_OK) rc = memo_keep(ctx, G, g, lo, hi, *out, *moved);
   if (rc != TBLD_OK) tbld_mesh_free(*out), *out = NULL;
   return rc;
 }
@@ -303,17 +312,10 @@ static int tree_node(tbld_context *ctx, size_t i, void *user) {
   T->u[k] = T->u[a], T->moved[k] = T->moved[a], T->u[a] = NULL;
   tbld_mesh *y = T->u[b];
   T->u[b] = NULL;
-  if (!T->u[k]) { /* all of the first half left out */
-    size_t at = memo_at(T->G, T->g, T->lo[k], T->hi[k]);
-    T->u[k] = y, T->moved[k] = T->moved[b];
-    int rc = copy_checked(ctx, y, &T->G->memo[at]);
-    if (rc == TBLD_OK) T->G->memo_moved[at] = T->moved[k];
-    return rc;
-  }
-  int rc = add_joined(ctx, T->G, T->g, T->lo[b], T->hi[b], &T->u[k], &T->moved[k], y, T->moved[b]);
-  size_t at = memo_at(T->G, T->g, T->lo[k], T->hi[k]);
-  if (rc == TBLD_OK) rc = copy_checked(ctx, T->u[k], &T->G->memo[at]);
-  if (rc == TBLD_OK) T->G->memo_moved[at] = T->moved[k];
+  int rc = TBLD_OK;
+  if (T->u[k]) rc = add_joined(ctx, T->G, T->g, T->lo[b], T->hi[b], &T->u[k], &T->moved[k], y, T->moved[b]);
+  else T->u[k] = y, T->moved[k] = T->moved[b]; /* all of the first half left out */
+  if (rc == TBLD_OK) rc = memo_keep(ctx, T->G, T->g, T->lo[k], T->hi[k], T->u[k], T->moved[k]);
   if (rc != TBLD_OK) tbld_mesh_free(T->u[k]), T->u[k] = NULL;
   return rc;
 }
