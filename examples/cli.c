@@ -61,7 +61,8 @@ int cli_init(cli *c, const char *prog, int quiet) {
     fprintf(stderr, "%s: out of memory\n", prog);
     return CLI_INTERNAL;
   }
-  if (!quiet && isatty(2)) tbld_context_set_progress(c->ctx, progress_bar, NULL);
+  c->bars = !quiet && isatty(2);
+  if (c->bars) tbld_context_set_progress(c->ctx, progress_bar, NULL);
   /* TBLD_VERBOSE=1 in the environment adds the library's debug lines (time per stage, say) */
   const char *verbose = getenv("TBLD_VERBOSE");
   int level = verbose && *verbose && strcmp(verbose, "0") ? TBLD_LOG_DEBUG : TBLD_LOG_INFO;
@@ -70,6 +71,34 @@ int cli_init(cli *c, const char *prog, int quiet) {
   const char *threads = getenv("TBLD_THREADS");
   if (threads && *threads) tbld_context_set_threads(c->ctx, atoi(threads));
   return CLI_OK;
+}
+
+static struct {
+  const char *stage;
+  int percent;
+} own;
+
+void cli_bar_begin(cli *c, const char *stage) {
+  if (!c->bars) return;
+  tbld_context_set_progress(c->ctx, NULL, NULL);
+  own.stage = stage, own.percent = -1;
+  cli_bar(c, 0);
+}
+
+void cli_bar(cli *c, double fraction) {
+  int p = (int)(fraction * 100);
+  if (!c->bars || !own.stage || p == own.percent) return;
+  own.percent = p;
+  progress_bar(NULL, fraction, own.stage);
+}
+
+void cli_bar_end(cli *c, int done) {
+  if (!c->bars || !own.stage) return;
+  own.percent = -1;
+  if (done) cli_bar(c, 1);
+  else bar_clear(), bar.stage[0] = 0;
+  own.stage = NULL;
+  tbld_context_set_progress(c->ctx, progress_bar, NULL);
 }
 
 void cli_done(cli *c) {

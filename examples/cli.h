@@ -11,11 +11,18 @@ typedef struct {
   const char *prog;
   int quiet;
   tbld_context *ctx;
+  int bars; /* progress bars are drawn (stderr is a terminal, not quiet) */
 } cli;
 
 /* Creates the context, with a progress bar on stderr when it is a terminal and not quiet. */
 int cli_init(cli *c, const char *prog, int quiet);
 void cli_done(cli *c);
+/* A driver's own stage over many library calls (one bar, not one per call): cli_bar_begin stops the library's
+ * bars, cli_bar draws this stage's (each whole percent once), cli_bar_end closes it (at 100 % with its time
+ * when done, else cleared) and gives the library's bars back. Nothing is drawn when bars are off. */
+void cli_bar_begin(cli *c, const char *stage);
+void cli_bar(cli *c, double fraction);
+void cli_bar_end(cli *c, int done);
 /* Prints "prog: <message>" on stderr and returns CLI_BAD_INPUT. */
 int cli_fail(const cli *c, const char *fmt, ...)
 #if defined(__GNUC__)

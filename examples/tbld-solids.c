@@ -154,7 +154,9 @@ int main(int argc, char **argv) {
   size_t bad = 0;
   int rc = TBLD_OK;
   double t0 = cli_now();
+  cli_bar_begin(&c, "reading solids");
   for (size_t i = 0; i < files.n && rc == TBLD_OK;) {
+    cli_bar(&c, (double)i / (double)files.n);
     char key[1024], other[1024];
     building_of(files.v[i], sep, key, sizeof key);
     tbld_mesh *parts = NULL;
@@ -184,6 +186,7 @@ int main(int argc, char **argv) {
     }
     tbld_mesh_free(parts), tbld_mesh_free(s);
   }
+  cli_bar_end(&c, rc == TBLD_OK);
   double t1 = cli_now();
   tbld_union_report rep = TBLD_UNION_REPORT_INIT;
   if (rc == TBLD_OK && !all) {

@@ -7,9 +7,8 @@
 #include "ground.h"
 
 
-int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid *dsm,
-                                         const tbld_grid *dem, double percentile, int all_of_them) {
-  TBLD_CHECK_ARG(ctx, fp && dsm && dem, "footprints, dsm or dem is NULL");
+static int from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid *dsm, const tbld_grid *dem,
+                        double percentile, int all_of_them) {
   const tbld_grid_geometry *A = &dsm->geom, *B = &dem->geom;
   if (A->nx != B->nx || A->ny != B->ny || A->x0 != B->x0 || A->y0 != B->y0 || A->dx != B->dx || A->dy != B->dy)
     return tbld__error(ctx, TBLD_EINVAL, "the DSM (%zu x %zu) and the DEM (%zu x %zu) are not on the same grid",
@@ -20,6 +19,10 @@ int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp,
   if (!d) return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   size_t done = 0, none = 0;
   for (size_t i = 0; i < fp->n; i++) {
+    if (i % 256 == 0 && tbld__progress(ctx, (double)i / (double)fp->n) != TBLD_OK) {
+      free(d);
+      return TBLD_ECANCELED;
+    }
     tbld__footprint *f = fp->items + i;
     if (!all_of_them && f->rule != TBLD_HEIGHT_UNKNOWN) continue;
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
@@ -52,6 +55,12 @@ int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp,
   free(d);
   tbld__log(ctx, TBLD_LOG_INFO, "heights from DSM - DEM: %zu footprints, %zu without a usable value", done, none);
   return tbld__ok(ctx);
+}
+
+int tbld_footprints_heights_from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid *dsm,
+                                         const tbld_grid *dem, double percentile, int all_of_them) {
+  TBLD_CHECK_ARG(ctx, fp && dsm && dem, "footprints, dsm or dem is NULL");
+  return TBLD__STAGE(ctx, "heights from surface", from_surface(ctx, fp, dsm, dem, percentile, all_of_them));
 }
 
 int tbld_footprints_default_heights(tbld_context *ctx, tbld_footprints *fp, double h) {

@@ -49,10 +49,7 @@ static const seg *find_from(const seg *s, size_t n, int64_t k, uint64_t from) {
   return lo < n && s[lo].k == k && s[lo].from == from ? s + lo : NULL;
 }
 
-int tbld_mesh_slice(tbld_context *ctx, const tbld_mesh *m, double z0, double dz, tbld_contours **out) {
-  TBLD_CHECK_ARG(ctx, out, "out is NULL");
-  *out = NULL;
-  TBLD_CHECK_ARG(ctx, m, "mesh is NULL");
+static int slice(tbld_context *ctx, const tbld_mesh *m, double z0, double dz, tbld_contours **out) {
   if (!(dz > 0) || !isfinite(dz) || !isfinite(z0))
     return tbld__error(ctx, TBLD_EINVAL, "contour interval %g must be positive and base %g finite", dz, z0);
   /* Count segments: triangle t crosses level L iff min z < L <= max z. */
@@ -150,4 +147,11 @@ nomem:
   free(s), free(used);
   tbld_contours_free(c);
   return tbld__error(ctx, TBLD_ENOMEM, "out of memory slicing a mesh of %zu triangles", m->nt);
+}
+
+int tbld_mesh_slice(tbld_context *ctx, const tbld_mesh *m, double z0, double dz, tbld_contours **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, m, "mesh is NULL");
+  return TBLD__STAGE(ctx, "slicing", slice(ctx, m, z0, dz, out));
 }

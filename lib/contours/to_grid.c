@@ -33,11 +33,8 @@ static void sample_tin(const tbld_mesh *m, const tbld_grid_geometry *G, double *
   }
 }
 
-int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_contours_grid_options *opts,
-                          tbld_grid **out, tbld_contours_grid_report *report) {
-  TBLD_CHECK_ARG(ctx, out, "out is NULL");
-  *out = NULL;
-  TBLD_CHECK_ARG(ctx, c && opts, "contours or options is NULL");
+static int to_grid_body(tbld_context *ctx, const tbld_contours *c, const tbld_contours_grid_options *opts,
+                        tbld_grid **out, tbld_contours_grid_report *report) {
   tbld_contours_grid_options o;
   tbld_contour_terrain_options to;
   if (tbld__take_contours_grid_options(ctx, opts, &o) != TBLD_OK ||
@@ -52,7 +49,11 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
   if (o.use_bounds) to.use_bounds = 1, memcpy(to.bounds, o.bounds, sizeof to.bounds);
   tbld_mesh *tin = NULL;
   int rc = tbld_terrain_from_contours(ctx, c, &to, &tin, NULL);
-  if (rc != TBLD_OK) return rc;
+  if (rc == TBLD_OK) rc = tbld__progress(ctx, 0.3); /* the TIN; the samples are the rest */
+  if (rc != TBLD_OK) {
+    tbld_mesh_free(tin);
+    return rc;
+  }
   double box[6];
   tbld_mesh_bbox(ctx, tin, box);
   if (o.use_bounds) box[0] = o.bounds[0], box[1] = o.bounds[1], box[3] = o.bounds[2], box[4] = o.bounds[3];
@@ -79,6 +80,7 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
     if (!xy || !z) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for kriging");
     for (size_t v = 0; xy && z && v < tin->nv; v++)
       xy[2 * v] = tin->xyz[3 * v], xy[2 * v + 1] = tin->xyz[3 * v + 1], z[v] = tin->xyz[3 * v + 2];
+    tbld__progress_jobs(ctx, 0.3, 1.0);
     if (rc == TBLD_OK) rc = tbld__krige(ctx, xy, z, tin->nv, &G, o.neighbours, g->z, &vm);
     free(xy), free(z);
     const double *P = to.boundary;
@@ -107,4 +109,12 @@ int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_
   tbld__give_contours_grid_report(report, &r);
   *out = g;
   return tbld__ok(ctx);
+}
+
+int tbld_contours_to_grid(tbld_context *ctx, const tbld_contours *c, const tbld_contours_grid_options *opts,
+                          tbld_grid **out, tbld_contours_grid_report *report) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, c && opts, "contours or options is NULL");
+  return TBLD__STAGE(ctx, "grid from contours", to_grid_body(ctx, c, opts, out, report));
 }

@@ -103,20 +103,37 @@ void tbld__log(tbld_context *ctx, int level, const char *fmt, ...) {
   ctx->log_fn(ctx->log_user, level, buf);
 }
 
-int tbld__progress_on(const tbld_context *ctx) {
-  return ctx && ctx->progress_fn && ctx->stage.depth == 1;
+/* 1 is reported once, when the outermost stage ends: a callback may take it for the end. */
+#define LAST_BEFORE_END 0.999
+
+/* The stage running reports: the outermost one, or a part of it. */
+static int reporting(const tbld_context *ctx) {
+  return ctx->stage.depth == 1 || (ctx->stage.depth == 2 && ctx->stage.part);
 }
+
+int tbld__progress_on(const tbld_context *ctx) { return ctx && ctx->progress_fn && reporting(ctx); }
 
 int tbld__progress(tbld_context *ctx, double f) {
   if (!tbld__progress_on(ctx)) return TBLD_OK;
   f = f < 0 ? 0 : f > 1 ? 1 : f;
+  if (ctx->stage.depth == 2) f = ctx->stage.part_lo + (ctx->stage.part_hi - ctx->stage.part_lo) * f;
+  if ((ctx->stage.depth == 2 || !ctx->stage.ending) && f > LAST_BEFORE_END) f = LAST_BEFORE_END;
   if (ctx->progress_fn(ctx->progress_user, f, ctx->stage.name))
     return tbld__error(ctx, TBLD_ECANCELED, "%s: canceled by the progress callback", ctx->stage.name);
   return TBLD_OK;
 }
 
+int tbld__progress_items(tbld_context *ctx, double lo, double hi, size_t done, size_t total) {
+  if (done & 0xffff || !tbld__progress_on(ctx)) return TBLD_OK;
+  return tbld__progress(ctx, lo + (hi - lo) * (total ? (double)done / (double)total : 0));
+}
+
 void tbld__progress_jobs(tbld_context *ctx, double lo, double hi) {
-  if (ctx && ctx->stage.depth == 1) ctx->stage.jobs = 1, ctx->stage.lo = lo, ctx->stage.hi = hi;
+  if (ctx && reporting(ctx)) ctx->stage.jobs = 1, ctx->stage.lo = lo, ctx->stage.hi = hi;
+}
+
+void tbld__progress_part(tbld_context *ctx, double lo, double hi) {
+  if (ctx && ctx->stage.depth == 1) ctx->stage.part_pending = 1, ctx->stage.part_lo = lo, ctx->stage.part_hi = hi;
 }
 
 int tbld__progress_take_jobs(tbld_context *ctx, double *lo, double *hi) {
@@ -126,14 +143,24 @@ int tbld__progress_take_jobs(tbld_context *ctx, double *lo, double *hi) {
 }
 
 int tbld__stage_begin(tbld_context *ctx, const char *name) {
-  if (!ctx || ctx->stage.depth++) return TBLD_OK;
-  ctx->stage.name = name, ctx->stage.jobs = 0;
+  if (!ctx) return TBLD_OK;
+  if (ctx->stage.depth++ == 1) { /* inside the outermost stage: its part, if one was given */
+    ctx->stage.part = ctx->stage.part_pending, ctx->stage.part_pending = 0;
+    return TBLD_OK;
+  }
+  if (ctx->stage.depth > 1) return TBLD_OK;
+  ctx->stage.name = name, ctx->stage.jobs = 0, ctx->stage.part = ctx->stage.part_pending = 0;
   return tbld__progress(ctx, 0);
 }
 
 int tbld__stage_end(tbld_context *ctx, int rc) {
   if (!ctx) return rc;
-  if (ctx->stage.depth == 1 && rc == TBLD_OK) rc = tbld__progress(ctx, 1);
+  if (reporting(ctx) && rc == TBLD_OK) {
+    ctx->stage.ending = 1;
+    rc = tbld__progress(ctx, 1);
+    ctx->stage.ending = 0;
+  }
+  if (ctx->stage.depth == 2) ctx->stage.part = 0;
   if (ctx->stage.depth > 0 && --ctx->stage.depth == 0) ctx->stage.name = NULL;
   return rc;
 }

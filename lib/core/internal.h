@@ -20,11 +20,12 @@ struct tbld_context {
   void *progress_user;
   int threads;
   /* The outermost stage running (tbld__stage_begin): only it reports progress, so a stage called inside
-   * another (a check inside U*) draws no bar; jobs: the next tbld__parallel's jobs fill [lo, hi] of it. */
+   * another (a check inside U*) draws no bar; jobs: the next tbld__parallel's jobs fill [lo, hi] of it; part:
+   * the stage inside it (pending: the next one to begin) reports into [part_lo, part_hi] of it. */
   struct {
-    int depth, jobs;
+    int depth, jobs, part_pending, part, ending;
     const char *name;
-    double lo, hi;
+    double lo, hi, part_lo, part_hi;
   } stage;
   struct {
     long batch_faces; /* TBLD_TEST_USTAR_BATCH_FACES */
@@ -86,7 +87,8 @@ double tbld__now(void);
 int tbld__parallel(tbld_context *ctx, size_t njobs, int (*job)(tbld_context *wctx, size_t i, void *user), void *user);
 /* Reports progress; returns TBLD_ECANCELED (recorded) when the callback asks to stop. */
 /* Progress of the stage running: the fraction (0..1) of it done; only the outermost stage reports (a stage
- * inside another, or a worker's context, says nothing). TBLD_ECANCELED when the callback cancels. */
+ * inside another, or a worker's context, says nothing). 1 goes to the callback only at the stage's end (before,
+ * at most 0.999). TBLD_ECANCELED when the callback cancels. */
 int tbld__progress(tbld_context *ctx, double fraction);
 /* A public entry point's work as one stage named name (0 reported when it is the outermost one), and its end
  * (1 reported when rc is TBLD_OK): returns rc, or TBLD_ECANCELED. Every begin has its end. */
@@ -97,10 +99,16 @@ int tbld__stage_end(tbld_context *ctx, int rc);
 void tbld__progress_jobs(tbld_context *ctx, double lo, double hi);
 /* For tbld__parallel: whether its jobs report, and into which part (taken: the next call reports nothing). */
 int tbld__progress_take_jobs(tbld_context *ctx, double *lo, double *hi);
+/* Progress of a loop over items: lo + (hi - lo) * done / total of the stage, reported at every 65,536th item
+ * (done a multiple of 65,536; the others cost a test). TBLD_ECANCELED when the callback cancels. */
+int tbld__progress_items(tbld_context *ctx, double lo, double hi, size_t done, size_t total);
 /* The stage named name around the call expression (not evaluated when the start is canceled): returns its code. */
 #define TBLD__STAGE(ctx, name, call) \
   tbld__stage_end((ctx), tbld__stage_begin((ctx), (name)) == TBLD_OK ? (call) : TBLD_ECANCELED)
-/* Whether ctx reports progress (the outermost stage runs on it and a callback is set). */
+/* The next stage to begin inside the outermost one (a public entry point called by another) reports its 0..1
+ * into [lo, hi] of the outermost stage, under that stage's name. */
+void tbld__progress_part(tbld_context *ctx, double lo, double hi);
+/* Whether ctx reports progress (the outermost stage, or a part of it, runs on it and a callback is set). */
 int tbld__progress_on(const tbld_context *ctx);
 
 /* Allocates a mesh with room for nv vertices and nt faces (labels UNKNOWN, objects -1); NULL on OOM. */

@@ -66,7 +66,8 @@ typedef struct {
   size_t size;
 } tbld__blob;
 
-/* Loads a whole file (TBLD_EIO naming it when it cannot be read); free b->data. */
+/* Loads a whole file (TBLD_EIO naming it when it cannot be read); free b->data. Reports the first 10 % of the
+ * reading stage as it reads a regular file. */
 int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b);
 
 /* A line-counting cursor over text. */
@@ -90,6 +91,9 @@ int tbld__lex_double(tbld__lex *L, double *out);
 int tbld__lex_int(tbld__lex *L, long long *out);
 /* Token equals word? */
 int tbld__tok_is(const char *s, size_t n, const char *word);
+
+/* A reader's progress at item (every 65,536th reports): the position at in b fills 10..90 % of the stage. */
+int tbld__read_step(tbld_context *ctx, const tbld__blob *b, const void *at, size_t item);
 
 int tbld__read_ply(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
 int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);

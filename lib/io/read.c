@@ -10,6 +10,8 @@
 #include "locale_c.h"
 #include "../core/versioned.h"
 
+enum { CHUNK = 16 << 20 }; /* bytes read between two progress reports */
+
 int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   memset(b, 0, sizeof *b);
   struct stat st;
@@ -31,9 +33,15 @@ int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
       data = d;
       cap = nc;
     }
-    size_t got = fread(data + n, 1, cap - n, f);
+    size_t want = cap - n < CHUNK ? cap - n : CHUNK;
+    size_t got = fread(data + n, 1, want, f);
     n += got;
     if (got == 0) break;
+    if (S_ISREG(st.st_mode) && tbld__progress(ctx, 0.1 * (double)n / (double)(cap ? cap : 1)) != TBLD_OK) {
+      fclose(f);
+      free(data);
+      return TBLD_ECANCELED;
+    }
   }
   int err = ferror(f);
   fclose(f);
@@ -51,6 +59,11 @@ int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   return TBLD_OK;
 }
 
+int tbld__read_step(tbld_context *ctx, const tbld__blob *b, const void *at, size_t item) {
+  if (item & 0xffff) return TBLD_OK;
+  return tbld__progress(ctx, 0.1 + 0.8 * (double)((const char *)at - b->data) / (double)(b->size ? b->size : 1));
+}
+
 /* Guesses a format from the first bytes when the extension says nothing. */
 static int sniff(const tbld__blob *b) {
   if (b->size >= 4 && !memcmp(b->data, "ply", 3) && (b->data[3] == '\n' || b->data[3] == '\r')) return TBLD_FORMAT_PLY;
@@ -66,9 +79,7 @@ static int sniff(const tbld__blob *b) {
   return TBLD_FORMAT_AUTO;
 }
 
-int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options *opts, tbld_mesh **out) {
-  TBLD_CHECK_ARG(ctx, path && out, "path or out is NULL");
-  *out = NULL;
+static int read_body(tbld_context *ctx, const char *path, const tbld_read_options *opts, tbld_mesh **out) {
   tbld_read_options o;
   if (tbld__take_read_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int fmt = o.format != TBLD_FORMAT_AUTO ? o.format : tbld_format_from_path(path);
@@ -115,8 +126,10 @@ int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options 
       for (size_t i = 0; i < s.m.nv; i++)
         for (int k = 0; k < 3; k++) m->xyz[3 * i + k] += s.origin[k];
     if (o.weld || fmt == TBLD_FORMAT_STL) {
+      rc = tbld__progress(ctx, 0.9);
       tbld_mesh *w = NULL;
-      if (tbld__mesh_weld(m, &w) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory welding", path);
+      if (rc == TBLD_OK && tbld__mesh_weld(m, &w) != TBLD_OK)
+        rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory welding", path);
       tbld_mesh_free(m);
       m = w;
     }
@@ -128,4 +141,10 @@ int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options 
   }
   *out = m;
   return tbld__ok(ctx);
+}
+
+int tbld_mesh_read(tbld_context *ctx, const char *path, const tbld_read_options *opts, tbld_mesh **out) {
+  TBLD_CHECK_ARG(ctx, path && out, "path or out is NULL");
+  *out = NULL;
+  return TBLD__STAGE(ctx, "reading mesh", read_body(ctx, path, opts, out));
 }

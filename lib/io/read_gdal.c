@@ -24,6 +24,31 @@ static const char *gdal_msg(void) {
   return m && *m ? m : "no detail from GDAL";
 }
 
+/* GDAL's progress of reading band k of nbands, passed on to the stage running (FALSE: canceled). */
+typedef struct {
+  tbld_context *ctx;
+  int k, nbands, canceled;
+} band_progress;
+
+static int CPL_STDCALL on_gdal_progress(double f, const char *msg, void *arg) {
+  (void)msg;
+  band_progress *b = arg;
+  b->canceled = tbld__progress(b->ctx, ((double)b->k + f) / (double)b->nbands) != TBLD_OK;
+  return !b->canceled;
+}
+
+/* Reads band k (of nbands read) whole into buf as type t, reporting its progress: TBLD_OK, TBLD_ECANCELED
+ * (recorded), or TBLD_EFORMAT (GDAL's failure, not recorded yet). */
+static int read_band(tbld_context *ctx, GDALRasterBandH bh, int nx, int ny, void *buf, GDALDataType t, int k,
+                     int nbands) {
+  band_progress bp = {ctx, k, nbands, 0};
+  GDALRasterIOExtraArg extra;
+  INIT_RASTERIO_EXTRA_ARG(extra);
+  extra.pfnProgress = on_gdal_progress, extra.pProgressData = &bp;
+  CPLErr e = GDALRasterIOEx(bh, GF_Read, 0, 0, nx, ny, buf, nx, ny, t, 0, 0, &extra);
+  return bp.canceled ? TBLD_ECANCELED : e == CE_None ? TBLD_OK : TBLD_EFORMAT;
+}
+
 /* A grid from a GDAL band (or Terrain-RGB bands 1-3), rows as GDAL stores them (north first if gt[5] < 0). */
 static int grid_from_dataset(tbld_context *ctx, const char *path, GDALDatasetH ds, int band, int terrain_rgb,
                              tbld_grid **out) {
@@ -55,27 +80,28 @@ static int grid_from_dataset(tbld_context *ctx, const char *path, GDALDatasetH d
     free(v), free(rgb);
     return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory for a %d x %d raster", path, nx, ny);
   }
-  CPLErr e = CE_None;
+  int e = TBLD_OK;
   double nodata = 0.0;
   int has_nodata = 0;
   if (terrain_rgb) {
-    for (int b = 0; b < 3 && e == CE_None; b++)
-      e = GDALRasterIO(GDALGetRasterBand(ds, b + 1), GF_Read, 0, 0, nx, ny, rgb + (size_t)b * n, nx, ny, GDT_Byte, 0, 0);
-    for (size_t i = 0; i < n && e == CE_None; i++) /* Mapbox Terrain-RGB: 0.1 m steps from -10000 m */
+    for (int b = 0; b < 3 && e == TBLD_OK; b++)
+      e = read_band(ctx, GDALGetRasterBand(ds, b + 1), nx, ny, rgb + (size_t)b * n, GDT_Byte, b, 3);
+    for (size_t i = 0; i < n && e == TBLD_OK; i++) /* Mapbox Terrain-RGB: 0.1 m steps from -10000 m */
       v[i] = (rgb[i] * 65536.0 + rgb[n + i] * 256.0 + rgb[2 * n + i]) / 10.0 - 10000.0;
   } else {
     GDALRasterBandH bh = GDALGetRasterBand(ds, band);
-    e = GDALRasterIO(bh, GF_Read, 0, 0, nx, ny, v, nx, ny, GDT_Float64, 0, 0);
+    e = read_band(ctx, bh, nx, ny, v, GDT_Float64, 0, 1);
     nodata = GDALGetRasterNoDataValue(bh, &has_nodata);
     int has_scale = 0, has_offset = 0;
     double scale = GDALGetRasterScale(bh, &has_scale), offset = GDALGetRasterOffset(bh, &has_offset);
-    if (e == CE_None && ((has_scale && scale != 1.0) || (has_offset && offset != 0.0)))
+    if (e == TBLD_OK && ((has_scale && scale != 1.0) || (has_offset && offset != 0.0)))
       for (size_t i = 0; i < n; i++)
         if (!(has_nodata && v[i] == nodata)) v[i] = v[i] * scale + offset;
   }
   free(rgb);
-  if (e != CE_None) {
+  if (e != TBLD_OK) {
     free(v);
+    if (e == TBLD_ECANCELED) return e;
     return tbld__error(ctx, TBLD_EFORMAT, "%s: reading the raster failed: %s", path, gdal_msg());
   }
   for (size_t i = 0; i < n; i++)
@@ -146,10 +172,7 @@ static int inscribed(void *tr, const tbld_grid *g, double gt[6], int *npx, int *
   return 1;
 }
 
-int tbld_grid_reproject(tbld_context *ctx, const tbld_grid *g, const char *target_crs, tbld_grid **out) {
-  TBLD_CHECK_ARG(ctx, out, "out is NULL");
-  *out = NULL;
-  TBLD_CHECK_ARG(ctx, g, "grid is NULL");
+static int reproject_body(tbld_context *ctx, const tbld_grid *g, const char *target_crs, tbld_grid **out) {
   if (!g->crs) return tbld__error(ctx, TBLD_EINVAL, "the grid has no CRS to reproject from (tbld_grid_set_crs)");
   pthread_once(&register_once, register_drivers);
   char *dst = NULL;
@@ -204,6 +227,13 @@ int tbld_grid_reproject(tbld_context *ctx, const tbld_grid *g, const char *targe
   CPLPopErrorHandler();
   free(dst);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_grid_reproject(tbld_context *ctx, const tbld_grid *g, const char *target_crs, tbld_grid **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, g, "grid is NULL");
+  return TBLD__STAGE(ctx, "reprojection", reproject_body(ctx, g, target_crs, out));
 }
 
 int tbld__read_gdal_grid(tbld_context *ctx, const char *path, int band, int terrain_rgb, tbld_grid **out) {

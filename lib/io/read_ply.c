@@ -30,6 +30,7 @@ typedef struct {
   element el[MAX_ELEMENTS];
   int nel;
   int vdone; /* the vertex element has been read: indices can be checked at once */
+  const tbld__blob *blob; /* the whole file, for progress */
 } ply;
 
 static int type_of(const char *s, size_t n) {
@@ -183,6 +184,7 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
   size_t pcap = 0;
   int rc = TBLD_OK;
   for (unsigned long long i = 0; i < e->count && rc == TBLD_OK; i++) {
+    if ((rc = tbld__read_step(P->ctx, P->blob, P->format ? (const void *)P->p : P->L.p, (size_t)i)) != TBLD_OK) break;
     double v[3] = {0, 0, 0}, lab = 0, obj = -1;
     size_t np = 0;
     for (int k = 0; k < e->nprops && rc == TBLD_OK; k++) {
@@ -258,6 +260,7 @@ int tbld__read_ply(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   if (!P) return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
   P->ctx = ctx;
   P->path = s->path;
+  P->blob = b;
   int rc = header(P, b, s);
   for (int i = 0; i < P->nel && rc == TBLD_OK; i++) {
     rc = read_element(P, &P->el[i], s);

@@ -25,6 +25,7 @@ static int read_binary(tbld_context *ctx, const tbld__blob *b, tbld__soup *s, ui
   if (tbld__parse_origin(head, head + strnlen(head, 80), s->origin)) s->has_origin = 1;
   const unsigned char *p = (const unsigned char *)b->data + 84;
   for (uint32_t i = 0; i < n; i++, p += 50) {
+    if (tbld__read_step(ctx, b, p, i) != TBLD_OK) return TBLD_ECANCELED;
     double v[9];
     for (int k = 0; k < 9; k++) v[k] = get_f32(p + 12 + 4 * k);
     if (add_triangle(s, v) != TBLD_OK) return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
@@ -43,7 +44,8 @@ static int read_ascii(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   const char *t;
   size_t n;
   int solids = 0;
-  while (tbld__lex_token(&L, 0, &t, &n)) {
+  for (size_t item = 0; tbld__lex_token(&L, 0, &t, &n); item++) {
+    if (tbld__read_step(ctx, b, L.p, item) != TBLD_OK) return TBLD_ECANCELED;
     if (tbld__tok_is(t, n, "solid")) {
       solids++;
       tbld__lex_skip_line(&L); /* the name */

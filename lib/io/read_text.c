@@ -35,6 +35,7 @@ int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   size_t pcap = 0;
   int rc = TBLD_OK;
   while (rc == TBLD_OK && L.p < L.end) {
+    if ((rc = tbld__read_step(ctx, b, L.p, L.line)) != TBLD_OK) break;
     tbld__lex_blank(&L, 0);
     if (L.p < L.end && *L.p == '#') {
       const char *eol = memchr(L.p, '\n', (size_t)(L.end - L.p));
@@ -134,6 +135,7 @@ int tbld__read_off(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   tbld__lex_skip_line(&L);
   for (long long i = 0; i < nv; i++) {
     double x, y, z;
+    if (tbld__read_step(ctx, b, L.p, (size_t)i) != TBLD_OK) return TBLD_ECANCELED;
     tbld__lex_skip_empty(&L);
     if (L.p >= L.end)
       return tbld__error(ctx, TBLD_EFORMAT, "%s: the file ends after %lld of %lld vertices", s->path, i, nv);
@@ -147,6 +149,7 @@ int tbld__read_off(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   int rc = TBLD_OK;
   for (long long i = 0; i < nf && rc == TBLD_OK; i++) {
     long long k;
+    if ((rc = tbld__read_step(ctx, b, L.p, (size_t)i)) != TBLD_OK) break;
     tbld__lex_skip_empty(&L);
     if (L.p >= L.end) {
       rc = tbld__error(ctx, TBLD_EFORMAT, "%s: the file ends after %lld of %lld faces", s->path, i, nf);

@@ -26,8 +26,7 @@ int tbld_format_from_path(const char *path) {
   return TBLD_FORMAT_AUTO;
 }
 
-int tbld_mesh_write(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_write_options *opts) {
-  TBLD_CHECK_ARG(ctx, mesh && path, "mesh or path is NULL");
+static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_write_options *opts) {
   tbld_write_options o;
   if (tbld__take_write_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int fmt = o.format == TBLD_FORMAT_AUTO ? tbld_format_from_path(path) : o.format;
@@ -69,4 +68,9 @@ int tbld_mesh_write(tbld_context *ctx, const tbld_mesh *mesh, const char *path, 
   }
   rc = tbld__afile_commit(ctx, &af);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_mesh_write(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_write_options *opts) {
+  TBLD_CHECK_ARG(ctx, mesh && path, "mesh or path is NULL");
+  return TBLD__STAGE(ctx, "writing mesh", write_body(ctx, mesh, path, opts));
 }

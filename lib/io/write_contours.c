@@ -158,8 +158,7 @@ static int write_geojson(tbld_context *ctx, const tbld_contours *c, const char *
 }
 #endif
 
-int tbld_contours_write(tbld_context *ctx, const tbld_contours *c, const char *path, int format, const char *crs) {
-  TBLD_CHECK_ARG(ctx, c && path, "contours or path is NULL");
+static int write_body(tbld_context *ctx, const tbld_contours *c, const char *path, int format, const char *crs) {
   int fmt = format == TBLD_CONTOURS_AUTO ? contours_format(path) : format;
   int rc;
   switch (fmt) {
@@ -177,4 +176,9 @@ int tbld_contours_write(tbld_context *ctx, const tbld_contours *c, const char *p
       return tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: unknown contour format (use .dxf, .txt or .geojson)", path);
   }
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_contours_write(tbld_context *ctx, const tbld_contours *c, const char *path, int format, const char *crs) {
+  TBLD_CHECK_ARG(ctx, c && path, "contours or path is NULL");
+  return TBLD__STAGE(ctx, "writing contours", write_body(ctx, c, path, format, crs));
 }

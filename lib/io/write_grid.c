@@ -18,6 +18,7 @@
 #endif
 
 static const double NODATA = -9999.0;
+enum { ROWS = 64 }; /* rows written between two progress reports */
 
 static int write_asc(tbld_context *ctx, const tbld_grid *g, const char *path) {
   const tbld_grid_geometry *G = &g->geom;
@@ -36,6 +37,8 @@ static int write_asc(tbld_context *ctx, const tbld_grid *g, const char *path) {
   fprintf(af.f, "yllcorner %s\n", tbld__fmt_double(b, sizeof b, G->y0 - 0.5 * G->dy));
   fprintf(af.f, "cellsize %s\nNODATA_value -9999\n", tbld__fmt_double(b, sizeof b, G->dx));
   for (size_t r = G->ny; r-- > 0;) { /* the northern row first */
+    size_t done = G->ny - 1 - r;
+    if (done % ROWS == 0 && (rc = tbld__progress(ctx, (double)done / (double)G->ny)) != TBLD_OK) break;
     for (size_t i = 0; i < G->nx; i++) {
       double v = g->z[r * G->nx + i];
       fputs(isnan(v) ? "-9999" : tbld__fmt_double(b, sizeof b, v), af.f);
@@ -43,9 +46,9 @@ static int write_asc(tbld_context *ctx, const tbld_grid *g, const char *path) {
     }
   }
   tbld__restore_locale(old);
-  if (ferror(af.f)) {
+  if (rc != TBLD_OK || ferror(af.f)) {
     tbld__afile_abort(&af);
-    return tbld__error(ctx, TBLD_EIO, "%s: write failed", path);
+    return rc != TBLD_OK ? rc : tbld__error(ctx, TBLD_EIO, "%s: write failed", path);
   }
   rc = tbld__afile_commit(ctx, &af);
   if (rc == TBLD_OK && g->crs) { /* the CRS beside it, as GIS tools expect */
@@ -94,8 +97,12 @@ static int write_tif(tbld_context *ctx, const tbld_grid *g, const char *path) {
     if (g->crs) GDALSetProjection(ds, g->crs);
     GDALRasterBandH b = GDALGetRasterBand(ds, 1);
     GDALSetRasterNoDataValue(b, NODATA);
-    if (GDALRasterIO(b, GF_Write, 0, 0, (int)G->nx, (int)G->ny, rows, (int)G->nx, (int)G->ny, GDT_Float64, 0, 0) != CE_None)
-      rc = tbld__error(ctx, TBLD_EIO, "%s: writing the raster failed: %s", path, CPLGetLastErrorMsg());
+    for (size_t r = 0; r < G->ny && rc == TBLD_OK; r += ROWS) { /* in bands of rows, with progress between */
+      int h = (int)(G->ny - r < ROWS ? G->ny - r : ROWS);
+      if ((rc = tbld__progress(ctx, 0.9 * (double)r / (double)G->ny)) != TBLD_OK) break;
+      if (GDALRasterIO(b, GF_Write, 0, (int)r, (int)G->nx, h, rows + r * G->nx, (int)G->nx, h, GDT_Float64, 0, 0) != CE_None)
+        rc = tbld__error(ctx, TBLD_EIO, "%s: writing the raster failed: %s", path, CPLGetLastErrorMsg());
+    }
     GDALClose(ds);
   }
   CPLPopErrorHandler();
@@ -106,8 +113,7 @@ static int write_tif(tbld_context *ctx, const tbld_grid *g, const char *path) {
 }
 #endif
 
-int tbld_grid_write(tbld_context *ctx, const tbld_grid *grid, const char *path) {
-  TBLD_CHECK_ARG(ctx, grid && path, "grid or path is NULL");
+static int write_body(tbld_context *ctx, const tbld_grid *grid, const char *path) {
   const char *dot = strrchr(path, '.');
   int rc;
   if (dot && !strcasecmp(dot, ".asc")) rc = write_asc(ctx, grid, path);
@@ -120,4 +126,9 @@ int tbld_grid_write(tbld_context *ctx, const tbld_grid *grid, const char *path) 
   else
     return tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: unknown grid format (use .asc or .tif)", path);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_grid_write(tbld_context *ctx, const tbld_grid *grid, const char *path) {
+  TBLD_CHECK_ARG(ctx, grid && path, "grid or path is NULL");
+  return TBLD__STAGE(ctx, "writing grid", write_body(ctx, grid, path));
 }

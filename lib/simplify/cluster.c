@@ -112,10 +112,7 @@ static int manifold_adjacency(tbld_context *ctx, const tbld_mesh *m, int64_t *ad
   return rc;
 }
 
-int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_cluster_options *opts, tbld_polyset **out) {
-  TBLD_CHECK_ARG(ctx, out, "out is NULL");
-  *out = NULL;
-  TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
+static int cluster_body(tbld_context *ctx, const tbld_mesh *mesh, const tbld_cluster_options *opts, tbld_polyset **out) {
   tbld_cluster_options o;
   if (tbld__take_cluster_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int bad_label = 0;
@@ -133,6 +130,7 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
   tbld__polyset_builder_init(&b, mesh);
   if (!fn || !adj || !owner || !queue) rc = tbld__error(ctx, TBLD_ENOMEM, "clustering: out of memory");
   if (rc == TBLD_OK) rc = manifold_adjacency(ctx, mesh, adj);
+  if (rc == TBLD_OK) rc = tbld__progress(ctx, 0.2); /* the height fields and planes grown: the rest */
   if (rc == TBLD_OK) {
     for (size_t f = 0; f < nt; f++) tbld__tri_normal(mesh, f, fn + 3 * f), owner[f] = -1;
     /* half the tolerance for the planes, half for the chains: the old and the new surface then both lie within
@@ -161,6 +159,10 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
     for (size_t f = 0; f < nt; f++)
       if (owner[f] == -2) owner[f] = -1;
     for (size_t seed = 0; seed < nt && rc == TBLD_OK; seed++) {
+      if (tbld__progress_items(ctx, 0.2, 1, seed, nt) != TBLD_OK) {
+        rc = TBLD_ECANCELED;
+        break;
+      }
       if (owner[seed] != -1) continue;
       tbld_plane p;
       face_plane(&g, seed, &p);
@@ -175,10 +177,17 @@ int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_clust
       rc = tbld__polyset_builder_add(&b, &p, queue, n, tol_of(&g, mesh->label[seed]), 0);
       nc++;
     }
-    if (rc != TBLD_OK) rc = tbld__error(ctx, rc, "clustering: out of memory");
+    if (rc != TBLD_OK && rc != TBLD_ECANCELED) rc = tbld__error(ctx, rc, "clustering: out of memory");
   }
   if (rc == TBLD_OK) rc = tbld__polyset_builder_finish(ctx, &b, out);
   tbld__polyset_builder_free(&b);
   free(fn), free(adj), free(owner), free(queue);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
+}
+
+int tbld_mesh_cluster(tbld_context *ctx, const tbld_mesh *mesh, const tbld_cluster_options *opts, tbld_polyset **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
+  return TBLD__STAGE(ctx, "clustering", cluster_body(ctx, mesh, opts, out));
 }

@@ -16,10 +16,11 @@ static int simplify_body(tbld_context *ctx, const tbld_mesh *mesh, const tbld_si
   if (mesh->nt == 0) return tbld__error(ctx, TBLD_EINVAL, "simplification: the mesh is empty");
   double t0 = tbld__now();
   tbld_polyset *ps = NULL;
+  tbld__progress_part(ctx, 0, 0.3); /* clustering, then the triangulation: the rest */
   int rc = tbld_mesh_cluster(ctx, mesh, o.cluster, &ps);
   double t1 = tbld__now();
   tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
-  if (rc == TBLD_OK) rc = tbld__progress(ctx, 0.3); /* the triangulation: the rest */
+  tbld__progress_part(ctx, 0.3, 1);
   if (rc == TBLD_OK) rc = tbld_polyset_triangulate(ctx, ps, mesh, &q, out, &r);
   tbld_polyset_free(ps);
   if (rc != TBLD_OK) return rc;

@@ -526,7 +526,7 @@ static int run(tri_state *s) {
      * TINs' requests cut walls that then need cuts of their own */
     for (int round = 0; round < 10 && rc == TBLD_OK && !s->restart; round++) {
       s->done = fmax(s->done, round / 10.0); /* the rounds of the attempts: never back */
-      if ((rc = tbld__progress(s->ctx, 0.3 + 0.7 * s->done)) != TBLD_OK) break; /* after clustering's 30 % */
+      if ((rc = tbld__progress(s->ctx, s->done)) != TBLD_OK) break;
       memset(s->next_dirty, 0, ps->n);
       size_t any = 0;
       for (int big = 0; big < 2; big++) /* the height fields last: a polygon given up starts all again */
@@ -594,11 +594,8 @@ int tbld__triangulate_options_take(tbld_context *ctx, const tbld_triangulate_opt
   return TBLD_OK;
 }
 
-int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
-                             const tbld_triangulate_options *opts, tbld_mesh **out, tbld_simplify_report *report) {
-  TBLD_CHECK_ARG(ctx, out, "out is NULL");
-  *out = NULL;
-  TBLD_CHECK_ARG(ctx, ps && mesh, "polyset or mesh is NULL");
+static int triangulate_body(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
+                            const tbld_triangulate_options *opts, tbld_mesh **out, tbld_simplify_report *report) {
   tbld_triangulate_options o;
   if (tbld__triangulate_options_take(ctx, opts, &o) != TBLD_OK || tbld__check_simplify_report(ctx, report) != TBLD_OK)
     return TBLD_EINVAL;
@@ -663,4 +660,12 @@ int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tb
               "%.2f): the input's own angles there are smaller%s", r.below_min_angle, o.min_angle, r.min_angle,
               r.capped ? ", or a refinement stopped at its point budget" : "");
   return tbld__ok(ctx);
+}
+
+int tbld_polyset_triangulate(tbld_context *ctx, const tbld_polyset *ps, const tbld_mesh *mesh,
+                             const tbld_triangulate_options *opts, tbld_mesh **out, tbld_simplify_report *report) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, ps && mesh, "polyset or mesh is NULL");
+  return TBLD__STAGE(ctx, "triangulation", triangulate_body(ctx, ps, mesh, opts, out, report));
 }

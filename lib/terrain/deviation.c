@@ -6,15 +6,17 @@
 #include "../model/grid_internal.h"
 #include "../core/versioned.h"
 
-int tbld_grid_deviation_measure(tbld_context *ctx, const tbld_grid *g, const tbld_mesh *m, tbld_grid_deviation *out) {
-  TBLD_CHECK_ARG(ctx, g && m && out, "grid, mesh or out is NULL");
-  if (tbld__check_grid_deviation(ctx, out) != TBLD_OK) return TBLD_EINVAL;
+static int measure(tbld_context *ctx, const tbld_grid *g, const tbld_mesh *m, tbld_grid_deviation *out) {
   const tbld_grid_geometry *G = &g->geom;
   size_t nx = G->nx, ny = G->ny;
   double *best = tbld__malloc(nx * ny, sizeof(double));
   if (!best) return tbld__error(ctx, TBLD_ENOMEM, "out of memory for a %zu x %zu deviation map", nx, ny);
   for (size_t i = 0; i < nx * ny; i++) best[i] = INFINITY;
   for (size_t f = 0; f < m->nt; f++) {
+    if (tbld__progress_items(ctx, 0, 0.9, f, m->nt) != TBLD_OK) {
+      free(best);
+      return TBLD_ECANCELED;
+    }
     double u[3], v[3], z[3];
     for (int k = 0; k < 3; k++) {
       const double *p = m->xyz + 3 * (size_t)m->tri[3 * f + k];
@@ -60,4 +62,10 @@ int tbld_grid_deviation_measure(tbld_context *ctx, const tbld_grid *g, const tbl
   free(best);
   tbld__give_grid_deviation(out, &d);
   return tbld__ok(ctx);
+}
+
+int tbld_grid_deviation_measure(tbld_context *ctx, const tbld_grid *g, const tbld_mesh *m, tbld_grid_deviation *out) {
+  TBLD_CHECK_ARG(ctx, g && m && out, "grid, mesh or out is NULL");
+  if (tbld__check_grid_deviation(ctx, out) != TBLD_OK) return TBLD_EINVAL;
+  return TBLD__STAGE(ctx, "deviation", measure(ctx, g, m, out));
 }

@@ -268,7 +268,8 @@ class ProgressBars(unittest.TestCase):
         rc, text = on_terminal("tbld-scene", "--demo", "-o", out)
         self.assertEqual(rc, 0, text[-2000:])
         done = re.findall(r"\r(\S[^\r\n\[]*?)\s*\[#+\] 100% [\d.]+ s\r?\n", text)
-        self.assertEqual(done, ["grid", "terrain", "footprints", "buildings", "U*", "simplification", "check"])
+        self.assertEqual(done, ["grid", "terrain", "footprints", "buildings", "U*", "simplification", "check",
+                                "writing mesh"])
         for stage, marks in itertools.groupby(re.findall(BAR, text), key=lambda m: m[0]):
             pcts = [int(m[1]) for m in marks]
             self.assertEqual(pcts, sorted(pcts), stage)

@@ -129,6 +129,19 @@ class Munich(unittest.TestCase):
         ours = on_terrain(self, asc, solids, "ts_flat")
         self.assertEqual((ours["boundary_loops"], ours["nonmanifold_vertices"]), (1, 0))
 
+    def test_one_bar_per_stage(self):
+        """On a terminal: one bar for reading the files and making the solids (not one per file), then one per
+        stage of the library."""
+        from test_cli import on_terminal
+        out, src = os.path.join(TMP, "ts_bars.ply"), os.path.join(TMP, "ts_bars_block")
+        _, nfiles = block(src, -620, -80, -500, 20)
+        self.assertGreater(nfiles, 4)
+        rc, text = on_terminal("tbld-solids", src, "--parts-sep", "-itu_", "--bottom", "-1", "-o", out)
+        self.assertEqual(rc, 0, text[-2000:])
+        done = re.findall(r"\r(\S[^\r\n\[]*?)\s*\[#+\] 100% [\d.]+ s\r?\n", text)
+        self.assertEqual(done, ["reading solids", "union", "check", "writing mesh"])
+        os.remove(out)
+
 
 class BadInput(unittest.TestCase):
     def test_refusals(self):

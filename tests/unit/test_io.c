@@ -375,6 +375,72 @@ static void output_is_atomic(void **state) {
   tbld_mesh_free(m);
 }
 
+/* What the progress callback was told during one call: its stage names, how many reports, whether the fractions
+ * rose from 0 to 1; it cancels the call once the fraction passes cancel_at (when below 1). */
+typedef struct {
+  char stage[32];
+  int stages, reports, rising;
+  double last, cancel_at;
+} io_progress;
+
+static int on_io_progress(void *user, double f, const char *stage) {
+  io_progress *p = user;
+  if (!p->stages || strcmp(p->stage, stage)) {
+    snprintf(p->stage, sizeof p->stage, "%s", stage);
+    p->stages++;
+    if (f != 0) p->rising = 0;
+  } else if (f < p->last) p->rising = 0;
+  p->last = f;
+  p->reports++;
+  return p->cancel_at < 1 && f > p->cancel_at;
+}
+
+/* Reading and writing a mesh of 180k faces are one stage each ("reading mesh", "writing mesh"), whose
+ * fraction rises from 0 to 1 through more than 3 reports, in every format; a callback that cancels half-way
+ * stops the call with TBLD_ECANCELED, no output file and no mesh. */
+static void progress_reading_and_writing(void **state) {
+  tbld_context *ctx = *state;
+  TT_SKIP_UNDER_VALGRIND();
+  tbld_mesh *m = tt_grid(ctx, 301, 301, NULL);
+  const char *ext[] = {".ply", ".obj", ".off", ".stl", ".wrl"};
+  for (size_t i = 0; i < sizeof ext / sizeof *ext; i++) {
+    char *path = tt_tmp(ext[i]);
+    io_progress p = {.rising = 1, .cancel_at = 1};
+    tbld_context_set_progress(ctx, on_io_progress, &p);
+    assert_int_equal(tbld_mesh_write(ctx, m, path, NULL), TBLD_OK);
+    assert_int_equal(p.stages, 1);
+    assert_string_equal(p.stage, "writing mesh");
+    assert_true(p.rising && p.last == 1 && p.reports > 3);
+    if (strcmp(ext[i], ".wrl")) {
+      tbld_mesh *r = NULL;
+      memset(&p, 0, sizeof p), p.rising = 1, p.cancel_at = 1;
+      assert_int_equal(tbld_mesh_read(ctx, path, NULL, &r), TBLD_OK);
+      assert_int_equal(p.stages, 1);
+      assert_string_equal(p.stage, "reading mesh");
+      assert_true(p.rising && p.last == 1 && p.reports > 3);
+      assert_int_equal(tbld_mesh_num_triangles(ctx, r), tbld_mesh_num_triangles(ctx, m));
+      tbld_mesh_free(r);
+      memset(&p, 0, sizeof p), p.rising = 1, p.cancel_at = 0.5;
+      r = NULL;
+      assert_int_equal(tbld_mesh_read(ctx, path, NULL, &r), TBLD_ECANCELED);
+      assert_null(r);
+      assert_true(p.last > 0.5 && p.last < 1);
+    }
+    unlink(path);
+    memset(&p, 0, sizeof p), p.rising = 1, p.cancel_at = 0.5;
+    assert_int_equal(tbld_mesh_write(ctx, m, path, NULL), TBLD_ECANCELED);
+    assert_non_null(strstr(tbld_context_errmsg(ctx), "canceled"));
+    assert_false(tt_exists(path));
+    char dir[512];
+    snprintf(dir, sizeof dir, "%s", path);
+    *strrchr(dir, '/') = '\0';
+    assert_int_equal(count_tmp_files(dir), 0);
+    tbld_context_set_progress(ctx, NULL, NULL);
+    free(path);
+  }
+  tbld_mesh_free(m);
+}
+
 static void format_from_path(void **state) {
   (void)state;
   assert_int_equal(tbld_format_from_path("a/b.PLY"), TBLD_FORMAT_PLY);
@@ -392,7 +458,7 @@ int main(void) {
       TT(ply_keeps_doubles_labels_objects), TT(ply_float32_with_origin_is_exact_enough),
       TT(obj_off_keep_full_precision), TT(stl_is_welded_back), TT(vrml_has_colour_per_label),
       TT(polygons_and_foreign_files), TT(malformed_files_give_clear_errors),
-      TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(format_from_path),
+      TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(progress_reading_and_writing), TT(format_from_path),
   };
   return cmocka_run_group_tests_name("io", tests, NULL, NULL);
 }

@@ -657,12 +657,59 @@ static void refined_beside_kept_faces(void **state) {
   tbld_mesh_free(t), tbld_mesh_free(m);
 }
 
+/* The stages the progress callback saw in one call: how many, the last one's name, whether fractions rose from
+ * 0 to 1, and whether one fell strictly between 0.3 and 1 (the triangulation inside the simplification). */
+typedef struct {
+  char stage[32];
+  int stages, rising, late;
+  double last;
+} seen_progress;
+
+static int on_progress(void *user, double f, const char *stage) {
+  seen_progress *p = user;
+  if (!p->stages || strcmp(p->stage, stage)) {
+    snprintf(p->stage, sizeof p->stage, "%s", stage);
+    p->stages++;
+    if (f != 0) p->rising = 0;
+  } else if (f < p->last) p->rising = 0;
+  p->late |= f > 0.3 && f < 1;
+  p->last = f;
+  return 0;
+}
+
+/* tbld_mesh_simplify is one stage, "simplification", from 0 to 1, its triangulation filling the part after
+ * clustering; called alone, clustering and triangulation are a stage each, from 0 to 1. */
+static void progress_one_stage_each(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *b = tt_grid(ctx, 60, 50, bumps), *out = NULL;
+  seen_progress p = {.rising = 1};
+  tbld_context_set_progress(ctx, on_progress, &p);
+  assert_int_equal(tbld_mesh_simplify(ctx, b, NULL, &out, NULL), TBLD_OK);
+  assert_int_equal(p.stages, 1);
+  assert_string_equal(p.stage, "simplification");
+  assert_true(p.rising && p.last == 1 && p.late);
+  tbld_mesh_free(out);
+  tbld_polyset *ps = NULL;
+  memset(&p, 0, sizeof p), p.rising = 1;
+  assert_int_equal(tbld_mesh_cluster(ctx, b, NULL, &ps), TBLD_OK);
+  assert_int_equal(p.stages, 1);
+  assert_string_equal(p.stage, "clustering");
+  assert_true(p.rising && p.last == 1);
+  memset(&p, 0, sizeof p), p.rising = 1;
+  assert_int_equal(tbld_polyset_triangulate(ctx, ps, b, NULL, &out, NULL), TBLD_OK);
+  assert_int_equal(p.stages, 1);
+  assert_string_equal(p.stage, "triangulation");
+  assert_true(p.rising && p.last == 1);
+  tbld_context_set_progress(ctx, NULL, NULL);
+  tbld_polyset_free(ps), tbld_mesh_free(out), tbld_mesh_free(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {TT(known_plane), TT(spreads_single_face_and_side), TT(not_flat), TT(degenerate_sets),
                                      TT(cluster_cube), TT(cluster_grid_hole_labels_bumps), TT(cluster_refuses_nonmanifold),
                                      TT(triangulate_cube_grid_bumps), TT(label_tolerances),
                                      TT(terrain_tin), TT(seeded_random_terrain), TT(quality_refinement),
                                      TT(narrow_strips_are_reported), TT(default_quality_has_no_slivers), TT(steep_tin_refined_in_3d),
-                                     TT(refined_beside_kept_faces)};
+                                     TT(refined_beside_kept_faces), TT(progress_one_stage_each)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
