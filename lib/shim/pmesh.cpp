@@ -602,11 +602,13 @@ namespace {
 // Rings that cross in the plane: the crossing input edges into out, and a TBLD_EDEGENERATE error.
 size_t insert_rings(CDT &cdt, const tbld_shim_pmesh_in *in, std::vector<Vertex> &ring_vh, tbld_shim_pmesh_out *out) {
   size_t base = 0;
+  Face hint; // a ring's next point is near its last one: the walk to it starts there
   for (size_t r = 0; r < in->nrings; ++r) {
     std::vector<Vertex> v;
     for (size_t i = 0; i < in->sizes[r]; ++i) {
       size_t before = cdt.number_of_vertices(), k = base + i;
-      Vertex h = cdt.insert(P2(in->xy[2 * k], in->xy[2 * k + 1]));
+      Vertex h = cdt.insert(P2(in->xy[2 * k], in->xy[2 * k + 1]), hint);
+      hint = cdt.dimension() == 2 ? h->face() : Face();
       if (cdt.number_of_vertices() > before) h->info().id = (uint32_t)k, h->info().z = in->z ? in->z[k] : 0;
       v.push_back(h), ring_vh[k] = h;
     }
@@ -620,6 +622,7 @@ size_t insert_rings(CDT &cdt, const tbld_shim_pmesh_in *in, std::vector<Vertex> 
       throw tbld_shim::error{TBLD_EDEGENERATE, "rings that cross in the plane"};
     }
     base += in->sizes[r];
+    hint = cdt.dimension() == 2 && !v.empty() ? v.back()->face() : Face(); // the constraints changed the faces
   }
   return base;
 }
