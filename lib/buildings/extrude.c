@@ -78,6 +78,7 @@ static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld
   size_t *merge = tbld__malloc(fp->n + 1, sizeof(size_t));
   if (!roof || !zlow || !merge) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu footprints", fp->n);
   for (size_t i = 0; i < fp->n && rc == TBLD_OK; i++) {
+    if (i % 256 == 0 && (rc = tbld__progress(ctx, 0.2 * (double)i / (double)fp->n)) != TBLD_OK) break;
     const tbld__footprint *f = fp->items + i;
     double low = o.flat_ground;
     int st = TBLD_OK;

@@ -142,7 +142,10 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
       }
     xy[i] = work[i].xy, sizes[i] = work[i].sizes, nrings[i] = keep, rz[i] = roof[which[i]];
   }
-  if ((rc = tbld_shim_overlay_build(ctx, n, xy, sizes, nrings, rz, &o)) != TBLD_OK) goto done;
+  /* the sampling before: 20 %; the snapping: 5 %; the overlay: most of the rest */
+  if ((rc = tbld__progress(ctx, 0.25)) != TBLD_OK || (rc = tbld_shim_overlay_build(ctx, n, xy, sizes, nrings, rz, &o)) != TBLD_OK ||
+      (rc = tbld__progress(ctx, 0.85)) != TBLD_OK)
+    goto done;
   rc = TBLD_ENOMEM;
   B.o = &o, B.b = b;
   B.head = tbld__malloc(o.nv + 1, sizeof(int32_t));
