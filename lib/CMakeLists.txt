@@ -18,7 +18,7 @@ set(TBLD_C_SOURCES
   buildings/ground.c buildings/extrude.c buildings/heights.c buildings/merge.c buildings/snap.c
   buildings/solid_mesh.c
   ustar/ustar.c ustar/side.c ustar/skirt.c ustar/clusters.c ustar/union.c ustar/clean.c ustar/caps.c ustar/unpinch.c
-  ustar/repair.c
+  ustar/repair.c ustar/join_check.c
   simplify/pca.c simplify/cluster.c simplify/polyset.c simplify/triangulate.c simplify/chains.c simplify/simplify.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp

@@ -86,8 +86,8 @@ TBLD_API int tbld_union_report_init(tbld_union_report *s, unsigned int version);
 
 /** The union of closed solids that may overlap or share walls (third-party building meshes, each made a
  *  solid by tbld_solid_from_mesh(), appended): each connected piece of solids is a solid; those whose boxes
- *  overlap are joined by tbld_ustar() with both outsides kept, one at a time along x, each join checked
- *  (a solid whose join is not valid, as where walls nearly coincide, is tried again grown by touch_gap along
+ *  overlap are joined by tbld_ustar() with both outsides kept, one at a time along x, each join checked near
+ *  its cut and each group's union in full (a solid whose join is not valid, as where walls nearly coincide, is tried again grown by touch_gap along
  *  its vertex normals, so that its walls clearly overlap its neighbours', then left out with a warning),
  *  group by group on the context's threads; walls two solids share face to face vanish, faces they share side by side keep one copy.
  *  Labels and object ids survive. The result is the B of terrain + buildings. Where two solids touch along

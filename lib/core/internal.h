@@ -32,6 +32,8 @@ struct tbld_context {
     int no_avx2;      /* TBLD_TEST_GREEDY_NO_AVX2 */
     long union_join_faces; /* TBLD_TEST_UNION_JOIN_FACES */
     long union_big_group;  /* TBLD_TEST_UNION_BIG_GROUP */
+    long union_strict;     /* TBLD_TEST_UNION_STRICT */
+    long union_trust_joins; /* TBLD_TEST_UNION_TRUST_JOINS */
   } test;             /* test knobs (test_knobs.h): 0 unless a test sets them; worker contexts copy them */
 };
 

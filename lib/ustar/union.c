@@ -23,6 +23,8 @@ typedef struct {
    * them again */
   tbld_mesh **memo;
   size_t *memo_moved;
+  /* per group: 1 when each join is checked in full (its union checked near the cuts failed the full check) */
+  uint8_t *strict;
 } groups;
 
 /* The node of range [lo, hi) in the tree of halves of a group of n solids. */
@@ -73,7 +75,8 @@ static void memo_forget(groups *G, size_t g, size_t i) {
 
 /* Group g's memo freed (its union is made). */
 static void memo_free(groups *G, size_t g) {
-  for (size_t k = 4 * (G->goff[g] + g); k < 4 * (G->goff[g + 1] + g + 1); k++) tbld_mesh_free(G->memo[k]), G->memo[k] = NULL;
+  for (size_t k = 4 * (G->goff[g] + g); k < 4 * (G->goff[g + 1] + g + 1); k++)
+    tbld_mesh_free(G->memo[k]), G->memo[k] = NULL, G->memo_moved[k] = SIZE_MAX;
 }
 
 static size_t find(size_t *up, size_t a) {
@@ -179,19 +182,28 @@ static int mend_all(tbld_context *ctx, const tbld_union_options *o, tbld_mesh **
   return rc;
 }
 
-/* X ∪ Y into *out, set apart where they only touch, checked: *out NULL when the join is not a valid solid. */
-static int join(tbld_context *ctx, const tbld_mesh *x, const tbld_mesh *y, double gap, tbld_mesh **out, size_t *moved) {
+/* A join's U* failed on a union checked near its cuts: the group is made again with every join checked in full. */
+enum { UNSURE = -1000 };
+
+/* X ∪ Y of group g into *out, set apart where they only touch, checked (in full when the group is strict, else
+ * near the cut, both inputs taken as valid): *out NULL when the join is not a valid solid. */
+static int join(tbld_context *ctx, const groups *G, size_t g, const tbld_mesh *x, const tbld_mesh *y, tbld_mesh **out,
+                size_t *moved) {
   tbld_mesh *next = NULL, *sep = NULL;
-  int ok = 0;
+  int ok = 0, strict = G->strict[g];
   *out = NULL;
   if (ctx->test.union_join_faces > 0 && y->nt > (size_t)ctx->test.union_join_faces) return TBLD_OK; /* tests */
   tbld_log_fn log = ctx->log_fn; /* U*'s own lines (floating pieces, patches kept) say nothing here */
   ctx->log_fn = NULL;
-  int rc = tbld__ustar_run(ctx, x, y, TBLD_SIDE_POS, TBLD_SIDE_POS, 1, &next, NULL);
+  int checked = strict ? TBLD__CHECKED_A : TBLD__CHECKED_A | TBLD__CHECKED_B;
+  int rc = tbld__ustar_run(ctx, x, y, TBLD_SIDE_POS, TBLD_SIDE_POS, checked, &next, NULL);
   ctx->log_fn = log;
-  if (rc == TBLD_OK && tbld__unpinch(next, gap, &sep, moved) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
+  if (!strict && rc != TBLD_OK && rc != TBLD_ENOMEM && rc != TBLD_ECANCELED) /* an input taken as valid was not */
+    return tbld__error(ctx, UNSURE, "solid union: a join checked near its cut failed: %s", tbld_context_errmsg(ctx));
+  if (rc == TBLD_OK && tbld__unpinch(next, G->gap, &sep, moved) != TBLD_OK) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   tbld_mesh_free(next);
-  if (rc == TBLD_OK) rc = solid_ok(ctx, sep, &ok, NULL);
+  if (rc == TBLD_OK && strict) rc = solid_ok(ctx, sep, &ok, NULL);
+  else if (rc == TBLD_OK) rc = tbld__join_fit(ctx, x, y, sep, &ok);
   if (rc == TBLD_OK && ok) *out = sep, sep = NULL;
   tbld_mesh_free(sep);
   return rc;
@@ -224,11 +236,11 @@ static int add_one(tbld_context *ctx, groups *G, size_t g, size_t i, tbld_mesh *
   if (!*x) return tbld_mesh_append(ctx, s, NULL, 0, x); /* a copy */
   tbld_mesh *u = NULL;
   size_t more = 0;
-  int rc = join(ctx, *x, s, G->gap, &u, &more);
+  int rc = join(ctx, G, g, *x, s, &u, &more);
   if (rc == TBLD_OK && !u) { /* walls that nearly coincide: made to overlap clearly */
     tbld_mesh *big = NULL;
     rc = grown(ctx, s, G->gap, &big);
-    if (rc == TBLD_OK) rc = join(ctx, *x, big, G->gap, &u, &more);
+    if (rc == TBLD_OK) rc = join(ctx, G, g, *x, big, &u, &more);
     tbld_mesh_free(big);
     if (u) *fate = 1;
   }
@@ -264,7 +276,7 @@ static int add_joined(tbld_context *ctx, groups *G, size_t g, size_t lo, size_t 
                       tbld_mesh *y, size_t my) {
   tbld_mesh *u = NULL;
   size_t mid = lo + (hi - lo) / 2, more = 0;
-  int rc = y ? join(ctx, *x, y, G->gap, &u, &more) : TBLD_OK;
+  int rc = y ? join(ctx, G, g, *x, y, &u, &more) : TBLD_OK;
   tbld_mesh_free(y);
   if (rc == TBLD_OK && (u || !y)) {
     if (u) tbld_mesh_free(*x), *x = u, *moved += my + more;
@@ -350,11 +362,33 @@ enum { BIG_GROUP = 64 }; /* solids: such a group is made as a tree on the worker
 
 static int big(const groups *G, size_t g) { return G->goff[g + 1] - G->goff[g] >= G->big; }
 
+/* Group g's union (made with code rc), its joins checked near their cuts, checked once in full; when that
+ * fails, or a join's U* failed (rc UNSURE), *again: the group is to be made again with every join checked in
+ * full (its fates and memo cleared). */
+static int check_group(tbld_context *ctx, groups *G, size_t g, int rc, int *again) {
+  *again = 0;
+  int ok = 0;
+  if (rc == TBLD_OK && (G->strict[g] || !G->result[g])) return TBLD_OK;
+  if (rc == TBLD_OK) rc = solid_ok(ctx, G->result[g], &ok, NULL);
+  if ((rc != TBLD_OK && rc != UNSURE) || (rc == TBLD_OK && ok)) return rc;
+  tbld__log(ctx, TBLD_LOG_DEBUG, "solid union: group %zu, its joins checked near their cuts, is not valid: made again "
+            "with every join checked in full", g);
+  tbld_mesh_free(G->result[g]), G->result[g] = NULL, G->moved[g] = 0;
+  memset(G->fate + G->goff[g], 0, G->goff[g + 1] - G->goff[g]);
+  memo_free(G, g);
+  G->strict[g] = 1, *again = 1;
+  return TBLD_OK;
+}
+
 static int union_group(tbld_context *ctx, size_t g, void *user) {
   groups *G = user;
   if (big(G, g)) return TBLD_OK;
-  int rc = union_range(ctx, G, g, 0, G->goff[g + 1] - G->goff[g], &G->result[g], &G->moved[g]);
-  memo_free(G, g);
+  int rc = TBLD_OK, again = 1;
+  while (rc == TBLD_OK && again) {
+    rc = union_range(ctx, G, g, 0, G->goff[g + 1] - G->goff[g], &G->result[g], &G->moved[g]);
+    memo_free(G, g);
+    rc = check_group(ctx, G, g, rc, &again);
+  }
   return rc;
 }
 
@@ -371,7 +405,9 @@ static int union_groups(tbld_context *ctx, groups *G, size_t ngroups, double lo,
     if (!big(G, g)) continue;
     size_t n = G->goff[g + 1] - G->goff[g];
     double a = f + (hi - f) * (double)done / (double)nbig, b = f + (hi - f) * (double)(done + n) / (double)nbig;
-    rc = union_tree(ctx, G, g, a, b);
+    for (int again = 1; rc == TBLD_OK && again;) {
+      rc = check_group(ctx, G, g, union_tree(ctx, G, g, a, b), &again);
+    }
     done += n;
   }
   return rc;
@@ -484,7 +520,9 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     G.big = ctx->test.union_big_group > 0 ? (size_t)ctx->test.union_big_group : BIG_GROUP;
     G.memo = tbld__calloc(4 * (nkept + ngroups) + 1, sizeof(tbld_mesh *));
     G.memo_moved = tbld__malloc(4 * (nkept + ngroups) + 1, sizeof(size_t));
-    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.fate || !G.memo || !G.memo_moved)
+    G.strict = tbld__calloc(ngroups + 1, 1);
+    for (size_t g = 0; G.strict && g < ngroups; g++) G.strict[g] = ctx->test.union_strict > 0;
+    if (!G.goff || !G.gsol || !G.solid || !G.result || !G.moved || !G.fate || !G.memo || !G.memo_moved || !G.strict)
       rc = tbld__error(ctx, TBLD_ENOMEM, "solid union: out of memory");
     for (size_t k = 0; rc == TBLD_OK && k < 4 * (nkept + ngroups); k++) G.memo_moved[k] = SIZE_MAX;
   }
@@ -537,7 +575,7 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
   for (size_t g = 0; G.result && g < ngroups; g++) tbld_mesh_free(G.result[g]);
   for (size_t g = 0; G.memo && g < ngroups; g++) memo_free(&G, g);
   free(G.goff), free(G.gsol), free(G.moved), free(G.fate), free(G.solid), free(G.result), free(byx);
-  free(G.memo), free(G.memo_moved);
+  free(G.memo), free(G.memo_moved), free(G.strict);
   free(comp), free(faces), free(off), free(order), free(up), free(box), free(piece);
   tbld__edges_free(&e);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;

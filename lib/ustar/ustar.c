@@ -174,7 +174,7 @@ int tbld_ustar(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int ke
   return tbld__ustar_run(ctx, a, b, keep_a, keep_b, 0, out, report);
 }
 
-static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
+static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int checked,
                       tbld_mesh **out, tbld_ustar_report *report) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
   *out = NULL;
@@ -189,9 +189,12 @@ static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
   uint8_t *ka = NULL, *kb = NULL;
   memset(c, 0, sizeof c);
   double t0 = tbld__now(), tc, tk, ts;
-  inputs in = {{a, b}}; /* both at once, on two threads (B alone when A is known valid) */
+  inputs in = {{a, b}}; /* both at once, on two threads (one alone when the other is known valid) */
   tbld__progress_jobs(ctx, 0, 0.25);
-  int rc = a_checked ? check_input(ctx, b, "B") : tbld__parallel(ctx, 2, check_job, &in);
+  int rc = checked == (TBLD__CHECKED_A | TBLD__CHECKED_B) ? TBLD_OK
+           : checked == TBLD__CHECKED_A                   ? check_input(ctx, b, "B")
+           : checked == TBLD__CHECKED_B                   ? check_input(ctx, a, "A")
+                                                          : tbld__parallel(ctx, 2, check_job, &in);
   tc = tbld__now();
   tbld__progress_jobs(ctx, 0.25, 0.85);
   /* B beyond an open A's border: a skirt up (down) from the border cuts it off on the side B is kept on */
@@ -288,7 +291,7 @@ static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
 }
 
-int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
+int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int checked,
                     tbld_mesh **out, tbld_ustar_report *report) {
-  return TBLD__STAGE(ctx, "U*", ustar_body(ctx, a, b, keep_a, keep_b, a_checked, out, report));
+  return TBLD__STAGE(ctx, "U*", ustar_body(ctx, a, b, keep_a, keep_b, checked, out, report));
 }

@@ -32,9 +32,18 @@ int tbld__ustar_skirt(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
  * of A (origin: its input face), A's vertices first in their order; c[1] the same for B. */
 int tbld__ustar_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, tbld_shim_corefined c[2]);
 
-/* tbld_ustar, with A's input check left out when a_checked (A is known valid). */
-int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int a_checked,
+/* tbld_ustar, with the input checks left out for the shells known valid: checked holds TBLD__CHECKED_A and
+ * TBLD__CHECKED_B (0: both checked). */
+enum { TBLD__CHECKED_A = 1, TBLD__CHECKED_B = 2 };
+int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int checked,
                     tbld_mesh **out, tbld_ustar_report *report);
+
+/* Whether j, the union of solids x and y made by U* (lib/ustar/join_check.c), is fit for the next join: its
+ * topology checked in full (closed, an oriented 2-manifold, no degenerate or duplicate face) and the exact
+ * self-intersection test run for the faces that have a point neither x nor y has (where the cut and the
+ * separation of touches made new points) and the faces around them, each against every face. Faces with
+ * old points only are faces of x or y as they were, which corefinement leaves crossing nothing. */
+int tbld__join_fit(tbld_context *ctx, const tbld_mesh *x, const tbld_mesh *y, const tbld_mesh *j, int *fit);
 
 /* Rounding slivers of a stitched shell cleaned: vertices joined by an edge shorter than 1024 ulps of the
  * largest coordinate merged (the lower index stays), faces left with a repeated vertex removed, faces then on

@@ -440,6 +440,74 @@ static void big_group(void **state) {
   assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_BIG_GROUP, 0), TBLD_OK);
 }
 
+/* m turned by angle a about the origin, then moved by (dx, dy): walls that nearly coincided now do so only
+ * within rounding. */
+static tbld_mesh *turned(tbld_context *ctx, tbld_mesh *m, double a, double dx, double dy) {
+  size_t nv = tbld_mesh_num_vertices(ctx, m), nt = tbld_mesh_num_triangles(ctx, m);
+  double *xyz = malloc(3 * nv * sizeof *xyz);
+  const double *v = tbld_mesh_vertices(ctx, m);
+  for (size_t i = 0; i < nv; i++) {
+    xyz[3 * i] = cos(a) * v[3 * i] - sin(a) * v[3 * i + 1] + dx;
+    xyz[3 * i + 1] = sin(a) * v[3 * i] + cos(a) * v[3 * i + 1] + dy;
+    xyz[3 * i + 2] = v[3 * i + 2];
+  }
+  tbld_mesh *t = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, xyz, nv, tbld_mesh_triangles(ctx, m), nt, tbld_mesh_labels(ctx, m),
+                                 tbld_mesh_objects(ctx, m), &t), TBLD_OK);
+  free(xyz), tbld_mesh_free(m);
+  return t;
+}
+
+/* Counts the log lines that say a group was made again with every join checked in full. */
+static void count_redone(void *user, int level, const char *msg) {
+  (void)level;
+  if (strstr(msg, "made again with every join checked in full")) ++*(int *)user;
+}
+
+/* The union's joins are checked near their cuts, each group once in full: on seeded rows of boxes (walls that
+ * nearly coincide among them) the same bytes as with every join checked in full (a test knob), as a tree of
+ * halves and as one small group; and when the check near the cuts lets every self-intersection through
+ * (another knob), the group's full check catches it and makes the group again: valid, the same bytes. */
+static void joins_checked_near_the_cut(void **state) {
+  tbld_context *ctx = *state;
+  TT_SKIP_UNDER_VALGRIND();
+  int redone = 0;
+  size_t grown = 0;
+  tbld_context_set_threads(ctx, 1);
+  tbld_context_set_log(ctx, count_redone, &redone, TBLD_LOG_DEBUG);
+  for (unsigned seed = 1; seed <= 6; seed++) {
+    assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_BIG_GROUP, seed % 2 ? 8 : 0), TBLD_OK);
+    double len = 0;
+    tbld_mesh *all = turned(ctx, box_row(ctx, 16, seed + 10, &len), 0.1 * seed, 691234.5, 5334567.25);
+    tbld_mesh *u[3] = {NULL, NULL, NULL};
+    for (int mode = 0; mode < 3; mode++) { /* in full, near the cuts, near the cuts trusting every join */
+      assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_STRICT, mode == 0), TBLD_OK);
+      assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_TRUST_JOINS, mode == 2), TBLD_OK);
+      tbld_union_report rep = TBLD_UNION_REPORT_INIT;
+      assert_int_equal(tbld_solids_union(ctx, all, NULL, &u[mode], &rep), TBLD_OK);
+      if (mode == 0) grown += rep.grown;
+      tbld_check_report r = TBLD_CHECK_REPORT_INIT;
+      assert_int_equal(tbld_mesh_check(ctx, u[mode], NULL, &r), TBLD_OK);
+      if (!r.closed || r.signed_volume > len + 0.1) /* boxes grown 1 mm, or left out: no more */
+        fail_msg("seed %u, mode %d: closed %d, volume %.9g (at most %.9g)", seed, mode, r.closed, r.signed_volume, len);
+    }
+    size_t nv = tbld_mesh_num_vertices(ctx, u[0]), nt = tbld_mesh_num_triangles(ctx, u[0]);
+    for (int mode = 1; mode < 3; mode++)
+      if (tbld_mesh_num_vertices(ctx, u[mode]) != nv || tbld_mesh_num_triangles(ctx, u[mode]) != nt ||
+          memcmp(tbld_mesh_vertices(ctx, u[0]), tbld_mesh_vertices(ctx, u[mode]), 3 * nv * sizeof(double)) ||
+          memcmp(tbld_mesh_triangles(ctx, u[0]), tbld_mesh_triangles(ctx, u[mode]), 3 * nt * sizeof(uint32_t)))
+        fail_msg("seed %u: the union checked %s differs from the one checked in full", seed,
+                 mode == 1 ? "near the cuts" : "near the cuts, trusting every join,");
+    for (int mode = 0; mode < 3; mode++) tbld_mesh_free(u[mode]);
+    tbld_mesh_free(all);
+  }
+  if (!grown || !redone) fail_msg("%zu joins failed in full, %d groups made again: the rows test nothing", grown, redone);
+  tbld_test_set(ctx, TBLD_TEST_UNION_STRICT, 0), tbld_test_set(ctx, TBLD_TEST_UNION_TRUST_JOINS, 0);
+  tbld_test_set(ctx, TBLD_TEST_UNION_BIG_GROUP, 0);
+  tbld_context_set_log(ctx, NULL, NULL, TBLD_LOG_INFO);
+  tbld_context_set_threads(ctx, 0);
+}
+
 /* What the progress callback was told: the stages, in order, and whether each one's fractions rose from 0 to 1. */
 typedef struct {
   char stage[8][32];
@@ -483,6 +551,6 @@ static void progress_once_per_stage(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {TT(four_combinations), TT(coplanar), TT(over_the_border), TT(scene), TT(random_scenes), TT(refusals),
-                                     TT(solids_union), TT(big_group), TT(unfit_repaired), TT(progress_once_per_stage)};
+                                     TT(solids_union), TT(big_group), TT(joins_checked_near_the_cut), TT(unfit_repaired), TT(progress_once_per_stage)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
