@@ -134,6 +134,38 @@ static int pairs_of(const tbld__boxtree *t, size_t p, int (*fn)(void *, size_t, 
   return 0;
 }
 
+/* Every box q != p that overlaps box p, when q is not kept or comes after p: the whole tree searched. */
+static int pairs_around(const tbld__boxtree *t, size_t p, const uint8_t *keep, int (*fn)(void *, size_t, size_t),
+                        void *user) {
+  const tbld__fbox *b = &t->box[p];
+  size_t stack[128], sp = 0;
+  stack[sp++] = 1;
+  while (sp) {
+    size_t v = stack[--sp];
+    if (!overlap(&t->node[v], b)) continue;
+    if (v < t->nleaf) {
+      stack[sp++] = 2 * v + 1, stack[sp++] = 2 * v;
+      continue;
+    }
+    size_t l = v - t->nleaf, k1 = (l + 1) * LEAF < t->n ? (l + 1) * LEAF : t->n;
+    for (size_t k = l * LEAF; k < k1; k++)
+      if (k != p && (!keep[k] || k > p) && overlap(&t->box[k], b)) {
+        int r = fn(user, p, k);
+        if (r) return r;
+      }
+  }
+  return 0;
+}
+
+int tbld__boxtree_pairs_kept(const tbld__boxtree *t, size_t from, size_t to, const uint8_t *keep,
+                             int (*fn)(void *, size_t, size_t), void *user) {
+  for (size_t p = from; p < to && p < t->n; p++) {
+    int r = keep[p] ? pairs_around(t, p, keep, fn, user) : 0;
+    if (r) return r;
+  }
+  return 0;
+}
+
 int tbld__boxtree_pairs(const tbld__boxtree *t, size_t from, size_t to, int (*fn)(void *, size_t, size_t), void *user) {
   for (size_t p = from; p < to && p < t->n; p++) {
     int r = pairs_of(t, p, fn, user);

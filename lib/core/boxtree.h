@@ -33,4 +33,9 @@ void tbld__boxtree_free(tbld__boxtree *t);
 int tbld__boxtree_pairs(const tbld__boxtree *t, size_t from, size_t to, int (*fn)(void *user, size_t p, size_t q),
                         void *user);
 
+/* The same for the pairs with at least one box kept (keep: per sorted place), each once: fn(user, p, q) with p
+ * kept and in [from, to), q after p when both are kept. Only the kept boxes search the tree. */
+int tbld__boxtree_pairs_kept(const tbld__boxtree *t, size_t from, size_t to, const uint8_t *keep,
+                             int (*fn)(void *user, size_t p, size_t q), void *user);
+
 #endif

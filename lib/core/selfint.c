@@ -13,6 +13,7 @@ typedef struct {
   const double *xyz;
   const uint32_t *tri;
   const uint8_t *focus;
+  uint8_t *sfocus; /* focus by sorted place in the tree (NULL without a focus) */
   uint64_t max;
   int collect; /* keep the meeting pairs (to mark faces), not only count them */
   struct part {
@@ -70,7 +71,9 @@ static int part_job(tbld_context *wctx, size_t i, void *user) {
   p->ctx = wctx, p->first[0] = p->first[1] = UINT32_MAX;
   size_t n = r->tree->n, from = n * i / PARTS, to = n * (i + 1) / PARTS;
   pair_ctx c = {r, p};
-  if (!tbld__boxtree_pairs(r->tree, from, to, on_pair, &c)) flush(r, p);
+  int stopped = r->sfocus ? tbld__boxtree_pairs_kept(r->tree, from, to, r->sfocus, on_pair, &c)
+                          : tbld__boxtree_pairs(r->tree, from, to, on_pair, &c);
+  if (!stopped) flush(r, p);
   return p->rc;
 }
 
@@ -78,10 +81,12 @@ static int part_job(tbld_context *wctx, size_t i, void *user) {
 static int run(tbld_context *ctx, si_run *r, const double *xyz, size_t nv, const uint32_t *tri, size_t nt,
                const uint8_t *deg, tbld__boxtree *tree) {
   r->xyz = xyz, r->tri = tri, r->tree = tree;
-  if (tbld__boxtree_faces(xyz, nv, tri, nt, deg, tree) != TBLD_OK || !(r->part = tbld__calloc(PARTS, sizeof *r->part))) {
+  if (tbld__boxtree_faces(xyz, nv, tri, nt, deg, tree) != TBLD_OK || !(r->part = tbld__calloc(PARTS, sizeof *r->part)) ||
+      (r->focus && !(r->sfocus = tbld__malloc(tree->n + 1, 1)))) {
     tbld__boxtree_free(tree);
     return tbld__error(ctx, TBLD_ENOMEM, "self-intersection test: out of memory");
   }
+  for (size_t k = 0; r->sfocus && k < tree->n; k++) r->sfocus[k] = r->focus[tree->id[k]];
   int rc = tbld__parallel(ctx, PARTS, part_job, r);
   tbld__boxtree_free(tree);
   return rc;
@@ -89,7 +94,7 @@ static int run(tbld_context *ctx, si_run *r, const double *xyz, size_t nv, const
 
 static void run_free(si_run *r) {
   for (size_t i = 0; r->part && i < PARTS; i++) free(r->part[i].met);
-  free(r->part);
+  free(r->part), free(r->sfocus);
 }
 
 int tbld__self_intersections(tbld_context *ctx, const double *xyz, size_t nv, const uint32_t *tri, size_t nt,
