@@ -465,8 +465,8 @@ static void count_redone(void *user, int level, const char *msg) {
 }
 
 /* The union's joins are checked near their cuts, each group once in full: on seeded rows of boxes (walls that
- * nearly coincide among them) the same bytes as with every join checked in full (a test knob), as a tree of
- * halves and as one small group; and when the check near the cuts lets every self-intersection through
+ * nearly coincide among them) no group fails its full check and the union is the same bytes as with every join
+ * checked in full (a test knob), as a tree of halves and as one small group; and when the check near the cuts lets every self-intersection through
  * (another knob), the group's full check catches it and makes the group again: valid, the same bytes. */
 static void joins_checked_near_the_cut(void **state) {
   tbld_context *ctx = *state;
@@ -484,8 +484,11 @@ static void joins_checked_near_the_cut(void **state) {
       assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_STRICT, mode == 0), TBLD_OK);
       assert_int_equal(tbld_test_set(ctx, TBLD_TEST_UNION_TRUST_JOINS, mode == 2), TBLD_OK);
       tbld_union_report rep = TBLD_UNION_REPORT_INIT;
+      int before = redone;
       assert_int_equal(tbld_solids_union(ctx, all, NULL, &u[mode], &rep), TBLD_OK);
       if (mode == 0) grown += rep.grown;
+      if (mode == 1 && redone != before) /* the check near the cuts (its focused search too) missed a defect */
+        fail_msg("seed %u: a group checked near its cuts failed its full check", seed);
       tbld_check_report r = TBLD_CHECK_REPORT_INIT;
       assert_int_equal(tbld_mesh_check(ctx, u[mode], NULL, &r), TBLD_OK);
       if (!r.closed || r.signed_volume > len + 0.1) /* boxes grown 1 mm, or left out: no more */
