@@ -117,4 +117,26 @@ TT_UNUSED static tbld_mesh *tt_grid(tbld_context *ctx, int nx, int ny, double (*
   return m;
 }
 
+/* What the progress callback was told during one call: how many stages and the last one's name, how many
+ * reports, whether the fractions rose from 0 (set rising to 1 first), the last fraction and the largest one
+ * below 1; it cancels the call once the fraction passes cancel_at (when set below 1). */
+typedef struct {
+  char stage[32];
+  int stages, reports, rising;
+  double last, below_end, cancel_at;
+} tt_progress;
+
+TT_UNUSED static int tt_on_progress(void *user, double f, const char *stage) {
+  tt_progress *p = user;
+  if (!p->stages || strcmp(p->stage, stage)) {
+    snprintf(p->stage, sizeof p->stage, "%s", stage);
+    p->stages++;
+    if (f != 0) p->rising = 0;
+  } else if (f < p->last) p->rising = 0;
+  if (f < 1 && f > p->below_end) p->below_end = f;
+  p->last = f;
+  p->reports++;
+  return p->cancel_at > 0 && p->cancel_at < 1 && f > p->cancel_at;
+}
+
 #endif

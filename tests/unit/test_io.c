@@ -375,26 +375,6 @@ static void output_is_atomic(void **state) {
   tbld_mesh_free(m);
 }
 
-/* What the progress callback was told during one call: its stage names, how many reports, whether the fractions
- * rose from 0 to 1; it cancels the call once the fraction passes cancel_at (when below 1). */
-typedef struct {
-  char stage[32];
-  int stages, reports, rising;
-  double last, cancel_at;
-} io_progress;
-
-static int on_io_progress(void *user, double f, const char *stage) {
-  io_progress *p = user;
-  if (!p->stages || strcmp(p->stage, stage)) {
-    snprintf(p->stage, sizeof p->stage, "%s", stage);
-    p->stages++;
-    if (f != 0) p->rising = 0;
-  } else if (f < p->last) p->rising = 0;
-  p->last = f;
-  p->reports++;
-  return p->cancel_at < 1 && f > p->cancel_at;
-}
-
 /* Reading and writing a mesh of 180k faces are one stage each ("reading mesh", "writing mesh"), whose
  * fraction rises from 0 to 1 through more than 3 reports, in every format; a callback that cancels half-way
  * stops the call with TBLD_ECANCELED, no output file and no mesh. */
@@ -405,15 +385,15 @@ static void progress_reading_and_writing(void **state) {
   const char *ext[] = {".ply", ".obj", ".off", ".stl", ".wrl"};
   for (size_t i = 0; i < sizeof ext / sizeof *ext; i++) {
     char *path = tt_tmp(ext[i]);
-    io_progress p = {.rising = 1, .cancel_at = 1};
-    tbld_context_set_progress(ctx, on_io_progress, &p);
+    tt_progress p = {.rising = 1};
+    tbld_context_set_progress(ctx, tt_on_progress, &p);
     assert_int_equal(tbld_mesh_write(ctx, m, path, NULL), TBLD_OK);
     assert_int_equal(p.stages, 1);
     assert_string_equal(p.stage, "writing mesh");
     assert_true(p.rising && p.last == 1 && p.reports > 3);
     if (strcmp(ext[i], ".wrl")) {
       tbld_mesh *r = NULL;
-      memset(&p, 0, sizeof p), p.rising = 1, p.cancel_at = 1;
+      memset(&p, 0, sizeof p), p.rising = 1;
       assert_int_equal(tbld_mesh_read(ctx, path, NULL, &r), TBLD_OK);
       assert_int_equal(p.stages, 1);
       assert_string_equal(p.stage, "reading mesh");

@@ -657,37 +657,17 @@ static void refined_beside_kept_faces(void **state) {
   tbld_mesh_free(t), tbld_mesh_free(m);
 }
 
-/* The stages the progress callback saw in one call: how many, the last one's name, whether fractions rose from
- * 0 to 1, and whether one fell strictly between 0.3 and 1 (the triangulation inside the simplification). */
-typedef struct {
-  char stage[32];
-  int stages, rising, late;
-  double last;
-} seen_progress;
-
-static int on_progress(void *user, double f, const char *stage) {
-  seen_progress *p = user;
-  if (!p->stages || strcmp(p->stage, stage)) {
-    snprintf(p->stage, sizeof p->stage, "%s", stage);
-    p->stages++;
-    if (f != 0) p->rising = 0;
-  } else if (f < p->last) p->rising = 0;
-  p->late |= f > 0.3 && f < 1;
-  p->last = f;
-  return 0;
-}
-
 /* tbld_mesh_simplify is one stage, "simplification", from 0 to 1, its triangulation filling the part after
  * clustering; called alone, clustering and triangulation are a stage each, from 0 to 1. */
 static void progress_one_stage_each(void **state) {
   tbld_context *ctx = *state;
   tbld_mesh *b = tt_grid(ctx, 60, 50, bumps), *out = NULL;
-  seen_progress p = {.rising = 1};
-  tbld_context_set_progress(ctx, on_progress, &p);
+  tt_progress p = {.rising = 1};
+  tbld_context_set_progress(ctx, tt_on_progress, &p);
   assert_int_equal(tbld_mesh_simplify(ctx, b, NULL, &out, NULL), TBLD_OK);
   assert_int_equal(p.stages, 1);
   assert_string_equal(p.stage, "simplification");
-  assert_true(p.rising && p.last == 1 && p.late);
+  assert_true(p.rising && p.last == 1 && p.below_end > 0.3); /* the triangulation after 30 % */
   tbld_mesh_free(out);
   tbld_polyset *ps = NULL;
   memset(&p, 0, sizeof p), p.rising = 1;
