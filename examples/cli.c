@@ -323,3 +323,11 @@ void cli_contour_args_free(cli_contour_args *c) {
   free(c->polygon);
   c->polygon = NULL;
 }
+
+const char *cli_material_names(void) {
+  static char list[256];
+  if (!list[0])
+    for (int k = 1; k < TBLD_MATERIAL_COUNT; k++)
+      snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k > 1 ? ", " : "", tbld_material_name(k));
+  return list;
+}

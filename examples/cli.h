@@ -97,6 +97,9 @@ typedef struct {
 int cli_contour_option(int argc, char **argv, int *i, cli_contour_args *c, const char *prog);
 void cli_contour_args_free(cli_contour_args *c);
 
+/* The ITU material names, comma separated, for messages (static). */
+const char *cli_material_names(void);
+
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);
 

@@ -79,6 +79,43 @@ static int expand(const char *arg, names *files, const names *exclude) {
   return ok ? 0 : -1;
 }
 
+/* The part name after sep in a file's base name (up to the extension; "" without sep). */
+static void part_of(const char *path, const char *sep, char *out, size_t n) {
+  const char *base = strrchr(path, '/'), *at = NULL;
+  base = base ? base + 1 : path;
+  at = sep ? strstr(base, sep) : NULL;
+  snprintf(out, n, "%s", at ? at + strlen(sep) : "");
+  char *dot = strrchr(out, '.');
+  if (dot) *dot = '\0';
+}
+
+/* A part's material from its file name (Sionna RT: NAME-itu_MATERIAL.ply): the part name when it is an ITU
+ * name, NONE when it is not and sep is no Sionna separator; -1 (said) when a Sionna part names no material. */
+static int part_material(const cli *c, const char *path, const char *sep) {
+  char part[1024];
+  part_of(path, sep, part, sizeof part);
+  int m = tbld_material_from_name(part);
+  size_t ns = sep ? strlen(sep) : 0;
+  if (m < 0 && part[0] && ns >= 4 && !strcmp(sep + ns - 4, "itu_")) {
+    cli_fail(c, "%s: '%s' is no ITU radio material (one of %s)", path, part, cli_material_names());
+    return -1;
+  }
+  return m < 0 ? TBLD_MATERIAL_NONE : m;
+}
+
+/* The mesh of a part file with its material (checked before), or NULL with *rc set. */
+static tbld_mesh *read_part(const cli *c, const char *path, const char *sep, int *rc) {
+  int mat = part_material(c, path, sep);
+  tbld_mesh *m = NULL, *t = NULL;
+  if ((*rc = tbld_mesh_read(c->ctx, path, NULL, &m)) != TBLD_OK || mat == TBLD_MATERIAL_NONE) return m;
+  size_t nt = tbld_mesh_num_triangles(c->ctx, m);
+  uint8_t *mats = malloc(nt ? nt : 1);
+  if (!mats) *rc = TBLD_ENOMEM;
+  else memset(mats, mat, nt), *rc = tbld_mesh_with_materials(c->ctx, m, mats, &t);
+  free(mats), tbld_mesh_free(m);
+  return t;
+}
+
 /* The building a file belongs to: its base name, cut at sep (or at the extension). */
 static void building_of(const char *path, const char *sep, char *out, size_t n) {
   const char *base = strrchr(path, '/');
@@ -148,6 +185,8 @@ int main(int argc, char **argv) {
       cli_fail(&c, "out of memory listing %s", args.v[k]);
       goto done;
     }
+  for (size_t k = 0; k < files.n; k++) /* a Sionna part that names no material is bad input, said before reading */
+    if (part_material(&c, files.v[k], sep) < 0) goto done;
   /* one solid per building: its files appended, made a solid, its faces' object its number */
   names built = {NULL, 0, 0};
   tbld_mesh *all = NULL, *u = NULL;
@@ -164,8 +203,7 @@ int main(int argc, char **argv) {
     for (; j < files.n && rc == TBLD_OK; j++) {
       building_of(files.v[j], sep, other, sizeof other);
       if (strcmp(key, other)) break;
-      tbld_mesh *m = NULL, *t = NULL;
-      rc = tbld_mesh_read(c.ctx, files.v[j], NULL, &m);
+      tbld_mesh *t = NULL, *m = read_part(&c, files.v[j], sep, &rc);
       if (rc == TBLD_OK) rc = tbld_mesh_append(c.ctx, parts ? parts : m, parts ? m : NULL, 0, &t);
       tbld_mesh_free(parts), tbld_mesh_free(m);
       parts = t;

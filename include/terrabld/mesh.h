@@ -1,4 +1,4 @@
-/* libterrabld: the triangle mesh with per-face labels and object ids, and the queries on it. */
+/* libterrabld: the triangle mesh with per-face labels, object ids and materials, and the queries on it. */
 #ifndef TERRABLD_MESH_H
 #define TERRABLD_MESH_H
 
@@ -8,7 +8,7 @@
 TBLD_BEGIN_DECLS
 
 /** An immutable triangle mesh: double vertices, counter-clockwise triangles seen from the side the normal
- *  points to, a label and an object id per face. Safe to read from several threads. \since 0.1 */
+ *  points to, a label, an object id and a material per face. Safe to read from several threads. \since 0.1 */
 typedef struct tbld_mesh tbld_mesh;
 
 /** Face labels (stored as uint8_t; values fixed forever). \since 0.1 */
@@ -27,6 +27,38 @@ enum {
 
 /** Lower-case name of a label ("terrain", "wall", ...; "unknown" for undefined values). Static. \since 0.1 */
 TBLD_API const char *tbld_label_name(int label);
+
+/** Radio materials of faces (stored as uint8_t; values fixed forever): the ITU-R P.2040 materials that
+ *  Sionna RT knows, under its names. TBLD_MATERIAL_NONE means "not given": such a face takes the default of
+ *  its label (tbld_material_of_label) wherever a material is written. \since 0.1 */
+enum {
+  TBLD_MATERIAL_NONE = 0,
+  TBLD_MATERIAL_CONCRETE = 1,
+  TBLD_MATERIAL_BRICK = 2,
+  TBLD_MATERIAL_PLASTERBOARD = 3,
+  TBLD_MATERIAL_WOOD = 4,
+  TBLD_MATERIAL_GLASS = 5,
+  TBLD_MATERIAL_CEILING_BOARD = 6,
+  TBLD_MATERIAL_CHIPBOARD = 7,
+  TBLD_MATERIAL_PLYWOOD = 8,
+  TBLD_MATERIAL_MARBLE = 9,
+  TBLD_MATERIAL_FLOORBOARD = 10,
+  TBLD_MATERIAL_METAL = 11,
+  TBLD_MATERIAL_VERY_DRY_GROUND = 12,
+  TBLD_MATERIAL_MEDIUM_DRY_GROUND = 13,
+  TBLD_MATERIAL_WET_GROUND = 14
+};
+/** Number of defined materials (one more than the largest). \since 0.1 */
+#define TBLD_MATERIAL_COUNT 15
+
+/** The ITU name of a material ("concrete", "very_dry_ground", ...; "none" for TBLD_MATERIAL_NONE; NULL for
+ *  undefined values). Static. \since 0.1 */
+TBLD_API const char *tbld_material_name(int material);
+/** The material of an ITU name (exact, lower case), or -1 for a name that is none of them. \since 0.1 */
+TBLD_API int tbld_material_from_name(const char *name);
+/** The material a face of this label takes when it has none: terrain medium_dry_ground, wall and base
+ *  concrete, roof metal (as Sionna RT's own scenes), unknown concrete. \since 0.1 */
+TBLD_API int tbld_material_of_label(int label);
 
 /** Creates a mesh from arrays, all copied: xyz has 3*nverts doubles, tris 3*ntris indices, labels and
  *  objects ntris entries each or NULL (then TBLD_LABEL_UNKNOWN and -1). Fails with TBLD_EINVAL, naming the
@@ -48,6 +80,14 @@ TBLD_API const uint32_t *tbld_mesh_triangles(tbld_context *ctx, const tbld_mesh 
 TBLD_API const uint8_t *tbld_mesh_labels(tbld_context *ctx, const tbld_mesh *mesh);
 /** Borrowed view of the ntris object ids (-1: none, e.g. terrain). \since 0.1 */
 TBLD_API const int32_t *tbld_mesh_objects(tbld_context *ctx, const tbld_mesh *mesh);
+
+/** Borrowed view of the ntris materials (TBLD_MATERIAL_*; NONE where none was given). \since 0.1 */
+TBLD_API const uint8_t *tbld_mesh_materials(tbld_context *ctx, const tbld_mesh *mesh);
+/** A copy of mesh with the faces' materials replaced by materials[0..ntris) (NULL: all TBLD_MATERIAL_NONE).
+ *  TBLD_EINVAL, naming the face, for a value of TBLD_MATERIAL_COUNT or more. The caller frees *out.
+ *  \since 0.1 */
+TBLD_API int tbld_mesh_with_materials(tbld_context *ctx, const tbld_mesh *mesh, const uint8_t *materials,
+                                      tbld_mesh **out);
 
 /** Flags of tbld_mesh_append(). \since 0.1 */
 enum {

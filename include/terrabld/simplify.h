@@ -58,6 +58,7 @@ typedef struct tbld_polygon_info {
   size_t faces;      /**< faces of the mesh it covers */
   size_t contours;   /**< its outer contour (counter-clockwise about the normal) and holes (clockwise) */
   int heightfield;   /**< 1: a terrain height field (plane horizontal), re-triangulated as a TIN in plan */
+  uint8_t material;  /**< TBLD_MATERIAL_* of its faces (faces of different materials never share a polygon) */
 } tbld_polygon_info;
 
 /** Clusters the faces of an oriented 2-manifold by region growing over edge-adjacent faces of the same label

@@ -113,6 +113,7 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
     b.nv = w->nv;
     for (size_t f = 0; f < w->nt; f++) {
       const uint32_t *t = w->tri + 3 * f;
+      b.material = w->material[f];
       tbld__lmesh_face(&b, t[0], t[1], t[2], w->label[f], w->object[f]);
     }
     rep.holes = loops->count;

@@ -29,9 +29,9 @@ int tbld__lmesh_reserve(tbld__lmesh *b, size_t nv, size_t nt) {
   size_t cx = 3 * b->capv; /* in doubles; a vertex is three */
   if (!tbld__grow((void **)&b->xyz, &cx, 3 * (b->nv + nv), sizeof(double))) return 0;
   b->capv = cx / 3;
-  void **const faces[] = {(void **)&b->tri, (void **)&b->label, (void **)&b->object};
-  const size_t elem[] = {3 * sizeof *b->tri, sizeof *b->label, sizeof *b->object};
-  if (!tbld__grow_arrays(&b->capt, b->nt + nt, faces, elem, 3)) return 0;
+  void **const faces[] = {(void **)&b->tri, (void **)&b->label, (void **)&b->object, (void **)&b->materials};
+  const size_t elem[] = {3 * sizeof *b->tri, sizeof *b->label, sizeof *b->object, sizeof *b->materials};
+  if (!tbld__grow_arrays(&b->capt, b->nt + nt, faces, elem, 4)) return 0;
   return 1;
 }
 
@@ -46,6 +46,7 @@ void tbld__lmesh_face(tbld__lmesh *b, uint32_t u, uint32_t v, uint32_t w, uint8_
   uint32_t *t = b->tri + 3 * b->nt;
   t[0] = u, t[1] = v, t[2] = w;
   b->label[b->nt] = label;
+  b->materials[b->nt] = b->material;
   b->object[b->nt++] = object;
 }
 
@@ -63,11 +64,12 @@ tbld_mesh *tbld__lmesh_mesh(const tbld__lmesh *b) {
     memcpy(m->tri, b->tri, 3 * b->nt * sizeof(uint32_t));
     memcpy(m->label, b->label, b->nt);
     memcpy(m->object, b->object, b->nt * sizeof(int32_t));
+    memcpy(m->material, b->materials, b->nt);
   }
   return m;
 }
 
 void tbld__lmesh_free(tbld__lmesh *b) {
-  free(b->xyz), free(b->tri), free(b->label), free(b->object);
+  free(b->xyz), free(b->tri), free(b->label), free(b->object), free(b->materials);
   memset(b, 0, sizeof *b);
 }

@@ -4,13 +4,16 @@
 
 #include "internal.h"
 
-/* The arrays of a tbld_mesh, growing: nv vertices (xyz), nt faces (tri, label, object). Zero it to start. */
+/* The arrays of a tbld_mesh, growing: nv vertices (xyz), nt faces (tri, label, object, material). Zero it to
+ * start; set material before appending faces that have one (TBLD_MATERIAL_NONE otherwise). */
 typedef struct {
   double *xyz;
   uint32_t *tri;
   uint8_t *label;
   int32_t *object;
+  uint8_t *materials;
   size_t nv, nt, capv, capt;
+  uint8_t material; /* the material of the faces appended next */
 } tbld__lmesh;
 
 /* Room for nv more vertices and nt more faces; 0 on out of memory. */

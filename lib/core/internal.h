@@ -43,6 +43,7 @@ struct tbld_mesh {
   uint32_t *tri;    /* 3*nt */
   uint8_t *label;   /* nt */
   int32_t *object;  /* nt */
+  uint8_t *material; /* nt, TBLD_MATERIAL_* */
   /* The verdict of its last full check (core/check.c), so that the next stage reads it instead of checking
    * again: set once (atomically), freed with the mesh. A mesh is not changed once it is handed on; code that
    * changes one in place after that first calls tbld__mesh_changed. */
@@ -113,7 +114,8 @@ void tbld__progress_part(tbld_context *ctx, double lo, double hi);
 /* Whether ctx reports progress (the outermost stage, or a part of it, runs on it and a callback is set). */
 int tbld__progress_on(const tbld_context *ctx);
 
-/* Allocates a mesh with room for nv vertices and nt faces (labels UNKNOWN, objects -1); NULL on OOM. */
+/* Allocates a mesh with room for nv vertices and nt faces (labels UNKNOWN, objects -1, materials NONE); NULL on
+ * OOM. */
 tbld_mesh *tbld__mesh_alloc(size_t nv, size_t nt);
 /* Drops m's check verdict: its geometry is about to change. */
 void tbld__mesh_changed(tbld_mesh *m);
@@ -123,6 +125,18 @@ void tbld__mesh_keep_verdict(const tbld_mesh *from, tbld_mesh *to);
  * of label UNKNOWN labelled by their normal: ROOF within 60 degrees of up, BASE of down, WALL otherwise.
  * Returns 1 when the faces were reversed. */
 int tbld__mesh_outward_labelled(tbld_mesh *m);
+/* Copies the attributes (label, object, material) of src's faces s .. s+n-1 to dst's faces d .. d+n-1. */
+void tbld__faces_copy(tbld_mesh *dst, size_t d, const tbld_mesh *src, size_t s, size_t n);
+/* Copies the attributes of src's face s to dst's face d. */
+static inline void tbld__face_copy(tbld_mesh *dst, size_t d, const tbld_mesh *src, size_t s) {
+  dst->label[d] = src->label[s], dst->object[d] = src->object[s], dst->material[d] = src->material[s];
+}
+/* The display colour of a material (linear RGB, 0..1); grey for NONE. */
+void tbld__material_rgb(int material, float rgb[3]);
+/* The material face f is written with: its own, or its label's default when it has none. */
+static inline int tbld__face_material(const tbld_mesh *m, size_t f) {
+  return m->material[f] ? m->material[f] : tbld_material_of_label(m->label[f]);
+}
 /* The faces faces[0..n) of m (labels and objects too) as a mesh of their own, its vertices in m's order;
  * *vmap (malloc'd, may be NULL if not wanted): each vertex's index in m. NULL on OOM. */
 tbld_mesh *tbld__mesh_subset(const tbld_mesh *m, const size_t *faces, size_t n, uint32_t **vmap);

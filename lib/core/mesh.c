@@ -16,6 +16,46 @@ const char *tbld_label_name(int label) {
   }
 }
 
+static const char *const material_names[TBLD_MATERIAL_COUNT] = {
+    "none",     "concrete", "brick",      "plasterboard", "wood",  "glass",           "ceiling_board",    "chipboard",
+    "plywood",  "marble",   "floorboard", "metal",        "very_dry_ground", "medium_dry_ground", "wet_ground"};
+
+const char *tbld_material_name(int material) {
+  return material >= 0 && material < TBLD_MATERIAL_COUNT ? material_names[material] : NULL;
+}
+
+int tbld_material_from_name(const char *name) {
+  for (int k = 1; name && k < TBLD_MATERIAL_COUNT; k++)
+    if (!strcmp(name, material_names[k])) return k;
+  return -1;
+}
+
+/* Display colours (linear RGB in 0..1) of the materials, for the writers' colours and the preview. */
+static const float material_rgb[TBLD_MATERIAL_COUNT][3] = {
+    {0.50f, 0.50f, 0.50f}, {0.62f, 0.62f, 0.60f}, {0.70f, 0.33f, 0.24f}, {0.90f, 0.88f, 0.84f}, {0.55f, 0.38f, 0.22f},
+    {0.55f, 0.78f, 0.90f}, {0.85f, 0.84f, 0.78f}, {0.75f, 0.62f, 0.42f}, {0.80f, 0.66f, 0.45f}, {0.93f, 0.91f, 0.86f},
+    {0.60f, 0.45f, 0.30f}, {0.42f, 0.47f, 0.56f}, {0.80f, 0.70f, 0.50f}, {0.52f, 0.60f, 0.34f}, {0.33f, 0.40f, 0.30f}};
+
+void tbld__material_rgb(int material, float rgb[3]) {
+  const float *c = material_rgb[material >= 0 && material < TBLD_MATERIAL_COUNT ? material : 0];
+  rgb[0] = c[0], rgb[1] = c[1], rgb[2] = c[2];
+}
+
+int tbld_material_of_label(int label) {
+  switch (label) {
+    case TBLD_LABEL_TERRAIN: return TBLD_MATERIAL_MEDIUM_DRY_GROUND;
+    case TBLD_LABEL_ROOF: return TBLD_MATERIAL_METAL;
+    default: return TBLD_MATERIAL_CONCRETE;
+  }
+}
+
+void tbld__faces_copy(tbld_mesh *dst, size_t d, const tbld_mesh *src, size_t s, size_t n) {
+  if (!n) return;
+  memcpy(dst->label + d, src->label + s, n);
+  memcpy(dst->object + d, src->object + s, n * sizeof(int32_t));
+  memcpy(dst->material + d, src->material + s, n);
+}
+
 int tbld__mesh_outward_labelled(tbld_mesh *m) {
   double vol = 0;
   for (size_t f = 0; f < m->nt; f++) {
@@ -46,7 +86,8 @@ tbld_mesh *tbld__mesh_alloc(size_t nv, size_t nt) {
   m->tri = tbld__malloc(nt, 3 * sizeof(uint32_t));
   m->label = tbld__calloc(nt, sizeof(uint8_t));
   m->object = tbld__malloc(nt, sizeof(int32_t));
-  if (!m->xyz || !m->tri || !m->label || !m->object || nv > SIZE_MAX / 3 || nt > SIZE_MAX / 3) {
+  m->material = tbld__calloc(nt, sizeof(uint8_t));
+  if (!m->xyz || !m->tri || !m->label || !m->object || !m->material || nv > SIZE_MAX / 3 || nt > SIZE_MAX / 3) {
     tbld_mesh_free(m);
     return NULL;
   }
@@ -60,6 +101,7 @@ void tbld_mesh_free(tbld_mesh *m) {
   free(m->tri);
   free(m->label);
   free(m->object);
+  free(m->material);
   free(m->verdict);
   free(m);
 }
@@ -112,6 +154,29 @@ const uint8_t *tbld_mesh_labels(tbld_context *ctx, const tbld_mesh *m) {
 const int32_t *tbld_mesh_objects(tbld_context *ctx, const tbld_mesh *m) {
   (void)ctx;
   return m && m->nt ? m->object : NULL;
+}
+const uint8_t *tbld_mesh_materials(tbld_context *ctx, const tbld_mesh *m) {
+  (void)ctx;
+  return m && m->nt ? m->material : NULL;
+}
+
+int tbld_mesh_with_materials(tbld_context *ctx, const tbld_mesh *mesh, const uint8_t *materials, tbld_mesh **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
+  for (size_t f = 0; materials && f < mesh->nt; f++)
+    if (materials[f] >= TBLD_MATERIAL_COUNT)
+      return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_with_materials: face %zu has material %u; materials are 0 to %d",
+                         f, (unsigned)materials[f], TBLD_MATERIAL_COUNT - 1);
+  tbld_mesh *m = NULL;
+  int rc = tbld_mesh_append(ctx, mesh, NULL, 0, &m);
+  if (rc != TBLD_OK) return rc;
+  if (mesh->nt) {
+    if (materials) memcpy(m->material, materials, mesh->nt);
+    else memset(m->material, 0, mesh->nt);
+  }
+  *out = m;
+  return tbld__ok(ctx);
 }
 
 /* Vertex remap that merges exactly equal coordinates: sort indices by (x, y, z), keep the first. */
@@ -168,10 +233,7 @@ int tbld__mesh_weld(const tbld_mesh *in, tbld_mesh **out) {
   }
   for (size_t i = 0; i < in->nv; i++) memcpy(m->xyz + 3 * map[i], in->xyz + 3 * i, 3 * sizeof(double));
   for (size_t i = 0; i < 3 * in->nt; i++) m->tri[i] = map[in->tri[i]];
-  if (in->nt) {
-    memcpy(m->label, in->label, in->nt);
-    memcpy(m->object, in->object, in->nt * sizeof(int32_t));
-  }
+  tbld__faces_copy(m, 0, in, 0, in->nt);
   free(map);
   *out = m;
   return TBLD_OK;
@@ -191,16 +253,10 @@ int tbld_mesh_append(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, 
   if (!m) return tbld__error(ctx, TBLD_ENOMEM, "tbld_mesh_append: out of memory");
   if (a->nv) memcpy(m->xyz, a->xyz, 3 * a->nv * sizeof(double));
   if (bnv) memcpy(m->xyz + 3 * a->nv, b->xyz, 3 * bnv * sizeof(double));
-  if (a->nt) {
-    memcpy(m->tri, a->tri, 3 * a->nt * sizeof(uint32_t));
-    memcpy(m->label, a->label, a->nt);
-    memcpy(m->object, a->object, a->nt * sizeof(int32_t));
-  }
+  if (a->nt) memcpy(m->tri, a->tri, 3 * a->nt * sizeof(uint32_t));
+  tbld__faces_copy(m, 0, a, 0, a->nt);
   for (size_t i = 0; i < 3 * bnt; i++) m->tri[3 * a->nt + i] = b->tri[i] + (uint32_t)a->nv;
-  if (bnt) {
-    memcpy(m->label + a->nt, b->label, bnt);
-    memcpy(m->object + a->nt, b->object, bnt * sizeof(int32_t));
-  }
+  if (bnt) tbld__faces_copy(m, a->nt, b, 0, bnt);
   if (flags & TBLD_APPEND_WELD) {
     tbld_mesh *w = NULL;
     int rc = tbld__mesh_weld(m, &w);
@@ -340,7 +396,7 @@ tbld_mesh *tbld__mesh_subset(const tbld_mesh *m, const size_t *faces, size_t n, 
       uint32_t g = m->tri[3 * faces[i] + k];
       sub->tri[3 * i + k] = dense ? dense[g] : (uint32_t)((uint32_t *)bsearch(&g, v, nv, sizeof *v, cmp_u32) - v);
     }
-    sub->label[i] = m->label[faces[i]], sub->object[i] = m->object[faces[i]];
+    tbld__face_copy(sub, i, m, faces[i]);
   }
   free(dense);
   if (vmap) *vmap = v;

@@ -31,11 +31,15 @@ typedef struct {
   int use_origin;
   double origin[3];
   int float32;
+  const char *mtl_name; /* OBJ: the MTL file beside it, as named in the OBJ (NULL: none) */
 } tbld__wjob;
 
 
 int tbld__write_ply(tbld_context *ctx, const tbld__wjob *w);
+/* The material of an ITU name, bare or "itu_" prefixed (n bytes at s); -1 for any other (read_text.c). */
+int tbld__material_from_token(const char *s, size_t n);
 int tbld__write_obj(tbld_context *ctx, const tbld__wjob *w);
+int tbld__write_mtl(tbld_context *ctx, const tbld__wjob *w);
 int tbld__write_stl(tbld_context *ctx, const tbld__wjob *w);
 int tbld__write_off(tbld_context *ctx, const tbld__wjob *w);
 int tbld__write_vrml(tbld_context *ctx, const tbld__wjob *w);

@@ -1,4 +1,4 @@
-/* PLY reader: ASCII and binary (both byte orders), any scalar types, polygon lists, label/object faces. */
+/* PLY reader: ASCII and binary (both byte orders), any scalar types, polygon lists, label/object/material faces. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -164,9 +164,19 @@ static int find(const element *e, const char *name) {
   return -1;
 }
 
+/* What is wrong with a face of np corners and these label, object and material values; NULL if nothing. */
+static const char *face_error(size_t np, double lab, double obj, double mat) {
+  if (np < 3) return "a face has fewer than 3 vertices";
+  if (lab < 0 || lab > 255 || lab != floor(lab)) return "the label is not an integer in 0..255";
+  if (obj < INT32_MIN || obj > INT32_MAX || obj != floor(obj)) return "the object id is not a 32-bit integer";
+  if (!(mat >= 0 && mat < TBLD_MATERIAL_COUNT && mat == floor(mat)))
+    return "the material is not an integer in 0..14 (the ITU materials named in the header comment)";
+  return NULL;
+}
+
 static int read_element(ply *P, const element *e, tbld__soup *s) {
   int is_vertex = !strcmp(e->name, "vertex"), is_face = !strcmp(e->name, "face");
-  int px = -1, py = -1, pz = -1, pidx = -1, plab = -1, pobj = -1;
+  int px = -1, py = -1, pz = -1, pidx = -1, plab = -1, pobj = -1, pmat = -1;
   if (is_vertex) {
     px = find(e, "x"), py = find(e, "y"), pz = find(e, "z");
     if ((px < 0 || py < 0 || pz < 0) && e->count)
@@ -179,13 +189,14 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
       return tbld__error(P->ctx, TBLD_EFORMAT, "%s: the face element lacks a vertex_indices list", P->path);
     plab = find(e, "label");
     pobj = find(e, "object");
+    pmat = find(e, "material");
   }
   uint32_t *poly = NULL;
   size_t pcap = 0;
   int rc = TBLD_OK;
   for (unsigned long long i = 0; i < e->count && rc == TBLD_OK; i++) {
     if ((rc = tbld__read_step(P->ctx, P->blob, P->format ? (const void *)P->p : P->L.p, (size_t)i)) != TBLD_OK) break;
-    double v[3] = {0, 0, 0}, lab = 0, obj = -1;
+    double v[3] = {0, 0, 0}, lab = 0, obj = -1, mat = 0;
     size_t np = 0;
     for (int k = 0; k < e->nprops && rc == TBLD_OK; k++) {
       const prop *pr = &e->props[k];
@@ -200,6 +211,7 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
         else if (k == pz) v[2] = x;
         else if (k == plab) lab = x;
         else if (k == pobj) obj = x;
+        else if (k == pmat) mat = x;
         continue;
       }
       double c;
@@ -243,9 +255,9 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
     if (is_vertex) {
       if (tbld__lmesh_vertex(&s->m, v[0], v[1], v[2]) != TBLD_OK) rc = tbld__error(P->ctx, TBLD_ENOMEM, "%s: out of memory", P->path);
     } else if (is_face) {
-      if (np < 3) rc = bad(P, "a face has fewer than 3 vertices", e, i);
-      else if (lab < 0 || lab > 255 || lab != floor(lab)) rc = bad(P, "the label is not an integer in 0..255", e, i);
-      else if (obj < INT32_MIN || obj > INT32_MAX || obj != floor(obj)) rc = bad(P, "the object id is not a 32-bit integer", e, i);
+      const char *why = face_error(np, lab, obj, mat);
+      s->m.material = why ? 0 : (uint8_t)mat;
+      if (why) rc = bad(P, why, e, i);
       else if (tbld__lmesh_polygon(&s->m, poly, np, (uint8_t)lab, (int32_t)obj) != TBLD_OK)
         rc = tbld__error(P->ctx, TBLD_ENOMEM, "%s: out of memory", P->path);
     }

@@ -1,4 +1,5 @@
-/* OBJ and OFF readers (text): polygons split into fans, OBJ groups mapped back to labels and objects. */
+/* OBJ and OFF readers (text): polygons split into fans, OBJ groups mapped back to labels, objects and
+ * materials (usemtl of an ITU name). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -7,6 +8,14 @@
 static int label_from_name(const char *s, size_t n) {
   for (int l = 0; l < TBLD_LABEL_COUNT; l++)
     if (tbld__tok_is(s, n, tbld_label_name(l))) return l;
+  return -1;
+}
+
+/* An ITU material name, bare or as Sionna's exporters write it ("itu_marble"); -1 for any other name. */
+int tbld__material_from_token(const char *s, size_t n) {
+  if (n > 4 && !memcmp(s, "itu_", 4)) s += 4, n -= 4;
+  for (int k = 1; k < TBLD_MATERIAL_COUNT; k++)
+    if (tbld__tok_is(s, n, tbld_material_name(k))) return k;
   return -1;
 }
 
@@ -90,8 +99,13 @@ int tbld__read_obj(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
       const char *nm = L.p;
       while (L.p < L.end && *L.p != ' ' && *L.p != '\t' && *L.p != '\r' && *L.p != '\n') L.p++;
       size_t nn = (size_t)(L.p - nm);
+      int mat = t[0] == 'u' ? tbld__material_from_token(nm, nn) : -1;
       if (t[0] == 'o') {
         object = object_from_name(nm, nn);
+      } else if (t[0] == 'u') { /* an ITU material, or (files before materials) a label; else none */
+        int l = mat < 0 ? label_from_name(nm, nn) : -1;
+        if (l >= 0) label = (uint8_t)l;
+        s->m.material = (uint8_t)(mat > 0 ? mat : TBLD_MATERIAL_NONE);
       } else {
         int l = label_from_name(nm, nn);
         if (l >= 0) label = (uint8_t)l;

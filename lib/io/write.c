@@ -26,6 +26,38 @@ int tbld_format_from_path(const char *path) {
   return TBLD_FORMAT_AUTO;
 }
 
+/* Writes path by writer into a temporary left open in *af (committed by the caller). */
+static int write_temp(tbld_context *ctx, const char *path, int (*writer)(tbld_context *, const tbld__wjob *),
+                      tbld__wjob *w, tbld__afile *af) {
+  int rc = tbld__afile_open(ctx, af, path);
+  if (rc != TBLD_OK) return rc;
+  w->f = af->f;
+  locale_t old = tbld__use_c_locale();
+  rc = writer(ctx, w);
+  tbld__restore_locale(old);
+  if (rc == TBLD_OK && ferror(af->f)) rc = tbld__error(ctx, TBLD_EIO, "%s: write failed", path);
+  if (rc != TBLD_OK) tbld__afile_abort(af);
+  return rc;
+}
+
+/* An OBJ and the MTL beside it (same stem, .mtl), both written before either replaces a file. */
+static int write_obj_mtl(tbld_context *ctx, const char *path, tbld__wjob *w) {
+  size_t n = strlen(path);
+  const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+  size_t stem = dot && (!slash || dot > slash) ? (size_t)(dot - path) : n;
+  char *mtl = malloc(stem + 5);
+  if (!mtl) return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", path);
+  memcpy(mtl, path, stem), memcpy(mtl + stem, ".mtl", 5);
+  w->mtl_name = strrchr(mtl, '/') ? strrchr(mtl, '/') + 1 : mtl;
+  tbld__afile am, ao;
+  int rc = write_temp(ctx, mtl, tbld__write_mtl, w, &am);
+  if (rc == TBLD_OK && (rc = write_temp(ctx, path, tbld__write_obj, w, &ao)) != TBLD_OK) tbld__afile_abort(&am);
+  if (rc == TBLD_OK && (rc = tbld__afile_commit(ctx, &am)) != TBLD_OK) tbld__afile_abort(&ao);
+  if (rc == TBLD_OK) rc = tbld__afile_commit(ctx, &ao);
+  free(mtl);
+  return rc;
+}
+
 static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_write_options *opts) {
   tbld_write_options o;
   if (tbld__take_write_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
@@ -43,7 +75,7 @@ static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path
   }
   if (o.use_origin && !(isfinite(o.origin[0]) && isfinite(o.origin[1]) && isfinite(o.origin[2])))
     return tbld__error(ctx, TBLD_EINVAL, "%s: the local origin is not finite", path);
-  tbld__wjob w = {NULL, mesh, o.use_origin, {0, 0, 0}, o.float32};
+  tbld__wjob w = {NULL, mesh, o.use_origin, {0, 0, 0}, o.float32, NULL};
   if (o.use_origin) memcpy(w.origin, o.origin, sizeof w.origin);
   if (mesh->nv && (fmt == TBLD_FORMAT_STL || (fmt == TBLD_FORMAT_PLY && o.float32))) {
     double b[6];
@@ -54,19 +86,14 @@ static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path
       tbld__log(ctx, TBLD_LOG_WARNING,
                 "%s: coordinates up to %.0f stored as float32 lose precision; set a local origin", path, big);
   }
-  tbld__afile af;
-  int rc = tbld__afile_open(ctx, &af, path);
-  if (rc != TBLD_OK) return rc;
-  w.f = af.f;
-  locale_t old = tbld__use_c_locale();
-  rc = writer(ctx, &w);
-  tbld__restore_locale(old);
-  if (rc == TBLD_OK && ferror(af.f)) rc = tbld__error(ctx, TBLD_EIO, "%s: write failed", path);
-  if (rc != TBLD_OK) {
-    tbld__afile_abort(&af);
-    return rc;
+  int rc;
+  if (fmt == TBLD_FORMAT_OBJ) {
+    rc = write_obj_mtl(ctx, path, &w);
+  } else {
+    tbld__afile af;
+    rc = write_temp(ctx, path, writer, &w, &af);
+    if (rc == TBLD_OK) rc = tbld__afile_commit(ctx, &af);
   }
-  rc = tbld__afile_commit(ctx, &af);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
 }
 

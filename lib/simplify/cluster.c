@@ -26,7 +26,9 @@ static double tol_of(const grower *g, uint8_t label) {
 static int fits(const grower *g, size_t f, size_t seed, const tbld_plane *p) {
   const tbld_mesh *m = g->m;
   double tol = tol_of(g, m->label[seed]);
-  if (m->label[f] != m->label[seed] || (g->by_object && m->object[f] != m->object[seed])) return 0;
+  if (m->label[f] != m->label[seed] || m->material[f] != m->material[seed] ||
+      (g->by_object && m->object[f] != m->object[seed]))
+    return 0;
   if (tbld__dot(g->fn + 3 * f, p->normal) < g->cos_tol) return 0;
   for (int k = 0; k < 3; k++) {
     double r[3];
@@ -80,7 +82,7 @@ static void face_plane(const grower *g, size_t f, tbld_plane *p) {
 static int up(const grower *g, size_t f, size_t seed) {
   const tbld_mesh *m = g->m;
   return m->label[f] == TBLD_LABEL_TERRAIN && g->fn[3 * f + 2] > 0.01 && m->label[seed] == TBLD_LABEL_TERRAIN &&
-         (!g->by_object || m->object[f] == m->object[seed]);
+         m->material[f] == m->material[seed] && (!g->by_object || m->object[f] == m->object[seed]);
 }
 
 /* The connected region of terrain faces facing up around seed (queue[0..n)), as cluster c. */

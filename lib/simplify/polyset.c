@@ -43,8 +43,9 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
   }
   size_t nl = loops ? loops->count : 0, npts = loops ? loops->off[nl] : 0;
   if (rc == TBLD_OK && i + 2 > b->cap_poly) { /* the per-polygon arrays grow together */
-    size_t c = b->cap_poly, c1 = c, c2 = c, c3 = c, c4 = c, c5 = c, c6 = c;
+    size_t c = b->cap_poly, c1 = c, c2 = c, c3 = c, c4 = c, c5 = c, c6 = c, c7 = c;
     if (!tbld__grow((void **)&ps->plane, &c, i + 2, sizeof *ps->plane) || !tbld__grow((void **)&ps->label, &c1, i + 2, 1) ||
+        !tbld__grow((void **)&ps->material, &c7, i + 2, 1) ||
         !tbld__grow((void **)&ps->hf, &c6, i + 2, 1) ||
         !tbld__grow((void **)&ps->tol, &c5, i + 2, sizeof *ps->tol) ||
         !tbld__grow((void **)&ps->object, &c2, i + 2, sizeof *ps->object) ||
@@ -64,6 +65,7 @@ int tbld__polyset_builder_add(tbld__polyset_builder *b, const tbld_plane *p, con
     ps->plane[i] = *p;
     tbld__plane_measure(b->m, faces, n, &ps->plane[i]);
     ps->label[i] = b->m->label[faces[0]], ps->object[i] = b->m->object[faces[0]], ps->tol[i] = tol;
+    ps->material[i] = b->m->material[faces[0]];
     ps->hf[i] = (uint8_t)(heightfield != 0);
     if (!i) ps->face_off[0] = 0, ps->contour_off[0] = 0, ps->pt_off[0] = 0;
     memcpy(ps->faces + nf0, faces, n * sizeof *faces);
@@ -103,7 +105,7 @@ int tbld__polyset_builder_finish(tbld_context *ctx, tbld__polyset_builder *b, tb
 
 void tbld__polyset_builder_free(tbld__polyset_builder *b) {
   tbld_polyset *ps = &b->ps;
-  free(ps->plane), free(ps->label), free(ps->hf), free(ps->object), free(ps->tol), free(ps->face_off), free(ps->faces);
+  free(ps->plane), free(ps->label), free(ps->material), free(ps->hf), free(ps->object), free(ps->tol), free(ps->face_off), free(ps->faces);
   free(ps->contour_off), free(ps->pt_off), free(ps->pts);
   memset(b, 0, sizeof *b);
 }
@@ -131,7 +133,7 @@ int tbld_polyset_polygon(tbld_context *ctx, const tbld_polyset *ps, size_t i, tb
   TBLD_CHECK_ARG(ctx, ps && out, "polyset or out is NULL");
   if (i >= ps->n) return tbld__error(ctx, TBLD_EINVAL, "polygon %zu of %zu", i, ps->n);
   out->plane = ps->plane[i];
-  out->label = ps->label[i], out->object = ps->object[i];
+  out->label = ps->label[i], out->object = ps->object[i], out->material = ps->material[i];
   out->faces = ps->face_off[i + 1] - ps->face_off[i];
   out->contours = ps->contour_off[i + 1] - ps->contour_off[i];
   out->heightfield = ps->hf[i];

@@ -12,6 +12,7 @@ struct tbld_polyset {
   double *tol;             /* per polygon: half its tolerance, for the chains (the plane took the other half) */
   tbld_plane *plane;
   uint8_t *label;
+  uint8_t *material;       /* per polygon: TBLD_MATERIAL_* */
   uint8_t *hf;             /* per polygon: 1 for a height field (terrain TIN) */
   int32_t *object;
   size_t *face_off;    /* n + 1: polygon i covers faces[face_off[i] .. face_off[i + 1]) */

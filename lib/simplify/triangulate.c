@@ -475,7 +475,7 @@ static int assemble(const tri_state *s, uint32_t **tri, uint32_t **poly, size_t 
  * gets more than two faces or two faces the same way round: those polygons keep their faces. Returns how
  * many were given up, or SIZE_MAX on OOM. */
 static size_t overlaps(tri_state *s, const uint32_t *tri, const uint32_t *poly, size_t nt) {
-  tbld_mesh view = {s->nX, nt, s->X, (uint32_t *)tri, NULL, NULL, NULL};
+  tbld_mesh view = {s->nX, nt, s->X, (uint32_t *)tri, NULL, NULL, NULL, NULL};
   tbld__edges e;
   if (tbld__edges_build(&view, &e) != TBLD_OK) return SIZE_MAX;
   size_t bad = 0;
@@ -579,7 +579,10 @@ static tbld_mesh *compact(const tri_state *s, size_t *steiner) {
     for (size_t w = 0; w < s->nX; w++)
       if (map[w] != UINT32_MAX) memcpy(m->xyz + 3 * (size_t)map[w], s->X + 3 * w, 3 * sizeof(double));
     for (size_t k = 0; k < 3 * nt; k++) m->tri[k] = map[tri[k]];
-    for (size_t k = 0; k < nt; k++) m->label[k] = s->ps->label[poly[k]], m->object[k] = s->ps->object[poly[k]];
+    for (size_t k = 0; k < nt; k++) {
+      m->label[k] = s->ps->label[poly[k]], m->object[k] = s->ps->object[poly[k]];
+      m->material[k] = s->ps->material[poly[k]];
+    }
   }
   free(map), free(tri), free(poly);
   return m;

@@ -72,7 +72,9 @@ int tbld__ustar_flip_caps(tbld_mesh *m, size_t *flipped) {
       if (k < 0) continue;
       int64_t g = adj[3 * f + (k + 1) % 3]; /* across the edge opposite corner k */
       const uint32_t *t = m->tri + 3 * f;
-      if (g < 0 || m->label[g] != m->label[f] || m->object[g] != m->object[f]) continue;
+      if (g < 0 || m->label[g] != m->label[f] || m->object[g] != m->object[f] ||
+          m->material[g] != m->material[f])
+        continue;
       if (used[t[0]] || used[t[1]] || used[t[2]]) continue;
       const uint32_t *u = m->tri + 3 * (size_t)g;
       if (used[u[0]] || used[u[1]] || used[u[2]]) continue;

@@ -144,7 +144,7 @@ int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed) {
   for (size_t f = 0; f < in->nt; f++) {
     if (drop[f]) continue;
     for (int k = 0; k < 3; k++) m->tri[3 * keep + k] = map[find(up, in->tri[3 * f + k])];
-    m->label[keep] = in->label[f], m->object[keep++] = in->object[f];
+    tbld__face_copy(m, keep++, in, f);
   }
   *out = m;
 done:

@@ -46,8 +46,7 @@ int tbld__ustar_skirt(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
     double zend = dir > 0 ? fmax(ba[5], bb[5]) + margin : fmin(ba[2], bb[2]) - margin;
     memcpy(m->xyz, a->xyz, 3 * a->nv * sizeof(double));
     memcpy(m->tri, a->tri, 3 * a->nt * sizeof(uint32_t));
-    memcpy(m->label, a->label, a->nt);
-    memcpy(m->object, a->object, a->nt * sizeof(int32_t));
+    tbld__faces_copy(m, 0, a, 0, a->nt);
     for (size_t v = 0; v < a->nv; v++)
       if (top[v] != UINT32_MAX) {
         double *t = m->xyz + 3 * (size_t)top[v];

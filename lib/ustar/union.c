@@ -434,8 +434,7 @@ static tbld_mesh *concat(tbld_mesh *const *m, size_t n) {
     if (!m[i]) continue; /* a group whose every solid was left out */
     memcpy(c->xyz + 3 * v, m[i]->xyz, 3 * m[i]->nv * sizeof(double));
     for (size_t k = 0; k < 3 * m[i]->nt; k++) c->tri[3 * t + k] = m[i]->tri[k] + (uint32_t)v;
-    memcpy(c->label + t, m[i]->label, m[i]->nt);
-    memcpy(c->object + t, m[i]->object, m[i]->nt * sizeof(int32_t));
+    tbld__faces_copy(c, t, m[i], 0, m[i]->nt);
     v += m[i]->nv, t += m[i]->nt;
   }
   return c;

@@ -105,7 +105,7 @@ int tbld__unpinch(const tbld_mesh *m, double gap, tbld_mesh **out, size_t *moved
     goto done;
   }
   memcpy(o->xyz, m->xyz, 3 * m->nv * sizeof(double));
-  memcpy(o->label, m->label, m->nt), memcpy(o->object, m->object, m->nt * sizeof(int32_t));
+  tbld__faces_copy(o, 0, m, 0, m->nt);
   for (size_t c = 0; c < nc; c++) {
     size_t r = find(up, c);
     uint32_t v = m->tri[c];

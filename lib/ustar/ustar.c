@@ -27,7 +27,7 @@ static size_t find(size_t *up, size_t a) {
 static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, size_t nreal, const tbld__sider *other, int keep,
                         int on_same, int on_opp, uint8_t *keepf, size_t *npatch, size_t *nkept) {
   *npatch = *nkept = 0;
-  tbld_mesh view = {c->nv, c->nt, c->xyz, c->tri, NULL, NULL, NULL};
+  tbld_mesh view = {c->nv, c->nt, c->xyz, c->tri, NULL, NULL, NULL, NULL};
   int64_t *adj = tbld__malloc(3 * c->nt + 1, sizeof(int64_t));
   uint64_t *cut = tbld__malloc(c->ncut + 1, sizeof(uint64_t));
   size_t *up = tbld__malloc(c->nt + 1, sizeof(size_t)), *best = tbld__malloc(c->nt + 1, sizeof(size_t));
@@ -254,8 +254,7 @@ static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
       for (size_t f = 0; f < p->nt; f++) {
         if (!keep[f]) continue;
         for (int j = 0; j < 3; j++) joined->tri[3 * t + (flip && j ? 3 - j : j)] = vmap[k][p->tri[3 * f + j]];
-        joined->label[t] = src->label[p->origin[f]];
-        joined->object[t++] = src->object[p->origin[f]];
+        tbld__face_copy(joined, t++, src, p->origin[f]);
       }
     }
     /* Stitch: the intersection vertices of both pieces are the very same points. */

@@ -7,6 +7,8 @@ import subprocess
 import tempfile
 import unittest
 
+import plyfile
+
 BIN = os.environ.get("TBLD_BIN", "build/bin")
 SHARED = os.environ.get("TBLD_SHARED", "../shared")
 TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
@@ -30,22 +32,7 @@ def tmp(name):
 
 def ply_labels(path):
     """Face labels and objects of a binary PLY written by libterrabld."""
-    with open(path, "rb") as f:
-        head = b""
-        while not head.endswith(b"end_header\n"):
-            head += f.read(1)
-        h = head.decode()
-        nv = int(h.split("element vertex ")[1].split()[0])
-        nf = int(h.split("element face ")[1].split()[0])
-        f.read(24 * nv)
-        out = []
-        for _ in range(nf):
-            n = f.read(1)[0]
-            f.read(4 * n)
-            lab = f.read(1)[0]
-            obj = struct.unpack("<i", f.read(4))[0]
-            out.append((lab, obj))
-        return out
+    return [(f["label"], f["object"]) for f in plyfile.read(path)[1]]
 
 
 def meshcheck():

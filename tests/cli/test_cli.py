@@ -119,7 +119,9 @@ class TbldConvert(unittest.TestCase):
         o1, p2, o2 = (os.path.join(TMP, n) for n in ("cli_r1.obj", "cli_r2.ply", "cli_r2.obj"))
         for a, b in ((outs["ply"], o1), (o1, p2), (p2, o2)):
             self.assertEqual(run("tbld-convert", "-q", a, "-o", b)[0], 0)
-        with open(o1) as f1, open(o2) as f2:
+        with open(o1) as f1, open(o2) as f2:  # the same but for the name of the MTL beside each
+            self.assertEqual(f1.read().replace("cli_r1.mtl", "cli_r2.mtl"), f2.read())
+        with open(o1[:-4] + ".mtl") as f1, open(o2[:-4] + ".mtl") as f2:
             self.assertEqual(f1.read(), f2.read())
 
     def test_origin_is_recorded(self):

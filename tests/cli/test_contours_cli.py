@@ -6,6 +6,8 @@ import re
 import subprocess
 import unittest
 
+import plyfile
+
 from test_buildings_cli import REAL, TMP, meshcheck, run
 
 SK00 = os.path.join(REAL, "os-terrain50-sk00-contours")
@@ -20,19 +22,9 @@ def tmp(name):
 
 def flat_faces(ply_path):
     """Faces with three corners at one height, counted from the binary PLY independently of the library."""
-    import struct
-    with open(ply_path, "rb") as f:
-        data = f.read()
-    head, body = data.split(b"end_header\n", 1)
-    nv = int(re.search(rb"element vertex (\d+)", head).group(1))
-    nf = int(re.search(rb"element face (\d+)", head).group(1))
-    assert b"property double x" in head and b"binary_little_endian" in head
-    z = [struct.unpack_from("<d", body, 24 * i + 16)[0] for i in range(nv)]
-    off, flat = 24 * nv, 0
-    for _ in range(nf):  # uchar count, 3 x int index, uchar label, int object
-        a, b, c = struct.unpack_from("<3i", body, off + 1)
-        flat += z[a] == z[b] == z[c]
-        off += 1 + 12 + 1 + 4
+    verts, faces = plyfile.read(ply_path)
+    z = [v[2] for v in verts]
+    flat = sum(z[a] == z[b] == z[c] for a, b, c in (f["vertex_indices"] for f in faces))
     return flat, z
 
 
@@ -174,17 +166,7 @@ class SceneOnContours(unittest.TestCase):
         r = json.loads(rep)
         self.assertTrue(r["valid"], r)
         self.assertEqual((r["boundary_loops"], r["components"]), (1, 1))
-        labels = set()
-        import struct
-        with open(out, "rb") as f:
-            data = f.read()
-        head, body = data.split(b"end_header\n", 1)
-        nv = int(re.search(rb"element vertex (\d+)", head).group(1))
-        nf = int(re.search(rb"element face (\d+)", head).group(1))
-        off = 24 * nv
-        for _ in range(nf):
-            labels.add(body[off + 13])
-            off += 18
+        labels = {f["label"] for f in plyfile.read(out)[1]}
         self.assertEqual(labels, {1, 2, 3})  # terrain, walls, roofs
         rc, _, err = run("tbld-scene", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--dem", "x.tif",
                          "--footprints", fp, "-o", tmp("both.ply"))

@@ -135,7 +135,69 @@ static void stl_is_welded_back(void **state) {
   tbld_mesh_free(m);
 }
 
-static void vrml_has_colour_per_label(void **state) {
+/* Materials: names both ways, the label defaults, a copy with materials, and the round trip through PLY (the
+ * material property and colours) and OBJ (usemtl and the MTL beside it, also as Sionna's "itu_" names). */
+static void materials_round_trip(void **state) {
+  tbld_context *ctx = *state;
+  assert_string_equal(tbld_material_name(TBLD_MATERIAL_VERY_DRY_GROUND), "very_dry_ground");
+  assert_null(tbld_material_name(TBLD_MATERIAL_COUNT));
+  for (int k = 1; k < TBLD_MATERIAL_COUNT; k++) assert_int_equal(tbld_material_from_name(tbld_material_name(k)), k);
+  assert_int_equal(tbld_material_from_name("none"), -1);
+  assert_int_equal(tbld_material_from_name("Marble"), -1);
+  assert_int_equal(tbld_material_of_label(TBLD_LABEL_ROOF), TBLD_MATERIAL_METAL);
+  assert_int_equal(tbld_material_of_label(TBLD_LABEL_TERRAIN), TBLD_MATERIAL_MEDIUM_DRY_GROUND);
+  tbld_mesh *m = tt_cube(ctx, 12), *g = NULL;
+  assert_int_equal(tbld_mesh_materials(ctx, m)[0], TBLD_MATERIAL_NONE);
+  uint8_t mat[12] = {0, 0, 11, 11, 2, 2, 5, 5, 9, 9, 4, 4};
+  mat[0] = TBLD_MATERIAL_COUNT;
+  assert_int_equal(tbld_mesh_with_materials(ctx, m, mat, &g), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "face 0 has material 15"));
+  mat[0] = 0;
+  assert_int_equal(tbld_mesh_with_materials(ctx, m, mat, &g), TBLD_OK);
+  const uint8_t want[12] = {1, 1, 11, 11, 2, 2, 5, 5, 9, 9, 4, 4}; /* NONE written as its label's default */
+  for (int k = 0; k < 2; k++) {
+    char *p = tt_tmp(k ? ".obj" : ".ply");
+    assert_int_equal(tbld_mesh_write(ctx, g, p, NULL), TBLD_OK);
+    tbld_mesh *r = NULL;
+    assert_int_equal(tbld_mesh_read(ctx, p, NULL, &r), TBLD_OK);
+    assert_memory_equal(tbld_mesh_materials(ctx, r), want, 12);
+    assert_memory_equal(tbld_mesh_labels(ctx, r), tt_cube_lab, 12);
+    tbld_mesh_free(r);
+    if (k) { /* the MTL names each material used once, with a colour */
+      char mtl[4096];
+      strcpy(mtl, p);
+      strcpy(mtl + strlen(mtl) - 4, ".mtl");
+      FILE *f = fopen(mtl, "rb");
+      assert_non_null(f);
+      char buf[4096];
+      size_t n = fread(buf, 1, sizeof buf - 1, f);
+      fclose(f);
+      buf[n] = 0;
+      assert_non_null(strstr(buf, "newmtl glass\nKa 0 0 0\nKd "));
+      assert_null(strstr(strstr(buf, "newmtl metal") + 1, "newmtl metal"));
+      assert_null(strstr(buf, "newmtl plywood"));
+      unlink(mtl);
+    }
+    unlink(p);
+    free(p);
+  }
+  static const char obj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\ng wall\nusemtl itu_brick\nf 1 2 3\nusemtl Red\nf 1 3 2\n"
+                            "usemtl roof\nf 1 2 3\n";
+  char *p = tt_tmp(".obj");
+  FILE *f = fopen(p, "wb");
+  fputs(obj, f);
+  fclose(f);
+  tbld_mesh *r = NULL;
+  assert_int_equal(tbld_mesh_read(ctx, p, NULL, &r), TBLD_OK);
+  const uint8_t wm[3] = {TBLD_MATERIAL_BRICK, TBLD_MATERIAL_NONE, TBLD_MATERIAL_NONE}, wl[3] = {2, 2, 3};
+  assert_memory_equal(tbld_mesh_materials(ctx, r), wm, 3);
+  assert_memory_equal(tbld_mesh_labels(ctx, r), wl, 3);
+  tbld_mesh_free(r), tbld_mesh_free(g), tbld_mesh_free(m);
+  unlink(p);
+  free(p);
+}
+
+static void vrml_has_colour_per_material(void **state) {
   tbld_context *ctx = *state;
   tbld_mesh *m = tt_cube(ctx, 12);
   char *p = tt_tmp(".wrl");
@@ -148,7 +210,7 @@ static void vrml_has_colour_per_label(void **state) {
   assert_memory_equal(buf, "#VRML V2.0 utf8\n", 16);
   assert_non_null(strstr(buf, "IndexedFaceSet"));
   assert_non_null(strstr(buf, "colorPerVertex FALSE"));
-  assert_non_null(strstr(buf, "colorIndex [\n      4,\n      4,\n      3,"));
+  assert_non_null(strstr(buf, "colorIndex [\n      1,\n      1,\n      11,")); /* base concrete, roof metal */
   tbld_mesh *r = NULL;
   assert_int_equal(tbld_mesh_read(ctx, p, NULL, &r), TBLD_EUNSUPPORTED);
   unlink(p);
@@ -436,7 +498,7 @@ static void format_from_path(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       TT(ply_keeps_doubles_labels_objects), TT(ply_float32_with_origin_is_exact_enough),
-      TT(obj_off_keep_full_precision), TT(stl_is_welded_back), TT(vrml_has_colour_per_label),
+      TT(obj_off_keep_full_precision), TT(stl_is_welded_back), TT(vrml_has_colour_per_material), TT(materials_round_trip),
       TT(polygons_and_foreign_files), TT(malformed_files_give_clear_errors),
       TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(progress_reading_and_writing), TT(format_from_path),
   };

@@ -13,9 +13,29 @@ from ._lib import CheckReport, ReadOptions, WriteOptions, lib
 
 __version__ = "0.1.0"
 __all__ = ["Error", "InvalidArgument", "OutOfMemory", "FileError", "FormatError", "Canceled", "Unsupported",
-           "InternalError", "Mesh", "read_mesh", "version", "LABELS"]
+           "InternalError", "Mesh", "read_mesh", "version", "LABELS", "MATERIALS"]
 
 LABELS = {0: "unknown", 1: "terrain", 2: "wall", 3: "roof", 4: "base"}
+# The radio materials (TBLD_MATERIAL_*): ITU-R P.2040 names as Sionna RT knows them; 0 takes the label's default.
+MATERIALS = {0: "none", 1: "concrete", 2: "brick", 3: "plasterboard", 4: "wood", 5: "glass", 6: "ceiling_board",
+             7: "chipboard", 8: "plywood", 9: "marble", 10: "floorboard", 11: "metal", 12: "very_dry_ground",
+             13: "medium_dry_ground", 14: "wet_ground"}
+_MATERIAL_OF_NAME = {v: k for k, v in MATERIALS.items()}
+
+
+def _material_codes(materials, n):
+    """A C array of n material codes from codes or ITU names; InvalidArgument naming a bad one."""
+    vals = list(materials.tolist() if hasattr(materials, "tolist") else materials)
+    if len(vals) != n:
+        raise InvalidArgument(-1, "materials: %d values for %d faces" % (len(vals), n))
+    out = (ctypes.c_uint8 * max(n, 1))()
+    for i, m in enumerate(vals):
+        code = _MATERIAL_OF_NAME.get(m) if isinstance(m, str) else m
+        if not isinstance(code, int) or not 0 <= code < len(MATERIALS):
+            raise InvalidArgument(-1, "materials[%d]: %r is no material (one of %s)"
+                                  % (i, m, ", ".join(list(MATERIALS.values())[1:])))
+        out[i] = code
+    return out
 
 
 class Error(Exception):
@@ -109,15 +129,27 @@ class Mesh:
         return self._h.ptr
 
     @classmethod
-    def from_arrays(cls, vertices, triangles, labels=None, objects=None):
-        """vertices: (n, 3) floats; triangles: (m, 3) indices; labels/objects: m values or None."""
+    def from_arrays(cls, vertices, triangles, labels=None, objects=None, materials=None):
+        """vertices: (n, 3) floats; triangles: (m, 3) indices; labels/objects: m values or None; materials: m
+        codes or ITU names (see MATERIALS) or None."""
         v, nv = _flat(vertices, ctypes.c_double, 3)
         t, nt = _flat(triangles, ctypes.c_uint32, 3)
         lab = _flat(labels, ctypes.c_uint8, 1)[0] if labels is not None else None
         obj = _flat(objects, ctypes.c_int32, 1)[0] if objects is not None else None
+        mat = _material_codes(materials, nt) if materials is not None else None
         out = ctypes.c_void_p()
         _call(lib.tbld_mesh_new(_ctx(), v, nv, t, nt, lab, obj, ctypes.byref(out)))
-        return cls(out)
+        m = cls(out)
+        return m.with_materials(mat) if mat is not None else m
+
+    def with_materials(self, materials):
+        """A copy with the faces' materials replaced (codes or ITU names, one per face; None: all 0)."""
+        mat = None
+        if materials is not None:
+            mat = materials if isinstance(materials, ctypes.Array) else _material_codes(materials, self.num_triangles)
+        out = ctypes.c_void_p()
+        _call(lib.tbld_mesh_with_materials(_ctx(), self._ptr, mat, ctypes.byref(out)))
+        return Mesh(out)
 
     def close(self):
         """Releases the mesh; its memory goes once no array view of it is left."""
@@ -168,6 +200,16 @@ class Mesh:
     @property
     def objects(self):
         return self._view(lib.tbld_mesh_objects, ctypes.c_int32, self.num_triangles, 1)
+
+    @property
+    def materials(self):
+        """The faces' material codes (MATERIALS; 0 where none was given: the label's default applies)."""
+        return self._view(lib.tbld_mesh_materials, ctypes.c_uint8, self.num_triangles, 1)
+
+    @property
+    def material_names(self):
+        """The ITU name each face is written with: its material, or its label's default."""
+        return [MATERIALS[m or lib.tbld_material_of_label(lab)] for m, lab in zip(self.materials, self.labels)]
 
     @property
     def area(self):

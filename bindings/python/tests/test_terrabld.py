@@ -36,6 +36,24 @@ class Bindings(unittest.TestCase):
         self.assertEqual(list(m.objects), [5] * 12)
         self.assertEqual(len(m.components()), 1)
 
+    def test_materials(self):
+        m = self.cube()
+        self.assertEqual(list(m.materials), [0] * 12)
+        self.assertEqual(m.material_names[:3], ["concrete", "concrete", "metal"])  # base, base, roof defaults
+        g = m.with_materials(["brick"] * 6 + [9] * 6)
+        self.assertEqual(list(g.materials), [2] * 6 + [9] * 6)
+        self.assertEqual(g.material_names[-1], "marble")
+        with self.assertRaises(terrabld.InvalidArgument) as e:
+            m.with_materials(["brick"] * 11 + ["granite"])
+        self.assertIn("materials[11]: 'granite'", str(e.exception))
+        with self.assertRaises(terrabld.InvalidArgument):
+            m.with_materials([1] * 11)
+        path = os.path.join(TMP, "py_mat.ply")
+        g.write(path)
+        self.assertEqual(list(terrabld.read_mesh(path).materials), list(g.materials))
+        h = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T, materials=["glass"] * 12)
+        self.assertEqual(set(h.material_names), {"glass"})
+
     def test_open_mesh_loop(self):
         m = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:2] + CUBE_T[4:])
         loops = m.boundary_loops()
