@@ -331,3 +331,28 @@ const char *cli_material_names(void) {
       snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k > 1 ? ", " : "", tbld_material_name(k));
   return list;
 }
+
+int cli_scene_option(int argc, char **argv, int *i, tbld_scene_options *o, const char *prog) {
+  const char *a = argv[*i];
+  if (strcmp(a, "--group") && strcmp(a, "--thickness")) return 0;
+  if (*i + 1 >= argc) {
+    fprintf(stderr, "%s: %s needs a value\n", prog, a);
+    return -1;
+  }
+  const char *v = argv[++*i];
+  double d = 0;
+  if (!strcmp(a, "--group") && (!strcmp(v, "material") || !strcmp(v, "object"))) {
+    o->group = v[0] == 'o' ? TBLD_GROUP_OBJECT : TBLD_GROUP_MATERIAL;
+  } else if (!strcmp(a, "--thickness") && cli_parse_double(v, &d) && d > 0 && isfinite(d)) {
+    o->thickness = d;
+  } else {
+    fprintf(stderr, "%s: %s wants %s, got '%s'\n", prog, a, a[2] == 'g' ? "material or object" : "a length > 0", v);
+    return -1;
+  }
+  return 1;
+}
+
+int cli_is_scene(const char *path) {
+  size_t n = strlen(path);
+  return n > 4 && !strcmp(path + n - 4, ".xml");
+}

@@ -97,6 +97,16 @@ typedef struct {
 int cli_contour_option(int argc, char **argv, int *i, cli_contour_args *c, const char *prog);
 void cli_contour_args_free(cli_contour_args *c);
 
+/* The scene output flags shared by the drivers: --group material|object, --thickness M. */
+#define CLI_SCENE_HELP                                                                                    \
+  "  --group G          scene: one shape per material (G = material, the default) or per object and\n"  \
+  "                     material (object)\n"                                                             \
+  "  --thickness M      scene: the thickness of every radio material (default 0.1 m)\n"
+/* Consumes argv[*i] (and its value) if it is a scene flag: 1 consumed, 0 not one, -1 bad value (said). */
+int cli_scene_option(int argc, char **argv, int *i, tbld_scene_options *o, const char *prog);
+/* Whether path names a scene (.xml: Sionna RT / Mitsuba 3) rather than a mesh. */
+int cli_is_scene(const char *path);
+
 /* The ITU material names, comma separated, for messages (static). */
 const char *cli_material_names(void);
 

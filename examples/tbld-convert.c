@@ -1,4 +1,5 @@
-/* tbld-convert IN -o OUT: mesh format conversion keeping labels and object ids where the format can. */
+/* tbld-convert IN -o OUT: mesh format conversion keeping labels, object ids and materials where the format can;
+ * OUT.xml writes a Sionna RT / Mitsuba 3 scene. */
 #include <stdio.h>
 #include <string.h>
 
@@ -6,13 +7,17 @@
 
 static const char usage[] =
     "usage: tbld-convert IN -o OUT [options]\n"
-    "Converts a mesh; formats follow the extensions: .ply (binary, double, label/object), .obj, .stl,\n"
-    ".off, .wrl (VRML 2.0, output only). Input: PLY (ASCII/binary), OBJ, OFF, STL (ASCII/binary).\n"
+    "Converts a mesh; formats follow the extensions: .ply (binary, double, label/object/material), .obj\n"
+    "(with its .mtl), .stl, .off, .wrl (VRML 2.0, output only), .xml (a Sionna RT / Mitsuba 3 scene: the XML,\n"
+    "meshes/*.ply beside it, one per material, and a .json sidecar; output only).\n"
+    "Input: PLY (ASCII/binary), OBJ, OFF, STL (ASCII/binary).\n"
     "  -o OUT             output file (written whole or not at all)\n"
     "  --weld             merge exactly coincident vertices of the input\n"
     "  --float32          PLY: store vertex coordinates as float32\n"
     "  --origin X,Y,Z     subtract this local origin and record it in the file\n"
-    "  --origin auto      the same with the rounded minimum corner of the bounding box\n"
+    "  --origin auto      the same with the rounded minimum corner of the bounding box (a scene: the\n"
+    "                     centre of the bounding box in x, y rounded to the metre, z 0, its default)\n"
+    CLI_SCENE_HELP
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
     "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
@@ -20,8 +25,12 @@ static const char usage[] =
 int main(int argc, char **argv) {
   const char *in = NULL, *outp = NULL, *origin = NULL;
   int weld = 0, f32 = 0, quiet = 0;
+  tbld_scene_options so = TBLD_SCENE_OPTIONS_INIT;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
+    int k = cli_scene_option(argc, argv, &i, &so, "tbld-convert");
+    if (k < 0) return CLI_BAD_INPUT;
+    if (k) continue;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
       fputs(usage, stdout);
       return CLI_OK;
@@ -51,8 +60,8 @@ int main(int argc, char **argv) {
   if (cli_init(&c, "tbld-convert", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
   wo.float32 = f32;
-  if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO) {
-    cli_fail(&c, "%s: unknown output format (use .ply, .obj, .stl, .off or .wrl)", outp);
+  if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO && !cli_is_scene(outp)) {
+    cli_fail(&c, "%s: unknown output format (use .ply, .obj, .stl, .off, .wrl or .xml)", outp);
     cli_done(&c);
     return CLI_BAD_INPUT;
   }
@@ -60,7 +69,7 @@ int main(int argc, char **argv) {
   ro.weld = weld;
   tbld_mesh *m = NULL;
   int rc = tbld_mesh_read(c.ctx, in, &ro, &m);
-  if (rc == TBLD_OK && origin) {
+  if (rc == TBLD_OK && origin && !(cli_is_scene(outp) && !strcmp(origin, "auto"))) {
     wo.use_origin = 1;
     if (!strcmp(origin, "auto")) {
       double b[6];
@@ -73,7 +82,9 @@ int main(int argc, char **argv) {
       return CLI_BAD_INPUT;
     }
   }
-  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, m, outp, &wo);
+  so.use_origin = wo.use_origin;
+  memcpy(so.origin, wo.origin, sizeof so.origin);
+  if (rc == TBLD_OK) rc = cli_is_scene(outp) ? tbld_scene_write_mitsuba(c.ctx, m, outp, &so) : tbld_mesh_write(c.ctx, m, outp, &wo);
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(&c);
     tbld_mesh_free(m);

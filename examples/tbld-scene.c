@@ -13,9 +13,9 @@
 #endif
 
 static const char usage[] =
-    "usage: tbld-scene --dem FILE --footprints FILE [options] -o OUT\n"
-    "       tbld-scene --contours FILE --footprints FILE [options] -o OUT\n"
-    "       tbld-scene --demo -o OUT\n"
+    "usage: tbld-scene --dem FILE --footprints FILE [options] (-o OUT | --sionna DIR)\n"
+    "       tbld-scene --contours FILE --footprints FILE [options] (-o OUT | --sionna DIR)\n"
+    "       tbld-scene --demo (-o OUT | --sionna DIR)\n"
     "The whole pipeline: the terrain of the DEM or the contours, the buildings of the footprints standing on\n"
     "it, joined by U* into one shell (terrain outside the solids, solids above the terrain), simplified (as tbld-simplify),\n"
     "checked, written.\n"
@@ -32,11 +32,16 @@ static const char usage[] =
     "  --no-simplify         the joined shell as U* made it\n"
     "  --demo                the bundled sample: Cape Town University Estate (NGI DEM, OSM footprints)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
+    "  --sionna DIR          also (or instead) a Sionna RT / Mitsuba 3 scene: DIR/scene.xml (or DIR itself when it\n"
+    "                        ends in .xml), meshes/*.ply, one per material, and a .json sidecar with the local\n"
+    "                        origin and the CRS\n"
+    CLI_SCENE_HELP
     "  -q, --quiet           only errors on stderr\n"
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
-  const char *dem = NULL, *fpath = NULL, *outp = NULL;
+  const char *dem = NULL, *fpath = NULL, *outp = NULL, *sionna = NULL;
+  tbld_scene_options sco = TBLD_SCENE_OPTIONS_INIT;
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
@@ -49,6 +54,7 @@ int main(int argc, char **argv) {
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     int k = cli_contour_option(argc, argv, &i, &ca, "tbld-scene");
+    if (!k) k = cli_scene_option(argc, argv, &i, &sco, "tbld-scene");
     if (k < 0) return CLI_BAD_INPUT;
     if (k) continue;
     int flag = 1; /* the flags without a value */
@@ -71,6 +77,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
     else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
     else if (!strcmp(a, "-o")) outp = v;
+    else if (!strcmp(a, "--sionna")) sionna = v;
     else if (!strcmp(a, "--ground")) {
       if (!cli_parse_ground(v, &eo)) {
         fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
@@ -102,11 +109,11 @@ int main(int argc, char **argv) {
     fo.crs = "EPSG:32734"; /* the file's coordinates are UTM 34S, it has no crs member */
   }
   const char *contours = ca.path;
-  if ((!dem) == (!contours) || !fpath || !outp) {
+  if ((!dem) == (!contours) || !fpath || (!outp && !sionna)) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
-  if (!cli_output_format_ok("tbld-scene", outp)) return CLI_BAD_INPUT;
+  if (outp && !cli_output_format_ok("tbld-scene", outp)) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-scene", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_grid *g = NULL;
@@ -131,6 +138,7 @@ int main(int argc, char **argv) {
     if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
     if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
   }
+  sco.crs = fo.target_crs;
   t[1] = cli_now();
   eo.roof_tol = tol_buildings; /* neighbouring roofs closer than the buildings' tolerance share one height */
   if (rc == TBLD_OK) rc = tbld_footprints_read(c.ctx, fpath, &fo, &fp);
@@ -162,7 +170,8 @@ int main(int argc, char **argv) {
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) stage = "the check", rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
   t[5] = cli_now();
-  if (rc == TBLD_OK) stage = NULL, rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
+  if (rc == TBLD_OK && outp) stage = NULL, rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
+  if (rc == TBLD_OK && sionna) stage = NULL, rc = tbld_scene_write_mitsuba(c.ctx, scene, sionna, &sco);
   t[6] = cli_now();
   int status = CLI_OK;
   if (rc != TBLD_OK) status = stage ? cli_fail_stage(&c, stage) : cli_fail_ctx(&c);
@@ -185,7 +194,7 @@ int main(int argc, char **argv) {
                tol_buildings, sr.polygons, sr.heightfields, sr.slivers, sr.slivers_forced, t[4] - t[3]);
     cli_info(&c, "check     %zu triangles, %llu component(s), %llu border loop(s): %s (%.2f s); written to %s",
              tbld_mesh_num_triangles(c.ctx, scene), (unsigned long long)r.components,
-             (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", t[5] - t[4], outp);
+             (unsigned long long)r.boundary_loops, r.valid ? "valid" : "NOT valid", t[5] - t[4], outp ? outp : sionna);
     cli_info(&c, "time      terrain %.2f s, buildings %.2f s, U* %.2f s, simplification %.2f s, check %.2f s, writing "
              "%.2f s: %.2f s in all", t[1] - t[0], t[2] - t[1], t[3] - t[2], t[4] - t[3], t[5] - t[4], t[6] - t[5],
              t[6] - t[0]);

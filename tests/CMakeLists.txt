@@ -8,7 +8,7 @@ if(NOT TBLD_PYTHON)
 endif()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
 
-foreach(module version context mesh check io grid terrain contours buildings ustar simplify)
+foreach(module version context mesh check io scene grid terrain contours buildings ustar simplify)
   tbld_add_unit_test(${module})
 endforeach()
 
@@ -79,6 +79,11 @@ set_tests_properties(cli_solids PROPERTIES TIMEOUT 900 ENVIRONMENT
 # tbld-simplify on the demo shell and Fuji: valid, same borders, meshcheck and its Hausdorff distance; bad input.
 add_test(NAME cli_simplify COMMAND ${TBLD_PYTHON} -m unittest -v test_simplify_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_simplify PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
+# The ray-tracer hand-off: Sionna RT scenes of the demo and of Munich's buildings on a terrain, read back.
+add_test(NAME cli_scene COMMAND ${TBLD_PYTHON} -m unittest -v test_scene_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_scene PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
 
 # tbld-buildings on the real footprints (and meshcheck's verdict), and its bad input.

@@ -40,6 +40,38 @@ TBLD_API int tbld_write_options_init(tbld_write_options *opts, unsigned int vers
 TBLD_API int tbld_mesh_write(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
                              const tbld_write_options *opts);
 
+/** How a scene writer makes shapes of the faces. \since 0.1 */
+enum {
+  TBLD_GROUP_MATERIAL = 0, /**< one shape per material */
+  TBLD_GROUP_OBJECT = 1    /**< one shape per object and material (terrain faces, object -1, are one object) */
+};
+
+/** Options of the scene writers (tbld_scene_write_mitsuba(), tbld_scene_write_gltf()). \since 0.1 */
+typedef struct tbld_scene_options {
+  unsigned int version; /**< TBLD_SCENE_OPTIONS_VERSION */
+  int group;            /**< TBLD_GROUP_MATERIAL (default) or TBLD_GROUP_OBJECT */
+  int use_origin;       /**< 0 (default): the local origin is the centre of the mesh's bounding box in x and y,
+                             rounded to the metre, and z 0; 1: origin below */
+  double origin[3];     /**< the local origin when use_origin is 1 */
+  double thickness;     /**< metres: the thickness of every itu-radio-material (default 0.1, as Sionna's scenes) */
+  const char *crs;      /**< recorded with the origin (WKT, "EPSG:32633", ...); NULL (default): none known */
+  TBLD_ABI_TEST_FIELD
+} tbld_scene_options;
+#define TBLD_SCENE_OPTIONS_VERSION 1
+#define TBLD_SCENE_OPTIONS_INIT {TBLD_SCENE_OPTIONS_VERSION, TBLD_GROUP_MATERIAL, 0, {0.0, 0.0, 0.0}, 0.1, NULL}
+/** Fills opts with the defaults of the given version; TBLD_EINVAL for an unknown version. \since 0.1 */
+TBLD_API int tbld_scene_options_init(tbld_scene_options *opts, unsigned int version);
+
+/** Writes a Sionna RT / Mitsuba 3 scene: path is the scene's XML file (ending in .xml) or a directory (then
+ *  path/scene.xml). Beside the XML: meshes/ID.ply, one binary little-endian float32 PLY per shape (its faces'
+ *  vertices only), and a JSON sidecar of the same stem (origin, CRS, shapes). The XML has one
+ *  itu-radio-material bsdf per material used and one shape per group of faces; every face is in exactly one
+ *  shape, written with its material (its label's default when it has none). Coordinates are written less the
+ *  local origin, which the XML (a comment) and the sidecar record. Every file is written to a temporary and
+ *  renamed into place once all are written, so an error leaves no partial scene. \since 0.1 */
+TBLD_API int tbld_scene_write_mitsuba(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
+                                      const tbld_scene_options *opts);
+
 /** Options of tbld_mesh_read(). \since 0.1 */
 typedef struct tbld_read_options {
   unsigned int version; /**< TBLD_READ_OPTIONS_VERSION */

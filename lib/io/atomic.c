@@ -36,13 +36,27 @@ int tbld__afile_open(tbld_context *ctx, tbld__afile *af, const char *path) {
   return TBLD_OK;
 }
 
-int tbld__afile_commit(tbld_context *ctx, tbld__afile *af) {
+/* Flushes, syncs and closes the temporary; 0 and errno in *err on failure. */
+static int finish(tbld__afile *af, int *err) {
   int bad = ferror(af->f);
-  int err = errno;
-  if (fflush(af->f) != 0) { bad = 1; err = errno; }
-  if (fsync(fileno(af->f)) != 0 && errno != EINVAL) { bad = 1; err = errno; }
-  if (fclose(af->f) != 0) { bad = 1; err = errno; }
+  *err = errno;
+  if (fflush(af->f) != 0) { bad = 1; *err = errno; }
+  if (fsync(fileno(af->f)) != 0 && errno != EINVAL) { bad = 1; *err = errno; }
+  if (fclose(af->f) != 0) { bad = 1; *err = errno; }
   af->f = NULL;
+  return !bad;
+}
+
+int tbld__afile_close(tbld_context *ctx, tbld__afile *af) {
+  int err = 0;
+  if (finish(af, &err)) return TBLD_OK;
+  int rc = tbld__error(ctx, TBLD_EIO, "%s: write failed: %s", af->path, strerror(err));
+  tbld__afile_abort(af);
+  return rc;
+}
+
+int tbld__afile_commit(tbld_context *ctx, tbld__afile *af) {
+  int err = 0, bad = af->f ? !finish(af, &err) : 0;
   if (!bad) {
     /* mkstemp makes the file 0600; give it the usual permissions a new file would get */
     mode_t mask = umask(0);

@@ -19,7 +19,10 @@ typedef struct {
 } tbld__afile;
 
 int tbld__afile_open(tbld_context *ctx, tbld__afile *af, const char *path);
-/* Flushes, closes and renames; on any failure removes the temporary and records the error. */
+/* Flushes and closes the temporary, to be renamed by a later commit (many files written before any is renamed);
+ * on failure removes it and records the error. */
+int tbld__afile_close(tbld_context *ctx, tbld__afile *af);
+/* Flushes, closes (unless closed) and renames; on any failure removes the temporary and records the error. */
 int tbld__afile_commit(tbld_context *ctx, tbld__afile *af);
 /* Closes and removes the temporary (after an error). */
 void tbld__afile_abort(tbld__afile *af);

@@ -86,7 +86,8 @@ static void library_is_the_later_version(void **state) {
 static void inits(void **state) {
   (void)state;
   INIT_OLD(check_options, CHECK_OPTIONS); INIT_OLD(check_report, CHECK_REPORT); INIT_OLD(read_options, READ_OPTIONS);
-  INIT_OLD(write_options, WRITE_OPTIONS); INIT_OLD(grid_read_options, GRID_READ_OPTIONS);
+  INIT_OLD(write_options, WRITE_OPTIONS); INIT_OLD(scene_options, SCENE_OPTIONS);
+  INIT_OLD(grid_read_options, GRID_READ_OPTIONS);
   INIT_OLD(grid_geometry, GRID_GEOMETRY); INIT_OLD(terrain_options, TERRAIN_OPTIONS);
   INIT_OLD(grid_deviation, GRID_DEVIATION); INIT_OLD(contours_read_options, CONTOURS_READ_OPTIONS);
   INIT_OLD(contours_grid_options, CONTOURS_GRID_OPTIONS); INIT_OLD(contours_grid_report, CONTOURS_GRID_REPORT);
@@ -126,6 +127,12 @@ static void grids_meshes_and_checks(void **state) {
   tbld_read_options *ro = OLD(tbld_read_options, TBLD_READ_OPTIONS_INIT);
   assert_int_equal(tbld_mesh_read(ctx, ply, ro, &back), TBLD_OK);
   assert_int_equal(tbld_mesh_num_triangles(ctx, back), 800);
+  char *scene = tt_tmp(".scene"), cmd[1100];
+  tbld_scene_options *so = OLD(tbld_scene_options, TBLD_SCENE_OPTIONS_INIT);
+  assert_int_equal(tbld_scene_write_mitsuba(ctx, t, scene, so), TBLD_OK);
+  snprintf(cmd, sizeof cmd, "test -f '%s/scene.json' && rm -r '%s'", scene, scene);
+  assert_int_equal(system(cmd), 0);
+  free(scene);
   assert_int_equal(tbld_grid_write(ctx, g, asc), TBLD_OK);
   tbld_grid_read_options *gro = OLD(tbld_grid_read_options, TBLD_GRID_READ_OPTIONS_INIT);
   tbld_grid *g2 = NULL;

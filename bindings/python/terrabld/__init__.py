@@ -9,11 +9,12 @@ import ctypes
 import json
 import threading
 
-from ._lib import CheckReport, ReadOptions, WriteOptions, lib
+from ._lib import CheckReport, ReadOptions, SceneOptions, WriteOptions, lib
 
 __version__ = "0.1.0"
 __all__ = ["Error", "InvalidArgument", "OutOfMemory", "FileError", "FormatError", "Canceled", "Unsupported",
-           "InternalError", "Mesh", "read_mesh", "version", "LABELS", "MATERIALS"]
+           "InternalError", "Mesh", "read_mesh", "write_sionna", "version", "LABELS",
+           "MATERIALS"]
 
 LABELS = {0: "unknown", 1: "terrain", 2: "wall", 3: "roof", 4: "base"}
 # The radio materials (TBLD_MATERIAL_*): ITU-R P.2040 names as Sionna RT knows them; 0 takes the label's default.
@@ -271,6 +272,26 @@ class Mesh:
         if origin is not None:
             o.origin[:] = [float(x) for x in origin]
         _call(lib.tbld_mesh_write(_ctx(), self._ptr, str(path).encode(), ctypes.byref(o)))
+
+
+def _scene_options(group, thickness, origin, crs):
+    if group not in ("material", "object"):
+        raise InvalidArgument(-1, "group: %r is neither 'material' nor 'object'" % (group,))
+    o = SceneOptions(version=1, group=int(group == "object"), use_origin=int(origin is not None),
+                     thickness=float(thickness), crs=None if crs is None else str(crs).encode())
+    if origin is not None:
+        o.origin[:] = [float(x) for x in origin]
+    return o
+
+
+def write_sionna(mesh, path, group="material", thickness=0.1, origin=None, crs=None):
+    """Writes a Sionna RT / Mitsuba 3 scene: path is the XML file (.xml) or a folder (then path/scene.xml), with
+    meshes/*.ply (float32, one per material, or per object and material with group="object") and a JSON sidecar
+    beside it. origin (x, y, z) is subtracted from every coordinate (default: the bounding box's centre in x, y
+    rounded to the metre, z 0); it and crs are recorded in the XML and the sidecar. Load it with
+    sionna.rt.load_scene(path to the XML)."""
+    o = _scene_options(group, thickness, origin, crs)
+    _call(lib.tbld_scene_write_mitsuba(_ctx(), mesh._ptr, str(path).encode(), ctypes.byref(o)))
 
 
 def read_mesh(path, weld=False, apply_origin=True):

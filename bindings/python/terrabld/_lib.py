@@ -28,6 +28,11 @@ class WriteOptions(ctypes.Structure):
                 ("use_origin", ctypes.c_int), ("origin", ctypes.c_double * 3)]
 
 
+class SceneOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("group", ctypes.c_int), ("use_origin", ctypes.c_int),
+                ("origin", ctypes.c_double * 3), ("thickness", ctypes.c_double), ("crs", ctypes.c_char_p)]
+
+
 class ReadOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("format", ctypes.c_int), ("weld", ctypes.c_int),
                 ("apply_origin", ctypes.c_int)]
@@ -189,6 +194,7 @@ PROTOTYPES = {
     "tbld_mesh_check": ([P, P, P, ctypes.POINTER(CheckReport)], I),
     "tbld_check_report_json": ([P, ctypes.POINTER(CheckReport), PP], I),
     "tbld_mesh_write": ([P, P, CHARP, ctypes.POINTER(WriteOptions)], I),
+    "tbld_scene_write_mitsuba": ([P, P, CHARP, ctypes.POINTER(SceneOptions)], I),
     "tbld_mesh_read": ([P, CHARP, ctypes.POINTER(ReadOptions), PP], I),
     "tbld_grid_new": ([P, ctypes.POINTER(GridGeometry), P, SZ, I, ctypes.POINTER(D), PP], I),
     "tbld_grid_free": ([P], None),

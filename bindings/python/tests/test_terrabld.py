@@ -54,6 +54,20 @@ class Bindings(unittest.TestCase):
         h = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T, materials=["glass"] * 12)
         self.assertEqual(set(h.material_names), {"glass"})
 
+    def test_write_sionna(self):
+        m = self.cube().translated(500000.25, 6000000.5, 0).with_materials(["marble"] * 12)
+        d = os.path.join(TMP, "py_scene")
+        terrabld.write_sionna(m, d, group="object", crs="EPSG:32633")
+        with open(os.path.join(d, "scene.json")) as f:
+            side = __import__("json").load(f)
+        self.assertEqual(side["origin"], [500001, 6000001, 0])
+        self.assertEqual(side["crs"], "EPSG:32633")
+        self.assertEqual([(s["id"], s["faces"]) for s in side["shapes"]], [("mesh-5-marble", 12)])
+        part = terrabld.read_mesh(os.path.join(d, "meshes", "mesh-5-marble.ply"))
+        self.assertEqual(part.bbox, (-0.75, -0.5, 0, 0.25, 0.5, 1))
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.write_sionna(m, d, group="building")
+
     def test_open_mesh_loop(self):
         m = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:2] + CUBE_T[4:])
         loops = m.boundary_loops()

@@ -1,0 +1,121 @@
+"""The ray-tracer hand-off from the drivers: the Sionna RT / Mitsuba 3 scene of the demo and of Munich's
+buildings on a terrain, checked by xmllint and by reading every file back independently of the library."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import unittest
+import xml.etree.ElementTree as ET
+
+import plyfile
+from test_buildings_cli import TMP, run
+from test_solids_cli import MUNICH, block, on_terrain, write_bumps
+
+ITU = {"concrete", "brick", "plasterboard", "wood", "glass", "ceiling_board", "chipboard", "plywood", "marble",
+       "floorboard", "metal", "very_dry_ground", "medium_dry_ground", "wet_ground"}
+
+
+def read_scene(test, xml_path):
+    """(origin, shapes) of a scene the library wrote: each shape (id, material, vertices, faces) read from its
+    PLY, which must be float32; xmllint must accept the XML."""
+    p = subprocess.run(["xmllint", "--noout", xml_path], capture_output=True, text=True)
+    test.assertEqual(p.returncode, 0, p.stderr)
+    root = ET.parse(xml_path).getroot()
+    test.assertEqual(root.tag, "scene")
+    bsdfs = {b.get("id"): b for b in root.findall("bsdf")}
+    for name, b in bsdfs.items():
+        test.assertEqual(b.get("type"), "itu-radio-material")
+        test.assertIn(b.find("string").get("value"), ITU)
+        test.assertEqual(b.find("string").get("value"), name)
+    with open(xml_path[:-4] + ".json") as f:
+        side = json.load(f)
+    shapes = []
+    for s in root.findall("shape"):
+        fn = s.find("string").get("value")
+        path = os.path.join(os.path.dirname(xml_path), fn)
+        test.assertTrue(os.path.isfile(path), fn)
+        with open(path, "rb") as f:
+            head = f.read(400)
+        test.assertIn(b"property float x", head)
+        ref = s.find("ref").get("id")
+        test.assertIn(ref, bsdfs)
+        verts, faces = plyfile.read(path)
+        shapes.append((s.get("id"), ref, verts, [f["vertex_indices"] for f in faces]))
+    test.assertEqual([x["id"] for x in side["shapes"]], [x[0] for x in shapes])
+    return side["origin"], shapes, side
+
+
+class DemoScene(unittest.TestCase):
+    def test_demo_sionna_scene(self):
+        """tbld-scene --demo --sionna: xmllint accepts the XML, every file it names is a float32 PLY, the shapes'
+        faces add up to the mesh's, every material is an ITU name, and each shape's face is the mesh's face of
+        that material (in order) within 1 mm once the recorded origin is added."""
+        out, sdir = os.path.join(TMP, "sc_demo.ply"), os.path.join(TMP, "sc_demo_scene")
+        shutil.rmtree(sdir, ignore_errors=True)
+        rc, _, err = run("tbld-scene", "--demo", "-q", "-o", out, "--sionna", sdir)
+        self.assertEqual(rc, 0, err)
+        origin, shapes, side = read_scene(self, os.path.join(sdir, "scene.xml"))
+        self.assertIn("UTM zone 34S", side["crs"])
+        verts, faces = plyfile.read(out)
+        by_material = {}
+        for f in faces:
+            by_material.setdefault(f["material"], []).append(f["vertex_indices"])
+        self.assertEqual(sum(len(s[3]) for s in shapes), len(faces))
+        self.assertEqual({s[1] for s in shapes}, {"medium_dry_ground", "concrete", "metal"})
+        worst = 0.0
+        for sid, mat, sv, sf in shapes:
+            code = [k for k in range(1, 15) if plyfile_material_name(k) == mat][0]
+            theirs = by_material[code]
+            self.assertEqual(len(theirs), len(sf), sid)
+            for a, b in zip(sf, theirs):
+                for i, j in zip(a, b):
+                    d = math.dist([sv[i][k] + origin[k] for k in range(3)], verts[j])
+                    worst = max(worst, d)
+        self.assertLess(worst, 1e-3)
+
+
+def plyfile_material_name(code):
+    """The ITU name of a material code, as the PLY header's tbld_materials comment lists them."""
+    return ["none", "concrete", "brick", "plasterboard", "wood", "glass", "ceiling_board", "chipboard", "plywood",
+            "marble", "floorboard", "metal", "very_dry_ground", "medium_dry_ground", "wet_ground"][code]
+
+
+@unittest.skipUnless(os.path.isdir(MUNICH), "shared data absent: " + MUNICH)
+class MunichScene(unittest.TestCase):
+    def test_materials_kept_on_a_terrain(self):
+        """Munich's buildings joined on a bumpy terrain keep their marble and metal (from Sionna's file names)
+        in the scene, next to the terrain's ground; by object, each building's shapes are its own."""
+        solids, src = os.path.join(TMP, "sc_munich.ply"), os.path.join(TMP, "sc_munich_block")
+        block(src, -620, -80, -500, 20)
+        rc, _, err = run("tbld-solids", "-q", src, "--parts-sep", "-itu_", "--bottom", "-1", "-o", solids)
+        self.assertEqual(rc, 0, err)
+        asc = os.path.join(TMP, "sc_bumps.asc")
+        write_bumps(asc)
+        on_terrain(self, asc, solids, "sc_munich")
+        xml = os.path.join(TMP, "sc_munich_scene", "munich.xml")
+        shutil.rmtree(os.path.dirname(xml), ignore_errors=True)
+        os.makedirs(os.path.dirname(xml))
+        rc, _, err = run("tbld-convert", "-q", os.path.join(TMP, "sc_munich_scene.ply"), "-o", xml, "--group", "object")
+        self.assertEqual(rc, 0, err)
+        _, shapes, side = read_scene(self, xml)
+        mats = {s[1] for s in shapes}
+        self.assertTrue({"marble", "metal", "medium_dry_ground"} <= mats, mats)
+        self.assertEqual(len({(x.get("object"), x["material"]) for x in side["shapes"]}), len(shapes))
+        self.assertGreater(len({x.get("object") for x in side["shapes"]}), 5)
+
+    def test_bad_part_material(self):
+        """A Sionna part whose name after -itu_ is no ITU material is bad input, naming the file and the names."""
+        src = os.path.join(TMP, "sc_bad_parts")
+        shutil.rmtree(src, ignore_errors=True)
+        os.makedirs(src)
+        name = sorted(n for n in os.listdir(MUNICH) if n.endswith("-itu_marble.ply"))[0]
+        shutil.copy(os.path.join(MUNICH, name), os.path.join(src, name.replace("marble", "granite")))
+        rc, _, err = run("tbld-solids", src, "--parts-sep", "-itu_", "-o", os.path.join(TMP, "sc_bad.ply"))
+        self.assertEqual(rc, 2, err)
+        self.assertIn("'granite' is no ITU radio material (one of concrete, brick,", err)
+        self.assertIn(name.replace("marble", "granite"), err)
+
+
+if __name__ == "__main__":
+    unittest.main()

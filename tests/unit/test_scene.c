@@ -1,0 +1,140 @@
+/* The scene writers for ray tracers: the Sionna RT / Mitsuba 3 scene (its files, shapes, origin, atomicity). */
+#include <dirent.h>
+#include <math.h>
+#include <sys/stat.h>
+
+#include "tbld_test.h"
+
+/* Two cubes (objects 7 and 8) far from (0, 0), with materials on one of them. */
+static tbld_mesh *two_cubes(tbld_context *ctx) {
+  tbld_mesh *a = tt_cube(ctx, 12), *b = NULL, *c = NULL, *d = NULL, *e = NULL;
+  assert_int_equal(tbld_mesh_translate(ctx, a, 2, 0, 0, &b), TBLD_OK);
+  int32_t *obj = (int32_t *)tbld_mesh_objects(ctx, b);
+  for (int f = 0; f < 12; f++) obj[f] = 8;
+  const uint8_t mat[12] = {0, 0, 11, 11, 2, 2, 2, 2, 5, 5, 5, 5};
+  assert_int_equal(tbld_mesh_with_materials(ctx, b, mat, &c), TBLD_OK);
+  assert_int_equal(tbld_mesh_append(ctx, a, c, 0, &d), TBLD_OK);
+  assert_int_equal(tbld_mesh_translate(ctx, d, 500000.25, 6000000.5, 100, &e), TBLD_OK);
+  tbld_mesh_free(a), tbld_mesh_free(b), tbld_mesh_free(c), tbld_mesh_free(d);
+  return e;
+}
+
+static int count_files(const char *dir) {
+  DIR *d = opendir(dir);
+  int n = 0;
+  struct dirent *e;
+  while (d && (e = readdir(d))) n += e->d_name[0] != '.';
+  if (d) closedir(d);
+  return n;
+}
+
+/* Removes a scene folder the test made. */
+static void remove_tree(char *dir) {
+  char cmd[1100];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  assert_int_equal(system(cmd), 0);
+  free(dir);
+}
+
+static char *read_text(const char *path) {
+  FILE *f = fopen(path, "rb");
+  assert_non_null(f);
+  static char buf[1 << 16];
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  fclose(f);
+  buf[n] = 0;
+  return buf;
+}
+
+/* Grouped by object and material: one shape per (object, material), every face in one, each shape's float32
+ * vertices plus the recorded origin on the double mesh's, and the XML naming each file and material once. */
+static void mitsuba_shapes_and_origin(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *m = two_cubes(ctx);
+  char *dir = tt_tmp(".scene");
+  tbld_scene_options o = TBLD_SCENE_OPTIONS_INIT;
+  o.group = TBLD_GROUP_OBJECT, o.crs = "EPSG:32633";
+  assert_int_equal(tbld_scene_write_mitsuba(ctx, m, dir, &o), TBLD_OK);
+  char path[1024];
+  snprintf(path, sizeof path, "%s/meshes", dir);
+  assert_int_equal(count_files(path), 6); /* 7: concrete (base, walls), metal (roof); 8: concrete (base), metal,
+                                              brick, glass */
+  snprintf(path, sizeof path, "%s/scene.xml", dir);
+  const char *xml = read_text(path);
+  assert_non_null(strstr(xml, "<!-- tbld_origin 500002 6000001 0:")); /* centre 500001.75, 6000001 */
+  assert_non_null(strstr(xml, "<!-- crs: EPSG:32633 -->"));
+  assert_non_null(strstr(xml, "<bsdf type=\"itu-radio-material\" id=\"glass\">\n\t\t<string name=\"type\" value=\"glass\"/>"));
+  assert_non_null(strstr(xml, "value=\"meshes/mesh-8-brick.ply\"/>"));
+  assert_non_null(strstr(xml, "value=\"meshes/mesh-7-concrete.ply\"/>"));
+  const char *metal = "material\" id=\"metal\"";
+  assert_null(strstr(strstr(xml, metal) + 1, metal)); /* one bsdf per material */
+  const double *V = tbld_mesh_vertices(ctx, m);
+  const char *ids[] = {"7-concrete", "7-metal", "8-metal", "8-brick", "8-glass", "8-concrete"};
+  const size_t nf[] = {10, 2, 2, 4, 4, 2};
+  size_t total = 0;
+  for (int i = 0; i < 6; i++) {
+    snprintf(path, sizeof path, "%s/meshes/mesh-%s.ply", dir, ids[i]);
+    tbld_mesh *r = NULL;
+    assert_int_equal(tbld_mesh_read(ctx, path, NULL, &r), TBLD_OK);
+    assert_int_equal(tbld_mesh_num_triangles(ctx, r), nf[i]);
+    total += nf[i];
+    const double *R = tbld_mesh_vertices(ctx, r);
+    for (size_t v = 0; v < tbld_mesh_num_vertices(ctx, r); v++) { /* on a vertex of the mesh within 1 mm */
+      double best = INFINITY;
+      for (size_t w = 0; w < tbld_mesh_num_vertices(ctx, m); w++) {
+        double dx = R[3 * v] + 500002 - V[3 * w], dy = R[3 * v + 1] + 6000001 - V[3 * w + 1], dz = R[3 * v + 2] - V[3 * w + 2];
+        best = fmin(best, sqrt(dx * dx + dy * dy + dz * dz));
+      }
+      assert_true(best < 1e-3);
+    }
+    tbld_mesh_free(r);
+  }
+  assert_int_equal(total, 24);
+  snprintf(path, sizeof path, "%s/scene.json", dir);
+  const char *js = read_text(path);
+  assert_non_null(strstr(js, "\"origin\": [500002, 6000001, 0]"));
+  assert_non_null(strstr(js, "\"crs\": \"EPSG:32633\""));
+  assert_non_null(strstr(js, "{\"id\": \"mesh-8-glass\", \"file\": \"meshes/mesh-8-glass.ply\", \"material\": \"glass\", "
+                             "\"object\": 8, \"faces\": 4, \"vertices\": 6}"));
+  tbld_mesh_free(m);
+  remove_tree(dir);
+}
+
+/* Bad options and a cancelled write leave no file at all: no XML, no sidecar, no mesh, no temporary. */
+static void mitsuba_whole_or_nothing(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *m = two_cubes(ctx);
+  char *dir = tt_tmp(".scene"), path[1024];
+  tbld_scene_options o = TBLD_SCENE_OPTIONS_INIT;
+  o.thickness = -1;
+  assert_int_equal(tbld_scene_write_mitsuba(ctx, m, dir, &o), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "thickness -1"));
+  o.thickness = 0.1, o.group = 7;
+  assert_int_equal(tbld_scene_write_mitsuba(ctx, m, dir, &o), TBLD_EINVAL);
+  assert_false(tt_exists(dir));
+  o.group = TBLD_GROUP_MATERIAL;
+  tt_progress p = {.rising = 1, .cancel_at = 0.3};
+  tbld_context_set_progress(ctx, tt_on_progress, &p);
+  assert_int_equal(tbld_scene_write_mitsuba(ctx, m, dir, &o), TBLD_ECANCELED);
+  assert_string_equal(p.stage, "writing scene");
+  assert_int_equal(count_files(dir), 1); /* the meshes folder, empty */
+  snprintf(path, sizeof path, "%s/meshes", dir);
+  assert_int_equal(count_files(path), 0);
+  memset(&p, 0, sizeof p), p.rising = 1;
+  snprintf(path, sizeof path, "%s/city.xml", dir); /* an XML path: the sidecar city.json beside it */
+  assert_int_equal(tbld_scene_write_mitsuba(ctx, m, path, &o), TBLD_OK);
+  assert_true(p.rising && p.last == 1);
+  tbld_context_set_progress(ctx, NULL, NULL);
+  assert_int_equal(count_files(dir), 3);
+  snprintf(path, sizeof path, "%s/city.json", dir);
+  assert_true(tt_exists(path));
+  snprintf(path, sizeof path, "%s/meshes", dir);
+  assert_int_equal(count_files(path), 4); /* by material: concrete, metal, brick, glass */
+  tbld_mesh_free(m);
+  remove_tree(dir);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {TT(mitsuba_shapes_and_origin), TT(mitsuba_whole_or_nothing)};
+  return cmocka_run_group_tests_name("scene", tests, NULL, NULL);
+}
