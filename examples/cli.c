@@ -244,8 +244,8 @@ double cli_now(void) {
 }
 
 int cli_output_format_ok(const char *prog, const char *path) {
-  if (tbld_format_from_path(path) != TBLD_FORMAT_AUTO) return 1;
-  fprintf(stderr, "%s: %s: unknown output format (use .ply, .obj, .stl, .off or .wrl)\n", prog, path);
+  if (tbld_format_from_path(path) != TBLD_FORMAT_AUTO || cli_is_scene(path)) return 1;
+  fprintf(stderr, "%s: %s: unknown output format (use .ply, .obj, .stl, .off, .wrl, .xml or .glb)\n", prog, path);
   return 0;
 }
 
@@ -352,7 +352,16 @@ int cli_scene_option(int argc, char **argv, int *i, tbld_scene_options *o, const
   return 1;
 }
 
-int cli_is_scene(const char *path) {
-  size_t n = strlen(path);
-  return n > 4 && !strcmp(path + n - 4, ".xml");
+static int ends_with(const char *s, const char *tail) {
+  size_t n = strlen(s), k = strlen(tail);
+  return n > k && !strcmp(s + n - k, tail);
+}
+
+int cli_is_scene(const char *path) { return ends_with(path, ".xml") || ends_with(path, ".glb"); }
+
+int cli_write(const cli *c, const tbld_mesh *m, const char *path, const tbld_write_options *wo,
+              const tbld_scene_options *so) {
+  if (ends_with(path, ".xml")) return tbld_scene_write_mitsuba(c->ctx, m, path, so);
+  if (ends_with(path, ".glb")) return tbld_scene_write_gltf(c->ctx, m, path, so);
+  return tbld_mesh_write(c->ctx, m, path, wo);
 }

@@ -104,8 +104,11 @@ void cli_contour_args_free(cli_contour_args *c);
   "  --thickness M      scene: the thickness of every radio material (default 0.1 m)\n"
 /* Consumes argv[*i] (and its value) if it is a scene flag: 1 consumed, 0 not one, -1 bad value (said). */
 int cli_scene_option(int argc, char **argv, int *i, tbld_scene_options *o, const char *prog);
-/* Whether path names a scene (.xml: Sionna RT / Mitsuba 3) rather than a mesh. */
+/* Whether path names a scene (.xml: Sionna RT / Mitsuba 3; .glb: glTF 2.0 binary) rather than a mesh. */
 int cli_is_scene(const char *path);
+/* Writes m to path: a scene by its extension (with so), else a mesh (with wo, NULL for the defaults). */
+int cli_write(const cli *c, const tbld_mesh *m, const char *path, const tbld_write_options *wo,
+              const tbld_scene_options *so);
 
 /* The ITU material names, comma separated, for messages (static). */
 const char *cli_material_names(void);

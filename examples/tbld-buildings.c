@@ -159,7 +159,7 @@ int main(int argc, char **argv) {
   if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, g, tm, &eo, &out);
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, out, NULL, &r);
-  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, out, outp, NULL);
+  if (rc == TBLD_OK) rc = cli_write(&c, out, outp, NULL, NULL);
   if (rc == TBLD_OK && objects && write_objects(objects, c.ctx, fp) != 0) {
     cli_fail(&c, "%s: cannot write the object table", objects);
     rc = TBLD_EIO;

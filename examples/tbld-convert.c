@@ -9,7 +9,8 @@ static const char usage[] =
     "usage: tbld-convert IN -o OUT [options]\n"
     "Converts a mesh; formats follow the extensions: .ply (binary, double, label/object/material), .obj\n"
     "(with its .mtl), .stl, .off, .wrl (VRML 2.0, output only), .xml (a Sionna RT / Mitsuba 3 scene: the XML,\n"
-    "meshes/*.ply beside it, one per material, and a .json sidecar; output only).\n"
+    "meshes/*.ply beside it, one per material, and a .json sidecar; output only), .glb (glTF 2.0 binary, one\n"
+    "primitive per material with its colour; output only).\n"
     "Input: PLY (ASCII/binary), OBJ, OFF, STL (ASCII/binary).\n"
     "  -o OUT             output file (written whole or not at all)\n"
     "  --weld             merge exactly coincident vertices of the input\n"
@@ -61,7 +62,7 @@ int main(int argc, char **argv) {
   tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
   wo.float32 = f32;
   if (tbld_format_from_path(outp) == TBLD_FORMAT_AUTO && !cli_is_scene(outp)) {
-    cli_fail(&c, "%s: unknown output format (use .ply, .obj, .stl, .off, .wrl or .xml)", outp);
+    cli_fail(&c, "%s: unknown output format (use .ply, .obj, .stl, .off, .wrl, .xml or .glb)", outp);
     cli_done(&c);
     return CLI_BAD_INPUT;
   }
@@ -84,7 +85,7 @@ int main(int argc, char **argv) {
   }
   so.use_origin = wo.use_origin;
   memcpy(so.origin, wo.origin, sizeof so.origin);
-  if (rc == TBLD_OK) rc = cli_is_scene(outp) ? tbld_scene_write_mitsuba(c.ctx, m, outp, &so) : tbld_mesh_write(c.ctx, m, outp, &wo);
+  if (rc == TBLD_OK) rc = cli_write(&c, m, outp, &wo, &so);
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(&c);
     tbld_mesh_free(m);

@@ -31,7 +31,8 @@ static const char usage[] =
     "  --min-angle DEG       refine the simplified faces to DEG where the input allows (default 1)\n"
     "  --no-simplify         the joined shell as U* made it\n"
     "  --demo                the bundled sample: Cape Town University Estate (NGI DEM, OSM footprints)\n"
-    "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
+    "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl, or a scene: .xml (as --sionna), .glb\n"
+    "                        (glTF 2.0 binary, one primitive per material)\n"
     "  --sionna DIR          also (or instead) a Sionna RT / Mitsuba 3 scene: DIR/scene.xml (or DIR itself when it\n"
     "                        ends in .xml), meshes/*.ply, one per material, and a .json sidecar with the local\n"
     "                        origin and the CRS\n"
@@ -170,7 +171,7 @@ int main(int argc, char **argv) {
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) stage = "the check", rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
   t[5] = cli_now();
-  if (rc == TBLD_OK && outp) stage = NULL, rc = tbld_mesh_write(c.ctx, scene, outp, NULL);
+  if (rc == TBLD_OK && outp) stage = NULL, rc = cli_write(&c, scene, outp, NULL, &sco);
   if (rc == TBLD_OK && sionna) stage = NULL, rc = tbld_scene_write_mitsuba(c.ctx, scene, sionna, &sco);
   t[6] = cli_now();
   int status = CLI_OK;

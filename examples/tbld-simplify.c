@@ -79,7 +79,7 @@ int main(int argc, char **argv) {
   if (rc == TBLD_OK) rc = tbld_mesh_simplify(c.ctx, m, &so, &s, &sr);
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, s, NULL, &r);
-  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, s, outp, NULL);
+  if (rc == TBLD_OK) rc = cli_write(&c, s, outp, NULL, NULL);
   int status = CLI_OK;
   if (rc != TBLD_OK) status = cli_fail_ctx(&c);
   else {

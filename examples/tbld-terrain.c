@@ -50,7 +50,7 @@ static int from_contours(cli *c, const char *path, const tbld_contours_read_opti
     for (int k = 0; k < 3; k++) wo.origin[k] = floor(b[k] / 1000.0) * 1000.0;
     wo.use_origin = 1;
   }
-  if (rc == TBLD_OK && r.valid) rc = tbld_mesh_write(c->ctx, m, outp, &wo);
+  if (rc == TBLD_OK && r.valid) rc = cli_write(c, m, outp, &wo, NULL);
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(c);
     tbld_mesh_free(m), tbld_contours_free(ct);
@@ -167,7 +167,7 @@ int main(int argc, char **argv) {
     for (int k = 0; k < 3; k++) wo.origin[k] = floor(b[k] / 1000.0) * 1000.0;
     wo.use_origin = 1;
   }
-  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, m, outp, &wo);
+  if (rc == TBLD_OK) rc = cli_write(&c, m, outp, &wo, NULL);
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(&c);
     tbld_mesh_free(m), tbld_grid_free(g);

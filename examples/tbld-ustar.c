@@ -69,7 +69,7 @@ int main(int argc, char **argv) {
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, u, NULL, &r);
   double t2 = cli_now();
-  if (rc == TBLD_OK) rc = tbld_mesh_write(c.ctx, u, outp, NULL);
+  if (rc == TBLD_OK) rc = cli_write(&c, u, outp, NULL, NULL);
   int status = CLI_OK;
   if (rc != TBLD_OK) status = cli_fail_ctx(&c);
   else {

@@ -72,6 +72,14 @@ TBLD_API int tbld_scene_options_init(tbld_scene_options *opts, unsigned int vers
 TBLD_API int tbld_scene_write_mitsuba(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
                                       const tbld_scene_options *opts);
 
+/** Writes a glTF 2.0 binary file (.glb): one mesh (one per object with TBLD_GROUP_OBJECT) with one primitive
+ *  per material, each material a PBR colour named after its ITU name (with the name and thickness in its
+ *  extras), float32 positions less the local origin, turned from z up to glTF's y up (glTF x, y, z = x, z, -y);
+ *  the origin and the CRS in the asset's extras. It opens in Blender and in web viewers. Written to a temporary
+ *  and renamed into place. \since 0.1 */
+TBLD_API int tbld_scene_write_gltf(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
+                                   const tbld_scene_options *opts);
+
 /** Options of tbld_mesh_read(). \since 0.1 */
 typedef struct tbld_read_options {
   unsigned int version; /**< TBLD_READ_OPTIONS_VERSION */

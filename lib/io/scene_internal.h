@@ -24,5 +24,9 @@ void tbld__scene_origin(const tbld_mesh *m, const tbld_scene_options *o, double 
 /* m's faces in shapes, ordered by object then material (every face in exactly one). */
 int tbld__scene_shapes(tbld_context *ctx, const tbld_mesh *m, const tbld_scene_options *o, tbld__shapes *out);
 void tbld__scene_shapes_free(tbld__shapes *s);
+/* TBLD_EINVAL (said, naming path) for a group, thickness or origin out of range. */
+int tbld__scene_check_options(tbld_context *ctx, const tbld_scene_options *o, const char *path);
+/* A warning when float32 keeps less than a millimetre somewhere (beyond 8 km from the origin). */
+void tbld__scene_precision_warning(tbld_context *ctx, const tbld_mesh *m, const double origin[3], const char *path);
 
 #endif /* TBLD_IO_SCENE_INTERNAL_H */

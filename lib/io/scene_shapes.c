@@ -28,6 +28,26 @@ void tbld__scene_origin(const tbld_mesh *m, const tbld_scene_options *o, double 
   origin[0] = round(0.5 * (b[0] + b[3])), origin[1] = round(0.5 * (b[1] + b[4])), origin[2] = 0;
 }
 
+int tbld__scene_check_options(tbld_context *ctx, const tbld_scene_options *o, const char *path) {
+  if (o->group != TBLD_GROUP_MATERIAL && o->group != TBLD_GROUP_OBJECT)
+    return tbld__error(ctx, TBLD_EINVAL, "%s: group %d is neither TBLD_GROUP_MATERIAL nor TBLD_GROUP_OBJECT", path,
+                       o->group);
+  if (!(o->thickness > 0 && isfinite(o->thickness)))
+    return tbld__error(ctx, TBLD_EINVAL, "%s: the materials' thickness %g is not a positive length", path, o->thickness);
+  if (o->use_origin && !(isfinite(o->origin[0]) && isfinite(o->origin[1]) && isfinite(o->origin[2])))
+    return tbld__error(ctx, TBLD_EINVAL, "%s: the local origin is not finite", path);
+  return TBLD_OK;
+}
+
+void tbld__scene_precision_warning(tbld_context *ctx, const tbld_mesh *m, const double origin[3], const char *path) {
+  double b[6], big = 0;
+  tbld_mesh_bbox(ctx, m, b);
+  for (int k = 0; k < 6; k++) big = fmax(big, fabs(b[k] - origin[k % 3]));
+  if (big > 8192)
+    tbld__log(ctx, TBLD_LOG_WARNING, "%s: coordinates up to %.0f m from the origin keep %.1f mm in float32", path, big,
+              1000 * big * 0x1p-24);
+}
+
 /* Shape s: the faces faces[0..n) of m, all of one key. */
 static int shape_of(const tbld_mesh *m, const keyed *faces, size_t n, int by_object, tbld__shape *s) {
   size_t *f = malloc(n * sizeof *f);

@@ -178,27 +178,6 @@ static int batch_end(tbld_context *ctx, batch *B, int rc) {
   return rc;
 }
 
-static int check_options(tbld_context *ctx, const tbld_scene_options *o, const char *path) {
-  if (o->group != TBLD_GROUP_MATERIAL && o->group != TBLD_GROUP_OBJECT)
-    return tbld__error(ctx, TBLD_EINVAL, "%s: group %d is neither TBLD_GROUP_MATERIAL nor TBLD_GROUP_OBJECT", path,
-                       o->group);
-  if (!(o->thickness > 0 && isfinite(o->thickness)))
-    return tbld__error(ctx, TBLD_EINVAL, "%s: the materials' thickness %g is not a positive length", path, o->thickness);
-  if (o->use_origin && !(isfinite(o->origin[0]) && isfinite(o->origin[1]) && isfinite(o->origin[2])))
-    return tbld__error(ctx, TBLD_EINVAL, "%s: the local origin is not finite", path);
-  return TBLD_OK;
-}
-
-/* A warning when float32 keeps less than a millimetre somewhere (beyond 8 km from the origin). */
-static void precision_warning(tbld_context *ctx, const tbld_mesh *m, const double origin[3], const char *path) {
-  double b[6], big = 0;
-  tbld_mesh_bbox(ctx, m, b);
-  for (int k = 0; k < 6; k++) big = fmax(big, fabs(b[k] - origin[k % 3]));
-  if (big > 8192)
-    tbld__log(ctx, TBLD_LOG_WARNING, "%s: coordinates up to %.0f m from the origin keep %.1f mm in float32", path, big,
-              1000 * big * 0x1p-24);
-}
-
 /* The shapes' PLYs; progress by the faces written before each (the shapes are few, some large). */
 static int write_shapes(tbld_context *ctx, const tbld__shapes *S, const paths *p, batch *B, size_t nt) {
   int rc = TBLD_OK;
@@ -217,7 +196,7 @@ static int write_shapes(tbld_context *ctx, const tbld__shapes *S, const paths *p
 static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_scene_options *opts) {
   tbld_scene_options o;
   if (tbld__take_scene_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
-  int rc = check_options(ctx, &o, path);
+  int rc = tbld__scene_check_options(ctx, &o, path);
   if (rc == TBLD_OK && !mesh->nt) rc = tbld__error(ctx, TBLD_EINVAL, "%s: the mesh has no face to write", path);
   paths p = {0};
   if (rc == TBLD_OK) rc = scene_paths(ctx, path, &p);
@@ -229,7 +208,7 @@ static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path
   if (rc == TBLD_OK) rc = tbld__scene_shapes(ctx, mesh, &o, &S);
   batch B = {rc == TBLD_OK ? calloc(S.n + 2, sizeof(tbld__afile)) : NULL, 0};
   if (rc == TBLD_OK && !B.af) rc = tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", path);
-  if (rc == TBLD_OK) precision_warning(ctx, mesh, S.origin, path);
+  if (rc == TBLD_OK) tbld__scene_precision_warning(ctx, mesh, S.origin, path);
   locale_t old = tbld__use_c_locale();
   if (rc == TBLD_OK) rc = write_shapes(ctx, &S, &p, &B, mesh->nt);
   FILE *f = NULL;

@@ -75,6 +75,37 @@ class DemoScene(unittest.TestCase):
         self.assertLess(worst, 1e-3)
 
 
+def gltf_report(test, path):
+    """Khronos's glTF-Validator's report on a .glb (node and the npm package that scripts/setup-deps installs)."""
+    root = subprocess.run(["npm", "root", "-g"], capture_output=True, text=True).stdout.strip()
+    env = dict(os.environ, NODE_PATH=root)
+    p = subprocess.run(["node", os.path.join(os.path.dirname(os.path.abspath(__file__)), "gltf_validate.js"), path],
+                       capture_output=True, text=True, env=env)
+    test.assertEqual(p.returncode, 0, p.stderr)
+    return json.loads(p.stdout)
+
+
+class DemoGltf(unittest.TestCase):
+    def test_demo_glb_validates(self):
+        """The demo's .glb passes glTF-Validator with no error and no warning, by material (one mesh, a primitive
+        per material) and by object (a mesh per building); its triangles are the shell's."""
+        glb, ply = os.path.join(TMP, "sc_demo.glb"), os.path.join(TMP, "sc_demo_glb.ply")
+        rc, _, err = run("tbld-scene", "--demo", "-q", "-o", ply)
+        self.assertEqual(rc, 0, err)
+        nfaces = len(plyfile.read(ply)[1])
+        for group, meshes in (("material", 1), ("object", None)):
+            rc, _, err = run("tbld-convert", "-q", ply, "-o", glb, "--group", group)
+            self.assertEqual(rc, 0, err)
+            r = gltf_report(self, glb)
+            self.assertEqual((r["issues"]["numErrors"], r["issues"]["numWarnings"]), (0, 0), r["issues"]["messages"])
+            self.assertEqual(r["info"]["totalTriangleCount"], nfaces)
+            self.assertEqual(r["info"]["materialCount"], 3)
+            if meshes:
+                self.assertEqual(r["info"]["drawCallCount"], 3)
+            else:
+                self.assertGreater(r["info"]["drawCallCount"], 200)  # a primitive per building and material
+
+
 def plyfile_material_name(code):
     """The ITU name of a material code, as the PLY header's tbld_materials comment lists them."""
     return ["none", "concrete", "brick", "plasterboard", "wood", "glass", "ceiling_board", "chipboard", "plywood",

@@ -1,4 +1,5 @@
-/* The scene writers for ray tracers: the Sionna RT / Mitsuba 3 scene (its files, shapes, origin, atomicity). */
+/* The scene writers for ray tracers: the Sionna RT / Mitsuba 3 scene (its files, shapes, origin, atomicity) and
+ * the glTF 2.0 binary. */
 #include <dirent.h>
 #include <math.h>
 #include <sys/stat.h>
@@ -134,7 +135,54 @@ static void mitsuba_whole_or_nothing(void **state) {
   remove_tree(dir);
 }
 
+static uint32_t u32_at(const unsigned char *p) {
+  return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+/* The .glb: magic, version, lengths that add up, a JSON chunk (origin and CRS in the asset's extras, a mesh per
+ * object with a primitive per material, POSITION bounds in glTF's y-up axes) and a binary chunk holding every
+ * position and index; bad options leave no file. */
+static void gltf_binary(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *m = two_cubes(ctx);
+  char *path = tt_tmp(".glb");
+  tbld_scene_options o = TBLD_SCENE_OPTIONS_INIT;
+  o.group = 9;
+  assert_int_equal(tbld_scene_write_gltf(ctx, m, path, &o), TBLD_EINVAL);
+  assert_false(tt_exists(path));
+  o.group = TBLD_GROUP_OBJECT, o.crs = "EPSG:32633";
+  assert_int_equal(tbld_scene_write_gltf(ctx, m, path, &o), TBLD_OK);
+  FILE *f = fopen(path, "rb");
+  static unsigned char b[1 << 16];
+  size_t n = fread(b, 1, sizeof b, f);
+  fclose(f);
+  assert_memory_equal(b, "glTF", 4);
+  assert_int_equal(u32_at(b + 4), 2);
+  assert_int_equal(u32_at(b + 8), n);
+  size_t jn = u32_at(b + 12), bn = u32_at(b + 20 + jn);
+  assert_memory_equal(b + 16, "JSON", 4);
+  assert_memory_equal(b + 24 + jn, "BIN", 4);
+  assert_int_equal(28 + jn + bn, n);
+  char *js = malloc(jn + 1);
+  memcpy(js, b + 20, jn), js[jn] = 0;
+  size_t nv = 0, nacc = 0; /* the positions' counts: 12 bytes each, then 3 indices of 4 bytes a face */
+  const char *key = "\"componentType\":5126,\"count\":";
+  for (const char *q = strstr(js, key); q; q = strstr(q + 1, key)) nv += strtoul(q + strlen(key), NULL, 10), nacc++;
+  assert_int_equal(nacc, 6);
+  assert_int_equal(bn, 12 * nv + 24 * 12);
+  assert_non_null(strstr(js, "\"tbld_origin\":[500002,6000001,0],\"crs\":\"EPSG:32633\""));
+  assert_non_null(strstr(js, "{\"name\":\"object_8\",\"primitives\":[{"));
+  assert_non_null(strstr(js, "{\"name\":\"glass\",\"pbrMetallicRoughness\":{\"baseColorFactor\":["));
+  /* the first shape (object 7, concrete: the base and walls of the cube at x 500000.25..500001.25, y 6000000.5
+   * ..6000001.5, z 100..101) in glTF axes: x - 500002, z - 0 up, 6000001 - y */
+  assert_non_null(strstr(js, "\"min\":[-1.75,100,-0.5],\"max\":[-0.75,101,0.5]"));
+  free(js);
+  unlink(path);
+  free(path);
+  tbld_mesh_free(m);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(mitsuba_shapes_and_origin), TT(mitsuba_whole_or_nothing)};
+  const struct CMUnitTest tests[] = {TT(mitsuba_shapes_and_origin), TT(mitsuba_whole_or_nothing), TT(gltf_binary)};
   return cmocka_run_group_tests_name("scene", tests, NULL, NULL);
 }

@@ -13,7 +13,7 @@ from ._lib import CheckReport, ReadOptions, SceneOptions, WriteOptions, lib
 
 __version__ = "0.1.0"
 __all__ = ["Error", "InvalidArgument", "OutOfMemory", "FileError", "FormatError", "Canceled", "Unsupported",
-           "InternalError", "Mesh", "read_mesh", "write_sionna", "version", "LABELS",
+           "InternalError", "Mesh", "read_mesh", "write_sionna", "write_gltf", "version", "LABELS",
            "MATERIALS"]
 
 LABELS = {0: "unknown", 1: "terrain", 2: "wall", 3: "roof", 4: "base"}
@@ -292,6 +292,14 @@ def write_sionna(mesh, path, group="material", thickness=0.1, origin=None, crs=N
     sionna.rt.load_scene(path to the XML)."""
     o = _scene_options(group, thickness, origin, crs)
     _call(lib.tbld_scene_write_mitsuba(_ctx(), mesh._ptr, str(path).encode(), ctypes.byref(o)))
+
+
+def write_gltf(mesh, path, group="material", origin=None, crs=None):
+    """Writes a glTF 2.0 binary (.glb): a primitive per material (a mesh per object with group="object"), each
+    material a PBR colour named after it, float32 positions less the origin (default as write_sionna), turned
+    from z up to glTF's y up; the origin and crs in the asset's extras."""
+    o = _scene_options(group, 0.1, origin, crs)
+    _call(lib.tbld_scene_write_gltf(_ctx(), mesh._ptr, str(path).encode(), ctypes.byref(o)))
 
 
 def read_mesh(path, weld=False, apply_origin=True):

@@ -195,6 +195,7 @@ PROTOTYPES = {
     "tbld_check_report_json": ([P, ctypes.POINTER(CheckReport), PP], I),
     "tbld_mesh_write": ([P, P, CHARP, ctypes.POINTER(WriteOptions)], I),
     "tbld_scene_write_mitsuba": ([P, P, CHARP, ctypes.POINTER(SceneOptions)], I),
+    "tbld_scene_write_gltf": ([P, P, CHARP, ctypes.POINTER(SceneOptions)], I),
     "tbld_mesh_read": ([P, CHARP, ctypes.POINTER(ReadOptions), PP], I),
     "tbld_grid_new": ([P, ctypes.POINTER(GridGeometry), P, SZ, I, ctypes.POINTER(D), PP], I),
     "tbld_grid_free": ([P], None),

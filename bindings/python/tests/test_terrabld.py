@@ -67,6 +67,12 @@ class Bindings(unittest.TestCase):
         self.assertEqual(part.bbox, (-0.75, -0.5, 0, 0.25, 0.5, 1))
         with self.assertRaises(terrabld.InvalidArgument):
             terrabld.write_sionna(m, d, group="building")
+        glb = os.path.join(TMP, "py_scene.glb")
+        terrabld.write_gltf(m, glb, origin=(500000, 6000000, 0))
+        with open(glb, "rb") as f:
+            data = f.read()
+        self.assertEqual(data[:4], b"glTF")
+        self.assertIn(b'"tbld_origin":[500000,6000000,0]', data)
 
     def test_open_mesh_loop(self):
         m = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:2] + CUBE_T[4:])
