@@ -365,3 +365,11 @@ int cli_write(const cli *c, const tbld_mesh *m, const char *path, const tbld_wri
   if (ends_with(path, ".glb")) return tbld_scene_write_gltf(c->ctx, m, path, so);
   return tbld_mesh_write(c->ctx, m, path, wo);
 }
+
+int cli_write_edges(const cli *c, const tbld_mesh *m, const char *path, size_t *n) {
+  tbld_edges *e = NULL;
+  int rc = tbld_mesh_edges(c->ctx, m, NULL, &e);
+  if (rc == TBLD_OK) *n = tbld_edges_count(c->ctx, e), rc = tbld_edges_write(c->ctx, e, path);
+  tbld_edges_free(e);
+  return rc;
+}

@@ -110,6 +110,9 @@ int cli_is_scene(const char *path);
 int cli_write(const cli *c, const tbld_mesh *m, const char *path, const tbld_write_options *wo,
               const tbld_scene_options *so);
 
+/* The diffraction edges of m (default options) written to path (.csv or .json); their count into *n. */
+int cli_write_edges(const cli *c, const tbld_mesh *m, const char *path, size_t *n);
+
 /* The ITU material names, comma separated, for messages (static). */
 const char *cli_material_names(void);
 

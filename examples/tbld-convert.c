@@ -19,12 +19,14 @@ static const char usage[] =
     "  --origin auto      the same with the rounded minimum corner of the bounding box (a scene: the\n"
     "                     centre of the bounding box in x, y rounded to the metre, z 0, its default)\n"
     CLI_SCENE_HELP
+    "  --edges FILE       also the diffraction edges (wedge angle off flat by more than 10 degrees), .csv or\n"
+    "                     .json\n"
     "  -q, --quiet        only errors on stderr\n"
     "  -h, --help         this text\n"
     "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
-  const char *in = NULL, *outp = NULL, *origin = NULL;
+  const char *in = NULL, *outp = NULL, *origin = NULL, *edges = NULL;
   int weld = 0, f32 = 0, quiet = 0;
   tbld_scene_options so = TBLD_SCENE_OPTIONS_INIT;
   for (int i = 1; i < argc; i++) {
@@ -35,12 +37,13 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
       fputs(usage, stdout);
       return CLI_OK;
-    } else if (!strcmp(a, "-o") || !strcmp(a, "--origin")) {
+    } else if (!strcmp(a, "-o") || !strcmp(a, "--origin") || !strcmp(a, "--edges")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "tbld-convert: %s needs a value\n", a);
         return CLI_BAD_INPUT;
       }
       if (a[1] == 'o') outp = argv[++i];
+      else if (a[2] == 'e') edges = argv[++i];
       else origin = argv[++i];
     } else if (!strcmp(a, "--weld")) weld = 1;
     else if (!strcmp(a, "--float32")) f32 = 1;
@@ -86,6 +89,8 @@ int main(int argc, char **argv) {
   so.use_origin = wo.use_origin;
   memcpy(so.origin, wo.origin, sizeof so.origin);
   if (rc == TBLD_OK) rc = cli_write(&c, m, outp, &wo, &so);
+  size_t nedges = 0;
+  if (rc == TBLD_OK && edges) rc = cli_write_edges(&c, m, edges, &nedges);
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(&c);
     tbld_mesh_free(m);

@@ -37,11 +37,13 @@ static const char usage[] =
     "                        ends in .xml), meshes/*.ply, one per material, and a .json sidecar with the local\n"
     "                        origin and the CRS\n"
     CLI_SCENE_HELP
+    "  --edges FILE          the shell's diffraction edges (wedge angle off flat by more than 10 degrees), .csv\n"
+    "                        or .json\n"
     "  -q, --quiet           only errors on stderr\n"
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
-  const char *dem = NULL, *fpath = NULL, *outp = NULL, *sionna = NULL;
+  const char *dem = NULL, *fpath = NULL, *outp = NULL, *sionna = NULL, *edges = NULL;
   tbld_scene_options sco = TBLD_SCENE_OPTIONS_INIT;
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
@@ -79,6 +81,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
     else if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--sionna")) sionna = v;
+    else if (!strcmp(a, "--edges")) edges = v;
     else if (!strcmp(a, "--ground")) {
       if (!cli_parse_ground(v, &eo)) {
         fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
@@ -173,6 +176,8 @@ int main(int argc, char **argv) {
   t[5] = cli_now();
   if (rc == TBLD_OK && outp) stage = NULL, rc = cli_write(&c, scene, outp, NULL, &sco);
   if (rc == TBLD_OK && sionna) stage = NULL, rc = tbld_scene_write_mitsuba(c.ctx, scene, sionna, &sco);
+  size_t nedges = 0;
+  if (rc == TBLD_OK && edges) stage = NULL, rc = cli_write_edges(&c, scene, edges, &nedges);
   t[6] = cli_now();
   int status = CLI_OK;
   if (rc != TBLD_OK) status = stage ? cli_fail_stage(&c, stage) : cli_fail_ctx(&c);
@@ -199,6 +204,7 @@ int main(int argc, char **argv) {
     cli_info(&c, "time      terrain %.2f s, buildings %.2f s, U* %.2f s, simplification %.2f s, check %.2f s, writing "
              "%.2f s: %.2f s in all", t[1] - t[0], t[2] - t[1], t[3] - t[2], t[4] - t[3], t[5] - t[4], t[6] - t[5],
              t[6] - t[0]);
+    if (edges) cli_info(&c, "edges     %zu diffraction edges written to %s", nedges, edges);
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the joined shell is not valid (run tbld-check)");
   }
   tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);

@@ -80,6 +80,12 @@ TBLD_API int tbld_scene_write_mitsuba(tbld_context *ctx, const tbld_mesh *mesh, 
 TBLD_API int tbld_scene_write_gltf(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
                                    const tbld_scene_options *opts);
 
+/** Writes diffraction edges (tbld_mesh_edges()) as CSV (.csv: a header row x0,y0,z0,x1,y1,z1,wedge_deg,
+ *  label0,label1,material0,material1,nx0..nz1,face0,face1,v0,v1, then one row per edge) or JSON (.json: an
+ *  object with "edges", each with p0, p1, wedge_deg, labels, materials, n0, n1, faces, vertices); labels and
+ *  materials by name, numbers exact. Written to a temporary and renamed into place. \since 0.1 */
+TBLD_API int tbld_edges_write(tbld_context *ctx, const tbld_edges *edges, const char *path);
+
 /** Options of tbld_mesh_read(). \since 0.1 */
 typedef struct tbld_read_options {
   unsigned int version; /**< TBLD_READ_OPTIONS_VERSION */

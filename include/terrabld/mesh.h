@@ -141,6 +141,44 @@ TBLD_API int tbld_mesh_boundary_loops(tbld_context *ctx, const tbld_mesh *mesh, 
  *  increasing order; components are ordered by their smallest face. \since 0.1 */
 TBLD_API int tbld_mesh_components(tbld_context *ctx, const tbld_mesh *mesh, tbld_lists **out);
 
+/** One edge where two faces meet at an angle (a diffraction edge for a ray tracer). \since 0.1 */
+typedef struct tbld_edge {
+  uint32_t v[2];         /**< its vertices; face[0] runs from v[0] to v[1] */
+  uint32_t face[2];      /**< the two faces */
+  double p[2][3];        /**< the coordinates of v[0] and v[1] */
+  double normal[2][3];   /**< the two faces' unit normals (pointing into the air) */
+  uint8_t label[2];      /**< the two faces' labels */
+  uint8_t material[2];   /**< the two faces' materials, as written (a label's default where a face has none) */
+  double wedge_deg;      /**< the exterior wedge angle, the air's angle around the edge: 180 flat, 270 a convex
+                              right-angled edge (a roof's eave), 90 a concave one (a wall's foot) */
+} tbld_edge;
+
+/** Options of tbld_mesh_edges(). \since 0.1 */
+typedef struct tbld_edges_options {
+  unsigned int version; /**< TBLD_EDGES_OPTIONS_VERSION */
+  double min_turn_deg;  /**< an edge is kept when its wedge angle differs from 180 by more than this (default 10) */
+  TBLD_ABI_TEST_FIELD
+} tbld_edges_options;
+#define TBLD_EDGES_OPTIONS_VERSION 1
+#define TBLD_EDGES_OPTIONS_INIT {TBLD_EDGES_OPTIONS_VERSION, 10.0}
+/** Fills opts with the defaults of the given version; TBLD_EINVAL for an unknown version. \since 0.1 */
+TBLD_API int tbld_edges_options_init(tbld_edges_options *opts, unsigned int version);
+
+/** A list of edges, returned by tbld_mesh_edges(). Immutable. \since 0.1 */
+typedef struct tbld_edges tbld_edges;
+/** The diffraction edges of an oriented 2-manifold (with border): every edge shared by two faces whose
+ *  wedge angle differs from flat by more than opts->min_turn_deg, in the order of their first face; border
+ *  edges (the terrain's rim) are never edges. TBLD_ENONMANIFOLD naming the edge when one has more than two
+ *  faces or two faces that disagree on its direction. opts may be NULL. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_mesh_edges(tbld_context *ctx, const tbld_mesh *mesh, const tbld_edges_options *opts,
+                             tbld_edges **out);
+/** Number of edges. \since 0.1 */
+TBLD_API size_t tbld_edges_count(tbld_context *ctx, const tbld_edges *edges);
+/** Borrowed view of the edges (NULL when there are none), valid until the list is freed. \since 0.1 */
+TBLD_API const tbld_edge *tbld_edges_items(tbld_context *ctx, const tbld_edges *edges);
+/** Frees an edge list; NULL is ignored. \since 0.1 */
+TBLD_API void tbld_edges_free(tbld_edges *edges);
+
 /** A spatial index over a mesh's faces for nearest-face queries (a bounding volume hierarchy). It
  *  borrows the mesh, which must outlive it. Immutable; safe to query from several threads. \since 0.1 */
 typedef struct tbld_locator tbld_locator;

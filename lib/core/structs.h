@@ -15,6 +15,7 @@
   X(check_report, CHECK_REPORT, )                                               \
   X(read_options, READ_OPTIONS, )                                               \
   X(write_options, WRITE_OPTIONS, )                                             \
+  X(edges_options, EDGES_OPTIONS, )                                             \
   X(scene_options, SCENE_OPTIONS, )                                             \
   X(grid_read_options, GRID_READ_OPTIONS, )                                     \
   X(grid_geometry, GRID_GEOMETRY, )                                             \

@@ -3,6 +3,7 @@ buildings on a terrain, checked by xmllint and by reading every file back indepe
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import unittest
@@ -73,6 +74,28 @@ class DemoScene(unittest.TestCase):
                     d = math.dist([sv[i][k] + origin[k] for k in range(3)], verts[j])
                     worst = max(worst, d)
         self.assertLess(worst, 1e-3)
+
+
+class DemoEdges(unittest.TestCase):
+    def test_demo_edges(self):
+        """tbld-scene --edges: as many CSV rows as the summary says, every wedge off flat by more than 10 degrees,
+        eaves of 270 degrees between roofs and walls, and the same edges as JSON."""
+        out, csv, js = (os.path.join(TMP, "sc_edges" + x) for x in (".ply", ".csv", ".json"))
+        rc, _, err = run("tbld-scene", "--demo", "-o", out, "--edges", csv)
+        self.assertEqual(rc, 0, err)
+        n = int(re.search(r"edges +(\d+) diffraction edges written", err).group(1))
+        with open(csv) as f:
+            rows = list(__import__("csv").DictReader(f))
+        self.assertEqual(len(rows), n)
+        self.assertTrue(all(abs(float(r["wedge_deg"]) - 180) > 10 for r in rows))
+        eaves = [r for r in rows if {r["label0"], r["label1"]} == {"roof", "wall"}]
+        self.assertGreater(len(eaves), 300)
+        self.assertGreater(sum(abs(float(r["wedge_deg"]) - 270) < 1 for r in eaves), len(eaves) / 2)
+        self.assertTrue(all(r["material0"] in ITU and r["material1"] in ITU for r in rows))
+        rc, _, err = run("tbld-convert", "-q", out, "-o", os.path.join(TMP, "sc_edges_copy.ply"), "--edges", js)
+        self.assertEqual(rc, 0, err)
+        with open(js) as f:
+            self.assertEqual(json.load(f)["count"], n)
 
 
 def gltf_report(test, path):

@@ -182,7 +182,76 @@ static void gltf_binary(void **state) {
   tbld_mesh_free(m);
 }
 
+/* A 4 x 6 x 5 m box on flat ground at z 10, joined and simplified as tbld-scene does. */
+static tbld_mesh *box_on_flat_ground(tbld_context *ctx) {
+  double z[21 * 21];
+  for (int k = 0; k < 21 * 21; k++) z[k] = 10;
+  tbld_grid_geometry geom = TBLD_GRID_GEOMETRY_INIT;
+  geom.nx = geom.ny = 21;
+  tbld_grid *g = NULL;
+  assert_int_equal(tbld_grid_new(ctx, &geom, z, 21, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_OK);
+  tbld_mesh *t = NULL, *s = NULL, *u = NULL, *out = NULL;
+  assert_int_equal(tbld_terrain_from_grid(ctx, g, NULL, &t), TBLD_OK);
+  tbld_footprints *fp = NULL;
+  assert_int_equal(tbld_footprints_new(ctx, NULL, &fp), TBLD_OK);
+  const double xy[] = {8, 7, 12, 7, 12, 13, 8, 13};
+  const size_t n = 4;
+  assert_int_equal(tbld_footprints_add(ctx, fp, "box", xy, &n, 1, 5.0, 0.0), TBLD_OK);
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, NULL, t, NULL, &s), TBLD_OK);
+  assert_int_equal(tbld_ustar(ctx, t, s, TBLD_SIDE_POS, TBLD_SIDE_POS, &u, NULL), TBLD_OK);
+  assert_int_equal(tbld_mesh_simplify(ctx, u, NULL, &out, NULL), TBLD_OK);
+  tbld_mesh_free(t), tbld_mesh_free(s), tbld_mesh_free(u), tbld_footprints_free(fp), tbld_grid_free(g);
+  return out;
+}
+
+/* The box's edges: its 4 eaves and 4 vertical corners convex (270 degrees of air), its 4 feet concave (90), each
+ * with its faces' labels and materials; the flat roof's, walls' and ground's diagonals and the ground's rim are
+ * none. Written as CSV and JSON. */
+static void edges_of_a_box_on_flat_ground(void **state) {
+  tbld_context *ctx = *state;
+  tbld_mesh *m = box_on_flat_ground(ctx);
+  tbld_edges *E = NULL;
+  assert_int_equal(tbld_mesh_edges(ctx, m, NULL, &E), TBLD_OK);
+  assert_int_equal(tbld_edges_count(ctx, E), 12);
+  int eaves = 0, corners = 0, feet = 0;
+  const tbld_edge *e = tbld_edges_items(ctx, E);
+  for (size_t i = 0; i < 12; i++, e++) {
+    double len = hypot(hypot(e->p[1][0] - e->p[0][0], e->p[1][1] - e->p[0][1]), e->p[1][2] - e->p[0][2]);
+    int l0 = e->label[0], l1 = e->label[1], roof = l0 == TBLD_LABEL_ROOF || l1 == TBLD_LABEL_ROOF;
+    int ground = l0 == TBLD_LABEL_TERRAIN || l1 == TBLD_LABEL_TERRAIN;
+    if (roof && fabs(e->wedge_deg - 270) < 1e-9 && e->p[0][2] == 15 && e->p[1][2] == 15) eaves++;
+    else if (ground && fabs(e->wedge_deg - 90) < 1e-9 && e->p[0][2] == 10 && e->p[1][2] == 10) feet++;
+    else if (l0 == TBLD_LABEL_WALL && l1 == TBLD_LABEL_WALL && fabs(e->wedge_deg - 270) < 1e-9 && fabs(len - 5) < 1e-12)
+      corners++;
+    for (int k = 0; k < 2; k++) { /* no material given: the labels' defaults (metal roof, concrete walls) */
+      assert_int_equal(e->material[k], tbld_material_of_label(e->label[k]));
+      assert_true(fabs(hypot(hypot(e->normal[k][0], e->normal[k][1]), e->normal[k][2]) - 1) < 1e-12);
+    }
+  }
+  assert_int_equal(eaves, 4), assert_int_equal(corners, 4), assert_int_equal(feet, 4);
+  tbld_edges_options o = TBLD_EDGES_OPTIONS_INIT;
+  o.min_turn_deg = 180;
+  tbld_edges *bad = NULL;
+  assert_int_equal(tbld_mesh_edges(ctx, m, &o, &bad), TBLD_EINVAL);
+  char *csv = tt_tmp(".csv"), *js = tt_tmp(".json");
+  assert_int_equal(tbld_edges_write(ctx, E, csv), TBLD_OK);
+  assert_int_equal(tbld_edges_write(ctx, E, js), TBLD_OK);
+  const char *text = read_text(csv);
+  assert_memory_equal(text, "x0,y0,z0,x1,y1,z1,wedge_deg,label0,label1,", 42);
+  int rows = 0;
+  for (const char *q = text; *q; q++) rows += *q == '\n';
+  assert_int_equal(rows, 13);
+  assert_non_null(strstr(text, ",270,roof,wall,metal,concrete,") ? strstr(text, ",270,roof,wall,metal,concrete,")
+                                                                  : strstr(text, ",270,wall,roof,concrete,metal,"));
+  text = read_text(js);
+  assert_non_null(strstr(text, "\"count\":12,\"edges\":["));
+  assert_int_equal(tbld_edges_write(ctx, E, "x.txt"), TBLD_EUNSUPPORTED);
+  unlink(csv), unlink(js), free(csv), free(js);
+  tbld_edges_free(E), tbld_mesh_free(m);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(mitsuba_shapes_and_origin), TT(mitsuba_whole_or_nothing), TT(gltf_binary)};
+  const struct CMUnitTest tests[] = {TT(mitsuba_shapes_and_origin), TT(mitsuba_whole_or_nothing), TT(gltf_binary),
+                                     TT(edges_of_a_box_on_flat_ground)};
   return cmocka_run_group_tests_name("scene", tests, NULL, NULL);
 }

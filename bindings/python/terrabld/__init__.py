@@ -13,7 +13,7 @@ from ._lib import CheckReport, ReadOptions, SceneOptions, WriteOptions, lib
 
 __version__ = "0.1.0"
 __all__ = ["Error", "InvalidArgument", "OutOfMemory", "FileError", "FormatError", "Canceled", "Unsupported",
-           "InternalError", "Mesh", "read_mesh", "write_sionna", "write_gltf", "version", "LABELS",
+           "InternalError", "Mesh", "read_mesh", "write_sionna", "write_gltf", "edges", "version", "LABELS",
            "MATERIALS"]
 
 LABELS = {0: "unknown", 1: "terrain", 2: "wall", 3: "roof", 4: "base"}
@@ -315,3 +315,4 @@ from ._terrain import (Grid, read_grid, terrain_from_grid, Contours, slice_mesh,
 from ._buildings import Footprints, read_footprints, extrude_buildings  # noqa: E402,F401
 from ._ustar import ustar, solid_from_mesh, solids_union  # noqa: E402,F401
 from ._simplify import simplify  # noqa: E402,F401
+from ._edges import edges  # noqa: E402,F401

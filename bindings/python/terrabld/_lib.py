@@ -33,6 +33,10 @@ class SceneOptions(ctypes.Structure):
                 ("origin", ctypes.c_double * 3), ("thickness", ctypes.c_double), ("crs", ctypes.c_char_p)]
 
 
+class EdgesOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("min_turn_deg", ctypes.c_double)]
+
+
 class ReadOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("format", ctypes.c_int), ("weld", ctypes.c_int),
                 ("apply_origin", ctypes.c_int)]
@@ -196,6 +200,11 @@ PROTOTYPES = {
     "tbld_mesh_write": ([P, P, CHARP, ctypes.POINTER(WriteOptions)], I),
     "tbld_scene_write_mitsuba": ([P, P, CHARP, ctypes.POINTER(SceneOptions)], I),
     "tbld_scene_write_gltf": ([P, P, CHARP, ctypes.POINTER(SceneOptions)], I),
+    "tbld_mesh_edges": ([P, P, ctypes.POINTER(EdgesOptions), PP], I),
+    "tbld_edges_count": ([P, P], SZ),
+    "tbld_edges_items": ([P, P], P),
+    "tbld_edges_free": ([P], None),
+    "tbld_edges_write": ([P, P, CHARP], I),
     "tbld_mesh_read": ([P, CHARP, ctypes.POINTER(ReadOptions), PP], I),
     "tbld_grid_new": ([P, ctypes.POINTER(GridGeometry), P, SZ, I, ctypes.POINTER(D), PP], I),
     "tbld_grid_free": ([P], None),

@@ -74,6 +74,19 @@ class Bindings(unittest.TestCase):
         self.assertEqual(data[:4], b"glTF")
         self.assertIn(b'"tbld_origin":[500000,6000000,0]', data)
 
+    def test_edges(self):
+        e = terrabld.edges(self.cube(), path=os.path.join(TMP, "py_edges.csv"))
+        self.assertEqual(len(e), 12)  # a closed cube: every edge convex, 270 degrees of air
+        if np is not None:
+            self.assertTrue(np.allclose(e["wedge_deg"], 270))
+            self.assertEqual(e["p"].shape, (12, 2, 3))
+            self.assertEqual(sorted(set(e["label"].ravel().tolist())), [2, 3, 4])
+        with open(os.path.join(TMP, "py_edges.csv")) as f:
+            self.assertEqual(len(f.read().splitlines()), 13)
+        self.assertEqual(len(terrabld.edges(self.cube(), min_turn_deg=95)), 0)
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.edges(self.cube(), min_turn_deg=200)
+
     def test_open_mesh_loop(self):
         m = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:2] + CUBE_T[4:])
         loops = m.boundary_loops()
