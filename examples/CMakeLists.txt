@@ -3,7 +3,7 @@ add_library(tbld_cli STATIC cli.c)
 target_link_libraries(tbld_cli PUBLIC terrabld::terrabld)
 target_compile_options(tbld_cli PRIVATE ${TBLD_WARN_FLAGS})
 
-foreach(prog check convert terrain contour grid buildings ustar scene solids simplify)
+foreach(prog check convert terrain contour grid buildings ustar scene solids simplify preview)
   add_executable(tbld-${prog} tbld-${prog}.c)
   target_link_libraries(tbld-${prog} PRIVATE tbld_cli m)
   target_compile_options(tbld-${prog} PRIVATE ${TBLD_WARN_FLAGS})

@@ -37,13 +37,14 @@ static const char usage[] =
     "                        ends in .xml), meshes/*.ply, one per material, and a .json sidecar with the local\n"
     "                        origin and the CRS\n"
     CLI_SCENE_HELP
+    "  --preview PNG         a shaded oblique picture of the shell, coloured by material (as tbld-preview)\n"
     "  --edges FILE          the shell's diffraction edges (wedge angle off flat by more than 10 degrees), .csv\n"
     "                        or .json\n"
     "  -q, --quiet           only errors on stderr\n"
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
-  const char *dem = NULL, *fpath = NULL, *outp = NULL, *sionna = NULL, *edges = NULL;
+  const char *dem = NULL, *fpath = NULL, *outp = NULL, *sionna = NULL, *edges = NULL, *preview = NULL;
   tbld_scene_options sco = TBLD_SCENE_OPTIONS_INIT;
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
@@ -82,6 +83,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--sionna")) sionna = v;
     else if (!strcmp(a, "--edges")) edges = v;
+    else if (!strcmp(a, "--preview")) preview = v;
     else if (!strcmp(a, "--ground")) {
       if (!cli_parse_ground(v, &eo)) {
         fprintf(stderr, "tbld-scene: --ground wants min, mean, max, median, pNN or absolute, got '%s'\n", v);
@@ -113,7 +115,7 @@ int main(int argc, char **argv) {
     fo.crs = "EPSG:32734"; /* the file's coordinates are UTM 34S, it has no crs member */
   }
   const char *contours = ca.path;
-  if ((!dem) == (!contours) || !fpath || (!outp && !sionna)) {
+  if ((!dem) == (!contours) || !fpath || (!outp && !sionna && !preview)) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
@@ -178,6 +180,7 @@ int main(int argc, char **argv) {
   if (rc == TBLD_OK && sionna) stage = NULL, rc = tbld_scene_write_mitsuba(c.ctx, scene, sionna, &sco);
   size_t nedges = 0;
   if (rc == TBLD_OK && edges) stage = NULL, rc = cli_write_edges(&c, scene, edges, &nedges);
+  if (rc == TBLD_OK && preview) stage = NULL, rc = tbld_mesh_preview(c.ctx, scene, preview, NULL);
   t[6] = cli_now();
   int status = CLI_OK;
   if (rc != TBLD_OK) status = stage ? cli_fail_stage(&c, stage) : cli_fail_ctx(&c);

@@ -86,6 +86,36 @@ TBLD_API int tbld_scene_write_gltf(tbld_context *ctx, const tbld_mesh *mesh, con
  *  materials by name, numbers exact. Written to a temporary and renamed into place. \since 0.1 */
 TBLD_API int tbld_edges_write(tbld_context *ctx, const tbld_edges *edges, const char *path);
 
+/** What colours a preview's faces. \since 0.1 */
+enum {
+  TBLD_PREVIEW_MATERIAL = 0, /**< the face's material (its label's default when it has none) */
+  TBLD_PREVIEW_LABEL = 1     /**< the face's label: terrain green, walls light grey, roofs red-brown */
+};
+
+/** Options of tbld_mesh_preview(). \since 0.1 */
+typedef struct tbld_preview_options {
+  unsigned int version; /**< TBLD_PREVIEW_OPTIONS_VERSION */
+  int width, height;    /**< pixels (default 1200 x 800; 16 to 8192 each) */
+  double azimuth_deg;   /**< where the camera stands, clockwise from north (default 200: south-south-west) */
+  double elevation_deg; /**< how far it looks down (default 35; 90: straight down) */
+  double z_scale;       /**< vertical exaggeration (default 1) */
+  int colour_by;        /**< TBLD_PREVIEW_MATERIAL (default) or TBLD_PREVIEW_LABEL */
+  int whole;            /**< 0 (default): frame the buildings (the faces not labelled terrain) with a margin of
+                             terrain, or everything when there are none; 1: frame the whole mesh */
+  TBLD_ABI_TEST_FIELD
+} tbld_preview_options;
+#define TBLD_PREVIEW_OPTIONS_VERSION 1
+#define TBLD_PREVIEW_OPTIONS_INIT {TBLD_PREVIEW_OPTIONS_VERSION, 1200, 800, 200.0, 35.0, 1.0, TBLD_PREVIEW_MATERIAL, 0}
+/** Fills opts with the defaults of the given version; TBLD_EINVAL for an unknown version. \since 0.1 */
+TBLD_API int tbld_preview_options_init(tbld_preview_options *opts, unsigned int version);
+
+/** Draws a shaded oblique view of the mesh (orthographic, its buildings or all of it in the frame, lit from the
+ *  north-west)
+ *  with faces coloured by material or label, and writes it as PNG (through GDAL: TBLD_EUNSUPPORTED in a build
+ *  without it). Written to a temporary and renamed into place. \since 0.1 */
+TBLD_API int tbld_mesh_preview(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
+                               const tbld_preview_options *opts);
+
 /** Options of tbld_mesh_read(). \since 0.1 */
 typedef struct tbld_read_options {
   unsigned int version; /**< TBLD_READ_OPTIONS_VERSION */

@@ -16,6 +16,7 @@
   X(read_options, READ_OPTIONS, )                                               \
   X(write_options, WRITE_OPTIONS, )                                             \
   X(edges_options, EDGES_OPTIONS, )                                             \
+  X(preview_options, PREVIEW_OPTIONS, )                                         \
   X(scene_options, SCENE_OPTIONS, )                                             \
   X(grid_read_options, GRID_READ_OPTIONS, )                                     \
   X(grid_geometry, GRID_GEOMETRY, )                                             \

@@ -87,6 +87,7 @@ static void inits(void **state) {
   (void)state;
   INIT_OLD(check_options, CHECK_OPTIONS); INIT_OLD(check_report, CHECK_REPORT); INIT_OLD(read_options, READ_OPTIONS);
   INIT_OLD(write_options, WRITE_OPTIONS); INIT_OLD(scene_options, SCENE_OPTIONS); INIT_OLD(edges_options, EDGES_OPTIONS);
+  INIT_OLD(preview_options, PREVIEW_OPTIONS);
   INIT_OLD(grid_read_options, GRID_READ_OPTIONS);
   INIT_OLD(grid_geometry, GRID_GEOMETRY); INIT_OLD(terrain_options, TERRAIN_OPTIONS);
   INIT_OLD(grid_deviation, GRID_DEVIATION); INIT_OLD(contours_read_options, CONTOURS_READ_OPTIONS);
@@ -132,6 +133,12 @@ static void grids_meshes_and_checks(void **state) {
   assert_int_equal(tbld_mesh_edges(ctx, t, eo, &edges), TBLD_OK); /* a hill: edges between its facets */
   assert_true(tbld_edges_count(ctx, edges) > 0);
   tbld_edges_free(edges);
+  char *png = tt_tmp(".png");
+  tbld_preview_options *po = OLD(tbld_preview_options, TBLD_PREVIEW_OPTIONS_INIT);
+  po->width = po->height = 64;
+  assert_int_equal(tbld_mesh_preview(ctx, t, png, po), TBLD_OK);
+  assert_int_equal(access(png, F_OK), 0);
+  unlink(png), free(png);
   char *scene = tt_tmp(".scene"), cmd[1100];
   tbld_scene_options *so = OLD(tbld_scene_options, TBLD_SCENE_OPTIONS_INIT);
   assert_int_equal(tbld_scene_write_mitsuba(ctx, t, scene, so), TBLD_OK);

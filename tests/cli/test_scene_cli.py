@@ -10,6 +10,7 @@ import unittest
 import xml.etree.ElementTree as ET
 
 import plyfile
+import pngfile
 from test_buildings_cli import TMP, run
 from test_solids_cli import MUNICH, block, on_terrain, write_bumps
 
@@ -96,6 +97,41 @@ class DemoEdges(unittest.TestCase):
         self.assertEqual(rc, 0, err)
         with open(js) as f:
             self.assertEqual(json.load(f)["count"], n)
+
+
+class DemoPreview(unittest.TestCase):
+    def test_demo_preview_shows_terrain_and_buildings(self):
+        """tbld-scene --preview: a 1200 x 800 PNG in which the sky, the terrain (medium_dry_ground green) and the
+        buildings (concrete walls, metal roofs: grey and blue-grey, neither green nor sky) each cover a share;
+        tbld-preview draws the same shell by label, and refuses a bad size."""
+        png = os.path.join(TMP, "sc_preview.png")
+        rc, _, err = run("tbld-scene", "--demo", "-q", "--preview", png)
+        self.assertEqual(rc, 0, err)
+        w, h, rows = pngfile.read(png)
+        self.assertEqual((w, h), (1200, 800))
+        kinds = {"sky": 0, "terrain": 0, "building": 0}
+        for row in rows[::4]:
+            for x in range(0, 3 * w, 12):
+                r, g, b = row[x], row[x + 1], row[x + 2]
+                if b > 230 and g > 210:
+                    kinds["sky"] += 1
+                elif g > r + 8 and g > b + 20:
+                    kinds["terrain"] += 1
+                elif b >= g - 5 and abs(r - g) < 40:
+                    kinds["building"] += 1
+        total = (h // 4) * (w // 4)
+        self.assertGreater(kinds["terrain"], 0.3 * total, kinds)
+        self.assertGreater(kinds["building"], 0.02 * total, kinds)
+        rc, _, err = run("tbld-preview", "-q", png, "-o", png)
+        self.assertEqual(rc, 2)  # a PNG is no mesh
+        ply = os.path.join(TMP, "sc_preview.ply")
+        self.assertEqual(run("tbld-scene", "--demo", "-q", "-o", ply)[0], 0)
+        rc, _, err = run("tbld-preview", ply, "-o", png, "--by", "label", "--size", "320x200", "--frame", "all")
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(pngfile.read(png)[:2], (320, 200))
+        rc, _, err = run("tbld-preview", ply, "-o", png, "--size", "10x10")
+        self.assertEqual(rc, 2, err)
+        self.assertIn("--size 10x10", err)
 
 
 def gltf_report(test, path):

@@ -5,7 +5,7 @@
 #define TBLD_EACH_STRUCT(X)                                                                                     \
   X(check_options, CHECK_OPTIONS) X(check_report, CHECK_REPORT) X(read_options, READ_OPTIONS)                  \
   X(write_options, WRITE_OPTIONS) X(scene_options, SCENE_OPTIONS) X(grid_read_options, GRID_READ_OPTIONS)    \
-  X(grid_geometry, GRID_GEOMETRY) X(edges_options, EDGES_OPTIONS)                                            \
+  X(grid_geometry, GRID_GEOMETRY) X(edges_options, EDGES_OPTIONS) X(preview_options, PREVIEW_OPTIONS)       \
   X(terrain_options, TERRAIN_OPTIONS) X(grid_deviation, GRID_DEVIATION)                                        \
   X(contours_read_options, CONTOURS_READ_OPTIONS) X(contours_grid_options, CONTOURS_GRID_OPTIONS)             \
   X(contours_grid_report, CONTOURS_GRID_REPORT) X(contour_terrain_options, CONTOUR_TERRAIN_OPTIONS)          \
@@ -29,5 +29,5 @@
 int main(void) {
   int bad = 0, structs = 0;
   TBLD_EACH_STRUCT(TBLD_CHECK_STRUCT)
-  return bad == 0 && structs == 26 && TBLD_AT_LEAST_VERSION(0, 1, 0) ? 0 : 1;
+  return bad == 0 && structs == 27 && TBLD_AT_LEAST_VERSION(0, 1, 0) ? 0 : 1;
 }

@@ -9,11 +9,11 @@ import ctypes
 import json
 import threading
 
-from ._lib import CheckReport, ReadOptions, SceneOptions, WriteOptions, lib
+from ._lib import CheckReport, PreviewOptions, ReadOptions, SceneOptions, WriteOptions, lib
 
 __version__ = "0.1.0"
 __all__ = ["Error", "InvalidArgument", "OutOfMemory", "FileError", "FormatError", "Canceled", "Unsupported",
-           "InternalError", "Mesh", "read_mesh", "write_sionna", "write_gltf", "edges", "version", "LABELS",
+           "InternalError", "Mesh", "read_mesh", "write_sionna", "write_gltf", "edges", "preview", "version", "LABELS",
            "MATERIALS"]
 
 LABELS = {0: "unknown", 1: "terrain", 2: "wall", 3: "roof", 4: "base"}
@@ -300,6 +300,18 @@ def write_gltf(mesh, path, group="material", origin=None, crs=None):
     from z up to glTF's y up; the origin and crs in the asset's extras."""
     o = _scene_options(group, 0.1, origin, crs)
     _call(lib.tbld_scene_write_gltf(_ctx(), mesh._ptr, str(path).encode(), ctypes.byref(o)))
+
+
+def preview(mesh, path, size=(1200, 800), azimuth=200.0, elevation=35.0, z_scale=1.0, by="material", whole=False):
+    """Writes a PNG: a shaded oblique view of the mesh (its buildings with terrain around, or all of it with
+    whole=True), faces coloured by material or, by="label", by label; the camera stands at azimuth degrees
+    clockwise from north and looks elevation degrees down."""
+    if by not in ("material", "label"):
+        raise InvalidArgument(-1, "by: %r is neither 'material' nor 'label'" % (by,))
+    o = PreviewOptions(version=1, width=int(size[0]), height=int(size[1]), azimuth_deg=float(azimuth),
+                       elevation_deg=float(elevation), z_scale=float(z_scale), colour_by=int(by == "label"),
+                       whole=int(bool(whole)))
+    _call(lib.tbld_mesh_preview(_ctx(), mesh._ptr, str(path).encode(), ctypes.byref(o)))
 
 
 def read_mesh(path, weld=False, apply_origin=True):

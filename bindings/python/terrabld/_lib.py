@@ -37,6 +37,12 @@ class EdgesOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("min_turn_deg", ctypes.c_double)]
 
 
+class PreviewOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("width", ctypes.c_int), ("height", ctypes.c_int),
+                ("azimuth_deg", ctypes.c_double), ("elevation_deg", ctypes.c_double), ("z_scale", ctypes.c_double),
+                ("colour_by", ctypes.c_int), ("whole", ctypes.c_int)]
+
+
 class ReadOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("format", ctypes.c_int), ("weld", ctypes.c_int),
                 ("apply_origin", ctypes.c_int)]
@@ -201,6 +207,7 @@ PROTOTYPES = {
     "tbld_scene_write_mitsuba": ([P, P, CHARP, ctypes.POINTER(SceneOptions)], I),
     "tbld_scene_write_gltf": ([P, P, CHARP, ctypes.POINTER(SceneOptions)], I),
     "tbld_mesh_edges": ([P, P, ctypes.POINTER(EdgesOptions), PP], I),
+    "tbld_mesh_preview": ([P, P, CHARP, ctypes.POINTER(PreviewOptions)], I),
     "tbld_edges_count": ([P, P], SZ),
     "tbld_edges_items": ([P, P], P),
     "tbld_edges_free": ([P], None),

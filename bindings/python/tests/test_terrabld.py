@@ -74,6 +74,15 @@ class Bindings(unittest.TestCase):
         self.assertEqual(data[:4], b"glTF")
         self.assertIn(b'"tbld_origin":[500000,6000000,0]', data)
 
+    def test_preview(self):
+        png = os.path.join(TMP, "py_preview.png")
+        terrabld.preview(self.cube(), png, size=(64, 48), by="label")
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        with self.assertRaises(terrabld.InvalidArgument) as e:
+            terrabld.preview(self.cube(), png, size=(8, 8))
+        self.assertIn("8 x 8 pixels", str(e.exception))
+
     def test_edges(self):
         e = terrabld.edges(self.cube(), path=os.path.join(TMP, "py_edges.csv"))
         self.assertEqual(len(e), 12)  # a closed cube: every edge convex, 270 degrees of air
