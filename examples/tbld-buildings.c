@@ -14,6 +14,10 @@ static const char usage[] =
     "  --footprints-crs CRS  CRS of the footprint file, overriding what it says (EPSG:N, WKT)\n"
     "  --height-attr A       height attribute (default: height, then building_height)\n"
     "  --levels-attr L       levels attribute (default: building:levels, then levels)\n"
+    "  --material-attr A     the walls' radio material (e.g. building:material; values: ITU names, common OSM\n"
+    "                        values such as stone or timber_framing, or those of --material-map)\n"
+    "  --roof-material-attr A  the roofs' (e.g. roof:material)\n"
+    "  --material-map FILE   a table of \"VALUE MATERIAL\" lines mapping attribute values to ITU names\n"
     "  --floor-height F      metres per level (3)\n"
     "  --min-height-attr M   bottom of raised parts (default: min_height)\n"
     "  --default-height H    height when no attribute gives one (default: none, such a footprint is an error)\n"
@@ -86,6 +90,9 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
     else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
     else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
+    else if (!strcmp(a, "--material-attr")) fo.material_attr = v;
+    else if (!strcmp(a, "--roof-material-attr")) fo.roof_material_attr = v;
+    else if (!strcmp(a, "--material-map")) fo.material_map = v;
     else if (!strcmp(a, "--min-height-attr")) fo.min_height_attr = v;
     else if (!strcmp(a, "--terrain")) terrain = v;
     else if (!strcmp(a, "--dsm")) dsm = v;

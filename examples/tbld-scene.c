@@ -25,6 +25,7 @@ static const char usage[] =
     "                        --elev-attr, --bounds, --boundary, --snap, --densify, --keep-flat\n"
     "  --footprints FILE     building footprints (as tbld-buildings), with --footprints-crs, --height-attr,\n"
     "                        --levels-attr, --floor-height, --default-height, --ground, --base-margin,\n"
+    "                        --material-attr, --roof-material-attr, --material-map,\n"
     "                        --skip-outside, --skip-invalid\n"
     "  --tol-terrain M       simplification: terrain within M (default --max-error, else 0.5)\n"
     "  --tol-buildings M     walls and roofs within M (0.1)\n"
@@ -80,6 +81,9 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
     else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
     else if (!strcmp(a, "--levels-attr")) fo.levels_attr = v;
+    else if (!strcmp(a, "--material-attr")) fo.material_attr = v;
+    else if (!strcmp(a, "--roof-material-attr")) fo.roof_material_attr = v;
+    else if (!strcmp(a, "--material-map")) fo.material_map = v;
     else if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--sionna")) sionna = v;
     else if (!strcmp(a, "--edges")) edges = v;

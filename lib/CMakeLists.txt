@@ -12,7 +12,7 @@ set(TBLD_C_SOURCES
   io/atomic.c io/write.c io/write_formats.c io/read.c io/read_ply.c io/read_text.c io/read_stl.c io/lex.c
   io/locale_c.c io/read_asc.c io/prj.c io/read_gdal.c io/read_grid.c io/write_grid.c io/read_dxf.c io/read_contours.c
   io/read_contours_ogr.c io/write_contours.c io/read_footprints.c io/scene_shapes.c io/write_mitsuba.c
-  io/write_gltf.c io/write_edges.c io/preview.c
+  io/write_gltf.c io/write_edges.c io/preview.c io/material_map.c
   terrain/terrain.c terrain/fill.c terrain/tin_greedy.c terrain/deviation.c
   contours/slice.c contours/clean.c contours/distance.c contours/regions.c contours/ctin.c contours/tin.c
   contours/insert.c contours/flat.c contours/kriging.c contours/to_grid.c

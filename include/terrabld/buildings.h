@@ -51,6 +51,12 @@ TBLD_API size_t tbld_footprints_num_rings(tbld_context *ctx, const tbld_footprin
  *  point is not repeated), outer ring CCW, holes CW. NULL if out of range. \since 0.1 */
 TBLD_API const double *tbld_footprints_ring(tbld_context *ctx, const tbld_footprints *fp, size_t i, size_t r,
                                             size_t *npoints);
+/** Sets the radio materials (TBLD_MATERIAL_*) of footprint i's walls (and base) and of its roof; NONE leaves
+ *  the labels' defaults. \since 0.1 */
+TBLD_API int tbld_footprints_set_materials(tbld_context *ctx, tbld_footprints *fp, size_t i, int wall, int roof);
+/** The material of footprint i's walls (roof 0) or roof (roof 1); TBLD_MATERIAL_NONE when none was given or i
+ *  is out of range. \since 0.1 */
+TBLD_API int tbld_footprints_material(tbld_context *ctx, const tbld_footprints *fp, size_t i, int roof);
 /** The set's CRS as WKT ("" when unknown). \since 0.1 */
 TBLD_API const char *tbld_footprints_crs(tbld_context *ctx, const tbld_footprints *fp);
 
@@ -68,11 +74,20 @@ typedef struct tbld_footprints_read_options {
                                     crosses or touches itself is cut into its simple loops ("id", "id#2", ...), a
                                     hole not in degrees in a lon/lat file is dropped, the rest skipped; 0: fail */
   int keep_geographic;         /**< 1: leave footprints in degrees; 0: without target_crs they go to their UTM zone */
+  const char *material_attr;   /**< the walls' radio material (OSM "building:material"; NULL: none read) */
+  const char *roof_material_attr; /**< the roof's (OSM "roof:material"; NULL: none read) */
+  const char *material_map;    /**< a table file of "VALUE MATERIAL" lines (also "VALUE=MATERIAL", "VALUE,MATERIAL";
+                                    # comments) mapping attribute values to ITU names, before the built-in table
+                                    (the ITU names themselves, stone/sandstone/granite/slate marble, timber and
+                                    timber_framing wood, steel/aluminium/copper/tin/metal_sheet metal, plaster
+                                    plasterboard, cement_block/reinforced_concrete concrete, roof_tiles/tiles
+                                    brick, mirror glass); NULL: the built-in table alone. A value neither maps is
+                                    an error naming it and the allowed names (skip_invalid: a warning, none) */
   TBLD_ABI_TEST_FIELD
 } tbld_footprints_read_options;
 #define TBLD_FOOTPRINTS_READ_OPTIONS_VERSION 1
 #define TBLD_FOOTPRINTS_READ_OPTIONS_INIT \
-  {TBLD_FOOTPRINTS_READ_OPTIONS_VERSION, NULL, NULL, 3.0, NULL, -1.0, NULL, NULL, 0, 0}
+  {TBLD_FOOTPRINTS_READ_OPTIONS_VERSION, NULL, NULL, 3.0, NULL, -1.0, NULL, NULL, 0, 0, NULL, NULL, NULL}
 /** Sets *opts to the defaults of the given version. \since 0.1 */
 TBLD_API int tbld_footprints_read_options_init(tbld_footprints_read_options *opts, unsigned int version);
 

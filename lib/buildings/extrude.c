@@ -59,6 +59,17 @@ static int check_options(tbld_context *ctx, const tbld_extrude_options *o) {
   return TBLD_OK;
 }
 
+/* Each face takes the material its footprint (its object) gives its label: the roof's to roofs, the walls' to
+ * walls and bases. */
+static void footprint_materials(const tbld_footprints *fp, tbld_mesh *m) {
+  for (size_t f = 0; f < m->nt; f++) {
+    int32_t o = m->object[f];
+    if (o < 0 || (size_t)o >= fp->n) continue;
+    const tbld__footprint *F = fp->items + o;
+    m->material[f] = m->label[f] == TBLD_LABEL_ROOF ? F->roof_material : F->wall_material;
+  }
+}
+
 static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld_grid *grid, const tbld_mesh *mesh,
                         const tbld_extrude_options *opts, tbld_mesh **out) {
   TBLD_CHECK_ARG(ctx, out, "out is NULL");
@@ -127,6 +138,7 @@ static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld
   tbld__sampler_free(&s);
   if (rc == TBLD_OK && !(*out = tbld__lmesh_mesh(&b)))
     rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu building faces", b.nt);
+  if (rc == TBLD_OK) footprint_materials(fp, *out);
   tbld__lmesh_free(&b);
   if (rc == TBLD_OK && skipped)
     tbld__log(ctx, TBLD_LOG_WARNING, "%zu of %zu footprints skipped: not wholly over the terrain", skipped, fp->n);

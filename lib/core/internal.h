@@ -131,6 +131,8 @@ void tbld__faces_copy(tbld_mesh *dst, size_t d, const tbld_mesh *src, size_t s, 
 static inline void tbld__face_copy(tbld_mesh *dst, size_t d, const tbld_mesh *src, size_t s) {
   dst->label[d] = src->label[s], dst->object[d] = src->object[s], dst->material[d] = src->material[s];
 }
+/* The ITU material names, comma separated, into buf (for messages); returns buf. */
+const char *tbld__material_names(char *buf, size_t n);
 /* The display colour of a material (linear RGB, 0..1); grey for NONE. */
 void tbld__material_rgb(int material, float rgb[3]);
 /* The material face f is written with: its own, or its label's default when it has none. */

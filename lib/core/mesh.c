@@ -1,5 +1,6 @@
 /* The mesh container: creation from arrays, views, append/weld, translate, and per-face/vertex measures. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,6 +40,14 @@ static const float material_rgb[TBLD_MATERIAL_COUNT][3] = {
 void tbld__material_rgb(int material, float rgb[3]) {
   const float *c = material_rgb[material >= 0 && material < TBLD_MATERIAL_COUNT ? material : 0];
   rgb[0] = c[0], rgb[1] = c[1], rgb[2] = c[2];
+}
+
+const char *tbld__material_names(char *buf, size_t n) {
+  size_t k = 0;
+  buf[0] = 0;
+  for (int m = 1; m < TBLD_MATERIAL_COUNT && k < n; m++)
+    k += (size_t)snprintf(buf + k, n - k, "%s%s", m > 1 ? ", " : "", material_names[m]);
+  return buf;
 }
 
 int tbld_material_of_label(int label) {

@@ -9,6 +9,7 @@
 
 #include "../model/footprints_internal.h"
 #include "io_internal.h"
+#include "material_map.h"
 #include "../core/versioned.h"
 
 #ifdef TBLD_HAVE_GDAL
@@ -100,6 +101,7 @@ typedef struct {
   int degrees; /* the layer's CRS is geographic: every point must look like degrees */
   double *xy;
   size_t *sizes, capxy, capr;
+  tbld__material_map map; /* the material table file's, if any */
 } reader;
 
 /* A footprint whose outer ring crosses itself (the context holds why it was refused), cut into the simple
@@ -190,7 +192,7 @@ static int add_polygon(reader *R, OGRGeometryH poly, const char *id, double heig
   return tbld__error(R->ctx, rc, "%s: %s", R->path, why);
 }
 
-static int read_feature(reader *R, OGRFeatureH ft, OGRFeatureDefnH defn, int osm) {
+static int read_shape(reader *R, OGRFeatureH ft, OGRFeatureDefnH defn, int osm) {
   char b1[256], b2[256], b3[256], b4[256], idb[64];
   const tbld_footprints_read_options *o = R->o;
   if (osm && !field(ft, defn, "building", b1, sizeof b1) && !field(ft, defn, "building:part", b1, sizeof b1))
@@ -244,6 +246,33 @@ static int read_feature(reader *R, OGRFeatureH ft, OGRFeatureDefnH defn, int osm
   }
   R->nonpoly++;
   return TBLD_OK;
+}
+
+/* The material the feature's attribute attr names (NONE without one); -1 (said) for a value neither the table
+ * nor the built-in names map, unless skip_invalid (a warning, NONE). */
+static int attr_material(reader *R, OGRFeatureH ft, OGRFeatureDefnH defn, const char *attr, const char *id) {
+  char buf[256], names[256];
+  const char *v = field(ft, defn, attr, buf, sizeof buf);
+  int m = v ? tbld__material_map_lookup(&R->map, v) : TBLD_MATERIAL_NONE;
+  if (m >= 0) return m;
+  int rc = tbld__error(R->ctx, TBLD_EINVAL, "%s: footprint '%s': %s '%s' is no radio material (map it in a material "
+                       "table, to one of %s)", R->path, id, attr, v, tbld__material_names(names, sizeof names));
+  if (!R->o->skip_invalid) return rc;
+  tbld__log(R->ctx, TBLD_LOG_WARNING, "%s; its faces take their labels' defaults", tbld_context_errmsg(R->ctx));
+  return TBLD_MATERIAL_NONE;
+}
+
+/* A feature's footprints (a polygon may give several), with the materials its attributes name. */
+static int read_feature(reader *R, OGRFeatureH ft, OGRFeatureDefnH defn, int osm) {
+  size_t n0 = R->fp->n;
+  int rc = read_shape(R, ft, defn, osm);
+  if (rc != TBLD_OK || R->fp->n == n0 || !(R->o->material_attr || R->o->roof_material_attr)) return rc;
+  const char *id = tbld_footprints_id(R->ctx, R->fp, n0);
+  int wall = R->o->material_attr ? attr_material(R, ft, defn, R->o->material_attr, id) : TBLD_MATERIAL_NONE;
+  int roof = R->o->roof_material_attr ? attr_material(R, ft, defn, R->o->roof_material_attr, id) : TBLD_MATERIAL_NONE;
+  if (wall < 0 || roof < 0) return TBLD_EINVAL;
+  for (size_t i = n0; rc == TBLD_OK && i < R->fp->n; i++) rc = tbld_footprints_set_materials(R->ctx, R->fp, i, wall, roof);
+  return rc;
 }
 
 /* Degrees claimed by the file (GeoJSON always claims WGS 84) but metres in the data: the CRS is wrong
@@ -357,7 +386,8 @@ static int footprints_body(tbld_context *ctx, const char *path, const tbld_footp
   reader R;
   memset(&R, 0, sizeof R);
   R.ctx = ctx, R.path = path, R.o = &o;
-  int rc = tbld_footprints_new(ctx, NULL, &R.fp);
+  int rc = o.material_map ? tbld__material_map_read(ctx, o.material_map, &R.map) : TBLD_OK;
+  if (rc == TBLD_OK && (rc = tbld_footprints_new(ctx, NULL, &R.fp)) != TBLD_OK) tbld__material_map_free(&R.map);
   if (rc != TBLD_OK) return rc;
   CPLPushErrorHandler(CPLQuietErrorHandler);
   CPLErrorReset();
@@ -386,7 +416,7 @@ static int footprints_body(tbld_context *ctx, const char *path, const tbld_footp
   }
   CPLPopErrorHandler();
   if (R.ct) OCTDestroyCoordinateTransformation(R.ct);
-  free(R.xy), free(R.sizes);
+  free(R.xy), free(R.sizes), tbld__material_map_free(&R.map);
   if (rc == TBLD_OK && !R.fp->n) rc = tbld__error(ctx, TBLD_EFORMAT, "%s: no polygon footprint found", path);
   if (rc != TBLD_OK) {
     tbld_footprints_free(R.fp);

@@ -51,6 +51,20 @@ int tbld_footprints_height_rule(tbld_context *ctx, const tbld_footprints *fp, si
   (void)ctx;
   return item(fp, i) ? item(fp, i)->rule : TBLD_HEIGHT_UNKNOWN;
 }
+int tbld_footprints_set_materials(tbld_context *ctx, tbld_footprints *fp, size_t i, int wall, int roof) {
+  TBLD_CHECK_ARG(ctx, fp && i < fp->n, "footprints is NULL or the footprint is out of range");
+  if (wall < 0 || wall >= TBLD_MATERIAL_COUNT || roof < 0 || roof >= TBLD_MATERIAL_COUNT)
+    return tbld__error(ctx, TBLD_EINVAL, "footprint '%s': materials %d and %d (want 0 to %d)", fp->items[i].id, wall,
+                       roof, TBLD_MATERIAL_COUNT - 1);
+  fp->items[i].wall_material = (uint8_t)wall, fp->items[i].roof_material = (uint8_t)roof;
+  return tbld__ok(ctx);
+}
+
+int tbld_footprints_material(tbld_context *ctx, const tbld_footprints *fp, size_t i, int roof) {
+  (void)ctx;
+  return item(fp, i) ? (roof ? item(fp, i)->roof_material : item(fp, i)->wall_material) : TBLD_MATERIAL_NONE;
+}
+
 size_t tbld_footprints_num_rings(tbld_context *ctx, const tbld_footprints *fp, size_t i) {
   (void)ctx;
   return item(fp, i) ? item(fp, i)->nrings : 0;
@@ -188,7 +202,8 @@ int tbld_footprints_add(tbld_context *ctx, tbld_footprints *fp, const char *id, 
   if (!(min_height >= 0) || (!isnan(height) && min_height >= height))
     return tbld__error(ctx, TBLD_EINVAL, "footprint '%s': min_height %g must be >= 0 and below the height %g", id,
                        min_height, height);
-  tbld__footprint f = {NULL, NULL, NULL, 0, height, min_height, isnan(height) ? TBLD_HEIGHT_UNKNOWN : TBLD_HEIGHT_GIVEN};
+  tbld__footprint f = {NULL, NULL, NULL, 0, height, min_height, isnan(height) ? TBLD_HEIGHT_UNKNOWN : TBLD_HEIGHT_GIVEN,
+                       TBLD_MATERIAL_NONE, TBLD_MATERIAL_NONE};
   f.xy = tbld__malloc(2 * total, sizeof(double));
   f.sizes = tbld__malloc(nrings, sizeof(size_t));
   f.id = tbld__strdup(id);

@@ -14,6 +14,7 @@ typedef struct tbld__footprint {
   double height;  /* above the ground, NaN if unknown */
   double min_height;
   int rule;       /* TBLD_HEIGHT_* */
+  uint8_t wall_material, roof_material; /* TBLD_MATERIAL_* of its walls (and base) and roof; NONE: the labels' */
 } tbld__footprint;
 
 struct tbld_footprints {

@@ -77,6 +77,58 @@ class DemoScene(unittest.TestCase):
         self.assertLess(worst, 1e-3)
 
 
+def footprint_file(path, walls):
+    """A GeoJSON of 10 x 10 m footprints in a row, 20 m apart, one per wall material value (None: no attribute);
+    every roof 'roof_tiles'."""
+    feats = []
+    for k, w in enumerate(walls):
+        x = 500000 + 20 * k
+        props = {"id": "b%d" % k, "height": 8 + k, "roof:material": "roof_tiles"}
+        if w is not None:
+            props["building:material"] = w
+        feats.append({"type": "Feature", "properties": props, "geometry": {"type": "Polygon", "coordinates": [
+            [[x, 6000000], [x + 10, 6000000], [x + 10, 6000010], [x, 6000010], [x, 6000000]]]}})
+    with open(path, "w") as f:
+        json.dump({"type": "FeatureCollection", "features": feats}, f)
+
+
+class FootprintMaterials(unittest.TestCase):
+    def test_materials_from_attributes(self):
+        """--material-attr / --roof-material-attr: the walls take each footprint's building:material (ITU names,
+        the built-in OSM values, a table file's), the roofs roof:material (roof_tiles: brick), the bases the walls';
+        an unknown value is bad input naming the footprint, the value and the ITU names; --skip-invalid warns."""
+        fp, out, table = (os.path.join(TMP, "sc_fm" + x) for x in (".geojson", ".ply", ".txt"))
+        footprint_file(fp, ["brick", "Stone", None, "adobe"])
+        args = ["tbld-buildings", "--footprints", fp, "--footprints-crs", "EPSG:32633", "--flat-ground", "0",
+                "--material-attr", "building:material", "--roof-material-attr", "roof:material", "-o", out]
+        rc, _, err = run(*args)
+        self.assertEqual(rc, 2, err)
+        self.assertIn("footprint 'b3': building:material 'adobe' is no radio material", err)
+        self.assertIn("concrete, brick, plasterboard", err)
+        with open(table, "w") as f:
+            f.write("# our survey's names\nadobe = brick\nstone,concrete\n")
+        rc, _, err = run(*args, "--material-map", table)
+        self.assertEqual(rc, 0, err)
+        want = {0: "brick", 1: "concrete", 2: "concrete", 3: "brick"}  # the table's stone, none: the default
+        faces = plyfile.read(out)[1]
+        for f in faces:
+            name = plyfile_material_name(f["material"])
+            if f["label"] == 3:
+                self.assertEqual(name, "brick", f)  # roof_tiles
+            else:
+                self.assertEqual(name, want[f["object"]], f)
+        rc, _, err = run(*args[:-2], "--skip-invalid", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("'adobe' is no radio material", err)
+        walls = {f["object"]: plyfile_material_name(f["material"]) for f in plyfile.read(out)[1] if f["label"] == 2}
+        self.assertEqual(walls, {0: "brick", 1: "marble", 2: "concrete", 3: "concrete"})  # built-in stone: marble
+        with open(table, "w") as f:
+            f.write("adobe mud\n")
+        rc, _, err = run(*args, "--material-map", table)
+        self.assertEqual(rc, 2, err)
+        self.assertIn("line 1: 'mud' is no ITU radio material", err)
+
+
 class DemoEdges(unittest.TestCase):
     def test_demo_edges(self):
         """tbld-scene --edges: as many CSV rows as the summary says, every wedge off flat by more than 10 degrees,

@@ -39,13 +39,18 @@ class Footprints:
 
 
 def read_footprints(path, height_attr=None, levels_attr=None, floor_height=3.0, default_height=None, crs=None,
-                    target_crs=None, skip_invalid=False):
-    """Footprints from any OGR vector file (GeoJSON, Shapefile, GPKG, OSM, a zip of them)."""
-    enc = lambda s: s.encode() if s else None  # noqa: E731
+                    target_crs=None, skip_invalid=False, material_attr=None, roof_material_attr=None,
+                    material_map=None):
+    """Footprints from any OGR vector file (GeoJSON, Shapefile, GPKG, OSM, a zip of them); material_attr and
+    roof_material_attr name the attributes of the walls' and roofs' radio materials (OSM "building:material",
+    "roof:material"), material_map a table file mapping their values to ITU names."""
+    enc = lambda s: str(s).encode() if s else None  # noqa: E731
     o = FootprintsReadOptions(version=1, height_attr=enc(height_attr), levels_attr=enc(levels_attr),
                               floor_height=floor_height, min_height_attr=None,
                               default_height=default_height if default_height else -1.0, crs=enc(crs),
-                              target_crs=enc(target_crs), skip_invalid=int(bool(skip_invalid)), keep_geographic=0)
+                              target_crs=enc(target_crs), skip_invalid=int(bool(skip_invalid)), keep_geographic=0,
+                              material_attr=enc(material_attr), roof_material_attr=enc(roof_material_attr),
+                              material_map=enc(material_map))
     out = ctypes.c_void_p()
     _call(lib.tbld_footprints_read(_ctx(), str(path).encode(), ctypes.byref(o), ctypes.byref(out)))
     return Footprints(out)

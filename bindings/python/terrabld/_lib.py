@@ -103,7 +103,9 @@ class FootprintsReadOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("height_attr", ctypes.c_char_p), ("levels_attr", ctypes.c_char_p),
                 ("floor_height", ctypes.c_double), ("min_height_attr", ctypes.c_char_p),
                 ("default_height", ctypes.c_double), ("crs", ctypes.c_char_p), ("target_crs", ctypes.c_char_p),
-                ("skip_invalid", ctypes.c_int), ("keep_geographic", ctypes.c_int)]
+                ("skip_invalid", ctypes.c_int), ("keep_geographic", ctypes.c_int),
+                ("material_attr", ctypes.c_char_p), ("roof_material_attr", ctypes.c_char_p),
+                ("material_map", ctypes.c_char_p)]
 
 
 class ExtrudeOptions(ctypes.Structure):
