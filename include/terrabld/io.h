@@ -68,7 +68,8 @@ TBLD_API int tbld_scene_options_init(tbld_scene_options *opts, unsigned int vers
  *  itu-radio-material bsdf per material used and one shape per group of faces; every face is in exactly one
  *  shape, written with its material (its label's default when it has none). Coordinates are written less the
  *  local origin, which the XML (a comment) and the sidecar record. Every file is written to a temporary and
- *  renamed into place once all are written, so an error leaves no partial scene. \since 0.1 */
+ *  renamed into place once all are written, so an error leaves no partial scene; the meshes an earlier scene's
+ *  sidecar at the same place named and this one does not are then removed. \since 0.1 */
 TBLD_API int tbld_scene_write_mitsuba(tbld_context *ctx, const tbld_mesh *mesh, const char *path,
                                       const tbld_scene_options *opts);
 

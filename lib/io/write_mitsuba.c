@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "locale_c.h"
 #include "scene_internal.h"
@@ -193,6 +194,33 @@ static int write_shapes(tbld_context *ctx, const tbld__shapes *S, const paths *p
   return rc;
 }
 
+/* Once the new scene is in place, removes the meshes an earlier scene's sidecar (its text in old) named and the
+ * new one does not, so that the folder holds only what the XML references. Only "meshes/NAME.ply" names are
+ * taken, NAME without '/'. */
+static void remove_stale(const char *old, const tbld__shapes *S, const paths *p) {
+  static const char key[] = "\"file\": \"meshes/";
+  for (const char *q = old ? strstr(old, key) : NULL; q; q = strstr(q + 1, key)) {
+    const char *name = q + sizeof key - 1, *end = strchr(name, '"');
+    size_t n = end ? (size_t)(end - name) : 0;
+    if (n < 5 || n > 200 || memchr(name, '/', n) || strncmp(name + n - 4, ".ply", 4)) continue;
+    int kept = 0;
+    for (size_t i = 0; i < S->n && !kept; i++) kept = strlen(S->s[i].id) == n - 4 && !strncmp(S->s[i].id, name, n - 4);
+    char full[4096];
+    if (!kept && snprintf(full, sizeof full, "%smeshes/%.*s", p->dir, (int)n, name) < (int)sizeof full) unlink(full);
+  }
+}
+
+/* The text of an earlier sidecar at path (NULL if none or unreadable). */
+static char *old_sidecar(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  char *s = malloc(1 << 20);
+  size_t n = s ? fread(s, 1, (1 << 20) - 1, f) : 0;
+  fclose(f);
+  if (s) s[n] = 0;
+  return s;
+}
+
 static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_scene_options *opts) {
   tbld_scene_options o;
   if (tbld__take_scene_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
@@ -217,7 +245,10 @@ static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path
   if (rc == TBLD_OK && (rc = batch_add(ctx, &B, p.xml, &f)) == TBLD_OK)
     write_xml(f, &S, &o, mesh->nt), rc = batch_close(ctx, &B, TBLD_OK);
   tbld__restore_locale(old);
+  char *earlier = rc == TBLD_OK ? old_sidecar(p.json) : NULL;
   rc = B.af ? batch_end(ctx, &B, rc) : rc;
+  if (rc == TBLD_OK) remove_stale(earlier, &S, &p);
+  free(earlier);
   tbld__scene_shapes_free(&S);
   paths_free(&p);
   return rc;

@@ -131,6 +131,16 @@ static void mitsuba_whole_or_nothing(void **state) {
   assert_true(tt_exists(path));
   snprintf(path, sizeof path, "%s/meshes", dir);
   assert_int_equal(count_files(path), 4); /* by material: concrete, metal, brick, glass */
+  const uint8_t glass[24] = {5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5};
+  tbld_mesh *g = NULL;
+  assert_int_equal(tbld_mesh_with_materials(ctx, m, glass, &g), TBLD_OK);
+  snprintf(path, sizeof path, "%s/city.xml", dir); /* again, all glass: the earlier scene's other meshes go */
+  assert_int_equal(tbld_scene_write_mitsuba(ctx, g, path, &o), TBLD_OK);
+  snprintf(path, sizeof path, "%s/meshes", dir);
+  assert_int_equal(count_files(path), 1);
+  snprintf(path, sizeof path, "%s/meshes/mesh-glass.ply", dir);
+  assert_true(tt_exists(path));
+  tbld_mesh_free(g);
   tbld_mesh_free(m);
   remove_tree(dir);
 }
