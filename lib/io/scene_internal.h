@@ -24,8 +24,10 @@ void tbld__scene_origin(const tbld_mesh *m, const tbld_scene_options *o, double 
 /* m's faces in shapes, ordered by object then material (every face in exactly one). */
 int tbld__scene_shapes(tbld_context *ctx, const tbld_mesh *m, const tbld_scene_options *o, tbld__shapes *out);
 void tbld__scene_shapes_free(tbld__shapes *s);
-/* TBLD_EINVAL (said, naming path) for a group, thickness or origin out of range. */
-int tbld__scene_check_options(tbld_context *ctx, const tbld_scene_options *o, const char *path);
+/* The caller's options at its version into *o; TBLD_EINVAL (said, naming path) for a version, group, thickness
+ * or origin out of range, or a mesh without faces. */
+int tbld__scene_take(tbld_context *ctx, const tbld_scene_options *opts, const tbld_mesh *m, const char *path,
+                     tbld_scene_options *o);
 /* A warning when float32 keeps less than a millimetre somewhere (beyond 8 km from the origin). */
 void tbld__scene_precision_warning(tbld_context *ctx, const tbld_mesh *m, const double origin[3], const char *path);
 

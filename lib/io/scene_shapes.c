@@ -6,6 +6,7 @@
 
 #include "../core/geom.h"
 #include "scene_internal.h"
+#include "../core/versioned.h"
 
 typedef struct {
   int64_t key; /* object (or 0) * 256 + material */
@@ -28,7 +29,7 @@ void tbld__scene_origin(const tbld_mesh *m, const tbld_scene_options *o, double 
   origin[0] = round(0.5 * (b[0] + b[3])), origin[1] = round(0.5 * (b[1] + b[4])), origin[2] = 0;
 }
 
-int tbld__scene_check_options(tbld_context *ctx, const tbld_scene_options *o, const char *path) {
+static int check_options(tbld_context *ctx, const tbld_scene_options *o, const char *path) {
   if (o->group != TBLD_GROUP_MATERIAL && o->group != TBLD_GROUP_OBJECT)
     return tbld__error(ctx, TBLD_EINVAL, "%s: group %d is neither TBLD_GROUP_MATERIAL nor TBLD_GROUP_OBJECT", path,
                        o->group);
@@ -37,6 +38,14 @@ int tbld__scene_check_options(tbld_context *ctx, const tbld_scene_options *o, co
   if (o->use_origin && !(isfinite(o->origin[0]) && isfinite(o->origin[1]) && isfinite(o->origin[2])))
     return tbld__error(ctx, TBLD_EINVAL, "%s: the local origin is not finite", path);
   return TBLD_OK;
+}
+
+int tbld__scene_take(tbld_context *ctx, const tbld_scene_options *opts, const tbld_mesh *m, const char *path,
+                     tbld_scene_options *o) {
+  if (tbld__take_scene_options(ctx, opts, o) != TBLD_OK) return TBLD_EINVAL;
+  int rc = check_options(ctx, o, path);
+  if (rc == TBLD_OK && !m->nt) rc = tbld__error(ctx, TBLD_EINVAL, "%s: the mesh has no face to write", path);
+  return rc;
 }
 
 void tbld__scene_precision_warning(tbld_context *ctx, const tbld_mesh *m, const double origin[3], const char *path) {

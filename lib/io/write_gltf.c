@@ -6,7 +6,6 @@
 
 #include "locale_c.h"
 #include "scene_internal.h"
-#include "../core/versioned.h"
 
 /* The binary chunk, growing. */
 typedef struct {
@@ -158,9 +157,7 @@ static void write_glb(FILE *f, const tbld__strbuf *J, const bin *B) {
 
 static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_scene_options *opts) {
   tbld_scene_options o;
-  if (tbld__take_scene_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
-  int rc = tbld__scene_check_options(ctx, &o, path);
-  if (rc == TBLD_OK && !mesh->nt) rc = tbld__error(ctx, TBLD_EINVAL, "%s: the mesh has no face to write", path);
+  int rc = tbld__scene_take(ctx, opts, mesh, path, &o);
   tbld__shapes S = {0};
   if (rc == TBLD_OK) rc = tbld__scene_shapes(ctx, mesh, &o, &S);
   if (rc != TBLD_OK) return rc;

@@ -9,7 +9,6 @@
 
 #include "locale_c.h"
 #include "scene_internal.h"
-#include "../core/versioned.h"
 
 /* The scene's files: the XML, its sidecar and the meshes folder. */
 typedef struct {
@@ -223,9 +222,7 @@ static char *old_sidecar(const char *path) {
 
 static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_scene_options *opts) {
   tbld_scene_options o;
-  if (tbld__take_scene_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
-  int rc = tbld__scene_check_options(ctx, &o, path);
-  if (rc == TBLD_OK && !mesh->nt) rc = tbld__error(ctx, TBLD_EINVAL, "%s: the mesh has no face to write", path);
+  int rc = tbld__scene_take(ctx, opts, mesh, path, &o);
   paths p = {0};
   if (rc == TBLD_OK) rc = scene_paths(ctx, path, &p);
   char *meshes = rc == TBLD_OK ? join(p.dir, "meshes") : NULL;
