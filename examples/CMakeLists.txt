@@ -7,6 +7,8 @@ foreach(prog check convert terrain contour grid buildings ustar scene solids sim
   add_executable(tbld-${prog} tbld-${prog}.c)
   target_link_libraries(tbld-${prog} PRIVATE tbld_cli m)
   target_compile_options(tbld-${prog} PRIVATE ${TBLD_WARN_FLAGS})
+  # installed tools find the installed library beside them, without LD_LIBRARY_PATH
+  set_target_properties(tbld-${prog} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   install(TARGETS tbld-${prog} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 

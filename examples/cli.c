@@ -219,12 +219,21 @@ int cli_parse_ground(const char *v, tbld_extrude_options *o) {
   return 0;
 }
 
-int cli_common_arg(int argc, char **argv, int *i, const char *prog, const char *usage, int *quiet, const char **value) {
-  const char *a = argv[*i];
+int cli_help_or_version(const char *a, const char *prog, const char *usage) {
   if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
     fputs(usage, stdout);
-    return CLI_ARG_HELP;
+    return 1;
   }
+  if (!strcmp(a, "--version")) {
+    printf("%s (libterrabld) %s\n", prog, tbld_version_string());
+    return 1;
+  }
+  return 0;
+}
+
+int cli_common_arg(int argc, char **argv, int *i, const char *prog, const char *usage, int *quiet, const char **value) {
+  const char *a = argv[*i];
+  if (cli_help_or_version(a, prog, usage)) return CLI_ARG_HELP;
   if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
     *quiet = 1;
     return CLI_ARG_TAKEN;

@@ -22,8 +22,7 @@ int main(int argc, char **argv) {
   int weld = 1, self = 1, need_closed = 0, need_single = 0, quiet = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
+    if (cli_help_or_version(a, "tbld-check", usage)) {
       return CLI_OK;
     } else if (!strcmp(a, "--no-weld")) weld = 0;
     else if (!strcmp(a, "--no-self-intersections")) self = 0;

@@ -34,8 +34,7 @@ int main(int argc, char **argv) {
     int k = cli_scene_option(argc, argv, &i, &so, "tbld-convert");
     if (k < 0) return CLI_BAD_INPUT;
     if (k) continue;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
+    if (cli_help_or_version(a, "tbld-convert", usage)) {
       return CLI_OK;
     } else if (!strcmp(a, "-o") || !strcmp(a, "--origin") || !strcmp(a, "--edges")) {
       if (i + 1 >= argc) {

@@ -32,8 +32,7 @@ int main(int argc, char **argv) {
   tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, &co, &qo};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
+    if (cli_help_or_version(a, "tbld-simplify", usage)) {
       return CLI_OK;
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--any-object")) o->by_object = 0;

@@ -134,8 +134,7 @@ int main(int argc, char **argv) {
   tbld_union_options uo = TBLD_UNION_OPTIONS_INIT;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
+    if (cli_help_or_version(a, "tbld-solids", usage)) {
       return names_free(&args, &exclude, CLI_OK);
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--skip-invalid")) uo.skip_invalid = 1;

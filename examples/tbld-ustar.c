@@ -26,8 +26,7 @@ int main(int argc, char **argv) {
   int keep[2] = {TBLD_SIDE_POS, TBLD_SIDE_POS}, quiet = 0, nin = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
+    if (cli_help_or_version(a, "tbld-ustar", usage)) {
       return CLI_OK;
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
       quiet = 1;

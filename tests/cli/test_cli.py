@@ -37,6 +37,22 @@ EXPECTED_DEFECT = {
 }
 
 
+TOOLS = ["tbld-check", "tbld-convert", "tbld-terrain", "tbld-contour", "tbld-grid", "tbld-buildings", "tbld-ustar",
+         "tbld-scene", "tbld-solids", "tbld-simplify", "tbld-preview"]
+
+
+class EveryTool(unittest.TestCase):
+    def test_version_and_help(self):
+        """Every driver answers --version ("NAME (libterrabld) X.Y.Z") and --help with exit 0 on stdout."""
+        for tool in TOOLS:
+            rc, out, err = run(tool, "--version")
+            self.assertEqual((rc, err), (0, ""), tool)
+            self.assertRegex(out, r"^%s \(libterrabld\) \d+\.\d+\.\d+\n$" % tool)
+            rc, out, _ = run(tool, "--help")
+            self.assertEqual(rc, 0, tool)
+            self.assertIn("usage: %s" % tool, out)
+
+
 class TbldCheck(unittest.TestCase):
     def report(self, path, *flags, want_rc=None):
         rc, out, err = run("tbld-check", "-q", *flags, path)

@@ -10,6 +10,8 @@ trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
 cmake --install "$build" --prefix "$prefix" >/dev/null
 libdir=$(dirname "$(find "$prefix" -name 'libterrabld.so.0' | head -n 1)")
+# the installed tools start without LD_LIBRARY_PATH (their RUNPATH is $ORIGIN/../lib)
+env -u LD_LIBRARY_PATH "$prefix/bin/tbld-check" --version | grep -q '^tbld-check (libterrabld) '
 export LD_LIBRARY_PATH="$libdir"
 # find_package
 cmake -S "$src/tests/install" -B "$work/b" -DCMAKE_PREFIX_PATH="$prefix" -DTBLD_SOURCE_DIR="$src" \
