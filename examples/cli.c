@@ -231,9 +231,46 @@ int cli_help_or_version(const char *a, const char *prog, const char *usage) {
   return 0;
 }
 
+/* Whether flag a appears in the usage text as a flag (followed by a blank, ',', '=' or ')'). */
+static int documented(const char *usage, const char *a) {
+  size_t n = strlen(a);
+  for (const char *p = strstr(usage, a); p; p = strstr(p + 1, a)) {
+    char before = p == usage ? ' ' : p[-1], after = p[n];
+    if ((before == ' ' || before == '(' || before == ',' || before == '|') &&
+        (after == ' ' || after == ',' || after == '=' || after == ')' || after == '\n' || after == '|'))
+      return 1;
+  }
+  return 0;
+}
+
+static char **split_argv;
+static void free_split_argv(void) { free(split_argv); }
+
+char **cli_args(int *argc, char **argv) {
+  int n = 0;
+  for (int i = 0; i < *argc; i++) n += 1 + (i && !strncmp(argv[i], "--", 2) && strchr(argv[i], '=') != NULL);
+  char **v = malloc(((size_t)n + 1) * sizeof *v);
+  if (!v) return argv;
+  int k = 0;
+  for (int i = 0; i < *argc; i++) {
+    char *eq = i && !strncmp(argv[i], "--", 2) ? strchr(argv[i], '=') : NULL;
+    v[k++] = argv[i];
+    if (eq) *eq = '\0', v[k++] = eq + 1; /* --opt=value: the flag, then its value */
+  }
+  v[k] = NULL;
+  free(split_argv), split_argv = v;
+  atexit(free_split_argv);
+  *argc = k;
+  return v;
+}
+
 int cli_common_arg(int argc, char **argv, int *i, const char *prog, const char *usage, int *quiet, const char **value) {
   const char *a = argv[*i];
   if (cli_help_or_version(a, prog, usage)) return CLI_ARG_HELP;
+  if (a[0] == '-' && a[1] && !documented(usage, a)) {
+    fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a);
+    return CLI_ARG_BAD;
+  }
   if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
     *quiet = 1;
     return CLI_ARG_TAKEN;

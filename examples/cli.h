@@ -46,6 +46,8 @@ void cli_info(const cli *c, const char *fmt, ...)
  * sets *quiet (CLI_ARG_TAKEN); any other flag takes a value: *value gets it and *i moves past it (CLI_ARG_VALUE),
  * else (a word that is no flag, or nothing after the flag) the error is said on stderr (CLI_ARG_BAD). */
 enum { CLI_ARG_HELP, CLI_ARG_TAKEN, CLI_ARG_VALUE, CLI_ARG_BAD };
+/* argv with every "--opt=value" split into "--opt" "value" (GNU style); *argc updated. Call first in main. */
+char **cli_args(int *argc, char **argv);
 /* -h, --help (the usage on stdout) or --version ("PROG (libterrabld) X.Y.Z"): 1 if a was one of them. */
 int cli_help_or_version(const char *a, const char *prog, const char *usage);
 int cli_common_arg(int argc, char **argv, int *i, const char *prog, const char *usage, int *quiet, const char **value);

@@ -64,6 +64,7 @@ static int has_mesh_ext(const char *p) {
 }
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
   tbld_extrude_options eo = TBLD_EXTRUDE_OPTIONS_INIT;
   const char *fpath = NULL, *terrain = NULL, *dsm = NULL, *outp = NULL, *objects = NULL;

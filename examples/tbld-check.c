@@ -18,6 +18,7 @@ static const char usage[] =
     "  -h, --help                this text\n";
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   const char *path = NULL;
   int weld = 1, self = 1, need_closed = 0, need_single = 0, quiet = 0;
   for (int i = 1; i < argc; i++) {

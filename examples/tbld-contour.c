@@ -18,6 +18,7 @@ static const char usage[] =
     "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   cli_grid_args ga = CLI_GRID_ARGS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
   const char *outp = NULL;

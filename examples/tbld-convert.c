@@ -26,6 +26,7 @@ static const char usage[] =
     "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   const char *in = NULL, *outp = NULL, *origin = NULL, *edges = NULL;
   int weld = 0, f32 = 0, quiet = 0;
   tbld_scene_options so = TBLD_SCENE_OPTIONS_INIT;

@@ -19,6 +19,7 @@ static const char usage[] =
     "Exit status: 0 done, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
   tbld_contours_grid_options go = TBLD_CONTOURS_GRID_OPTIONS_INIT;
   const char *outp = NULL;

@@ -45,6 +45,7 @@ static int preview_option(const char *a, const char *v, tbld_preview_options *o)
 }
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   const char *in = NULL, *outp = NULL;
   int quiet = 0;
   tbld_preview_options po = TBLD_PREVIEW_OPTIONS_INIT;

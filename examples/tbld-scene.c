@@ -45,6 +45,7 @@ static const char usage[] =
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   const char *dem = NULL, *fpath = NULL, *outp = NULL, *sionna = NULL, *edges = NULL, *preview = NULL;
   tbld_scene_options sco = TBLD_SCENE_OPTIONS_INIT;
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;

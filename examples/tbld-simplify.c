@@ -25,6 +25,7 @@ static const char *usage =
     "Exit status: 0 done, 1 the result is not valid (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   const char *in = NULL, *outp = NULL;
   int quiet = 0;
   tbld_cluster_options co = TBLD_CLUSTER_OPTIONS_INIT, *o = &co;

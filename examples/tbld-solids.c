@@ -127,6 +127,7 @@ static void building_of(const char *path, const char *sep, char *out, size_t n) 
 }
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   const char *outp = NULL, *sep = NULL, *objects = NULL;
   names args = {NULL, 0, 0}, exclude = {NULL, 0, 0}, files = {NULL, 0, 0};
   int quiet = 0, status = CLI_BAD_INPUT;

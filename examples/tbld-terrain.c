@@ -80,6 +80,7 @@ static int parse_window(const char *s, double w[4]) {
 }
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   cli_grid_args ga = CLI_GRID_ARGS_INIT;
   tbld_terrain_options to = TBLD_TERRAIN_OPTIONS_INIT;
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;

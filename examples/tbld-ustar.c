@@ -22,6 +22,7 @@ static int side(const char *v, int *out) {
 }
 
 int main(int argc, char **argv) {
+  argv = cli_args(&argc, argv);
   const char *in[2] = {NULL, NULL}, *outp = NULL;
   int keep[2] = {TBLD_SIDE_POS, TBLD_SIDE_POS}, quiet = 0, nin = 0;
   for (int i = 1; i < argc; i++) {

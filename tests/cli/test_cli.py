@@ -51,6 +51,18 @@ class EveryTool(unittest.TestCase):
             rc, out, _ = run(tool, "--help")
             self.assertEqual(rc, 0, tool)
             self.assertIn("usage: %s" % tool, out)
+            for args in (["--bogus"], ["--bogus", "x"], ["--bogus=1"]):
+                rc, _, err = run(tool, *args)
+                self.assertEqual(rc, 2, (tool, args, err))
+                self.assertIn("unknown option '--bogus'", err, (tool, args))
+
+    def test_option_equals_value(self):
+        """--opt=value is --opt value (GNU style)."""
+        a, b = os.path.join(TMP, "cli_eq_a.ply"), os.path.join(TMP, "cli_eq_b.ply")
+        self.assertEqual(run("tbld-convert", "-q", data("cube_closed.off"), "-o", a, "--origin", "1,2,3")[0], 0)
+        self.assertEqual(run("tbld-convert", "-q", data("cube_closed.off"), "-o", b, "--origin=1,2,3")[0], 0)
+        with open(a, "rb") as f, open(b, "rb") as g:
+            self.assertEqual(f.read(), g.read())
 
 
 class TbldCheck(unittest.TestCase):
