@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "material_map.h"
 
@@ -72,6 +73,9 @@ static int table_line(tbld_context *ctx, const char *path, size_t ln, char *line
 
 int tbld__material_map_read(tbld_context *ctx, const char *path, tbld__material_map *t) {
   memset(t, 0, sizeof *t);
+  struct stat st;
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    return tbld__error(ctx, TBLD_EIO, "%s: the material table is not a regular file", path);
   FILE *f = fopen(path, "rb");
   if (!f) return tbld__error(ctx, TBLD_EIO, "%s: cannot open the material table: %s", path, strerror(errno));
   char line[1024];

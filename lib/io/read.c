@@ -11,6 +11,8 @@
 #include "../core/versioned.h"
 
 enum { CHUNK = 16 << 20 }; /* bytes read between two progress reports */
+/* What a pipe or a device may send before it is refused (/dev/zero would fill the memory). */
+#define PIPE_LIMIT ((size_t)1 << 30)
 
 int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   memset(b, 0, sizeof *b);
@@ -24,6 +26,12 @@ int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   int oom = !data;
   while (!oom) {
     if (n == cap) { /* a pipe, or a file that grew: read on */
+      if (!S_ISREG(st.st_mode) && cap >= PIPE_LIMIT) {
+        fclose(f);
+        free(data);
+        return tbld__error(ctx, TBLD_EFORMAT, "%s: not a regular file, and it sent more than 1 GiB: refused (give a "
+                           "file)", path);
+      }
       size_t nc = cap ? 2 * cap : 65536;
       char *d = realloc(data, nc + 1);
       if (!d) {
