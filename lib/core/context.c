@@ -194,6 +194,7 @@ int tbld_test_set(tbld_context *ctx, int knob, long value) {
     case TBLD_TEST_UNION_BIG_GROUP: ctx->test.union_big_group = value; return TBLD_OK;
     case TBLD_TEST_UNION_STRICT: ctx->test.union_strict = value; return TBLD_OK;
     case TBLD_TEST_UNION_TRUST_JOINS: ctx->test.union_trust_joins = value; return TBLD_OK;
+    case TBLD_TEST_PIPE_LIMIT: ctx->test.pipe_limit = value; return TBLD_OK;
     default: return TBLD_EINVAL;
   }
 }

@@ -34,6 +34,7 @@ struct tbld_context {
     long union_big_group;  /* TBLD_TEST_UNION_BIG_GROUP */
     long union_strict;     /* TBLD_TEST_UNION_STRICT */
     long union_trust_joins; /* TBLD_TEST_UNION_TRUST_JOINS */
+    long pipe_limit;        /* TBLD_TEST_PIPE_LIMIT */
   } test;             /* test knobs (test_knobs.h): 0 unless a test sets them; worker contexts copy them */
 };
 

@@ -26,11 +26,12 @@ int tbld__load_file(tbld_context *ctx, const char *path, tbld__blob *b) {
   int oom = !data;
   while (!oom) {
     if (n == cap) { /* a pipe, or a file that grew: read on */
-      if (!S_ISREG(st.st_mode) && cap >= PIPE_LIMIT) {
+      size_t limit = ctx && ctx->test.pipe_limit > 0 ? (size_t)ctx->test.pipe_limit : PIPE_LIMIT;
+      if (!S_ISREG(st.st_mode) && cap >= limit) {
         fclose(f);
         free(data);
-        return tbld__error(ctx, TBLD_EFORMAT, "%s: not a regular file, and it sent more than 1 GiB: refused (give a "
-                           "file)", path);
+        return tbld__error(ctx, TBLD_EFORMAT, "%s: not a regular file, and it sent more than %zu MiB: refused (give "
+                           "a file)", path, limit >> 20);
       }
       size_t nc = cap ? 2 * cap : 65536;
       char *d = realloc(data, nc + 1);

@@ -483,6 +483,17 @@ static void progress_reading_and_writing(void **state) {
   tbld_mesh_free(m);
 }
 
+/* /dev/zero, which never ends, is refused once it has sent the pipe limit (a knob: 4 MiB here, 1 GiB in use). */
+static void endless_input_refused(void **state) {
+  tbld_context *ctx = *state;
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_PIPE_LIMIT, 4 << 20), TBLD_OK);
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_read(ctx, "/dev/zero", NULL, &m), TBLD_EFORMAT);
+  assert_null(m);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "/dev/zero: not a regular file, and it sent more than 4 MiB"));
+  assert_int_equal(tbld_test_set(ctx, TBLD_TEST_PIPE_LIMIT, 0), TBLD_OK);
+}
+
 static void format_from_path(void **state) {
   (void)state;
   assert_int_equal(tbld_format_from_path("a/b.PLY"), TBLD_FORMAT_PLY);
@@ -501,6 +512,7 @@ int main(void) {
       TT(obj_off_keep_full_precision), TT(stl_is_welded_back), TT(vrml_has_colour_per_material), TT(materials_round_trip),
       TT(polygons_and_foreign_files), TT(malformed_files_give_clear_errors),
       TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(progress_reading_and_writing), TT(format_from_path),
+      TT(endless_input_refused),
   };
   return cmocka_run_group_tests_name("io", tests, NULL, NULL);
 }
