@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* One bar per stage on stderr: drawn again as its fraction grows, left with its time when the stage ends (1) or
@@ -418,4 +419,12 @@ int cli_write_edges(const cli *c, const tbld_mesh *m, const char *path, size_t *
   if (rc == TBLD_OK) *n = tbld_edges_count(c->ctx, e), rc = tbld_edges_write(c->ctx, e, path);
   tbld_edges_free(e);
   return rc;
+}
+
+int cli_same_output(const char *prog, const char *a, const char *flag_a, const char *b, const char *flag_b) {
+  if (!a || !b) return 0;
+  struct stat sa, sb;
+  int same = !strcmp(a, b) || (stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino);
+  if (same) fprintf(stderr, "%s: %s and %s name the same file (%s): one would replace the other\n", prog, flag_a, flag_b, b);
+  return same;
 }

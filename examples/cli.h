@@ -117,6 +117,10 @@ int cli_write(const cli *c, const tbld_mesh *m, const char *path, const tbld_wri
 /* The diffraction edges of m (default options) written to path (.csv or .json); their count into *n. */
 int cli_write_edges(const cli *c, const tbld_mesh *m, const char *path, size_t *n);
 
+/* Whether two output paths name one file (the same string, or the same file once both exist); if so, says so
+ * on stderr naming the two flags. */
+int cli_same_output(const char *prog, const char *a, const char *flag_a, const char *b, const char *flag_b);
+
 /* The ITU material names, comma separated, for messages (static). */
 const char *cli_material_names(void);
 

@@ -143,6 +143,7 @@ int main(int argc, char **argv) {
     return CLI_BAD_INPUT;
   }
   if (!cli_output_format_ok("tbld-buildings", outp)) return CLI_BAD_INPUT;
+  if (cli_same_output("tbld-buildings", outp, "-o", objects, "--objects")) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-buildings", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_grid *g = NULL, *s = NULL;

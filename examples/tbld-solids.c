@@ -177,7 +177,8 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return names_free(&args, &exclude, CLI_BAD_INPUT);
   }
-  if (!cli_output_format_ok("tbld-solids", outp)) return names_free(&args, &exclude, CLI_BAD_INPUT);
+  if (!cli_output_format_ok("tbld-solids", outp) || cli_same_output("tbld-solids", outp, "-o", objects, "--objects"))
+    return names_free(&args, &exclude, CLI_BAD_INPUT);
   cli c;
   if (cli_init(&c, "tbld-solids", quiet) != CLI_OK) return names_free(&args, &exclude, CLI_INTERNAL);
   for (size_t k = 0; k < args.n; k++)

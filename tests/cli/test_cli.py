@@ -56,6 +56,15 @@ class EveryTool(unittest.TestCase):
                 self.assertEqual(rc, 2, (tool, args, err))
                 self.assertIn("unknown option '--bogus'", err, (tool, args))
 
+    def test_objects_and_output_apart(self):
+        """-o and --objects naming one file is bad usage (it used to exit 0 with the mesh replaced by the CSV)."""
+        out = os.path.join(TMP, "cli_same.ply")
+        for tool, args in (("tbld-buildings", ["--footprints", "x.geojson", "--flat-ground", "0"]),
+                           ("tbld-solids", [data("cube_closed.off")])):
+            rc, _, err = run(tool, *args, "-o", out, "--objects", out)
+            self.assertEqual(rc, 2, err)
+            self.assertIn("-o and --objects name the same file", err)
+
     def test_option_equals_value(self):
         """--opt=value is --opt value (GNU style)."""
         a, b = os.path.join(TMP, "cli_eq_a.ply"), os.path.join(TMP, "cli_eq_b.ply")
