@@ -82,7 +82,7 @@ int tbld_mesh_edges(tbld_context *ctx, const tbld_mesh *mesh, const tbld_edges_o
   TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
   int rc = edges_body(ctx, mesh, opts, out);
   if (rc != TBLD_OK) return rc;
-  qsort((*out)->e, (*out)->n, sizeof *(*out)->e, by_first_face);
+  if ((*out)->n > 1) qsort((*out)->e, (*out)->n, sizeof *(*out)->e, by_first_face);
   return tbld__ok(ctx);
 }
 
