@@ -6,6 +6,7 @@
     m.write("scene.obj")
 """
 import ctypes
+import math
 import json
 import threading
 
@@ -109,6 +110,65 @@ def _flat(seq, ctype, width):
     return (ctype * len(flat))(*flat), len(flat) // width
 
 
+_RANGES = {ctypes.c_uint32: (0, 2 ** 32 - 1), ctypes.c_uint8: (0, 255), ctypes.c_int32: (-2 ** 31, 2 ** 31 - 1)}
+
+
+def _checked(name, seq, ctype, width, rows=None):
+    """The C array of argument `name` (numpy array or nested sequences) and its row count, after checking it:
+    rows of `width` numbers ((n, width) for width > 1), `rows` of them when given, integers within the C type's
+    range for integer types (no float truncated), finite numbers for doubles. InvalidArgument naming it else."""
+    def bad(why):
+        return InvalidArgument(-1, "%s: %s" % (name, why))
+    try:
+        import numpy as np
+        a = np.asarray(seq)
+    except ImportError:
+        np, a = None, None
+    if np is not None:
+        if a.dtype == object or a.dtype.kind not in "biuf":
+            raise bad("not an array of numbers (dtype %s)" % a.dtype)
+        if width > 1 and (a.ndim != 2 or a.shape[1] != width):
+            raise bad("shape %s, want (n, %d)" % (a.shape, width))
+        if width == 1 and a.ndim != 1:
+            raise bad("shape %s, want (n,)" % (a.shape,))
+        vals = a.reshape(-1)
+    else:
+        rows_ = list(seq)
+        if width > 1 and any(len(r) != width for r in rows_):
+            raise bad("a row does not have %d values" % width)
+        vals = [x for r in rows_ for x in r] if width > 1 else rows_
+    n = len(vals) // width
+    if rows is not None and n != rows:
+        raise bad("%d values for %d %s" % (n, rows, "triangles" if rows else "rows"))
+    if np is not None:  # vectorised: the first bad value is named
+        f = vals.astype(np.float64)
+        if ctype in _RANGES:
+            lo, hi = _RANGES[ctype]
+            ok = np.isfinite(f) & (f == np.round(f)) & (f >= lo) & (f <= hi)
+        else:
+            ok = np.isfinite(f)
+        if not ok.all():
+            i = int(np.argmin(ok))
+            x = vals[i].item()
+            raise bad("value %r at %d is %s" % (x, i, "not an integer in %d..%d" % _RANGES[ctype] if ctype in _RANGES
+                                                   else "not finite"))
+        np_type = {ctypes.c_double: np.float64, ctypes.c_uint32: np.uint32, ctypes.c_uint8: np.uint8,
+                   ctypes.c_int32: np.int32}[ctype]
+        c = np.ascontiguousarray(vals.astype(np_type))
+        return (ctype * max(c.size, 1)).from_buffer_copy(c.tobytes() if c.size else bytes(ctypes.sizeof(ctype))), n
+    if ctype in _RANGES:
+        lo, hi = _RANGES[ctype]
+        for i, x in enumerate(vals):
+            if isinstance(x, bool) or not math.isfinite(float(x)) or not float(x).is_integer() or not lo <= x <= hi:
+                raise bad("value %r at %d is not an integer in %d..%d" % (x, i, lo, hi))
+    else:
+        for i, x in enumerate(vals):
+            if not math.isfinite(float(x)):
+                raise bad("value %r at %d is not finite" % (x, i))
+    flat = [int(x) for x in vals] if ctype in _RANGES else [float(x) for x in vals]
+    return (ctype * max(len(flat), 1))(*flat), n
+
+
 class _Handle:
     """Owns one C object; freed when the last holder (a Mesh or an array view of it) goes away."""
 
@@ -133,10 +193,10 @@ class Mesh:
     def from_arrays(cls, vertices, triangles, labels=None, objects=None, materials=None):
         """vertices: (n, 3) floats; triangles: (m, 3) indices; labels/objects: m values or None; materials: m
         codes or ITU names (see MATERIALS) or None."""
-        v, nv = _flat(vertices, ctypes.c_double, 3)
-        t, nt = _flat(triangles, ctypes.c_uint32, 3)
-        lab = _flat(labels, ctypes.c_uint8, 1)[0] if labels is not None else None
-        obj = _flat(objects, ctypes.c_int32, 1)[0] if objects is not None else None
+        v, nv = _checked("vertices", vertices, ctypes.c_double, 3)
+        t, nt = _checked("triangles", triangles, ctypes.c_uint32, 3)
+        lab = _checked("labels", labels, ctypes.c_uint8, 1, nt)[0] if labels is not None else None
+        obj = _checked("objects", objects, ctypes.c_int32, 1, nt)[0] if objects is not None else None
         mat = _material_codes(materials, nt) if materials is not None else None
         out = ctypes.c_void_p()
         _call(lib.tbld_mesh_new(_ctx(), v, nv, t, nt, lab, obj, ctypes.byref(out)))

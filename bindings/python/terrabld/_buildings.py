@@ -2,7 +2,7 @@
 import ctypes
 import math
 
-from . import Mesh, _call, _ctx, _Handle
+from . import InvalidArgument, Mesh, _call, _ctx, _Handle
 from ._lib import ExtrudeOptions, FootprintsReadOptions, lib
 
 GROUND = {"min": 0, "mean": 1, "max": 2, "median": 3, "absolute": 5}
@@ -60,6 +60,11 @@ def extrude_buildings(footprints, terrain=None, ground="mean", base_margin=1.0, 
                       skip_outside=False, roof_tol=0.1):
     """Closed solids (Mesh) on a terrain Grid or Mesh (or flat ground); ground: min/mean/max/median/pNN/absolute."""
     from ._terrain import Grid
+    if terrain is not None and not isinstance(terrain, (Grid, Mesh)):
+        raise InvalidArgument(-1, "terrain: %r is neither a Grid nor a Mesh (read a file with read_grid or read_mesh)"
+                              % (terrain,))
+    if not isinstance(ground, str) or not (ground in GROUND or (ground.startswith("p") and ground[1:].isdigit())):
+        raise InvalidArgument(-1, "ground: %r is none of %s or pNN" % (ground, ", ".join(sorted(GROUND))))
     pct = 50.0
     if ground.startswith("p"):
         g, pct = 4, float(ground[1:])

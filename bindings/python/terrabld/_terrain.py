@@ -2,7 +2,7 @@
 tbld_contours_read, tbld_terrain_from_contours, tbld_contours_to_grid)."""
 import ctypes
 
-from . import Mesh, _call, _ctx, _flat, _Handle
+from . import InvalidArgument, Mesh, _call, _ctx, _flat, _Handle
 from ._lib import (ContoursGridOptions, ContoursGridReport, ContoursReadOptions, ContourTerrainOptions,
                    ContourTerrainReport, GridDeviation, GridGeometry, GridReadOptions, TerrainOptions, lib)
 
@@ -90,6 +90,8 @@ def read_grid(path, band=1, terrain_rgb=False, assume_crs=None, crs=None, keep_g
 
 def terrain_from_grid(grid, max_error=0.0, max_triangles=0, voids="holes", window=None):
     """The terrain shell of a grid: full resolution by default, adaptive with max_error/max_triangles."""
+    if voids not in VOIDS:
+        raise InvalidArgument(-1, "voids: %r is none of %s" % (voids, ", ".join(sorted(VOIDS))))
     o = TerrainOptions(version=1, max_error=max_error, max_triangles=max_triangles, voids=VOIDS[voids],
                        use_window=int(window is not None))
     if window is not None:

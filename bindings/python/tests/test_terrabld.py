@@ -36,6 +36,30 @@ class Bindings(unittest.TestCase):
         self.assertEqual(list(m.objects), [5] * 12)
         self.assertEqual(len(m.components()), 1)
 
+    def test_bad_arguments_raise_invalid_argument(self):
+        """Every bad argument raises InvalidArgument naming it, before the library reads past an array."""
+        t = terrabld.Mesh.from_arrays
+        cases = [
+            (lambda: t(CUBE_V, CUBE_T, labels=[4, 4]), "labels: 2 values for 12 triangles"),
+            (lambda: t(CUBE_V, CUBE_T, labels=[300] * 12), "labels: value 300 at 0 is not an integer in 0..255"),
+            (lambda: t(CUBE_V, [[0, 1, 2.5]]), "triangles: value 2.5 at 2 is not an integer"),
+            (lambda: t([(0, 0)] * 3, [(0, 1, 2)]), "vertices: "),
+            (lambda: t(CUBE_V, CUBE_T, objects=[1] * 11), "objects: 11 values for 12 triangles"),
+            (lambda: t([(0, 0, float("nan"))] * 3, [(0, 1, 2)]), "vertices: value nan at 2 is not finite"),
+            (lambda: terrabld.extrude_buildings(None, terrain="dem.tif"), "terrain: 'dem.tif' is neither a Grid"),
+        ]
+        if np is not None:
+            cases.append((lambda: t(np.zeros((3, 2)), [(0, 1, 2)]), "vertices: shape (3, 2), want (n, 3)"))
+            cases.append((lambda: t(CUBE_V, np.array(CUBE_T, dtype=float) + 0.5), "triangles: value 0.5"))
+        for fn, want in cases:
+            with self.assertRaises(terrabld.InvalidArgument) as e:
+                fn()
+            self.assertIn(want, str(e.exception))
+        g = terrabld.Grid.from_array([[0.0, 1.0], [2.0, 3.0]])
+        with self.assertRaises(terrabld.InvalidArgument) as e:
+            terrabld.terrain_from_grid(g, voids="bogus")
+        self.assertIn("voids: 'bogus' is none of", str(e.exception))
+
     def test_materials(self):
         m = self.cube()
         self.assertEqual(list(m.materials), [0] * 12)
