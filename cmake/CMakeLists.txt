@@ -12,5 +12,15 @@ install(FILES ${PROJECT_BINARY_DIR}/terrabldConfig.cmake ${PROJECT_BINARY_DIR}/t
 # pkg-config: paths relative to the prefix so the installed tree can move.
 file(RELATIVE_PATH TBLD_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 string(REGEX REPLACE "/$" "" TBLD_PC_TO_PREFIX "${TBLD_PC_TO_PREFIX}")
+set(TBLD_PC_GDAL "")
+if(TBLD_WITH_GDAL)
+  set(TBLD_PC_GDAL "-lgdal ") # a static link needs every dependency
+endif()
 configure_file(terrabld.pc.in ${PROJECT_BINARY_DIR}/terrabld.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/terrabld.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The licence, the notices and the documentation, for the installed tree.
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/NOTICE ${PROJECT_SOURCE_DIR}/README.md
+        ${PROJECT_SOURCE_DIR}/CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs FILES_MATCHING PATTERN "*.md"
+        PATTERN "*.png")

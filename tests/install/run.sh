@@ -25,6 +25,13 @@ PKG_CONFIG_PATH=$pcdir pkg-config --exact-version="$(sed -n 's/^Version: //p' "$
 # shellcheck disable=SC2046
 cc $extra -std=c99 -o "$work/minimal-pc" "$src/examples/minimal.c" $(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs terrabld)
 "$work/minimal-pc" | grep -q '"valid":true'
+# a static link learns every dependency (GDAL too, when the build has it)
+if grep -q 'TBLD_WITH_GDAL:BOOL=ON' "$build/CMakeCache.txt"; then
+  PKG_CONFIG_PATH=$pcdir pkg-config --static --libs terrabld | grep -q -- '-lgdal'
+fi
+# the licence and the docs are installed
+test -f "$prefix/share/doc/terrabld/LICENSE" && test -f "$prefix/share/doc/terrabld/docs/guide.md"
+test -f "$prefix/share/doc/terrabld/docs/images/4-simplified.png"
 # the installed package also has the soname link and the headers
 test -e "$libdir/libterrabld.so.0.1.0"
 test -f "$prefix/include/terrabld.h"
