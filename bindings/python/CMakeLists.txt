@@ -1,7 +1,22 @@
 # The Python ctypes package `terrabld`: its tests run under ctest; installed beside the library.
 if(TBLD_BUILD_PYTHON)
-  install(DIRECTORY terrabld DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages
-          FILES_MATCHING PATTERN "*.py")
+  # where the target Python looks under the prefix (Debian: lib/python3.11/dist-packages, on sys.path for
+  # /usr/local), and the library's folder relative to the installed package, which finds it from there
+  find_program(TBLD_PYTHON_EXE NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT TBLD_PYTHON_EXE)
+    find_program(TBLD_PYTHON_EXE python3)
+  endif()
+  set(TBLD_PYTHON_VERSION 3)
+  if(TBLD_PYTHON_EXE)
+    execute_process(COMMAND ${TBLD_PYTHON_EXE} -c "import sys; print('%d.%d' % sys.version_info[:2])"
+                    OUTPUT_VARIABLE TBLD_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endif()
+  set(TBLD_PYTHON_INSTALL_DIR "lib/python${TBLD_PYTHON_VERSION}/dist-packages" CACHE STRING
+      "Where the Python package goes, relative to the prefix")
+  file(RELATIVE_PATH TBLD_PY_TO_LIB "/${TBLD_PYTHON_INSTALL_DIR}/terrabld" "/${CMAKE_INSTALL_LIBDIR}")
+  configure_file(_install.py.in ${CMAKE_CURRENT_BINARY_DIR}/_install.py @ONLY)
+  install(DIRECTORY terrabld DESTINATION ${TBLD_PYTHON_INSTALL_DIR} FILES_MATCHING PATTERN "*.py")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_install.py DESTINATION ${TBLD_PYTHON_INSTALL_DIR}/terrabld)
 endif()
 if(TBLD_BUILD_TESTS)
   set(_env "TERRABLD_LIBRARY=$<TARGET_FILE:terrabld>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_STRUCT_SIZES=$<TARGET_FILE:tbld_struct_sizes>")

@@ -29,6 +29,12 @@ cc $extra -std=c99 -o "$work/minimal-pc" "$src/examples/minimal.c" $(PKG_CONFIG_
 if grep -q 'TBLD_WITH_GDAL:BOOL=ON' "$build/CMakeCache.txt"; then
   PKG_CONFIG_PATH=$pcdir pkg-config --static --libs terrabld | grep -q -- '-lgdal'
 fi
+# the installed Python package imports where the install put it, and finds the installed library itself
+pydir=$(find "$prefix" -type d -name terrabld -path '*dist-packages*' | head -n 1)
+preload=""  # a sanitizer build's library needs its runtimes first in an uninstrumented interpreter
+case "$extra" in *sanitize*) preload="$(cc -print-file-name=libasan.so):$(cc -print-file-name=libubsan.so)" ;; esac
+env -u LD_LIBRARY_PATH -u TERRABLD_LIBRARY PYTHONPATH="$(dirname "$pydir")" LD_PRELOAD="$preload" ASAN_OPTIONS=detect_leaks=0 \
+  /usr/bin/python3 -c "import terrabld, sys; sys.exit(terrabld.version() != '$(sed -n 's/^Version: //p' "$pcdir/terrabld.pc")')"
 # the licence and the docs are installed
 test -f "$prefix/share/doc/terrabld/LICENSE" && test -f "$prefix/share/doc/terrabld/docs/guide.md"
 test -f "$prefix/share/doc/terrabld/docs/images/4-simplified.png"

@@ -289,7 +289,13 @@ def _candidates():
     if env:
         yield env
     here = os.path.dirname(os.path.abspath(__file__))
-    for rel in ("libterrabld.so.0", os.path.join("..", "..", "..", "lib", "libterrabld.so.0")):
+    rels = ["libterrabld.so.0"]
+    try:  # installed by cmake: the library's folder relative to this package
+        from . import _install
+        rels.insert(0, os.path.join(_install.LIBDIR, "libterrabld.so.0"))
+    except ImportError:
+        pass
+    for rel in rels:
         p = os.path.join(here, rel)
         if os.path.exists(p):
             yield p
