@@ -267,6 +267,22 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
   return rc;
 }
 
+/* After the last element only blanks (ASCII) or nothing (binary) may follow: more data means the header's counts
+ * are wrong, or the file is two files in one. */
+static int nothing_after(ply *P) {
+  size_t left = 0;
+  if (P->format) {
+    left = (size_t)(P->end - P->p);
+  } else {
+    tbld__lex_blank(&P->L, 0);
+    while (P->L.p < P->L.end && (*P->L.p == '\n' || *P->L.p == '\r')) P->L.p++, tbld__lex_blank(&P->L, 0);
+    left = (size_t)(P->L.end - P->L.p);
+  }
+  if (!left) return TBLD_OK;
+  return tbld__error(P->ctx, TBLD_EFORMAT, "%s: %zu bytes after the last element the header declares (the counts are "
+                     "wrong, or more data was appended)", P->path, left);
+}
+
 int tbld__read_ply(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   ply *P = calloc(1, sizeof *P);
   if (!P) return tbld__error(ctx, TBLD_ENOMEM, "%s: out of memory", s->path);
@@ -277,6 +293,7 @@ int tbld__read_ply(tbld_context *ctx, const tbld__blob *b, tbld__soup *s) {
   for (int i = 0; i < P->nel && rc == TBLD_OK; i++) {
     rc = read_element(P, &P->el[i], s);
   }
+  if (rc == TBLD_OK) rc = nothing_after(P);
   for (size_t i = 0; rc == TBLD_OK && i < 3 * s->m.nt; i++)
     if (s->m.tri[i] >= s->m.nv)
       rc = tbld__error(ctx, TBLD_EFORMAT, "%s: face %zu uses vertex %u but the file has %zu vertices", s->path, i / 3,

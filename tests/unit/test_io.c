@@ -483,6 +483,34 @@ static void progress_reading_and_writing(void **state) {
   tbld_mesh_free(m);
 }
 
+/* A PLY with data after its last element is refused, ASCII or binary; trailing blank lines are not data. */
+static void ply_junk_after_the_last_element(void **state) {
+  tbld_context *ctx = *state;
+  static const char head[] = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                             "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  char text[512];
+  snprintf(text, sizeof text, "%s\n  \n", head);
+  char *p = tt_write(".ply", text, strlen(text));
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_read(ctx, p, NULL, &m), TBLD_OK);
+  tbld_mesh_free(m), m = NULL, unlink(p), free(p);
+  snprintf(text, sizeof text, "%s3 0 2 1\n", head);
+  p = tt_write(".ply", text, strlen(text));
+  assert_int_equal(tbld_mesh_read(ctx, p, NULL, &m), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "8 bytes after the last element the header declares"));
+  unlink(p), free(p);
+  tbld_mesh *cube = tt_cube(ctx, 12);
+  char *bin = tt_tmp(".ply");
+  assert_int_equal(tbld_mesh_write(ctx, cube, bin, NULL), TBLD_OK);
+  FILE *f = fopen(bin, "ab");
+  fputs("junk", f);
+  fclose(f);
+  assert_int_equal(tbld_mesh_read(ctx, bin, NULL, &m), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "4 bytes after the last element"));
+  unlink(bin), free(bin), tbld_mesh_free(cube);
+}
+
 /* /dev/zero, which never ends, is refused once it has sent the pipe limit (a knob: 4 MiB here, 1 GiB in use). */
 static void endless_input_refused(void **state) {
   tbld_context *ctx = *state;
@@ -512,7 +540,7 @@ int main(void) {
       TT(obj_off_keep_full_precision), TT(stl_is_welded_back), TT(vrml_has_colour_per_material), TT(materials_round_trip),
       TT(polygons_and_foreign_files), TT(malformed_files_give_clear_errors),
       TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(progress_reading_and_writing), TT(format_from_path),
-      TT(endless_input_refused),
+      TT(endless_input_refused), TT(ply_junk_after_the_last_element),
   };
   return cmocka_run_group_tests_name("io", tests, NULL, NULL);
 }
