@@ -11,6 +11,8 @@
 #include "../core/versioned.h"
 
 enum { CHUNK = 16 << 20 }; /* bytes read between two progress reports */
+/* A coordinate beyond this (metres, or degrees) is no place on Earth, even in a local CRS: refused. */
+#define ABSURD 1e9
 /* What a pipe or a device may send before it is refused (/dev/zero would fill the memory). */
 #define PIPE_LIMIT ((size_t)1 << 30)
 
@@ -120,11 +122,14 @@ static int read_body(tbld_context *ctx, const char *path, const tbld_read_option
   free(b.data);
   if (rc == TBLD_OK) {
     for (size_t i = 0; i < 3 * s.m.nv; i++)
-      if (!isfinite(s.m.xyz[i])) {
-        rc = tbld__error(ctx, TBLD_EFORMAT, "%s: vertex %zu has a non-finite coordinate", path, i / 3);
+      if (!isfinite(s.m.xyz[i]) || fabs(s.m.xyz[i]) > ABSURD) {
+        rc = tbld__error(ctx, TBLD_EFORMAT, "%s: vertex %zu has a%s coordinate (%g)", path, i / 3,
+                         isfinite(s.m.xyz[i]) ? "n absurd (beyond 1e9 m)" : " non-finite", s.m.xyz[i]);
         break;
       }
   }
+  if (rc == TBLD_OK && fmt == TBLD_FORMAT_STL && !s.m.nt) /* an STL is its triangles: none is no STL */
+    rc = tbld__error(ctx, TBLD_EFORMAT, "%s: the STL has no triangle", path);
   if (rc == TBLD_OK && s.m.nv > UINT32_MAX)
     rc = tbld__error(ctx, TBLD_EUNSUPPORTED, "%s: %zu vertices exceed the 32-bit index range", path, s.m.nv);
   tbld_mesh *m = NULL;

@@ -511,6 +511,22 @@ static void ply_junk_after_the_last_element(void **state) {
   unlink(bin), free(bin), tbld_mesh_free(cube);
 }
 
+/* An STL without a triangle, and a vertex at 1e300 m, are malformed, named so. */
+static void empty_stl_and_absurd_coordinates(void **state) {
+  tbld_context *ctx = *state;
+  unsigned char stl[84] = {0};
+  char *p = tt_write(".stl", stl, sizeof stl);
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_read(ctx, p, NULL, &m), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "the STL has no triangle"));
+  unlink(p), free(p);
+  static const char off[] = "OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 1 0\n3 0 1 2\n";
+  p = tt_write(".off", off, strlen(off));
+  assert_int_equal(tbld_mesh_read(ctx, p, NULL, &m), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "vertex 1 has an absurd (beyond 1e9 m) coordinate (1e+300)"));
+  unlink(p), free(p);
+}
+
 /* /dev/zero, which never ends, is refused once it has sent the pipe limit (a knob: 4 MiB here, 1 GiB in use). */
 static void endless_input_refused(void **state) {
   tbld_context *ctx = *state;
@@ -541,6 +557,7 @@ int main(void) {
       TT(polygons_and_foreign_files), TT(malformed_files_give_clear_errors),
       TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(progress_reading_and_writing), TT(format_from_path),
       TT(endless_input_refused), TT(ply_junk_after_the_last_element),
+      TT(empty_stl_and_absurd_coordinates),
   };
   return cmocka_run_group_tests_name("io", tests, NULL, NULL);
 }
