@@ -57,6 +57,11 @@ static int parse(tbld_context *ctx, const char *path, const tbld__blob *b, tbld_
                        path, geom.nx, geom.ny);
   tbld_grid *g = NULL;
   int rc = tbld__grid_alloc(ctx, &geom, &g);
+  if (rc == TBLD_EINVAL) { /* the header's geometry: name the file */
+    char why[512];
+    snprintf(why, sizeof why, "%s", tbld_context_errmsg(ctx));
+    return tbld__error(ctx, TBLD_EFORMAT, "%s: %s", path, why);
+  }
   if (rc != TBLD_OK) return rc;
   for (size_t r = 0; r < geom.ny; r++) { /* file rows run north to south */
     double *dst = g->z + (geom.ny - 1 - r) * geom.nx;
@@ -73,10 +78,10 @@ static int parse(tbld_context *ctx, const char *path, const tbld__blob *b, tbld_
       if (have_nodata && v == nodata) {
         v = NAN;
         g->nvoid++;
-      } else if (!isfinite(v)) {
+      } else if (!isfinite(v) || fabs(v) > TBLD__MAX_ELEVATION) {
         tbld_grid_free(g);
         return tbld__error(ctx, TBLD_EFORMAT, "%s: line %zu: row %zu, column %zu is %s (use NODATA_value for voids)",
-                           path, L.line, r, i, isnan(v) ? "NaN" : "infinite");
+                           path, L.line, r, i, isnan(v) ? "NaN" : isinf(v) ? "infinite" : "absurd for a height (beyond 1e7)");
       }
       dst[i] = v;
     }

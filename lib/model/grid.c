@@ -25,6 +25,11 @@ int tbld__grid_alloc(tbld_context *ctx, const tbld_grid_geometry *caller_geom, t
     return tbld__error(ctx, TBLD_EINVAL, "grid spacing (%g, %g) must be positive and finite", geom->dx, geom->dy);
   if (!isfinite(geom->x0) || !isfinite(geom->y0))
     return tbld__error(ctx, TBLD_EINVAL, "grid origin (%g, %g) is not finite", geom->x0, geom->y0);
+  double xe = geom->x0 + (double)geom->nx * geom->dx, ye = geom->y0 + (double)geom->ny * geom->dy;
+  if (fabs(geom->x0) > TBLD__MAX_COORD || fabs(geom->y0) > TBLD__MAX_COORD || fabs(xe) > TBLD__MAX_COORD ||
+      fabs(ye) > TBLD__MAX_COORD)
+    return tbld__error(ctx, TBLD_EINVAL, "grid from (%g, %g) to (%g, %g) is absurd (coordinates beyond 1e9)",
+                       geom->x0, geom->y0, xe, ye);
   tbld_grid *g = calloc(1, sizeof *g);
   if (g) g->z = tbld__malloc(geom->nx * geom->ny, sizeof(double));
   if (!g || !g->z) {
@@ -52,6 +57,10 @@ int tbld__grid_alloc(tbld_context *ctx, const tbld_grid_geometry *caller_geom, t
         if ((nodata && src[i] == *nodata) || isnan(v)) {                                                   \
           v = NAN;                                                                                         \
           g->nvoid++;                                                                                      \
+        } else if (fabs(v) > TBLD__MAX_ELEVATION) {                                                        \
+          tbld_grid_free(g);                                                                               \
+          return tbld__error(ctx, TBLD_EINVAL, "grid value %g at row %zu, column %zu is absurd for a height " \
+                             "(beyond 1e7; mark voids as nodata)", v, r, i);                               \
         }                                                                                                  \
         dst[i] = v;                                                                                        \
       }                                                                                                    \

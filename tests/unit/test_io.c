@@ -527,6 +527,28 @@ static void empty_stl_and_absurd_coordinates(void **state) {
   unlink(p), free(p);
 }
 
+/* Grids whose origin or values are no place on Earth (xllcorner 1e300, a sample of 1e308) are refused, naming
+ * the file and the place: they gave "valid" terrains of infinite area. */
+static void absurd_grids_refused(void **state) {
+  tbld_context *ctx = *state;
+  static const char a1[] = "ncols 2\nnrows 2\nxllcorner 1e300\nyllcorner 0\ncellsize 1\n1 2\n3 4\n";
+  static const char a2[] = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 -1e308\n3 4\n";
+  char *p1 = tt_write(".asc", a1, strlen(a1)), *p2 = tt_write(".asc", a2, strlen(a2));
+  tbld_grid *g = NULL;
+  assert_int_equal(tbld_grid_read(ctx, p1, NULL, &g), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), p1));
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "is absurd (coordinates beyond 1e9)"));
+  assert_int_equal(tbld_grid_read(ctx, p2, NULL, &g), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "row 0, column 1 is absurd for a height"));
+  const double z[4] = {1, 2, 3, 1e308};
+  tbld_grid_geometry geom = TBLD_GRID_GEOMETRY_INIT;
+  geom.nx = geom.ny = 2;
+  assert_int_equal(tbld_grid_new(ctx, &geom, z, 2, TBLD_ROWS_SOUTH_FIRST, NULL, &g), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "grid value 1e+308 at row 1, column 1 is absurd"));
+  assert_null(g);
+  unlink(p1), unlink(p2), free(p1), free(p2);
+}
+
 /* /dev/zero, which never ends, is refused once it has sent the pipe limit (a knob: 4 MiB here, 1 GiB in use). */
 static void endless_input_refused(void **state) {
   tbld_context *ctx = *state;
@@ -557,7 +579,7 @@ int main(void) {
       TT(polygons_and_foreign_files), TT(malformed_files_give_clear_errors),
       TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(progress_reading_and_writing), TT(format_from_path),
       TT(endless_input_refused), TT(ply_junk_after_the_last_element),
-      TT(empty_stl_and_absurd_coordinates),
+      TT(empty_stl_and_absurd_coordinates), TT(absurd_grids_refused),
   };
   return cmocka_run_group_tests_name("io", tests, NULL, NULL);
 }
