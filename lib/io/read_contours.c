@@ -131,8 +131,12 @@ static int contours_body(tbld_context *ctx, const char *path, const tbld_contour
   if (tbld__take_contours_read_options(ctx, opts, &o) != TBLD_OK) return TBLD_EINVAL;
   int fmt = o.format == TBLD_CONTOURS_AUTO ? format_of(path) : o.format;
   if (fmt == TBLD_CONTOURS_GEOJSON) fmt = TBLD_CONTOURS_OGR;
+  if (fmt == TBLD_CONTOURS_AUTO)
+    return tbld__error(ctx, TBLD_EFORMAT, "%s: no extension to tell the contour format by (name it .dxf, .txt, or a "
+                       "vector file GDAL reads: .shp, .gpkg, .gml, .geojson)", path);
   if (fmt != TBLD_CONTOURS_DXF && fmt != TBLD_CONTOURS_TEXT && fmt != TBLD_CONTOURS_OGR)
-    return tbld__error(ctx, TBLD_EINVAL, "%s: unknown contour format %d", path, fmt);
+    return tbld__error(ctx, TBLD_EINVAL, "%s: contour format %d is none of TBLD_CONTOURS_DXF, _TEXT, _OGR, _GEOJSON",
+                       path, fmt);
   tbld__cbuild b;
   int rc = tbld__cb_init(ctx, &b);
   if (rc != TBLD_OK) return rc;

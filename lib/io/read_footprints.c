@@ -307,7 +307,10 @@ static int centre_extent(OGRLayerH layer, OGREnvelope *e) {
 static int read_dataset(reader *R, const char *file) {
   tbld_context *ctx = R->ctx;
   GDALDatasetH ds = GDALOpenEx(file, GDAL_OF_VECTOR | GDAL_OF_READONLY, NULL, NULL, NULL);
-  if (!ds) return tbld__error(ctx, TBLD_EFORMAT, "%s: not a vector file GDAL can read: %s", file, CPLGetLastErrorMsg());
+  const char *why = CPLGetLastErrorMsg();
+  if (!ds)
+    return tbld__error(ctx, TBLD_EFORMAT, "%s: not a vector file GDAL can read: %s", file,
+                       why && *why ? why : "no GDAL driver recognises it (GeoJSON, Shapefile, GeoPackage, OSM, ...)");
   int osm = !strcmp(GDALGetDriverShortName(GDALGetDatasetDriver(ds)), "OSM"), rc = TBLD_OK;
   for (int l = 0; l < GDALDatasetGetLayerCount(ds) && rc == TBLD_OK; l++) {
     OGRLayerH layer = GDALDatasetGetLayer(ds, l);

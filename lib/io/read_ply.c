@@ -247,7 +247,8 @@ static int read_element(ply *P, const element *e, tbld__soup *s) {
     if (rc != TBLD_OK) break;
     if (P->format == 0) {
       if (!tbld__lex_eol(&P->L)) {
-        rc = bad(P, "more values than the header declares", e, i);
+        rc = bad(P, "more values on its line than the header declares for one (or the header's element counts do "
+                    "not match the file)", e, i);
         break;
       }
       tbld__lex_skip_line(&P->L);

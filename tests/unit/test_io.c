@@ -549,6 +549,23 @@ static void absurd_grids_refused(void **state) {
   unlink(p1), unlink(p2), free(p1), free(p2);
 }
 
+/* Messages that said something else: a contour file without an extension ("unknown contour format 0"), and
+ * an ASCII PLY whose vertex count is larger than its vertex lines ("more values than the header declares"). */
+static void messages_say_what_is_wrong(void **state) {
+  tbld_context *ctx = *state;
+  tbld_contours *c = NULL;
+  assert_int_equal(tbld_contours_read(ctx, "/tmp/contours_without_extension", NULL, &c), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "no extension to tell the contour format by"));
+  static const char ply[] = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                            "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                            "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  char *p = tt_write(".ply", ply, strlen(ply));
+  tbld_mesh *m = NULL;
+  assert_int_equal(tbld_mesh_read(ctx, p, NULL, &m), TBLD_EFORMAT);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "or the header's element counts do not match the file"));
+  unlink(p), free(p);
+}
+
 /* /dev/zero, which never ends, is refused once it has sent the pipe limit (a knob: 4 MiB here, 1 GiB in use). */
 static void endless_input_refused(void **state) {
   tbld_context *ctx = *state;
@@ -579,7 +596,7 @@ int main(void) {
       TT(polygons_and_foreign_files), TT(malformed_files_give_clear_errors),
       TT(truncated_and_corrupted_files_never_crash), TT(output_is_atomic), TT(progress_reading_and_writing), TT(format_from_path),
       TT(endless_input_refused), TT(ply_junk_after_the_last_element),
-      TT(empty_stl_and_absurd_coordinates), TT(absurd_grids_refused),
+      TT(empty_stl_and_absurd_coordinates), TT(absurd_grids_refused), TT(messages_say_what_is_wrong),
   };
   return cmocka_run_group_tests_name("io", tests, NULL, NULL);
 }
