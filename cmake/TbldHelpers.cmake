@@ -5,6 +5,15 @@ macro(tbld_setup_warnings_and_sanitizers)
   if(TBLD_WERROR)
     list(APPEND TBLD_WARN_FLAGS -Werror)
   endif()
+  if(TBLD_FUZZ)
+    # libFuzzer's coverage and AddressSanitizer in the C sources (the parsers); the CGAL shim is built plain.
+    if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+      message(FATAL_ERROR "TBLD_FUZZ needs clang (CC=clang CXX=clang++; scripts/fuzz does this)")
+    endif()
+    add_compile_options($<$<COMPILE_LANGUAGE:C>:-fsanitize=fuzzer-no-link,address,undefined>
+                        $<$<COMPILE_LANGUAGE:C>:-fno-sanitize-recover=undefined> -fno-omit-frame-pointer)
+    set(TBLD_BUILD_STATIC ON)
+  endif()
   if(TBLD_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     # CGAL's arrangement iterators downcast DCEL base records by design, which the vptr check reports;

@@ -49,6 +49,9 @@ set(TBLD_ALL_OBJECTS $<TARGET_OBJECTS:terrabld_objects> $<TARGET_OBJECTS:terrabl
 
 add_library(terrabld SHARED ${TBLD_ALL_OBJECTS})
 add_library(terrabld::terrabld ALIAS terrabld)
+if(TBLD_FUZZ) # its objects carry libFuzzer's hooks, which only the fuzz targets provide
+  set_target_properties(terrabld PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
 target_include_directories(terrabld PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(terrabld PRIVATE CGAL::CGAL Threads::Threads m)

@@ -107,3 +107,6 @@ set_tests_properties(random_scenes PROPERTIES TIMEOUT 900 LABELS "scenes")
 add_test(NAME cli_repro COMMAND ${TBLD_PYTHON} -m unittest -v test_repro_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_repro PROPERTIES TIMEOUT 900 ENVIRONMENT
   "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp;TBLD_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+
+# The fuzz targets over their corpora (tests/fuzz; scripts/fuzz runs them under libFuzzer).
+add_subdirectory(fuzz)

@@ -62,7 +62,7 @@ TBLD_API int tbld_material_of_label(int label);
 
 /** Creates a mesh from arrays, all copied: xyz has 3*nverts doubles, tris 3*ntris indices, labels and
  *  objects ntris entries each or NULL (then TBLD_LABEL_UNKNOWN and -1). Fails with TBLD_EINVAL, naming the
- *  element, on an index out of range or a non-finite coordinate. The caller frees *out. \since 0.1 */
+ *  element, on an index out of range or a non-finite coordinate or one beyond 1e9 (no place on Earth). The caller frees *out. \since 0.1 */
 TBLD_API int tbld_mesh_new(tbld_context *ctx, const double *xyz, size_t nverts, const uint32_t *tris,
                            size_t ntris, const uint8_t *labels, const int32_t *objects, tbld_mesh **out);
 /** Frees a mesh; NULL is ignored. \since 0.1 */

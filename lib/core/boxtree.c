@@ -79,7 +79,7 @@ static int morton_sort(tbld__fbox *box, uint32_t *id, size_t n) {
     for (int d = 0; d < 3; d++) {
       double w = (double)all.hi[d] - all.lo[d], m = 0.5 * ((double)box[i].lo[d] + box[i].hi[d]) - all.lo[d];
       double t = w > 0 ? m / w * 1024 : 0;
-      c[d] = t < 0 ? 0 : t > 1023 ? 1023 : (uint32_t)t;
+      c[d] = !(t > 0) ? 0 : t > 1023 ? 1023 : (uint32_t)t;
     }
     k[i].key = spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2, k[i].he = (uint32_t)i;
   }

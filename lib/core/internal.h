@@ -106,6 +106,10 @@ int tbld__progress_take_jobs(tbld_context *ctx, double *lo, double *hi);
 /* Progress of a loop over items: lo + (hi - lo) * done / total of the stage, reported at every 65,536th item
  * (done a multiple of 65,536; the others cost a test). TBLD_ECANCELED when the callback cancels. */
 int tbld__progress_items(tbld_context *ctx, double lo, double hi, size_t done, size_t total);
+/* Beyond these a coordinate (metres or degrees) or a height is no place on Earth: refused as absurd. */
+#define TBLD__MAX_COORD 1e9
+#define TBLD__MAX_ELEVATION 1e7
+
 /* The stage named name around the call expression (not evaluated when the start is canceled): returns its code. */
 #define TBLD__STAGE(ctx, name, call) \
   tbld__stage_end((ctx), tbld__stage_begin((ctx), (name)) == TBLD_OK ? (call) : TBLD_ECANCELED)

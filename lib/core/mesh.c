@@ -129,8 +129,9 @@ int tbld_mesh_new(tbld_context *ctx, const double *xyz, size_t nverts, const uin
   if (nverts > UINT32_MAX)
     return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_new: %zu vertices exceed the 32-bit index range", nverts);
   for (size_t i = 0; i < 3 * nverts; i++)
-    if (!isfinite(xyz[i]))
-      return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_new: vertex %zu has a non-finite coordinate", i / 3);
+    if (!isfinite(xyz[i]) || fabs(xyz[i]) > TBLD__MAX_COORD)
+      return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_new: vertex %zu has a%s coordinate (%g)", i / 3,
+                         isfinite(xyz[i]) ? "n absurd (beyond 1e9 m)" : " non-finite", xyz[i]);
   for (size_t i = 0; i < 3 * ntris; i++)
     if (tris[i] >= nverts)
       return tbld__error(ctx, TBLD_EINVAL, "tbld_mesh_new: triangle %zu uses vertex %u but there are %zu vertices",

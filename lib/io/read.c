@@ -11,8 +11,6 @@
 #include "../core/versioned.h"
 
 enum { CHUNK = 16 << 20 }; /* bytes read between two progress reports */
-/* A coordinate beyond this (metres, or degrees) is no place on Earth, even in a local CRS: refused. */
-#define ABSURD 1e9
 /* What a pipe or a device may send before it is refused (/dev/zero would fill the memory). */
 #define PIPE_LIMIT ((size_t)1 << 30)
 
@@ -122,7 +120,7 @@ static int read_body(tbld_context *ctx, const char *path, const tbld_read_option
   free(b.data);
   if (rc == TBLD_OK) {
     for (size_t i = 0; i < 3 * s.m.nv; i++)
-      if (!isfinite(s.m.xyz[i]) || fabs(s.m.xyz[i]) > ABSURD) {
+      if (!isfinite(s.m.xyz[i]) || fabs(s.m.xyz[i]) > TBLD__MAX_COORD) {
         rc = tbld__error(ctx, TBLD_EFORMAT, "%s: vertex %zu has a%s coordinate (%g)", path, i / 3,
                          isfinite(s.m.xyz[i]) ? "n absurd (beyond 1e9 m)" : " non-finite", s.m.xyz[i]);
         break;

@@ -129,6 +129,10 @@ static int read_entity(reader *r, dxf *d, entity *e) {
       case 8: copy_value(d, e->layer, sizeof e->layer); break;
       case 70: {
         if (!num(d, &v)) return bad_number(r, d, e);
+        if (v != floor(v) || fabs(v) > 65535) /* a 16-bit integer in DXF */
+          return tbld__error(r->ctx, TBLD_EFORMAT, "%s: line %zu: %s%s%s: the flags (group 70) must be an integer "
+                             "below 65536, got '%.*s'", r->path, d->vline, e->type, *e->handle ? " " : "", e->handle,
+                             (int)(d->vn > 40 ? 40 : d->vn), d->v);
         e->flags = (int)v;
         break;
       }
@@ -183,6 +187,7 @@ static int add_line(reader *r, const entity *e, const double *p, size_t n, doubl
 
 static void note_ignored(reader *r, const char *type) {
   r->nignored++;
+  if (!*type) type = "(unnamed)"; /* strstr finds "" everywhere */
   size_t n = strlen(type);
   for (const char *s = r->ignored; (s = strstr(s, type)); s += n)
     if ((s == r->ignored || s[-1] == ' ') && (s[n] == ' ' || !s[n])) return;

@@ -23,10 +23,6 @@ static inline int tbld__diagonal_sw_ne(double sw, double se, double nw, double n
 /* True if the grid's CRS is geographic (degrees). */
 int tbld__grid_is_geographic(const tbld_grid *g);
 
-/* Beyond these a coordinate (metres or degrees) or a height is no place on Earth: refused as absurd. */
-#define TBLD__MAX_COORD 1e9
-#define TBLD__MAX_ELEVATION 1e7
-
 /* Validates geom and allocates a grid with uninitialised values; records the error on failure. */
 int tbld__grid_alloc(tbld_context *ctx, const tbld_grid_geometry *geom, tbld_grid **out);
 

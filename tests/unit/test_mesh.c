@@ -26,6 +26,12 @@ static void bad_arrays_are_refused(void **state) {
   assert_null(m);
   assert_int_equal(tbld_mesh_new(ctx, tt_cube_xyz, 8, NULL, 2, NULL, NULL, &m), TBLD_EINVAL);
   assert_int_equal(tbld_mesh_new(ctx, tt_cube_xyz, 8, tt_cube_tri, 12, NULL, NULL, NULL), TBLD_EINVAL);
+  /* a coordinate no place on Earth has (found by fuzzing: its bounding boxes overflowed the check) */
+  double far[24];
+  memcpy(far, tt_cube_xyz, sizeof far);
+  far[7] = 1e300;
+  assert_int_equal(tbld_mesh_new(ctx, far, 8, tt_cube_tri, 12, NULL, NULL, &m), TBLD_EINVAL);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "vertex 2 has an absurd"));
   /* an empty mesh is fine */
   assert_int_equal(tbld_mesh_new(ctx, NULL, 0, NULL, 0, NULL, NULL, &m), TBLD_OK);
   assert_int_equal(tbld_mesh_num_triangles(ctx, m), 0);
