@@ -1,4 +1,4 @@
-"""tbld-buildings on Cape Town, Delft and Göteborg (valid closed solids, labels, meshcheck), and bad input."""
+"""tbld-buildings on Cape Town (bundled), Delft and Göteborg (valid closed solids, labels, meshcheck), and bad input."""
 import json
 import re
 import os
@@ -13,7 +13,9 @@ BIN = os.environ.get("TBLD_BIN", "build/bin")
 SHARED = os.environ.get("TBLD_SHARED", "../shared")
 TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
 REAL = os.path.join(SHARED, "data", "real")
-CT = os.path.join(REAL, "capetown-university-estate")
+# the data bundled in the repository (examples/data, NOTICE): tested on a clone without ../shared too
+EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "data")
+CT = os.path.join(EXAMPLES, "capetown")
 DELFT = os.path.join(REAL, "delft-3dfier-testarea", "bgt_pand.geojson")
 MESHCHECK = "/tmp/meshcheck-build/meshcheck"
 
@@ -41,8 +43,7 @@ def meshcheck():
     return MESHCHECK if os.path.exists(MESHCHECK) else None
 
 
-@unittest.skipUnless(os.path.isdir(REAL), "shared data absent: " + REAL)
-class RealFootprints(unittest.TestCase):
+class Solids:
     def solids(self, out, *args):
         rc, _, err = run("tbld-buildings", *args, "-o", out)
         self.assertEqual(rc, 0, err)
@@ -60,31 +61,15 @@ class RealFootprints(unittest.TestCase):
             self.assertEqual(m["components"], r["components"])
         return r, err
 
+
+class CapeTown(Solids, unittest.TestCase):
+    """The bundled Cape Town DEM and footprints (examples/data/capetown)."""
+
     def test_capetown(self):
         r, err = self.solids(tmp("capetown.ply"), "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"),
                              "--footprints-crs", "EPSG:32734", "--terrain", os.path.join(CT, "3318CD_clip_utm34s.tif"))
         self.assertIn("305 footprints", err)
         self.assertLessEqual(r["components"], 305)
-
-    def test_delft_blocks(self):
-        table = tmp("delft.csv")
-        r, err = self.solids(tmp("delft.ply"), "--footprints", DELFT, "--default-height", "9", "--flat-ground", "0",
-                             "--objects", table)
-        self.assertIn("160 footprints", err)
-        with open(table) as f:
-            rows = f.read().splitlines()
-        self.assertEqual(rows[0], "object,id,height,rule")
-        self.assertEqual(len(rows), 161)
-        self.assertTrue(rows[1].startswith('0,"b') and rows[1].endswith(",9.000,default"), rows[1])
-        self.assertLess(r["components"], 60)  # terraced houses merged into blocks
-
-    def test_goteborg_heights_from_dsm(self):
-        g = os.path.join(REAL, "goteborg-kronenhuset")
-        r, err = self.solids(tmp("goteborg.ply"), "--footprints", os.path.join(g, "buildings.shp"), "--terrain",
-                             os.path.join(g, "DEM_KRbig.tif"), "--dsm", os.path.join(g, "DSM_KRbig.tif"),
-                             "--default-height", "10", "--skip-outside")
-        self.assertIn("137 footprints", err)  # two rings with a zero-width cut to a hole are repaired
-        self.assertIn("heights from DSM - DEM: 40 footprints", err)
 
     def test_capetown_joined_with_ustar(self):
         terrain, solids, scene = tmp("ct_terrain.ply"), tmp("ct_solids.ply"), tmp("ct_scene.ply")
@@ -141,6 +126,29 @@ class RealFootprints(unittest.TestCase):
         self.assertEqual(rc, 2)
         self.assertIn("--footprints-crs", err)
         self.assertFalse(os.path.exists(tmp("ct_nocrs.ply")))
+
+
+@unittest.skipUnless(os.path.isdir(REAL), "shared data absent: " + REAL)
+class RealFootprints(Solids, unittest.TestCase):
+    def test_delft_blocks(self):
+        table = tmp("delft.csv")
+        r, err = self.solids(tmp("delft.ply"), "--footprints", DELFT, "--default-height", "9", "--flat-ground", "0",
+                             "--objects", table)
+        self.assertIn("160 footprints", err)
+        with open(table) as f:
+            rows = f.read().splitlines()
+        self.assertEqual(rows[0], "object,id,height,rule")
+        self.assertEqual(len(rows), 161)
+        self.assertTrue(rows[1].startswith('0,"b') and rows[1].endswith(",9.000,default"), rows[1])
+        self.assertLess(r["components"], 60)  # terraced houses merged into blocks
+
+    def test_goteborg_heights_from_dsm(self):
+        g = os.path.join(REAL, "goteborg-kronenhuset")
+        r, err = self.solids(tmp("goteborg.ply"), "--footprints", os.path.join(g, "buildings.shp"), "--terrain",
+                             os.path.join(g, "DEM_KRbig.tif"), "--dsm", os.path.join(g, "DSM_KRbig.tif"),
+                             "--default-height", "10", "--skip-outside")
+        self.assertIn("137 footprints", err)  # two rings with a zero-width cut to a hole are repaired
+        self.assertIn("heights from DSM - DEM: 40 footprints", err)
 
 
 BAD = {

@@ -1,5 +1,6 @@
 """tbld-terrain --contours: OS Terrain 50 SK00 as DXF, Shapefile and GML (valid, one border, no flat
-triangle, DXF and Shapefile the same mesh); the plain text format; bad contour files."""
+triangle, DXF and Shapefile the same mesh), a 2 km clip of it bundled in examples/data/sk00 (terrain, grids
+and a scene, run on a clone without ../shared too); the plain text format; bad contour files."""
 import json
 import os
 import re
@@ -11,6 +12,8 @@ import plyfile
 from test_buildings_cli import REAL, TMP, meshcheck, run
 
 SK00 = os.path.join(REAL, "os-terrain50-sk00-contours")
+CLIP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "data", "sk00",
+                    "sk00_clip.dxf")
 
 
 def tmp(name):
@@ -171,6 +174,63 @@ class SceneOnContours(unittest.TestCase):
         rc, _, err = run("tbld-scene", "--contours", os.path.join(SK00, "SK00_contours.shp"), "--dem", "x.tif",
                          "--footprints", fp, "-o", tmp("both.ply"))
         self.assertEqual(rc, 2)
+
+
+class BundledClip(unittest.TestCase):
+    """SK00 clipped to 403000-405000 E, 303000-305000 N (20 contours at 120-170 m), bundled in the repository."""
+    BOUNDS = "403000,303000,405000,305000"
+
+    def shell(self, out):
+        rc, rep, _ = run("tbld-check", "-q", out)
+        r = json.loads(rep)
+        self.assertTrue(r["valid"], r)
+        self.assertEqual((r["boundary_loops"], r["components"]), (1, 1))
+        return r
+
+    def test_terrain(self):
+        out = tmp("clip.ply")
+        rc, _, err = run("tbld-terrain", "--contours", CLIP, "--bounds", self.BOUNDS, "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("20 contours", err)
+        self.assertIn("0 left", err)
+        self.shell(out)
+        flat, z = flat_faces(out)
+        self.assertEqual(flat, 0)
+        self.assertGreaterEqual(min(z), 110.0)  # levels 120..170: within an interval beyond them
+        self.assertLessEqual(max(z), 180.0)
+
+    def test_grids(self):
+        # a 50 m grid by both methods: 41 x 41 samples, no void, the two within an interval of each other (RMS)
+        grids = {}
+        for method in ("tin", "kriging"):
+            out = tmp("clip_%s.asc" % method)
+            rc, _, err = run("tbld-grid", "--contours", CLIP, "--bounds", self.BOUNDS, "--cell", "50", "--method",
+                             method, "-o", out)
+            self.assertEqual(rc, 0, err)
+            self.assertIn("41 x 41 samples", err)
+            self.assertIn("0 voids", err)
+            with open(out) as f:
+                grids[method] = [float(v) for r in f.read().split("\n")[6:] for v in r.split()]
+            self.assertEqual(len(grids[method]), 41 * 41)
+        d = [a - b for a, b in zip(grids["tin"], grids["kriging"])]
+        self.assertLess((sum(x * x for x in d) / len(d)) ** 0.5, 10.0)
+
+    def test_scene(self):
+        feats = []
+        for i in range(4):
+            x0, y0 = 403500 + 200 * i, 303600 + 150 * i
+            ring = [[x0, y0], [x0 + 12, y0], [x0 + 12, y0 + 9], [x0, y0 + 9], [x0, y0]]
+            feats.append({"type": "Feature", "properties": {"id": i, "height": 7 + i},
+                          "geometry": {"type": "Polygon", "coordinates": [ring]}})
+        fp, out = tmp("clip_houses.geojson"), tmp("clip_scene.ply")
+        with open(fp, "w") as f:
+            json.dump({"type": "FeatureCollection", "features": feats}, f)
+        rc, _, err = run("tbld-scene", "--contours", CLIP, "--bounds", self.BOUNDS, "--footprints", fp,
+                         "--footprints-crs", "EPSG:27700", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("4 footprints", err)
+        self.shell(out)
+        self.assertEqual({f["label"] for f in plyfile.read(out)[1]}, {1, 2, 3})
 
 
 class BadContours(unittest.TestCase):

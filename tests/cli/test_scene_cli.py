@@ -12,7 +12,7 @@ import xml.etree.ElementTree as ET
 import plyfile
 import pngfile
 from test_buildings_cli import TMP, run
-from test_solids_cli import MUNICH, block, on_terrain, write_bumps
+from test_solids_cli import BUNDLED, MUNICH, block, on_terrain, write_bumps
 
 ITU = {"concrete", "brick", "plasterboard", "wood", "glass", "ceiling_board", "chipboard", "plywood", "marble",
        "floorboard", "metal", "very_dry_ground", "medium_dry_ground", "wet_ground"}
@@ -246,13 +246,16 @@ class MunichScene(unittest.TestCase):
         self.assertEqual(len({(x.get("object"), x["material"]) for x in side["shapes"]}), len(shapes))
         self.assertGreater(len({x.get("object") for x in side["shapes"]}), 5)
 
+
+
+class BadParts(unittest.TestCase):
     def test_bad_part_material(self):
         """A Sionna part whose name after -itu_ is no ITU material is bad input, naming the file and the names."""
         src = os.path.join(TMP, "sc_bad_parts")
         shutil.rmtree(src, ignore_errors=True)
         os.makedirs(src)
-        name = sorted(n for n in os.listdir(MUNICH) if n.endswith("-itu_marble.ply"))[0]
-        shutil.copy(os.path.join(MUNICH, name), os.path.join(src, name.replace("marble", "granite")))
+        name = "Frauenkirche-itu_marble.ply"  # bundled in examples/data/munich
+        shutil.copy(os.path.join(BUNDLED, name), os.path.join(src, name.replace("marble", "granite")))
         rc, _, err = run("tbld-solids", src, "--parts-sep", "-itu_", "-o", os.path.join(TMP, "sc_bad.ply"))
         self.assertEqual(rc, 2, err)
         self.assertIn("'granite' is no ITU radio material (one of concrete, brick,", err)

@@ -5,11 +5,13 @@ import json
 import math
 import os
 import re
+import shutil
 import struct
 import subprocess
 import tempfile
 import unittest
 
+import plyfile
 from test_buildings_cli import REAL, meshcheck, run
 
 TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
@@ -80,6 +82,40 @@ def on_terrain(test, asc, solids, name):
     ours = agree(test, scene)
     test.assertTrue(ours["valid"])
     return ours
+
+
+BUNDLED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "data", "munich")
+
+
+class BundledMunich(unittest.TestCase):
+    """Two of the Munich buildings bundled in examples/data (on a clone without ../shared too)."""
+
+    def test_two_buildings_on_a_terrain(self):
+        src, solids, objects = (os.path.join(TMP, "ts_bundled" + x) for x in ("", ".ply", ".csv"))
+        shutil.rmtree(src, ignore_errors=True)
+        os.makedirs(src)
+        for name in ("Alter_Hof.ply", "St__Peter-itu_metal.ply"):
+            shutil.copy(os.path.join(BUNDLED, name), src)
+        rc, _, err = run("tbld-solids", src, "--parts-sep", "-itu_", "--bottom", "-1", "--objects", objects,
+                         "-o", solids)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("2 files, 2 buildings (0 left out)", err)
+        with open(objects) as f:
+            self.assertEqual(f.read().splitlines(), ["object,building", '0,"Alter_Hof"', '1,"St__Peter"'])
+        ours = agree(self, solids)
+        self.assertTrue(ours["valid"] and ours["closed"])
+        mats = {}
+        for face in plyfile.read(solids)[1]:
+            mats.setdefault(face["object"], set()).add(face["material"])
+        self.assertEqual(mats[1], {11})  # St Peter: metal, from its file name
+        self.assertIn(1, mats[0])        # Alter Hof: none given, its walls concrete by default
+        asc = os.path.join(TMP, "ts_bundled_bumps.asc")
+        with open(asc, "w") as f:        # between -0.9 and -0.1 m: under every foot, above the bottoms
+            f.write("ncols 60\nnrows 70\nxllcenter -70\nyllcenter -230\ncellsize 5\n")
+            for j in reversed(range(70)):
+                f.write(" ".join("%.3f" % (-0.5 + 0.35 * math.sin(0.1 * i + 0.07 * j)) for i in range(60)) + "\n")
+        ours = on_terrain(self, asc, solids, "ts_bundled")
+        self.assertEqual(ours["boundary_loops"], 1)  # (St Peter's parts above its roof stay pieces of their own)
 
 
 @unittest.skipUnless(os.path.isdir(MUNICH), "shared data absent: " + MUNICH)

@@ -6,11 +6,16 @@ import subprocess
 import tempfile
 import unittest
 
+import plyfile
+
 BIN = os.environ.get("TBLD_BIN", "build/bin")
 SHARED = os.environ.get("TBLD_SHARED", "../shared")
 TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
 REAL = os.path.join(SHARED, "data", "real")
 FUJI = os.path.join(REAL, "fuji", "fuji_512x512.asc")
+# bundled in the repository (examples/data, NOTICE): tested on a clone without ../shared too
+CAPE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "data", "capetown",
+                    "3318CD_clip_utm34s.tif")
 
 
 def run(*args):
@@ -59,6 +64,46 @@ def read_asc(path):
         elif parts:
             rows.append([float(v) for v in parts])
     return head, rows
+
+
+class CapeTownDem(unittest.TestCase):
+    """The bundled 25 m NGI DEM clip of Cape Town (GeoTIFF, 110 x 129 samples)."""
+
+    def test_full_resolution_and_adaptive(self):
+        full, adaptive = tmp("cape_full.ply"), tmp("cape_1m.ply")
+        rc, _, err = run("tbld-terrain", "--grid", CAPE, "-o", full)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("110 x 129 samples (0 voids)", err)
+        rc, r = check(full)
+        self.assertEqual(rc, 0)
+        self.assertEqual(r["triangles"], 2 * 109 * 128)
+        self.assertTrue(r["valid"] and r["single_border"])
+        rc, _, err = run("tbld-terrain", "--grid", CAPE, "--max-error", "1", "-o", adaptive)
+        self.assertEqual(rc, 0, err)
+        m = re.search(r"(\d+) triangles, 1 border loop\(s\), max error ([0-9.e+-]+)", err)
+        self.assertIsNotNone(m, err)
+        self.assertLessEqual(float(m.group(2)), 1.0)
+        rc, r = check(adaptive)
+        self.assertTrue(r["valid"] and r["single_border"])
+        self.assertEqual(r["triangles"], int(m.group(1)))
+        self.assertLess(r["triangles"], 2 * 109 * 128 / 3)
+
+    def test_contours_closed_or_on_border(self):
+        full, out = tmp("cape_border.ply"), tmp("cape_10.txt")
+        self.assertEqual(run("tbld-terrain", "--grid", CAPE, "-q", "-o", full)[0], 0)
+        xs = [v[0] for v in plyfile.read(full)[0]]
+        ys = [v[1] for v in plyfile.read(full)[0]]
+        rc, _, err = run("tbld-contour", "--grid", CAPE, "--interval", "10", "-o", out)
+        self.assertEqual(rc, 0, err)
+        lines = read_txt_contours(out)
+        self.assertGreater(len(lines), 10)
+        for z, closed, pts in lines:
+            self.assertEqual(z % 10, 0)
+            self.assertTrue(all(p[2] == z for p in pts))
+            if not closed:  # an open contour ends on the outer sample lines
+                for p in (pts[0], pts[-1]):
+                    d = min(abs(p[0] - min(xs)), abs(p[0] - max(xs)), abs(p[1] - min(ys)), abs(p[1] - max(ys)))
+                    self.assertLess(d, 1e-6, p)
 
 
 @unittest.skipUnless(os.path.exists(FUJI), "shared data absent: " + FUJI)
