@@ -110,3 +110,8 @@ set_tests_properties(cli_repro PROPERTIES TIMEOUT 900 ENVIRONMENT
 
 # The fuzz targets over their corpora (tests/fuzz; scripts/fuzz runs them under libFuzzer).
 add_subdirectory(fuzz)
+
+# The examples of docs/cli.md, run on the bundled data: the numbers there must be what the tools print now.
+add_test(NAME docs_examples COMMAND ${TBLD_PYTHON} ${PROJECT_SOURCE_DIR}/docs/make_examples.py --check
+         --bin ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(docs_examples PROPERTIES LABELS "docs" TIMEOUT 600)
