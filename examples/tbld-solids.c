@@ -211,6 +211,7 @@ int main(int argc, char **argv) {
     }
     i = j;
     tbld_mesh *s = NULL, *t = NULL;
+    so.name = key; /* the warnings name the building */
     if (rc == TBLD_OK) rc = tbld_solid_from_mesh(c.ctx, parts, &so, &s, NULL);
     if (rc != TBLD_OK && uo.skip_invalid && rc != TBLD_ENOMEM && rc != TBLD_EIO) {
       cli_info(&c, "warning: building %s left out: %s", key, tbld_context_errmsg(c.ctx));
@@ -232,6 +233,7 @@ int main(int argc, char **argv) {
     cli_fail(&c, "no building mesh among the inputs");
     goto free_all;
   }
+  uo.object_names = (const char *const *)built.v, uo.num_object_names = built.n;
   if (rc == TBLD_OK) rc = tbld_solids_union(c.ctx, all, &uo, &u, &rep);
   double t2 = cli_now();
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;

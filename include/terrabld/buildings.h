@@ -154,10 +154,11 @@ typedef struct tbld_solid_options {
   int extend_bottom;    /**< 1: a downward-facing hole is first extended down to bottom_z: its walls go on in
                              their own planes (a vertical skirt where a wall is flatter than 45 degrees) */
   double bottom_z;      /**< where the skirt ends (below the terrain) */
+  const char *name;     /**< the building's name (its file, its id) in the warnings; NULL (default): none */
   TBLD_ABI_TEST_FIELD
 } tbld_solid_options;
 #define TBLD_SOLID_OPTIONS_VERSION 1
-#define TBLD_SOLID_OPTIONS_INIT {TBLD_SOLID_OPTIONS_VERSION, 0.05, 0, 0.0}
+#define TBLD_SOLID_OPTIONS_INIT {TBLD_SOLID_OPTIONS_VERSION, 0.05, 0, 0.0, NULL}
 /** Sets *s to TBLD_SOLID_OPTIONS_INIT for version (1 <= version <= TBLD_SOLID_OPTIONS_VERSION; TBLD_EINVAL else).
  *  \since 0.1 */
 TBLD_API int tbld_solid_options_init(tbld_solid_options *s, unsigned int version);

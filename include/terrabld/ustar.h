@@ -56,10 +56,13 @@ typedef struct tbld_union_options {
                              by its 3D alpha wrap: a closed 2-manifold that enters no gap or cavity narrower
                              than this (m; 3.0); 0: no repair. \since 0.1 */
   double repair_offset; /**< the wrap lies this far outside the solid's faces (m; 0.05). \since 0.1 */
+  const char *const *object_names; /**< object id i's name (a building's file or id), used by the warnings and
+                                        errors that name a solid; NULL (default): they give the object id */
+  size_t num_object_names;         /**< entries of object_names */
   TBLD_ABI_TEST_FIELD
 } tbld_union_options;
 #define TBLD_UNION_OPTIONS_VERSION 1
-#define TBLD_UNION_OPTIONS_INIT {TBLD_UNION_OPTIONS_VERSION, 0, 0.001, 3.0, 0.05}
+#define TBLD_UNION_OPTIONS_INIT {TBLD_UNION_OPTIONS_VERSION, 0, 0.001, 3.0, 0.05, NULL, 0}
 /** Sets *s to TBLD_UNION_OPTIONS_INIT for version (1 <= version <= TBLD_UNION_OPTIONS_VERSION; TBLD_EINVAL else).
  *  \since 0.1 */
 TBLD_API int tbld_union_options_init(tbld_union_options *s, unsigned int version);

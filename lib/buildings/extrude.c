@@ -85,6 +85,8 @@ static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld
   tbld__lmesh b;
   memset(&b, 0, sizeof b);
   size_t skipped = 0, nmerge = 0;
+  char names[200] = ""; /* the first skipped footprints' ids, for the warning */
+  int more = 0;
   double *roof = tbld__malloc(fp->n + 1, sizeof(double)), *zlow = tbld__malloc(fp->n + 1, sizeof(double));
   size_t *merge = tbld__malloc(fp->n + 1, sizeof(size_t));
   if (!roof || !zlow || !merge) rc = tbld__error(ctx, TBLD_ENOMEM, "out of memory for %zu footprints", fp->n);
@@ -102,6 +104,11 @@ static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld
     if (st == TBLD__OUTSIDE) {
       if (o.skip_outside) {
         skipped++;
+        size_t used = strlen(names);
+        if (!more && used + strlen(f->id) + 5 < sizeof names)
+          snprintf(names + used, sizeof names - used, "%s'%s'", used ? ", " : "", f->id);
+        else
+          more = 1;
         tbld__log(ctx, TBLD_LOG_INFO, "footprint '%s' is not wholly over the terrain: skipped", f->id);
         continue;
       }
@@ -141,7 +148,8 @@ static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld
   if (rc == TBLD_OK) footprint_materials(fp, *out);
   tbld__lmesh_free(&b);
   if (rc == TBLD_OK && skipped)
-    tbld__log(ctx, TBLD_LOG_WARNING, "%zu of %zu footprints skipped: not wholly over the terrain", skipped, fp->n);
+    tbld__log(ctx, TBLD_LOG_WARNING, "%zu of %zu footprints skipped: not wholly over the terrain (%s%s)", skipped, fp->n,
+              names, more ? ", ..." : "");
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
 }
 

@@ -17,7 +17,7 @@ static int from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid 
     return tbld__error(ctx, TBLD_EINVAL, "percentile %g is not in 0-100", percentile);
   double *d = tbld__malloc(A->nx * A->ny, sizeof(double));
   if (!d) return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
-  size_t done = 0, none = 0;
+  size_t done = 0, none = 0, outside = 0;
   for (size_t i = 0; i < fp->n; i++) {
     if (i % 256 == 0 && tbld__progress(ctx, (double)i / (double)fp->n) != TBLD_OK) {
       free(d);
@@ -28,6 +28,10 @@ static int from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid 
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
     for (size_t k = 0; k < f->sizes[0]; k++)
       x0 = fmin(x0, f->xy[2 * k]), x1 = fmax(x1, f->xy[2 * k]), y0 = fmin(y0, f->xy[2 * k + 1]), y1 = fmax(y1, f->xy[2 * k + 1]);
+    if (x0 < A->x0 || y0 < A->y0 || x1 > A->x0 + (double)(A->nx - 1) * A->dx || y1 > A->y0 + (double)(A->ny - 1) * A->dy) {
+      outside++; /* not wholly over the grids: the terrain step refuses it, or skips it (skip_outside) */
+      continue;
+    }
     double i0 = fmax(ceil((x0 - A->x0) / A->dx), 0), i1 = fmin(floor((x1 - A->x0) / A->dx), (double)A->nx - 1);
     double j0 = fmax(ceil((y0 - A->y0) / A->dy), 0), j1 = fmin(floor((y1 - A->y0) / A->dy), (double)A->ny - 1);
     size_t n = 0;
@@ -53,7 +57,8 @@ static int from_surface(tbld_context *ctx, tbld_footprints *fp, const tbld_grid 
     }
   }
   free(d);
-  tbld__log(ctx, TBLD_LOG_INFO, "heights from DSM - DEM: %zu footprints, %zu without a usable value", done, none);
+  tbld__log(ctx, TBLD_LOG_INFO, "heights from DSM - DEM: %zu footprints, %zu without a usable value, %zu not wholly "
+            "over the grids (left to the terrain step)", done, none, outside);
   return tbld__ok(ctx);
 }
 

@@ -185,7 +185,8 @@ int tbld_solid_from_mesh(tbld_context *ctx, const tbld_mesh *parts, const tbld_s
   tbld_mesh_free(w);
   if (rc == TBLD_OK) tbld__give_solid_report(report, &rep);
   if (rc == TBLD_OK && rep.open_holes)
-    tbld__log(ctx, TBLD_LOG_WARNING, "solid from mesh: %zu of %zu holes left open (not planar within %g m, or not "
-                                     "simple)", rep.open_holes, rep.holes, o.plane_tol);
+    tbld__log(ctx, TBLD_LOG_WARNING, "solid from mesh%s%s%s: %zu of %zu holes left open (not planar within %g m, or "
+                                     "not simple)", o.name ? " '" : "", o.name ? o.name : "", o.name ? "'" : "",
+              rep.open_holes, rep.holes, o.plane_tol);
   return rc == TBLD_OK ? tbld__ok(ctx) : rc;
 }

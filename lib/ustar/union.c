@@ -17,6 +17,7 @@ typedef struct {
   size_t *moved;        /* per group: vertex copies made where solids touch along an edge or at a corner */
   uint8_t *fate;        /* per solid, in group order: 1 joined once grown by gap, 2 left out (its join was not valid) */
   double gap;
+  const tbld_union_options *o; /* for the names of the objects */
   size_t big;           /* a group of this many solids or more is made as a tree on the worker threads */
   /* group g's unions of ranges of solids made so far, by node of its tree of halves (root 0, children 2k + 1
    * and 2k + 2), from memo[4 (goff[g] + g)]: a failed join of a range then adds its halves without making
@@ -26,6 +27,16 @@ typedef struct {
   /* per group: 1 when each join is checked in full (its union checked near the cuts failed the full check) */
   uint8_t *strict;
 } groups;
+
+/* Who solid s of object obj is, for a message: "building 'NAME' (solid 3)" when the options name the
+ * object, else "solid 3 (object 7)". */
+static const char *who(const tbld_union_options *o, size_t s, int32_t obj, char *buf, size_t n) {
+  if (o->object_names && obj >= 0 && (size_t)obj < o->num_object_names && o->object_names[obj])
+    snprintf(buf, n, "building '%s' (solid %zu)", o->object_names[obj], s);
+  else
+    snprintf(buf, n, "solid %zu (object %d)", s, (int)obj);
+  return buf;
+}
 
 /* The node of range [lo, hi) in the tree of halves of a group of n solids. */
 static size_t node_of(size_t n, size_t lo, size_t hi) {
@@ -134,6 +145,7 @@ static int mend_unfit(tbld_context *ctx, size_t i, void *user) {
   tbld_mesh **piece = M->piece + s;
   int32_t obj = object_of(*piece);
   size_t nt = (*piece)->nt;
+  char name[320];
   if (o->repair_alpha > 0) {
     tbld_mesh *w = NULL;
     int ok = 0, rc = tbld__solid_wrap(ctx, *piece, o->repair_alpha, o->repair_offset, obj, &w);
@@ -141,8 +153,8 @@ static int mend_unfit(tbld_context *ctx, size_t i, void *user) {
     if (rc == TBLD_OK) rc = solid_ok(ctx, w, &ok, NULL);
     else tbld__ok(ctx);
     if (rc == TBLD_OK && ok) {
-      tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) %s: replaced by its alpha wrap "
-                "(%zu faces, %g m outside)", s, (int)obj, nt, M->why[i], w->nt, o->repair_offset);
+      tbld__log(ctx, TBLD_LOG_WARNING, "solid union: %s, %zu faces, %s: replaced by its alpha wrap (%zu faces, %g m "
+                "outside)", who(o, s, obj, name, sizeof name), nt, M->why[i], w->nt, o->repair_offset);
       tbld_mesh_free(*piece), *piece = w;
       M->fate[i] = 1;
       return TBLD_OK;
@@ -152,9 +164,10 @@ static int mend_unfit(tbld_context *ctx, size_t i, void *user) {
   }
   const char *also = o->repair_alpha > 0 ? ", and its alpha wrap is not valid" : "";
   if (!o->skip_invalid)
-    return tbld__error(ctx, TBLD_ENONMANIFOLD, "solid union: solid %zu (object %d) is %s%s: not a closed oriented "
-                       "2-manifold without self-intersections (run tbld-check on it, or skip such solids)", s, (int)obj, M->why[i], also);
-  tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d, %zu faces) left out: %s%s", s, (int)obj, nt,
+    return tbld__error(ctx, TBLD_ENONMANIFOLD, "solid union: %s is %s%s: not a closed oriented 2-manifold without "
+                       "self-intersections (run tbld-check on it, or skip such solids)", who(o, s, obj, name, sizeof name),
+                       M->why[i], also);
+  tbld__log(ctx, TBLD_LOG_WARNING, "solid union: %s, %zu faces, left out: %s%s", who(o, s, obj, name, sizeof name), nt,
             M->why[i], also);
   tbld_mesh_free(*piece), *piece = NULL;
   M->fate[i] = 2;
@@ -250,8 +263,9 @@ static int add_one(tbld_context *ctx, groups *G, size_t g, size_t i, tbld_mesh *
   } else if (rc == TBLD_OK) {
     *fate = 2;
     memo_forget(G, g, i);
-    tbld__log(ctx, TBLD_LOG_WARNING, "solid union: solid %zu (object %d) left out: joined to the solids it overlaps "
-              "it gives a defect (walls that nearly coincide)", G->gsol[G->goff[g] + i], (int)object_of(s));
+    char name[320];
+    tbld__log(ctx, TBLD_LOG_WARNING, "solid union: %s left out: joined to the solids it overlaps it gives a defect "
+              "(walls that nearly coincide)", who(G->o, G->gsol[G->goff[g] + i], object_of(s), name, sizeof name));
   }
   return rc;
 }
@@ -515,7 +529,7 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     G.result = tbld__calloc(ngroups + 1, sizeof(tbld_mesh *));
     G.moved = tbld__calloc(ngroups + 1, sizeof(size_t));
     G.fate = tbld__calloc(nkept + 1, 1);
-    G.gap = o.touch_gap;
+    G.gap = o.touch_gap, G.o = &o;
     G.big = ctx->test.union_big_group > 0 ? (size_t)ctx->test.union_big_group : BIG_GROUP;
     G.memo = tbld__calloc(4 * (nkept + ngroups) + 1, sizeof(tbld_mesh *));
     G.memo_moved = tbld__malloc(4 * (nkept + ngroups) + 1, sizeof(size_t));

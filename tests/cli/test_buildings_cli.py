@@ -148,7 +148,8 @@ class RealFootprints(Solids, unittest.TestCase):
                              os.path.join(g, "DEM_KRbig.tif"), "--dsm", os.path.join(g, "DSM_KRbig.tif"),
                              "--default-height", "10", "--skip-outside")
         self.assertIn("137 footprints", err)  # two rings with a zero-width cut to a hole are repaired
-        self.assertIn("heights from DSM - DEM: 40 footprints", err)
+        self.assertIn("heights from DSM - DEM: 24 footprints, 1 without a usable value, 112 not wholly over the grids", err)
+        self.assertIn("112 of 137 footprints skipped: not wholly over the terrain ('0', '1',", err)
 
 
 BAD = {
@@ -166,6 +167,27 @@ class BadInput(unittest.TestCase):
             f.write('{"type":"FeatureCollection","crs":{"type":"name","properties":{"name":"EPSG:32633"}},'
                     '"features":[{"type":"Feature","properties":%s,"geometry":%s}]}' % (props, geometry))
         return path
+
+    def test_skip_outside_before_the_heights(self):
+        """Footprints outside the grids are left to the terrain step, which skips them by id with --skip-outside;
+        the DSM step neither warns about them nor counts them as without a height."""
+        dem, dsm, fp = tmp("so_dem.asc"), tmp("so_dsm.asc"), tmp("so_fp.geojson")
+        for path, high in ((dem, 10), (dsm, 22)):
+            with open(path, "w") as f:
+                f.write("ncols 20\nnrows 20\nxllcorner 0\nyllcorner 0\ncellsize 5\n")
+                f.write("".join(" ".join(str(high if 3 <= i <= 8 and 11 <= j <= 16 else 10) for i in range(20)) + "\n"
+                                for j in range(20)))
+        sq = lambda x, y, d: [[x, y], [x + d, y], [x + d, y + d], [x, y + d], [x, y]]
+        feats = [{"type": "Feature", "properties": {"id": k}, "geometry": {"type": "Polygon", "coordinates": [r]}}
+                 for k, r in (("in", sq(22, 22, 15)), ("24", sq(150, 150, 10)), ("edge", sq(90, 40, 20)))]
+        with open(fp, "w") as f:
+            json.dump({"type": "FeatureCollection", "features": feats}, f)
+        rc, _, err = run("tbld-buildings", "--footprints", fp, "--footprints-crs", "EPSG:32633", "--terrain", dem,
+                         "--dsm", dsm, "--skip-outside", "-o", tmp("so.ply"))
+        self.assertEqual(rc, 0, err)
+        self.assertNotIn("no height", err)
+        self.assertIn("1 footprints, 0 without a usable value, 2 not wholly over the grids", err)
+        self.assertIn("2 of 3 footprints skipped: not wholly over the terrain ('24', 'edge')", err)
 
     def test_invalid_footprints_named(self):
         for name, (geom, why) in BAD.items():

@@ -136,10 +136,10 @@ class Munich(unittest.TestCase):
         self.assertIn("%d files" % nfiles, err)
         self.assertGreater(joined, nsolids / 2)     # most stand in blocks of shared walls
         self.assertEqual(unfit, 0)                  # those that intersect themselves or are open are wrapped
-        wrapped = re.findall(r"solid \d+ \(object -?\d+, \d+ faces\) [a-z -]+: replaced by its alpha wrap", err)
+        wrapped = re.findall(r"building '[^']+' \(solid \d+\), \d+ faces, [a-z -]+: replaced by its alpha wrap", err)
         self.assertEqual(len(wrapped), repaired, "each one named")
         self.assertEqual(not_joined, 0)             # nearly coinciding walls are joined once grown 1 mm
-        named = re.findall(r"solid \d+ \(object -?\d+[^)]*\) left out", err)
+        named = re.findall(r"building '[^']+' \(solid \d+\)(?:, \d+ faces,)? left out", err)
         self.assertEqual(len(named), unfit + not_joined, "each one named")
         with open(objects) as f:
             self.assertEqual(len(f.read().splitlines()), 1 + buildings)
@@ -215,7 +215,7 @@ class BadInput(unittest.TestCase):
         # by default it is wrapped: a thin closed slab around the sheet
         rc, _, err = run("tbld-solids", sheet, box, "-o", out)
         self.assertEqual(rc, 0, err)
-        self.assertIn("solid 0 (object 0, 2 faces) not closed: replaced by its alpha wrap", err)
+        self.assertRegex(err, r"building '[^']*' \(solid 0\), 2 faces, not closed: replaced by its alpha wrap")
         self.assertIn("1 unfit repaired, 0 left out", err)
         rc, _, err = run("tbld-solids", sheet, "--repair-alpha", "-1", "-o", out)
         self.assertEqual((rc, "--repair-alpha wants" in err), (2, True))

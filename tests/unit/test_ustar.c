@@ -368,6 +368,11 @@ static void solids_union(void **state) {
   assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, NULL), TBLD_ENONMANIFOLD);
   assert_non_null(strstr(tbld_context_errmsg(ctx), "solid 1 (object 1)"));
   assert_null(u);
+  const char *names[] = {"closed box", "open box"}; /* named by the caller: the messages use the names */
+  o.object_names = names, o.num_object_names = 2;
+  assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, NULL), TBLD_ENONMANIFOLD);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "building 'open box' (solid 1) is not closed"));
+  o.object_names = NULL, o.num_object_names = 0;
   o.skip_invalid = 1;
   assert_int_equal(tbld_solids_union(ctx, cut, &o, &u, &rep), TBLD_OK);
   assert_true(rep.solids == 2 && rep.left_out == 1 && rep.pieces == 1);

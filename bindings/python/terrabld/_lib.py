@@ -121,7 +121,7 @@ class UstarReport(ctypes.Structure):
 
 class SolidOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("plane_tol", ctypes.c_double), ("extend_bottom", ctypes.c_int),
-                ("bottom_z", ctypes.c_double)]
+                ("bottom_z", ctypes.c_double), ("name", ctypes.c_char_p)]
 
 
 class SolidReport(ctypes.Structure):
@@ -131,7 +131,8 @@ class SolidReport(ctypes.Structure):
 
 class UnionOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("skip_invalid", ctypes.c_int), ("touch_gap", ctypes.c_double),
-                ("repair_alpha", ctypes.c_double), ("repair_offset", ctypes.c_double)]
+                ("repair_alpha", ctypes.c_double), ("repair_offset", ctypes.c_double),
+                ("object_names", ctypes.POINTER(ctypes.c_char_p)), ("num_object_names", ctypes.c_size_t)]
 
 
 class UnionReport(ctypes.Structure):

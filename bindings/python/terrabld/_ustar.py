@@ -22,22 +22,30 @@ def ustar(a, b, keep_a="pos", keep_b="pos"):
     return Mesh(out), _fields(rep)
 
 
-def solid_from_mesh(parts, bottom_z=None, plane_tol=0.05):
+def solid_from_mesh(parts, bottom_z=None, plane_tol=0.05, name=None):
     """One building's third-party Mesh made a closed solid (welded, planar holes capped, normals outward; with
-    bottom_z, an open bottom extended down to it first). Returns (Mesh, report)."""
+    bottom_z, an open bottom extended down to it first); name (its file, its id) is what the warnings call it.
+    Returns (Mesh, report)."""
     o = SolidOptions(version=1, plane_tol=plane_tol, extend_bottom=int(bottom_z is not None),
-                     bottom_z=bottom_z if bottom_z is not None else 0.0)
+                     bottom_z=bottom_z if bottom_z is not None else 0.0,
+                     name=None if name is None else str(name).encode())
     rep = SolidReport(version=1)
     out = ctypes.c_void_p()
     _call(lib.tbld_solid_from_mesh(_ctx(), parts._ptr, ctypes.byref(o), ctypes.byref(out), ctypes.byref(rep)))
     return Mesh(out), _fields(rep)
 
 
-def solids_union(solids, skip_invalid=False, touch_gap=0.001, repair_alpha=3.0, repair_offset=0.05):
+def solids_union(solids, skip_invalid=False, touch_gap=0.001, repair_alpha=3.0, repair_offset=0.05, names=None):
     """The union of the closed solids in one Mesh (each connected piece a solid; they may overlap or share
-    walls; an unfit one is replaced by its alpha wrap unless repair_alpha is 0). Returns (Mesh, report)."""
+    walls; an unfit one is replaced by its alpha wrap unless repair_alpha is 0). names[i] (a building's file or
+    id) is what the warnings and errors call the solids of object i. Returns (Mesh, report)."""
     o = UnionOptions(version=1, skip_invalid=int(bool(skip_invalid)), touch_gap=touch_gap, repair_alpha=repair_alpha,
                      repair_offset=repair_offset)
+    if names is not None:
+        if isinstance(names, (str, bytes)):
+            raise InvalidArgument(-1, "names must be a sequence of names, one per object id, not one string")
+        arr = (ctypes.c_char_p * len(names))(*[str(n).encode() for n in names])
+        o.object_names, o.num_object_names = arr, len(names)
     rep = UnionReport(version=1)
     out = ctypes.c_void_p()
     _call(lib.tbld_solids_union(_ctx(), solids._ptr, ctypes.byref(o), ctypes.byref(out), ctypes.byref(rep)))

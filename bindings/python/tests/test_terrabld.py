@@ -324,6 +324,13 @@ class TestBuildings(unittest.TestCase):
         self.assertTrue(m.check()["valid"] and m.check()["closed"])
         m, rep = terrabld.solids_union(open_cube, skip_invalid=True, repair_alpha=0)
         self.assertEqual((rep["repaired"], rep["left_out"], m.num_triangles), (0, 1, 0))
+        # the messages call a solid by the name of its object
+        named = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:10], objects=[0] * 10)
+        with self.assertRaises(terrabld.Error) as e:
+            terrabld.solids_union(named, repair_alpha=0, names=["north block"])
+        self.assertIn("building 'north block' (solid 0) is not closed", str(e.exception))
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.solids_union(named, names="north block")
         with self.assertRaises(terrabld.InvalidArgument):
             terrabld.ustar(a, b, keep_a="up")
         sheet = terrabld.Mesh.from_arrays(CUBE_V, CUBE_T[:10])  # a cube without one side
