@@ -245,15 +245,39 @@ static int documented(const char *usage, const char *a) {
 }
 
 static char **split_argv;
-static void free_split_argv(void) { free(split_argv); }
+static char *operand_copy[64]; /* the operands as_operand() made ("./-name"), freed with split_argv */
+static int noperand_copies;
+static void free_split_argv(void) {
+  free(split_argv);
+  for (int i = 0; i < noperand_copies; i++) free(operand_copy[i]);
+}
+
+/* An operand after "--" that starts with '-': the same path with "./" before it, so no tool takes it for an
+ * option (operands are paths). Kept for the process's life, as argv is. */
+static char *as_operand(char *a) {
+  if (a[0] != '-' || noperand_copies == (int)(sizeof operand_copy / sizeof *operand_copy)) return a;
+  size_t n = strlen(a);
+  char *p = malloc(n + 3);
+  if (!p) return a;
+  memcpy(p, "./", 2), memcpy(p + 2, a, n + 1);
+  return operand_copy[noperand_copies++] = p;
+}
 
 char **cli_args(int *argc, char **argv) {
   int n = 0;
   for (int i = 0; i < *argc; i++) n += 1 + (i && !strncmp(argv[i], "--", 2) && strchr(argv[i], '=') != NULL);
   char **v = malloc(((size_t)n + 1) * sizeof *v);
   if (!v) return argv;
-  int k = 0;
+  int k = 0, operands = 0;
   for (int i = 0; i < *argc; i++) {
+    if (operands) { /* after "--": operands only, even those that start with '-' */
+      v[k++] = as_operand(argv[i]);
+      continue;
+    }
+    if (i && !strcmp(argv[i], "--")) {
+      operands = 1;
+      continue;
+    }
     char *eq = i && !strncmp(argv[i], "--", 2) ? strchr(argv[i], '=') : NULL;
     v[k++] = argv[i];
     if (eq) *eq = '\0', v[k++] = eq + 1; /* --opt=value: the flag, then its value */

@@ -38,7 +38,7 @@ EXPECTED_DEFECT = {
 
 
 TOOLS = ["tbld-check", "tbld-convert", "tbld-terrain", "tbld-contour", "tbld-grid", "tbld-buildings", "tbld-ustar",
-         "tbld-scene", "tbld-solids", "tbld-simplify", "tbld-preview"]
+         "tbld-scene", "tbld-solids", "tbld-simplify", "tbld-preview", "tbld-minimal"]
 
 
 class EveryTool(unittest.TestCase):
@@ -51,10 +51,25 @@ class EveryTool(unittest.TestCase):
             rc, out, _ = run(tool, "--help")
             self.assertEqual(rc, 0, tool)
             self.assertIn("usage: %s" % tool, out)
+            self.assertIn("-h, --help", out, tool)
+            rc, out, _ = run(tool, "-h")
+            self.assertEqual((rc, "usage: %s" % tool in out), (0, True), tool)
             for args in (["--bogus"], ["--bogus", "x"], ["--bogus=1"]):
                 rc, _, err = run(tool, *args)
                 self.assertEqual(rc, 2, (tool, args, err))
                 self.assertIn("unknown option '--bogus'", err, (tool, args))
+
+    def test_double_dash_ends_options(self):
+        """After "--" every argument is an operand, even one that starts with '-' (a file named -cube.off)."""
+        with open(data("cube_closed.off")) as f, open(os.path.join(TMP, "-cube.off"), "w") as g:
+            g.write(f.read())
+        for args, rc in ((["tbld-check", "-q", "--", "-cube.off"], 0), (["tbld-check", "-q", "-cube.off"], 2),
+                         (["tbld-convert", "-q", "-o", "cube2.ply", "--", "-cube.off"], 0),
+                         (["tbld-minimal", "--", "-tet.ply"], 0)):
+            p = subprocess.run([os.path.abspath(os.path.join(BIN, args[0]))] + args[1:], cwd=TMP, capture_output=True,
+                               text=True)
+            self.assertEqual(p.returncode, rc, (args, p.stderr))
+        self.assertTrue(os.path.exists(os.path.join(TMP, "-tet.ply")))
 
     def test_objects_and_output_apart(self):
         """-o and --objects naming one file is bad usage (it used to exit 0 with the mesh replaced by the CSV)."""
