@@ -124,6 +124,29 @@ int cli_same_output(const char *prog, const char *a, const char *flag_a, const c
 /* The ITU material names, comma separated, for messages (static). */
 const char *cli_material_names(void);
 
+/* The terrain flags shared by tbld-terrain and tbld-scene (cli_stages.c): --max-error M, --max-triangles N,
+ * --voids holes|fill, --window X0,Y0,X1,Y1. 1 consumed, 0 not one, -1 bad value (said). */
+#define CLI_TERRAIN_HELP                                                                                   \
+  "  --max-error M      adaptive: every sample within M vertically (default: full resolution)\n"          \
+  "  --max-triangles N  adaptive: at most N triangles\n"                                                  \
+  "  --voids holes|fill holes (default): a void is a hole; fill: voids filled smoothly, one border\n"      \
+  "  --window X0,Y0,X1,Y1  keep the samples inside this rectangle (grid CRS, after reprojection)\n"
+int cli_terrain_option(int argc, char **argv, int *i, tbld_terrain_options *to, const char *prog);
+/* --origin X,Y,Z|auto (NULL: nothing) into the mesh writer's options (auto: m's box's minimum corner rounded
+ * down to the kilometre) and, for X,Y,Z, the scene writer's (auto keeps a scene's own centre). Says what is
+ * wrong; returns a TBLD_* code. */
+int cli_origin_ok(const char *prog, const char *origin); /* 0 (said) when origin is neither X,Y,Z nor auto */
+int cli_origin(const cli *c, const tbld_mesh *m, const char *origin, tbld_write_options *wo, tbld_scene_options *so);
+/* --dsm: heights of the footprints without one from the surface model dsm less the DEM, then the fallback
+ * height (> 0) for those still without. Says what is wrong; returns a TBLD_* code. */
+int cli_dsm_heights(const cli *c, tbld_footprints *fp, const char *dsm, const tbld_grid *dem, double percentile,
+                    double fallback);
+/* --objects: the CSV of object, id, height, rule of every footprint, written to a temporary and renamed;
+ * 0 on success. */
+int cli_write_objects(const char *path, tbld_context *ctx, const tbld_footprints *fp);
+/* --flat-ground Z without a DEM: a flat grid at z under the footprints' box and a margin, in their CRS. */
+int cli_flat_ground(const cli *c, const tbld_footprints *fp, double z, tbld_grid **out);
+
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);
 

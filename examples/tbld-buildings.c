@@ -38,28 +38,6 @@ static const char usage[] =
     "  -h, --help             this text\n"
     "Exit status: 0 done, 1 the solids fail their check (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
-/* object,id,height,rule for every footprint, written to a temporary and renamed. */
-static int write_objects(const char *path, tbld_context *ctx, const tbld_footprints *fp) {
-  static const char *const rules[] = {"unknown", "attribute", "levels", "default", "given", "surface"};
-  char tmp[4096];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) return -1;
-  fputs("object,id,height,rule\n", f);
-  for (size_t i = 0; i < tbld_footprints_count(ctx, fp); i++) {
-    int r = tbld_footprints_height_rule(ctx, fp, i);
-    fprintf(f, "%zu,\"", i);
-    for (const char *s = tbld_footprints_id(ctx, fp, i); *s; s++) fputs(*s == '"' ? "\"\"" : (char[2]){*s, 0}, f);
-    fprintf(f, "\",%.3f,%s\n", tbld_footprints_height(ctx, fp, i), rules[r >= 0 && r <= 5 ? r : 0]);
-  }
-  int bad = ferror(f) | fclose(f);
-  if (bad || rename(tmp, path) != 0) {
-    remove(tmp);
-    return -1;
-  }
-  return 0;
-}
-
 static int has_mesh_ext(const char *p) {
   return tbld_format_from_path(p) != TBLD_FORMAT_AUTO;
 }
@@ -147,7 +125,7 @@ int main(int argc, char **argv) {
   if (cli_same_output("tbld-buildings", outp, "-o", objects, "--objects")) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-buildings", quiet) != CLI_OK) return CLI_INTERNAL;
-  tbld_grid *g = NULL, *s = NULL;
+  tbld_grid *g = NULL;
   tbld_mesh *tm = NULL, *out = NULL;
   tbld_footprints *fp = NULL;
   int rc = TBLD_OK;
@@ -157,20 +135,12 @@ int main(int argc, char **argv) {
   double fallback = fo.default_height;
   if (dsm) fo.default_height = -1; /* the surface model first, the default height only where it gives none */
   if (rc == TBLD_OK) rc = tbld_footprints_read(c.ctx, fpath, &fo, &fp);
-  if (rc == TBLD_OK && dsm) {
-    if (!g) rc = cli_fail(&c, "--dsm needs --terrain to be a grid (the DEM)") ? TBLD_EINVAL : TBLD_EINVAL;
-    else {
-      tbld_grid_read_options go = TBLD_GRID_READ_OPTIONS_INIT;
-      rc = tbld_grid_read(c.ctx, dsm, &go, &s);
-      if (rc == TBLD_OK) rc = tbld_footprints_heights_from_surface(c.ctx, fp, s, g, dsm_p, 0);
-      if (rc == TBLD_OK && fallback > 0) rc = tbld_footprints_default_heights(c.ctx, fp, fallback);
-    }
-  }
+  if (rc == TBLD_OK && dsm) rc = cli_dsm_heights(&c, fp, dsm, g, dsm_p, fallback);
   if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, g, tm, &eo, &out);
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, out, NULL, &r);
   if (rc == TBLD_OK) rc = cli_write(&c, out, outp, NULL, NULL);
-  if (rc == TBLD_OK && objects && write_objects(objects, c.ctx, fp) != 0) {
+  if (rc == TBLD_OK && objects && cli_write_objects(objects, c.ctx, fp) != 0) {
     cli_fail(&c, "%s: cannot write the object table", objects);
     rc = TBLD_EIO;
   }
@@ -182,7 +152,7 @@ int main(int argc, char **argv) {
              r.closed ? "valid and closed" : "NOT valid and closed", outp);
     if (!r.closed) status = CLI_FAILED_CHECK, cli_fail(&c, "the solids are not valid closed shells (run tbld-check)");
   }
-  tbld_mesh_free(out), tbld_mesh_free(tm), tbld_footprints_free(fp), tbld_grid_free(g), tbld_grid_free(s);
+  tbld_mesh_free(out), tbld_mesh_free(tm), tbld_footprints_free(fp), tbld_grid_free(g);
   cli_done(&c);
   return status;
 }

@@ -60,6 +60,7 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
+  if (!cli_origin_ok("tbld-convert", origin)) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-convert", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
@@ -73,21 +74,7 @@ int main(int argc, char **argv) {
   ro.weld = weld;
   tbld_mesh *m = NULL;
   int rc = tbld_mesh_read(c.ctx, in, &ro, &m);
-  if (rc == TBLD_OK && origin && !(cli_is_scene(outp) && !strcmp(origin, "auto"))) {
-    wo.use_origin = 1;
-    if (!strcmp(origin, "auto")) {
-      double b[6];
-      rc = tbld_mesh_bbox(c.ctx, m, b);
-      for (int k = 0; k < 3; k++) wo.origin[k] = (double)(long long)(b[k] / 1000.0) * 1000.0;
-    } else if (!cli_parse_xyz(origin, wo.origin)) {
-      tbld_mesh_free(m);
-      cli_fail(&c, "--origin wants X,Y,Z or auto, got '%s'", origin);
-      cli_done(&c);
-      return CLI_BAD_INPUT;
-    }
-  }
-  so.use_origin = wo.use_origin;
-  memcpy(so.origin, wo.origin, sizeof so.origin);
+  if (rc == TBLD_OK) rc = cli_origin(&c, m, origin, &wo, &so);
   if (rc == TBLD_OK) rc = cli_write(&c, m, outp, &wo, &so);
   size_t nedges = 0;
   if (rc == TBLD_OK && edges) rc = cli_write_edges(&c, m, edges, &nedges);

@@ -15,18 +15,25 @@
 static const char usage[] =
     "usage: tbld-scene --dem FILE --footprints FILE [options] (-o OUT | --sionna DIR)\n"
     "       tbld-scene --contours FILE --footprints FILE [options] (-o OUT | --sionna DIR)\n"
+    "       tbld-scene --flat-ground Z --footprints FILE [options] (-o OUT | --sionna DIR)\n"
     "       tbld-scene --demo (-o OUT | --sionna DIR)\n"
     "The whole pipeline: the terrain of the DEM or the contours, the buildings of the footprints standing on\n"
     "it, joined by U* into one shell (terrain outside the solids, solids above the terrain), simplified (as tbld-simplify),\n"
     "checked, written.\n"
-    "  --dem FILE            elevation grid (as tbld-terrain --grid)\n"
-    "  --max-error M         adaptive terrain within M (default full resolution)\n"
+    "  --dem FILE            elevation grid (as tbld-terrain --grid, also --grid), with --grid-crs, --crs,\n"
+    "                        --band, --terrain-rgb\n"
+    "  --max-error M         adaptive terrain within M (default full resolution); also --max-triangles,\n"
+    "                        --voids, --window (as tbld-terrain)\n"
+    "  --flat-ground Z       no DEM: a flat ground at height Z under the footprints (and a margin around them)\n"
     "  --contours FILE       contour lines instead of a DEM (as tbld-terrain --contours), with --layer,\n"
     "                        --elev-attr, --bounds, --boundary, --snap, --densify, --keep-flat\n"
     "  --footprints FILE     building footprints (as tbld-buildings), with --footprints-crs, --height-attr,\n"
     "                        --levels-attr, --floor-height, --default-height, --ground, --base-margin,\n"
-    "                        --material-attr, --roof-material-attr, --material-map,\n"
-    "                        --skip-outside, --skip-invalid\n"
+    "                        --min-height-attr, --material-attr, --roof-material-attr, --material-map,\n"
+    "                        --dsm, --dsm-percentile, --skip-outside, --skip-invalid\n"
+    "  --objects FILE        also write a CSV of object, id, height, rule (as tbld-buildings)\n"
+    "  --origin X,Y,Z|auto   subtract a local origin in the output file (auto: the rounded minimum corner; a\n"
+    "                        scene's default is the centre of its box); STL keeps its precision so\n"
     "  --tol-terrain M       simplification: terrain within M (default --max-error, else 0.5)\n"
     "  --tol-buildings M     walls and roofs within M (0.1)\n"
     "  --min-angle DEG       refine the simplified faces to DEG where the input allows (default 1)\n"
@@ -47,7 +54,10 @@ static const char usage[] =
 
 int main(int argc, char **argv) {
   argv = cli_args(&argc, argv);
-  const char *dem = NULL, *fpath = NULL, *outp = NULL, *sionna = NULL, *edges = NULL, *preview = NULL;
+  const char *fpath = NULL, *outp = NULL, *sionna = NULL, *edges = NULL, *preview = NULL, *dsm = NULL;
+  const char *objects = NULL, *origin = NULL;
+  cli_grid_args ga = CLI_GRID_ARGS_INIT;
+  double dsm_p = 90, flat_z = NAN;
   tbld_scene_options sco = TBLD_SCENE_OPTIONS_INIT;
   cli_contour_args ca = CLI_CONTOUR_ARGS_INIT;
   tbld_footprints_read_options fo = TBLD_FOOTPRINTS_READ_OPTIONS_INIT;
@@ -62,6 +72,8 @@ int main(int argc, char **argv) {
     const char *a = argv[i];
     int k = cli_contour_option(argc, argv, &i, &ca, "tbld-scene");
     if (!k) k = cli_scene_option(argc, argv, &i, &sco, "tbld-scene");
+    if (!k) k = cli_grid_option(argc, argv, &i, &ga, "tbld-scene");
+    if (!k) k = cli_terrain_option(argc, argv, &i, &to, "tbld-scene");
     if (k < 0) return CLI_BAD_INPUT;
     if (k) continue;
     int flag = 1; /* the flags without a value */
@@ -78,7 +90,13 @@ int main(int argc, char **argv) {
     if (c == CLI_ARG_TAKEN) continue;
     double d = 0;
     int num = cli_parse_double(v, &d) && isfinite(d);
-    if (!strcmp(a, "--dem")) dem = v;
+    if (!strcmp(a, "--dem")) ga.path = v;
+    else if (!strcmp(a, "--dsm")) dsm = v;
+    else if (!strcmp(a, "--objects")) objects = v;
+    else if (!strcmp(a, "--origin")) origin = v;
+    else if (!strcmp(a, "--min-height-attr")) fo.min_height_attr = v;
+    else if (!strcmp(a, "--flat-ground") && num) flat_z = d;
+    else if (!strcmp(a, "--dsm-percentile") && num && d >= 0 && d <= 100) dsm_p = d;
     else if (!strcmp(a, "--footprints")) fpath = v;
     else if (!strcmp(a, "--footprints-crs")) fo.crs = v;
     else if (!strcmp(a, "--height-attr")) fo.height_attr = v;
@@ -99,10 +117,9 @@ int main(int argc, char **argv) {
       *(a[6] == 't' ? &tol_terrain : &tol_buildings) = d;
     } else if (!strcmp(a, "--min-angle") && num && d >= 0 && d <= 35) {
       qo.min_angle = d;
-    } else if ((!strcmp(a, "--max-error") || !strcmp(a, "--floor-height") || !strcmp(a, "--default-height") ||
-                !strcmp(a, "--base-margin")) && num && d > 0) {
-      if (a[2] == 'm') to.max_error = d;
-      else if (a[2] == 'f') fo.floor_height = d;
+    } else if ((!strcmp(a, "--floor-height") || !strcmp(a, "--default-height") || !strcmp(a, "--base-margin")) &&
+               num && d > 0) {
+      if (a[2] == 'f') fo.floor_height = d;
       else if (a[2] == 'd') fo.default_height = d;
       else eo.base_margin = d;
     } else {
@@ -112,20 +129,27 @@ int main(int argc, char **argv) {
 
   }
   if (demo) {
-    if (dem || fpath || ca.path) {
+    if (ga.path || fpath || ca.path || !isnan(flat_z)) {
       fputs("tbld-scene: --demo takes its own inputs\n", stderr);
       return CLI_BAD_INPUT;
     }
-    dem = TBLD_DEMO_DIR "/3318CD_clip_utm34s.tif";
+    ga.path = TBLD_DEMO_DIR "/3318CD_clip_utm34s.tif";
     fpath = TBLD_DEMO_DIR "/fp_proj_z-ue.geojson";
     fo.crs = "EPSG:32734"; /* the file's coordinates are UTM 34S, it has no crs member */
   }
-  const char *contours = ca.path;
-  if ((!dem) == (!contours) || !fpath || (!outp && !sionna && !preview)) {
+  const char *contours = ca.path, *dem = ga.path;
+  int flat = !isnan(flat_z);
+  if ((dem != NULL) + (contours != NULL) + flat != 1 || !fpath || (!outp && !sionna && !preview)) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
+  if (dsm && !dem) {
+    fputs("tbld-scene: --dsm needs --dem (the DEM the surface model is measured from)\n", stderr);
+    return CLI_BAD_INPUT;
+  }
   if (outp && !cli_output_format_ok("tbld-scene", outp)) return CLI_BAD_INPUT;
+  if (cli_same_output("tbld-scene", outp, "-o", objects, "--objects") || !cli_origin_ok("tbld-scene", origin))
+    return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-scene", quiet) != CLI_OK) return CLI_INTERNAL;
   tbld_grid *g = NULL;
@@ -145,15 +169,25 @@ int main(int argc, char **argv) {
       return CLI_BAD_INPUT;
     }
     if (rc == TBLD_OK && tbld_contours_crs(c.ctx, ct)) fo.target_crs = tbld_contours_crs(c.ctx, ct);
-  } else {
-    rc = tbld_grid_read(c.ctx, dem, NULL, &g);
+  } else if (dem) {
+    rc = tbld_grid_read(c.ctx, dem, &ga.opts, &g);
     if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
     if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
+  } else {
+    rc = TBLD_OK;
   }
-  sco.crs = fo.target_crs;
   t[1] = cli_now();
   eo.roof_tol = tol_buildings; /* neighbouring roofs closer than the buildings' tolerance share one height */
+  double fallback = fo.default_height;
+  if (dsm) fo.default_height = -1; /* the surface model first, the default height only where it gives none */
   if (rc == TBLD_OK) rc = tbld_footprints_read(c.ctx, fpath, &fo, &fp);
+  if (rc == TBLD_OK && flat) { /* the ground under the footprints, in their CRS */
+    rc = cli_flat_ground(&c, fp, flat_z, &g);
+    if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
+    if (rc == TBLD_OK && *tbld_footprints_crs(c.ctx, fp)) fo.target_crs = tbld_footprints_crs(c.ctx, fp);
+  }
+  sco.crs = fo.target_crs;
+  if (rc == TBLD_OK && dsm) rc = cli_dsm_heights(&c, fp, dsm, g, dsm_p, fallback);
   /* the buildings stand on the terrain mesh itself, so every base is below the surface U* cuts */
   if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);
   t[2] = cli_now();
@@ -182,25 +216,30 @@ int main(int argc, char **argv) {
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   if (rc == TBLD_OK) stage = "the check", rc = tbld_mesh_check(c.ctx, scene, NULL, &r);
   t[5] = cli_now();
-  if (rc == TBLD_OK && outp) stage = NULL, rc = cli_write(&c, scene, outp, NULL, &sco);
+  tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
+  if (rc == TBLD_OK) stage = NULL, rc = cli_origin(&c, scene, origin, &wo, &sco);
+  if (rc == TBLD_OK && outp) rc = cli_write(&c, scene, outp, &wo, &sco);
   if (rc == TBLD_OK && sionna) stage = NULL, rc = tbld_scene_write_mitsuba(c.ctx, scene, sionna, &sco);
   size_t nedges = 0;
   if (rc == TBLD_OK && edges) stage = NULL, rc = cli_write_edges(&c, scene, edges, &nedges);
   if (rc == TBLD_OK && preview) stage = NULL, rc = tbld_mesh_preview(c.ctx, scene, preview, NULL);
+  int table_failed = rc == TBLD_OK && objects && cli_write_objects(objects, c.ctx, fp) != 0;
   t[6] = cli_now();
   int status = CLI_OK;
   if (rc != TBLD_OK) status = stage ? cli_fail_stage(&c, stage) : cli_fail_ctx(&c);
+  else if (table_failed) status = cli_fail(&c, "%s: cannot write the object table", objects);
   else {
     size_t rules[6] = {0};
     for (size_t i = 0; i < tbld_footprints_count(c.ctx, fp); i++) {
       int k = tbld_footprints_height_rule(c.ctx, fp, i);
       rules[k >= 0 && k < 6 ? k : 0]++;
     }
-    cli_info(&c, "terrain   %s: %zu triangles (%.2f s)", contours ? contours : dem, tbld_mesh_num_triangles(c.ctx, terrain),
-             t[1] - t[0]);
-    cli_info(&c, "buildings %s: %zu footprints (heights: attribute %zu, levels %zu, default %zu), %zu triangles "
-             "(%.2f s)", fpath, tbld_footprints_count(c.ctx, fp), rules[TBLD_HEIGHT_ATTRIBUTE], rules[TBLD_HEIGHT_LEVELS],
-             rules[TBLD_HEIGHT_DEFAULT], tbld_mesh_num_triangles(c.ctx, solids), t[2] - t[1]);
+    cli_info(&c, "terrain   %s: %zu triangles (%.2f s)", contours ? contours : dem ? dem : "flat ground",
+             tbld_mesh_num_triangles(c.ctx, terrain), t[1] - t[0]);
+    cli_info(&c, "buildings %s: %zu footprints (heights: attribute %zu, levels %zu, default %zu, surface %zu), %zu "
+             "triangles (%.2f s)", fpath, tbld_footprints_count(c.ctx, fp), rules[TBLD_HEIGHT_ATTRIBUTE],
+             rules[TBLD_HEIGHT_LEVELS], rules[TBLD_HEIGHT_DEFAULT], rules[TBLD_HEIGHT_SURFACE],
+             tbld_mesh_num_triangles(c.ctx, solids), t[2] - t[1]);
     cli_info(&c, "U*        %zu terrain + %zu building faces kept (%.2f s)", ur.faces_a, ur.faces_b, t[3] - t[2]);
     if (simplify)
       cli_info(&c, "simplify  %zu -> %zu triangles (%.1f %%; terrain within %g m, buildings %g m; %zu polygons, %zu "

@@ -12,11 +12,7 @@ static const char usage[] =
     "       tbld-terrain --contours FILE -o OUT [options]\n"
     "Triangulates an elevation grid or contour lines into a terrain shell (label terrain, normals up). Output\n"
     "format from the extension of OUT: .ply, .obj, .stl, .off, .wrl.\n" CLI_GRID_HELP
-    "  --max-error M      adaptive: every sample within M (vertical) of the mesh; default full resolution\n"
-    "  --max-triangles N  adaptive: stop at N triangles\n"
-    "  --voids holes|fill holes (default): a void is a hole; fill: voids filled smoothly, one border\n"
-    "  --window X0,Y0,X1,Y1  keep the samples inside this rectangle (grid CRS, after reprojection)\n"
-    CLI_CONTOUR_HELP
+    CLI_TERRAIN_HELP CLI_CONTOUR_HELP
     "  --origin X,Y,Z|auto   subtract a local origin in the output file (recorded there)\n"
     "  -o OUT             output mesh (written whole or not at all)\n"
     "  -q, --quiet        only errors on stderr\n"
@@ -44,12 +40,7 @@ static int from_contours(cli *c, const char *path, const tbld_contours_read_opti
   }
   double secs = cli_now() - t0;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c->ctx, m, &co, &r);
-  if (rc == TBLD_OK && origin && !strcmp(origin, "auto")) {
-    double b[6];
-    rc = tbld_mesh_bbox(c->ctx, m, b);
-    for (int k = 0; k < 3; k++) wo.origin[k] = floor(b[k] / 1000.0) * 1000.0;
-    wo.use_origin = 1;
-  }
+  if (rc == TBLD_OK) rc = cli_origin(c, m, origin, &wo, NULL);
   if (rc == TBLD_OK && r.valid) rc = cli_write(c, m, outp, &wo, NULL);
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(c);
@@ -69,16 +60,6 @@ static int from_contours(cli *c, const char *path, const tbld_contours_read_opti
   return status;
 }
 
-static int parse_window(const char *s, double w[4]) {
-  char *end;
-  for (int k = 0; k < 4; k++) {
-    w[k] = strtod(s, &end);
-    if (end == s || (k < 3 && *end != ',') || (k == 3 && *end)) return 0;
-    s = end + 1;
-  }
-  return 1;
-}
-
 int main(int argc, char **argv) {
   argv = cli_args(&argc, argv);
   cli_grid_args ga = CLI_GRID_ARGS_INIT;
@@ -90,6 +71,7 @@ int main(int argc, char **argv) {
     const char *a = argv[i];
     int g = cli_grid_option(argc, argv, &i, &ga, "tbld-terrain");
     if (g == 0) g = cli_contour_option(argc, argv, &i, &ca, "tbld-terrain");
+    if (g == 0) g = cli_terrain_option(argc, argv, &i, &to, "tbld-terrain");
     if (g < 0) return CLI_BAD_INPUT;
     if (g) continue;
     const char *v = NULL;
@@ -97,35 +79,9 @@ int main(int argc, char **argv) {
     if (c == CLI_ARG_HELP) return CLI_OK;
     if (c == CLI_ARG_BAD) return CLI_BAD_INPUT;
     if (c == CLI_ARG_TAKEN) continue;
-    double d;
     if (!strcmp(a, "-o")) outp = v;
     else if (!strcmp(a, "--origin")) origin = v;
-    else if (!strcmp(a, "--max-error")) {
-      if (!cli_parse_double(v, &d) || !(d > 0) || isinf(d)) {
-        fprintf(stderr, "tbld-terrain: --max-error wants a positive number, got '%s'\n", v);
-        return CLI_BAD_INPUT;
-      }
-      to.max_error = d;
-    } else if (!strcmp(a, "--max-triangles")) {
-      if (!cli_parse_double(v, &d) || !(d >= 2) || d > 4e9 || d != floor(d)) {
-        fprintf(stderr, "tbld-terrain: --max-triangles wants a whole number >= 2, got '%s'\n", v);
-        return CLI_BAD_INPUT;
-      }
-      to.max_triangles = (size_t)d;
-    } else if (!strcmp(a, "--voids")) {
-      if (!strcmp(v, "holes")) to.voids = TBLD_VOIDS_HOLES;
-      else if (!strcmp(v, "fill")) to.voids = TBLD_VOIDS_FILL;
-      else {
-        fprintf(stderr, "tbld-terrain: --voids wants holes or fill, got '%s'\n", v);
-        return CLI_BAD_INPUT;
-      }
-    } else if (!strcmp(a, "--window")) {
-      if (!parse_window(v, to.window)) {
-        fprintf(stderr, "tbld-terrain: --window wants X0,Y0,X1,Y1, got '%s'\n", v);
-        return CLI_BAD_INPUT;
-      }
-      to.use_window = 1;
-    } else {
+    else {
       fprintf(stderr, "tbld-terrain: unknown option '%s' (see --help)\n", a);
       return CLI_BAD_INPUT;
     }
@@ -136,13 +92,7 @@ int main(int argc, char **argv) {
   }
   if (!cli_output_format_ok("tbld-terrain", outp)) return CLI_BAD_INPUT;
   tbld_write_options wo = TBLD_WRITE_OPTIONS_INIT;
-  if (origin && strcmp(origin, "auto")) {
-    if (!cli_parse_xyz(origin, wo.origin)) {
-      fprintf(stderr, "tbld-terrain: --origin wants X,Y,Z or auto, got '%s'\n", origin);
-      return CLI_BAD_INPUT;
-    }
-    wo.use_origin = 1;
-  }
+  if (!cli_origin_ok("tbld-terrain", origin)) return CLI_BAD_INPUT;
   cli c;
   if (cli_init(&c, "tbld-terrain", quiet) != CLI_OK) return CLI_INTERNAL;
   if (ca.path) {
@@ -162,12 +112,7 @@ int main(int argc, char **argv) {
   tbld_grid_deviation dev = TBLD_GRID_DEVIATION_INIT;
   if (rc == TBLD_OK) rc = tbld_mesh_check(c.ctx, m, &co, &r);
   if (rc == TBLD_OK) rc = tbld_grid_deviation_measure(c.ctx, g, m, &dev);
-  if (rc == TBLD_OK && origin && !strcmp(origin, "auto")) {
-    double b[6];
-    rc = tbld_mesh_bbox(c.ctx, m, b);
-    for (int k = 0; k < 3; k++) wo.origin[k] = floor(b[k] / 1000.0) * 1000.0;
-    wo.use_origin = 1;
-  }
+  if (rc == TBLD_OK) rc = cli_origin(&c, m, origin, &wo, NULL);
   if (rc == TBLD_OK) rc = cli_write(&c, m, outp, &wo, NULL);
   if (rc != TBLD_OK) {
     int e = cli_fail_ctx(&c);

@@ -120,6 +120,56 @@ class CapeTown(Solids, unittest.TestCase):
         self.assertEqual(run("tbld-scene", "--demo", "--dem", "x.tif", "-o", out)[0], 2)
         self.assertEqual(run("tbld-scene", "-o", out)[0], 2)
 
+    def test_scene_takes_the_terrain_and_building_flags(self):
+        """tbld-scene takes tbld-terrain's grid and terrain flags and tbld-buildings' building flags: the DEM's CRS
+        and band, an adaptive capped terrain in a window with voids filled, the object table, and an STL that keeps
+        its precision with --origin auto (UTM 34S coordinates, written less the rounded minimum corner)."""
+        out, table = tmp("flags.stl"), tmp("flags.csv")
+        x0, y0 = 263500, 6241500
+        rc, _, err = run("tbld-scene", "--dem", os.path.join(CT, "3318CD_clip_utm34s.tif"), "--grid-crs", "EPSG:32734",
+                         "--band", "1", "--max-error", "2", "--max-triangles", "2000", "--voids", "fill", "--window",
+                         "%d,%d,%d,%d" % (x0, y0, x0 + 1200, y0 + 1200), "--footprints",
+                         os.path.join(CT, "fp_proj_z-ue.geojson"), "--footprints-crs", "EPSG:32734", "--skip-outside",
+                         "--min-height-attr", "min_height", "--objects", table, "--origin", "auto", "--no-simplify",
+                         "-o", out)
+        self.assertEqual(rc, 0, err)
+        with open(out, "rb") as f:
+            data = f.read()
+        header = data[:80].decode().split()
+        self.assertEqual(header[0], "tbld_origin")
+        origin = [float(v) for v in header[1:4]]
+        self.assertEqual(origin[:2], [263000.0, 6241000.0])
+        n = struct.unpack_from("<I", data, 80)[0]
+        xs = [struct.unpack_from("<3f", data, 84 + 50 * i + 12)[0] for i in range(n)]
+        self.assertLess(max(abs(x) for x in xs), 2000)  # small numbers: float32 keeps centimetres
+        rc, rep, _ = run("tbld-check", "-q", out)
+        r = json.loads(rep)
+        self.assertTrue(r["valid"], r["defects"])
+        self.assertEqual(r["boundary_loops"], 1)
+        m = re.search(r"terrain   \S+: (\d+) triangles", err)
+        self.assertLessEqual(int(m.group(1)), 2000)
+        with open(table) as f:
+            rows = f.read().splitlines()
+        self.assertEqual((rows[0], len(rows)), ("object,id,height,rule", 306))
+        self.assertIn("footprints skipped: not wholly over the terrain", err)  # the window leaves most outside
+        for args in (["--dsm", "x.tif"], ["--origin", "1,2"], ["--voids", "some"], ["--window", "1,2,3"]):
+            rc, _, err = run("tbld-scene", "--contours", "x.dxf", "--footprints", "y.geojson", "-o", tmp("n.ply"), *args)
+            self.assertEqual(rc, 2, (args, err))
+
+    def test_scene_on_flat_ground(self):
+        """--flat-ground Z instead of a DEM: the buildings on a flat terrain laid under them."""
+        out = tmp("flat.ply")
+        rc, _, err = run("tbld-scene", "--flat-ground", "12", "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"),
+                         "--footprints-crs", "EPSG:32734", "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("terrain   flat ground", err)
+        self.assertIn("305 footprints", err)
+        rc, rep, _ = run("tbld-check", "-q", out)
+        r = json.loads(rep)
+        self.assertTrue(r["valid"] and r["boundary_loops"] == 1, r["defects"])
+        terrain_z = {round(v[2], 6) for v in plyfile.read(out)[0]}
+        self.assertIn(12.0, terrain_z)
+
     def test_capetown_without_crs_is_refused(self):
         rc, _, err = run("tbld-buildings", "--footprints", os.path.join(CT, "fp_proj_z-ue.geojson"), "--terrain",
                          os.path.join(CT, "3318CD_clip_utm34s.tif"), "-o", tmp("ct_nocrs.ply"))
@@ -188,6 +238,11 @@ class BadInput(unittest.TestCase):
         self.assertNotIn("no height", err)
         self.assertIn("1 footprints, 0 without a usable value, 2 not wholly over the grids", err)
         self.assertIn("2 of 3 footprints skipped: not wholly over the terrain ('24', 'edge')", err)
+        rc, _, err = run("tbld-scene", "--dem", dem, "--grid-crs", "EPSG:32633", "--footprints", fp, "--footprints-crs",
+                         "EPSG:32633", "--dsm", dsm, "--skip-outside", "-o", tmp("so_scene.ply"))  # the same in a scene
+        self.assertEqual(rc, 0, err)
+        self.assertNotIn("no height", err)
+        self.assertIn("default 0, surface 1)", err)
 
     def test_invalid_footprints_named(self):
         for name, (geom, why) in BAD.items():
