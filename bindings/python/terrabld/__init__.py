@@ -11,11 +11,13 @@ import json
 import threading
 
 from ._lib import CheckReport, PreviewOptions, ReadOptions, SceneOptions, WriteOptions, lib
+from . import _hooks
+from ._hooks import set_log, set_progress, set_threads, threads
 
 __version__ = "0.1.0"
 __all__ = ["Error", "InvalidArgument", "OutOfMemory", "FileError", "FormatError", "Canceled", "Unsupported",
            "InternalError", "Mesh", "read_mesh", "write_sionna", "write_gltf", "edges", "preview", "version", "LABELS",
-           "MATERIALS"]
+           "MATERIALS", "set_log", "set_progress", "set_threads", "threads"]
 
 LABELS = {0: "unknown", 1: "terrain", 2: "wall", 3: "roof", 4: "base"}
 # The radio materials (TBLD_MATERIAL_*): ITU-R P.2040 names as Sionna RT knows them; 0 takes the label's default.
@@ -67,13 +69,14 @@ def version():
 
 
 class _Ctx(threading.local):
-    """One context per thread, as the C API asks."""
+    """One context per thread, as the C API asks, with the process's hooks (_hooks.py) on it."""
 
     def __init__(self):
         p = ctypes.c_void_p()
         if lib.tbld_context_new(ctypes.byref(p)) != 0:
             raise MemoryError("tbld_context_new failed")
         self.ptr = p
+        self.gen = 0
         self._final = _finalizer(self, lib.tbld_context_free, p)
 
 
@@ -86,11 +89,18 @@ _tls = _Ctx()
 
 
 def _ctx():
+    if _tls.gen != _hooks.STATE.gen:
+        _tls.gen = _hooks.STATE.gen
+        _hooks.apply(lib, _tls.ptr)
     return _tls.ptr
 
 
 def _call(rc):
+    failure = getattr(_hooks.STATE.failure, "exc", None)
+    _hooks.STATE.failure.exc = None
     if rc != 0:
+        if failure is not None and rc == -8:
+            raise failure  # the progress callback's own exception canceled the call
         msg = lib.tbld_context_errmsg(_ctx()).decode(errors="replace") or lib.tbld_strerror(rc).decode()
         raise _CLASSES.get(rc, Error)(rc, msg)
 

@@ -171,6 +171,9 @@ P = ctypes.c_void_p
 PP = ctypes.POINTER(ctypes.c_void_p)
 I, SZ, D = ctypes.c_int, ctypes.c_size_t, ctypes.c_double
 CHARP = ctypes.c_char_p
+# the callbacks of tbld_context_set_log and tbld_context_set_progress
+LOG_FN = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_char_p)
+PROGRESS_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_double, ctypes.c_char_p)
 
 # name: (argtypes, restype). restype is always set.
 PROTOTYPES = {
@@ -182,6 +185,9 @@ PROTOTYPES = {
     "tbld_context_errcode": ([P], I),
     "tbld_context_errmsg": ([P], CHARP),
     "tbld_context_set_threads": ([P, I], I),
+    "tbld_context_threads": ([P], I),
+    "tbld_context_set_log": ([P, LOG_FN, P, I], None),
+    "tbld_context_set_progress": ([P, PROGRESS_FN, P], None),
     "tbld_free": ([P], None),
     "tbld_mesh_new": ([P, P, SZ, P, SZ, P, P, PP], I),
     "tbld_mesh_free": ([P], None),

@@ -2,6 +2,9 @@
 import gc
 import os
 import tempfile
+import threading
+import math
+import json
 import unittest
 
 import terrabld
@@ -337,6 +340,102 @@ class TestBuildings(unittest.TestCase):
         solid, rep = terrabld.solid_from_mesh(sheet)
         self.assertTrue(solid.check()["closed"])
         self.assertEqual((rep["holes"], rep["closed_holes"]), (1, 1))
+
+
+class TestHooks(unittest.TestCase):
+    """Log, progress and thread count reach Python: by default warnings go to the logging module."""
+
+    def tearDown(self):
+        terrabld.set_log()  # back to the defaults
+        terrabld.set_progress(None)
+        terrabld.set_threads(0)
+
+    def bowtie_file(self):
+        path = os.path.join(TMP, "py_bowtie.geojson")
+        with open(path, "w") as f:
+            json.dump({"type": "FeatureCollection", "features": [
+                {"type": "Feature", "properties": {"id": "bow", "height": 5},
+                 "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [10, 10], [10, 0], [0, 10], [0, 0]]]}},
+                {"type": "Feature", "properties": {"id": "ok", "height": 5},
+                 "geometry": {"type": "Polygon", "coordinates": [[[20, 0], [30, 0], [30, 9], [20, 9], [20, 0]]]}}]},
+                f)
+        return path
+
+    def test_warnings_reach_logging(self):
+        # a footprint cut or dropped by skip_invalid is said, not silently lost
+        with self.assertLogs("terrabld", "WARNING") as logs:
+            fp = terrabld.read_footprints(self.bowtie_file(), crs="EPSG:32633", skip_invalid=True)
+        self.assertTrue(any("'bow'" in line for line in logs.output), logs.output)
+        self.assertGreaterEqual(len(fp), 1)
+
+    def test_log_callback_and_silence(self):
+        lines = []
+        terrabld.set_log(lambda level, msg: lines.append((level, msg)), level="info")
+        terrabld.read_footprints(self.bowtie_file(), crs="EPSG:32633", skip_invalid=True)
+        self.assertTrue(any(level == 1 and "'bow'" in msg for level, msg in lines), lines)
+        self.assertTrue(any(level == 2 for level, _ in lines), lines)  # info lines too
+        terrabld.set_log(None)
+        with self.assertRaises(AssertionError):  # nothing reaches logging any more
+            with self.assertLogs("terrabld", "DEBUG"):
+                terrabld.read_footprints(self.bowtie_file(), crs="EPSG:32633", skip_invalid=True)
+        with self.assertRaises(terrabld.InvalidArgument):
+            terrabld.set_log(print, level="loud")
+
+    def grid(self):
+        xs = [[math.sin(0.3 * i) * math.cos(0.2 * j) * 20 for i in range(60)] for j in range(60)]
+        return terrabld.Grid.from_array(xs, x0=0, y0=0, dx=5, dy=5)
+
+    def test_progress_and_cancel(self):
+        seen = []
+        terrabld.set_progress(lambda f, stage: seen.append((f, stage)))
+        terrabld.terrain_from_grid(self.grid(), max_error=0.5)
+        stages = {stage for _, stage in seen}
+        self.assertIn("terrain", stages)
+        fr = [f for f, stage in seen if stage == "terrain"]
+        self.assertEqual(fr, sorted(fr))
+        self.assertTrue(all(0 <= f <= 1 for f in fr))
+        terrabld.set_progress(lambda f, stage: f > 0.3)  # a true value cancels
+        with self.assertRaises(terrabld.Canceled):
+            terrabld.terrain_from_grid(self.grid(), max_error=0.5)
+
+        def boom(f, stage):
+            raise KeyError("stop here")
+        terrabld.set_progress(boom)  # an exception cancels and is raised by the call
+        with self.assertRaises(KeyError):
+            terrabld.terrain_from_grid(self.grid(), max_error=0.5)
+        terrabld.set_progress(None)
+        self.assertGreater(terrabld.terrain_from_grid(self.grid(), max_error=0.5).num_triangles, 0)
+
+    def test_threads(self):
+        terrabld.set_threads(1)
+        self.assertEqual(terrabld.threads(), 1)
+        from terrabld import _ctx
+        from terrabld._lib import lib
+        self.assertEqual(lib.tbld_context_threads(_ctx()), 1)
+        done = []  # another thread's context gets the setting too
+        t = threading.Thread(target=lambda: done.append(lib.tbld_context_threads(_ctx())))
+        t.start()
+        t.join()
+        self.assertEqual(done, [1])
+        for bad in (-1, 1.5, "2", True):
+            with self.assertRaises(terrabld.InvalidArgument):
+                terrabld.set_threads(bad)
+
+
+class TestReadme(unittest.TestCase):
+    def test_readme_example_runs(self):
+        """The example of bindings/python/README.md, on the bundled data: a valid scene, written."""
+        here = os.path.dirname(os.path.abspath(__file__))
+        with open(os.path.join(here, "..", "README.md")) as f:
+            code = f.read().split("```python\n")[1].split("```")[0]
+        root = os.path.join(here, "..", "..", "..")
+        code = code.replace('"examples/data', '"' + os.path.join(root, "examples", "data"))
+        code = code.replace('"scene.ply"', repr(os.path.join(TMP, "py_readme.ply")))
+        code = code.replace('"scene/"', repr(os.path.join(TMP, "py_readme_scene") + "/"))
+        printed = []
+        exec(compile(code, "README.md", "exec"), {"print": printed.append})
+        self.assertEqual(printed, [True])
+        self.assertTrue(os.path.exists(os.path.join(TMP, "py_readme_scene", "scene.xml")))
 
 
 class TestSimplify(unittest.TestCase):
