@@ -41,9 +41,12 @@ static int parse(tbld_context *ctx, const char *path, const tbld__blob *b, tbld_
   if (ncols < 0 || nrows < 0 || isnan(x) || isnan(y) || isnan(cell))
     return tbld__error(ctx, TBLD_EFORMAT, "%s: the header lacks one of ncols, nrows, xllcorner/xllcenter, "
                                           "yllcorner/yllcenter, cellsize", path);
-  if (ncols != floor(ncols) || nrows != floor(nrows) || ncols < 2 || nrows < 2 || ncols * nrows > 4e9)
+  if (ncols != floor(ncols) || nrows != floor(nrows) || ncols < 2 || nrows < 2)
     return tbld__error(ctx, TBLD_EFORMAT, "%s: ncols %g, nrows %g: need whole numbers, at least 2 x 2 samples", path,
                        ncols, nrows);
+  if (ncols * nrows >= 4294967296.0) /* what a grid holds (tbld_grid_new) */
+    return tbld__error(ctx, TBLD_EFORMAT, "%s: ncols %g x nrows %g = %.0f samples: a grid holds fewer than 2^32 "
+                       "(4294967296)", path, ncols, nrows, ncols * nrows);
   if (!(cell > 0)) return tbld__error(ctx, TBLD_EFORMAT, "%s: cellsize %g must be positive", path, cell);
   tbld_grid_geometry geom = TBLD_GRID_GEOMETRY_INIT;
   geom.nx = (size_t)ncols;

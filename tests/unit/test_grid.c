@@ -111,6 +111,8 @@ static void asc_bad_input(void **state) {
       {"ncols 2\nnrows 2\nxllcorner 0\ncellsize 1\n1 2\n3 4\n", "lacks one of"},
       {"ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\nbogus 3\n1 2\n3 4\n", "unknown header key 'bogus'"},
       {"ncols 50000\nnrows 50000\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n", "too short"},
+      {"ncols 100000\nnrows 100000\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n",
+       "10000000000 samples: a grid holds fewer than 2^32"},
       {"", "lacks one of"},
   };
   for (size_t i = 0; i < sizeof headers / sizeof *headers; i++) {
