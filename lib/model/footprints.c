@@ -126,16 +126,59 @@ static void reverse_ring(double *p, size_t n) {
 /* The outer ring running a->b and later b->a is a zero-width cut to a hole (a way some data encode holes):
  * the two loops it joins, of opposite turn, become the outer ring (the larger) and a hole. Repeats until no
  * such cut is left; loops of the same turn (two parts joined by a cut) are left for the crossing test. */
+/* An edge of the outer ring under its undirected key: its lower end (x, then y) first. */
+typedef struct {
+  double k[4];
+  size_t i;
+  int reversed; /* the edge runs from the upper end to the lower */
+} ring_edge;
+
+static int cmp_ring_edge(const void *pa, const void *pb) {
+  const ring_edge *a = pa, *b = pb;
+  for (int t = 0; t < 4; t++)
+    if (a->k[t] != b->k[t]) return a->k[t] < b->k[t] ? -1 : 1;
+  return (a->i > b->i) - (a->i < b->i);
+}
+
+/* The first cut: the least i, then the least j >= i + 2, whose edges i (a->b) and j (b->a) are one edge run
+ * both ways. By sorting the edges on their undirected key: n log n for a ring of n points. *found 0: none;
+ * -1: out of memory. */
+static void find_bridge(const double *p, size_t n, size_t *bi, size_t *bj, int *found) {
+  *found = 0;
+  ring_edge *e = tbld__malloc(n + 1, sizeof *e);
+  if (!e) {
+    *found = -1;
+    return;
+  }
+  for (size_t i = 0; i < n; i++) {
+    const double *a = p + 2 * i, *b = p + 2 * ((i + 1) % n);
+    int rev = b[0] < a[0] || (b[0] == a[0] && b[1] < a[1]);
+    const double *lo = rev ? b : a, *hi = rev ? a : b;
+    e[i] = (ring_edge){{lo[0], lo[1], hi[0], hi[1]}, i, rev};
+  }
+  qsort(e, n, sizeof *e, cmp_ring_edge);
+  for (size_t g = 0, h; g < n; g = h) { /* a group of equal keys, by edge index */
+    for (h = g + 1; h < n && e[h].k[0] == e[g].k[0] && e[h].k[1] == e[g].k[1] && e[h].k[2] == e[g].k[2] &&
+                    e[h].k[3] == e[g].k[3]; h++)
+      continue;
+    for (size_t x = g; x < h; x++)
+      for (size_t y = x + 1; y < h; y++)
+        if (e[y].reversed != e[x].reversed && e[y].i >= e[x].i + 2 &&
+            (!*found || e[x].i < *bi || (e[x].i == *bi && e[y].i < *bj))) {
+          *found = 1, *bi = e[x].i, *bj = e[y].i;
+          break; /* the least j for this i */
+        }
+  }
+  free(e);
+}
+
 static int split_bridges(tbld__footprint *f) {
   for (;;) {
     size_t n = f->sizes[0], bi = 0, bj = 0;
     const double *p = f->xy;
     int found = 0;
-    for (size_t i = 0; i < n && !found; i++)
-      for (size_t j = i + 2; j < n && !found; j++) {
-        const double *a = p + 2 * i, *b = p + 2 * ((i + 1) % n), *c = p + 2 * j, *d = p + 2 * ((j + 1) % n);
-        if (a[0] == d[0] && a[1] == d[1] && b[0] == c[0] && b[1] == c[1]) found = 1, bi = i, bj = j;
-      }
+    find_bridge(p, n, &bi, &bj, &found);
+    if (found < 0) return TBLD_ENOMEM;
     if (!found) return TBLD_OK;
     size_t ci = bj - bi - 1, co = n - bj - 1 + bi; /* inner: p[i+1 .. j-1]; outer: p[j+1 .. n-1], p[0 .. i-1] */
     if (ci < 3 || co < 3) return TBLD_OK;

@@ -52,6 +52,41 @@ static void repairs(void **state) {
   tbld_footprints_free(fp);
 }
 
+/* Random keyholes: an outer polygon of many points (a 1,000-point circle now and then) with a hole reached by a
+ * zero-width cut from a random outer point, the ring started anywhere: always split into the outer ring and the
+ * 4-point hole, the area kept. The failing seed is printed. */
+static void random_keyholes(void **state) {
+  tbld_context *ctx = *state;
+  for (unsigned seed = 1; seed <= 200; seed++) {
+    srand(seed);
+    size_t n = seed % 10 == 0 ? 1000 : 4 + (size_t)(rand() % 40), at = (size_t)rand() % n;
+    double r = 20 + 30 * (rand() / (double)RAND_MAX), h = 2 + 3 * (rand() / (double)RAND_MAX);
+    double *ring = malloc(2 * (n + 6) * sizeof(double)), *xy = malloc(2 * (n + 6) * sizeof(double));
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++) { /* counter-clockwise; at the point `at`, in to the hole and back */
+      double t = 6.283185307179586 * (double)i / (double)n;
+      ring[2 * k] = r * cos(t), ring[2 * k + 1] = r * sin(t), k++;
+      if (i == at) {
+        double ax = ring[2 * k - 2], ay = ring[2 * k - 1], c[4][2] = {{-h, -h}, {-h, h}, {h, h}, {h, -h}};
+        for (int q = 0; q < 4; q++) ring[2 * k] = c[q][0], ring[2 * k + 1] = c[q][1], k++; /* the hole, clockwise */
+        ring[2 * k] = -h, ring[2 * k + 1] = -h, k++;
+        ring[2 * k] = ax, ring[2 * k + 1] = ay, k++;
+      }
+    }
+    size_t start = (size_t)rand() % k; /* the ring started anywhere */
+    for (size_t i = 0; i < k; i++) xy[2 * i] = ring[2 * ((start + i) % k)], xy[2 * i + 1] = ring[2 * ((start + i) % k) + 1];
+    tbld_footprints *fp = empty(ctx);
+    int rc = tbld_footprints_add(ctx, fp, "key", xy, &k, 1, 5, 0);
+    size_t nh = 0;
+    if (rc == TBLD_OK && tbld_footprints_num_rings(ctx, fp, 0) == 2) tbld_footprints_ring(ctx, fp, 0, 1, &nh);
+    if (rc != TBLD_OK || nh != 4) fprintf(stderr, "random_keyholes: seed %u fails (%s)\n", seed, tbld_context_errmsg(ctx));
+    assert_int_equal(rc, TBLD_OK);
+    assert_int_equal(nh, 4);
+    tbld_footprints_free(fp);
+    free(ring), free(xy);
+  }
+}
+
 static void refusals(void **state) {
   tbld_context *ctx = *state;
   tbld_footprints *fp = empty(ctx);
@@ -557,7 +592,7 @@ static void munich_parts(void **state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {TT(repairs), TT(refusals), TT(extrusion), TT(extrusion_refusals),
+  const struct CMUnitTest tests[] = {TT(repairs), TT(random_keyholes), TT(refusals), TT(extrusion), TT(extrusion_refusals),
                                      TT(files_and_heights), TT(heights_from_surface),
                                      TT(blocks), TT(snapping), TT(snap_into_ring_before_hole), TT(pinch_cells), TT(roof_tolerance),
                                      TT(solid_from_parts), TT(extend_along_walls), TT(munich_parts), TT(osm_file)};
