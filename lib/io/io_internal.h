@@ -2,7 +2,9 @@
 #ifndef TBLD_IO_INTERNAL_H
 #define TBLD_IO_INTERNAL_H
 
+#include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "../core/builder.h"
 #include "../core/internal.h"
@@ -112,5 +114,20 @@ int tbld__read_stl(tbld_context *ctx, const tbld__blob *b, tbld__soup *s);
 int tbld__read_gdal_grid(tbld_context *ctx, const char *path, int band, int terrain_rgb, tbld_grid **out);
 
 int tbld__parse_origin(const char *p, const char *end, double origin[3]);
+
+/* Little-endian stores, independent of the host's byte order (the binary writers: PLY, STL, Mitsuba, glTF). */
+static inline void tbld__put_u32(unsigned char *p, uint32_t v) {
+  for (int i = 0; i < 4; i++) p[i] = (unsigned char)(v >> (8 * i));
+}
+static inline void tbld__put_f32(unsigned char *p, float x) {
+  uint32_t v;
+  memcpy(&v, &x, 4);
+  tbld__put_u32(p, v);
+}
+static inline void tbld__put_f64(unsigned char *p, double x) {
+  uint64_t v;
+  memcpy(&v, &x, 8);
+  for (int i = 0; i < 8; i++) p[i] = (unsigned char)(v >> (8 * i));
+}
 
 #endif /* TBLD_IO_INTERNAL_H */

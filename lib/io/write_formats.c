@@ -7,24 +7,6 @@
 #include "../core/geom.h"
 #include "io_internal.h"
 
-/* Little-endian stores, independent of the host's byte order. */
-static void put_u32(unsigned char *p, uint32_t v) {
-  for (int i = 0; i < 4; i++) p[i] = (unsigned char)(v >> (8 * i));
-}
-static void put_u64(unsigned char *p, uint64_t v) {
-  for (int i = 0; i < 8; i++) p[i] = (unsigned char)(v >> (8 * i));
-}
-static void put_f64(unsigned char *p, double x) {
-  uint64_t v;
-  memcpy(&v, &x, 8);
-  put_u64(p, v);
-}
-static void put_f32(unsigned char *p, float x) {
-  uint32_t v;
-  memcpy(&v, &x, 4);
-  put_u32(p, v);
-}
-
 /* The writing stage's progress after done of total items (vertices, then faces). */
 static int step(tbld_context *ctx, size_t done, size_t total) {
   return tbld__progress_items(ctx, 0.0, 1.0, done, total);
@@ -86,19 +68,19 @@ int tbld__write_ply(tbld_context *ctx, const tbld__wjob *w) {
     double p[3];
     vertex(w, i, p);
     if (w->float32) {
-      for (int k = 0; k < 3; k++) put_f32(buf + 4 * k, (float)p[k]);
+      for (int k = 0; k < 3; k++) tbld__put_f32(buf + 4 * k, (float)p[k]);
       fwrite(buf, 1, 12, w->f);
     } else {
-      for (int k = 0; k < 3; k++) put_f64(buf + 8 * k, p[k]);
+      for (int k = 0; k < 3; k++) tbld__put_f64(buf + 8 * k, p[k]);
       fwrite(buf, 1, 24, w->f);
     }
   }
   for (size_t f = 0; f < m->nt; f++) {
     if (step(ctx, m->nv + f, total) != TBLD_OK) return TBLD_ECANCELED;
     buf[0] = 3;
-    for (int k = 0; k < 3; k++) put_u32(buf + 1 + 4 * k, m->tri[3 * f + k]);
+    for (int k = 0; k < 3; k++) tbld__put_u32(buf + 1 + 4 * k, m->tri[3 * f + k]);
     buf[13] = m->label[f];
-    put_u32(buf + 14, (uint32_t)m->object[f]);
+    tbld__put_u32(buf + 14, (uint32_t)m->object[f]);
     int mat = tbld__face_material(m, f);
     buf[18] = (unsigned char)mat;
     material_bytes(mat, buf + 19);
@@ -177,16 +159,16 @@ int tbld__write_stl(tbld_context *ctx, const tbld__wjob *w) {
   /* an STL header must not start with "solid", or readers take the file for ASCII */
   fwrite(head, 1, 80, w->f);
   unsigned char buf[50];
-  put_u32(buf, (uint32_t)m->nt);
+  tbld__put_u32(buf, (uint32_t)m->nt);
   fwrite(buf, 1, 4, w->f);
   for (size_t f = 0; f < m->nt; f++) {
     if (step(ctx, f, m->nt) != TBLD_OK) return TBLD_ECANCELED;
     double nrm[3], p[3];
     tbld__tri_normal(m, f, nrm); /* (0,0,0) for a degenerate face */
-    for (int k = 0; k < 3; k++) put_f32(buf + 4 * k, (float)nrm[k]);
+    for (int k = 0; k < 3; k++) tbld__put_f32(buf + 4 * k, (float)nrm[k]);
     for (int c3 = 0; c3 < 3; c3++) {
       vertex(w, m->tri[3 * f + c3], p);
-      for (int k = 0; k < 3; k++) put_f32(buf + 12 + 12 * c3 + 4 * k, (float)p[k]);
+      for (int k = 0; k < 3; k++) tbld__put_f32(buf + 12 + 12 * c3 + 4 * k, (float)p[k]);
     }
     buf[48] = buf[49] = 0;
     fwrite(buf, 1, 50, w->f);

@@ -19,10 +19,6 @@ static int bin_put(bin *B, const void *p, size_t n) {
   return 1;
 }
 
-static void le32(unsigned char *p, uint32_t v) {
-  for (int i = 0; i < 4; i++) p[i] = (unsigned char)(v >> (8 * i));
-}
-
 /* Shape s's positions (glTF axes: x east, y up, z south) and indices into B; their float bounds into lo, hi. */
 static int shape_data(bin *B, const tbld__shape *s, const double origin[3], float lo[3], float hi[3]) {
   const tbld_mesh *m = s->mesh;
@@ -32,16 +28,14 @@ static int shape_data(bin *B, const tbld__shape *s, const double origin[3], floa
     float g[3] = {(float)(p[0] - origin[0]), (float)(p[2] - origin[2]), (float)-(p[1] - origin[1])};
     unsigned char b[12];
     for (int k = 0; k < 3; k++) {
-      uint32_t u;
-      memcpy(&u, g + k, 4);
-      le32(b + 4 * k, u);
+      tbld__put_f32(b + 4 * k, g[k]);
       lo[k] = fminf(lo[k], g[k]), hi[k] = fmaxf(hi[k], g[k]);
     }
     if (!bin_put(B, b, 12)) return 0;
   }
   for (size_t t = 0; t < 3 * m->nt; t++) {
     unsigned char b[4];
-    le32(b, m->tri[t]);
+    tbld__put_u32(b, m->tri[t]);
     if (!bin_put(B, b, 4)) return 0;
   }
   return 1;
@@ -143,13 +137,13 @@ static int json_buffers(tbld__strbuf *J, const tbld__shapes *S, bin *B) {
 static void write_glb(FILE *f, const tbld__strbuf *J, const bin *B) {
   size_t jn = (J->len + 3) & ~(size_t)3, bn = (B->n + 3) & ~(size_t)3;
   unsigned char h[12];
-  le32(h, 0x46546C67u), le32(h + 4, 2), le32(h + 8, (uint32_t)(12 + 8 + jn + 8 + bn));
+  tbld__put_u32(h, 0x46546C67u), tbld__put_u32(h + 4, 2), tbld__put_u32(h + 8, (uint32_t)(12 + 8 + jn + 8 + bn));
   fwrite(h, 1, 12, f);
-  le32(h, (uint32_t)jn), le32(h + 4, 0x4E4F534Au);
+  tbld__put_u32(h, (uint32_t)jn), tbld__put_u32(h + 4, 0x4E4F534Au);
   fwrite(h, 1, 8, f);
   fwrite(J->s, 1, J->len, f);
   for (size_t k = J->len; k < jn; k++) fputc(' ', f);
-  le32(h, (uint32_t)bn), le32(h + 4, 0x004E4942u);
+  tbld__put_u32(h, (uint32_t)bn), tbld__put_u32(h + 4, 0x004E4942u);
   fwrite(h, 1, 8, f);
   if (B->n) fwrite(B->b, 1, B->n, f);
   for (size_t k = B->n; k < bn; k++) fputc(0, f);

@@ -61,10 +61,6 @@ static int scene_paths(tbld_context *ctx, const char *path, paths *p) {
   return TBLD_OK;
 }
 
-static void put_u32(unsigned char *b, uint32_t v) {
-  for (int i = 0; i < 4; i++) b[i] = (unsigned char)(v >> (8 * i));
-}
-
 /* Shape s as a binary little-endian PLY of float32 x, y, z less the origin (what Mitsuba's loader reads). */
 static void write_shape_ply(FILE *f, const tbld__shape *s, const double origin[3]) {
   const tbld_mesh *m = s->mesh;
@@ -74,17 +70,12 @@ static void write_shape_ply(FILE *f, const tbld__shape *s, const double origin[3
           TBLD_VERSION_STRING, tbld_material_name(s->material), m->nv, m->nt);
   unsigned char b[13];
   for (size_t v = 0; v < m->nv; v++) {
-    for (int k = 0; k < 3; k++) {
-      float x = (float)(m->xyz[3 * v + k] - origin[k]);
-      uint32_t u;
-      memcpy(&u, &x, 4);
-      put_u32(b + 4 * k, u);
-    }
+    for (int k = 0; k < 3; k++) tbld__put_f32(b + 4 * k, (float)(m->xyz[3 * v + k] - origin[k]));
     fwrite(b, 1, 12, f);
   }
   for (size_t t = 0; t < m->nt; t++) {
     b[0] = 3;
-    for (int k = 0; k < 3; k++) put_u32(b + 1 + 4 * k, m->tri[3 * t + k]);
+    for (int k = 0; k < 3; k++) tbld__put_u32(b + 1 + 4 * k, m->tri[3 * t + k]);
     fwrite(b, 1, 13, f);
   }
 }
@@ -209,15 +200,10 @@ static void remove_stale(const char *old, const tbld__shapes *S, const paths *p)
   }
 }
 
-/* The text of an earlier sidecar at path (NULL if none or unreadable). */
+/* The text of an earlier sidecar at path, whole (NULL if none or unreadable; no error recorded). */
 static char *old_sidecar(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  char *s = malloc(1 << 20);
-  size_t n = s ? fread(s, 1, (1 << 20) - 1, f) : 0;
-  fclose(f);
-  if (s) s[n] = 0;
-  return s;
+  tbld__blob b;
+  return tbld__load_file(NULL, path, &b) == TBLD_OK ? b.data : NULL;
 }
 
 static int write_body(tbld_context *ctx, const tbld_mesh *mesh, const char *path, const tbld_scene_options *opts) {
