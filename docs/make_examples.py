@@ -65,7 +65,7 @@ def run(lines, bindir):
             sys.exit("make_examples: '%s' failed (%d): %s" % (shown, p.returncode, p.stderr[-500:]))
         text.append(" \\\n".join(textwrap.wrap("$ " + shown, 106, subsequent_indent="    ",
                                                  break_on_hyphens=False, break_long_words=False)))
-        for out in (p.stdout + p.stderr).splitlines():
+        for out in (p.stdout + p.stderr).replace(ROOT + "/", "").splitlines():  # paths as from the root
             text.extend(wrap(out))
     return "\n".join(text)
 
