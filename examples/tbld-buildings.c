@@ -35,7 +35,7 @@ static const char usage[] =
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl\n"
     "  --objects FILE        also write a CSV of object, id, height, rule (the faces' object is the footprint)\n"
     "  -q, --quiet           only errors on stderr\n"
-    "  -h, --help             this text\n"
+    "  -h, --help            this text\n"
     "Exit status: 0 done, 1 the solids fail their check (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 static int has_mesh_ext(const char *p) {

@@ -49,7 +49,7 @@ static const char usage[] =
     "  --edges FILE          the shell's diffraction edges (wedge angle off flat by more than 10 degrees), .csv\n"
     "                        or .json\n"
     "  -q, --quiet           only errors on stderr\n"
-    "  -h, --help             this text\n"
+    "  -h, --help            this text\n"
     "Exit status: 0 done, 1 the joined shell is not valid, 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {

@@ -22,7 +22,7 @@ static const char *usage =
     "  --terrain-planes  cluster terrain in planes too, rather than as a TIN\n"
     "  -o OUT         output mesh\n"
     "  -q, --quiet    only errors on stderr\n"
-    "  -h, --help      this text\n"
+    "  -h, --help     this text\n"
     "Exit status: 0 done, 1 the result is not valid (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 int main(int argc, char **argv) {

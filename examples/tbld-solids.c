@@ -24,7 +24,7 @@ static const char *usage =
     "  --objects FILE     also write a CSV of object, building name (the faces' object)\n"
     "  -o OUT             output mesh (checked before it is written)\n"
     "  -q, --quiet        only errors on stderr\n"
-    "  -h, --help          this text\n"
+    "  -h, --help         this text\n"
     "Exit status: 0 done, 1 the union is not valid (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 typedef struct {

@@ -13,7 +13,7 @@ static const char usage[] =
     "  --keep-b pos|neg   part of B kept (pos)\n"
     "  -o OUT             output mesh (checked before it is written)\n"
     "  -q, --quiet        only errors on stderr\n"
-    "  -h, --help          this text\n"
+    "  -h, --help         this text\n"
     "Exit status: 0 done, 1 the result is not valid (run tbld-check), 2 bad usage or input, 3 an internal failure.\n";
 
 static int side(const char *v, int *out) {
