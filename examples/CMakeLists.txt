@@ -1,5 +1,5 @@
 # The command-line drivers (build/bin/tbld-*) and the minimal API example.
-add_library(tbld_cli STATIC cli.c cli_stages.c)
+add_library(tbld_cli STATIC cli.c cli_stages.c cli_tile.c)
 target_link_libraries(tbld_cli PUBLIC terrabld::terrabld)
 target_compile_options(tbld_cli PRIVATE ${TBLD_WARN_FLAGS})
 

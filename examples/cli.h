@@ -147,6 +147,13 @@ int cli_write_objects(const char *path, tbld_context *ctx, const tbld_footprints
 /* --flat-ground Z without a DEM: a flat grid at z under the footprints' box and a margin, in their CRS. */
 int cli_flat_ground(const cli *c, const tbld_footprints *fp, double z, tbld_grid **out);
 
+/* tbld-scene --tile (cli_tile.c): X0,Y0,X1,Y1 into r (0 unless a non-empty rectangle). */
+int cli_parse_rect(const char *s, double r[4]);
+/* The solids of tile rect: the footprints whose blocks meet it, extruded on g with eo (its clip set to rect),
+ * their object ids the footprints' indices in fp. */
+int cli_tile_buildings(const cli *c, const tbld_footprints *fp, const tbld_grid *g, tbld_extrude_options *eo,
+                       const double rect[4], tbld_mesh **out);
+
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);
 

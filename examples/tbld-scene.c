@@ -38,6 +38,9 @@ static const char usage[] =
     "  --tol-buildings M     walls and roofs within M (0.1)\n"
     "  --min-angle DEG       refine the simplified faces to DEG where the input allows (default 1)\n"
     "  --no-simplify         the joined shell as U* made it\n"
+    "  --tile X0,Y0,X1,Y1    only this tile of a tiling (tbld_tiling_rect; python3 -m terrabld.run_tiles runs them\n"
+    "                        all): its seams carry the same vertices as its neighbours', so the tiles weld\n"
+    "                        into one shell (tbld_tiles_stitch); needs --dem\n"
     "  --demo                the bundled sample: Cape Town University Estate (NGI DEM, OSM footprints)\n"
     "  -o OUT                output mesh: .ply, .obj, .stl, .off, .wrl, or a scene: .xml (as --sionna), .glb\n"
     "                        (glTF 2.0 binary, one primitive per material)\n"
@@ -67,7 +70,8 @@ int main(int argc, char **argv) {
   tbld_triangulate_options qo = TBLD_TRIANGULATE_OPTIONS_INIT;
   tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, &co, &qo};
   double tol_terrain = 0, tol_buildings = 0.1;
-  int quiet = 0, demo = 0, simplify = 1;
+  int quiet = 0, demo = 0, simplify = 1, tiled = 0;
+  double tile[4] = {0, 0, 0, 0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     int k = cli_contour_option(argc, argv, &i, &ca, "tbld-scene");
@@ -93,6 +97,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--dem")) ga.path = v;
     else if (!strcmp(a, "--dsm")) dsm = v;
     else if (!strcmp(a, "--objects")) objects = v;
+    else if (!strcmp(a, "--tile") && cli_parse_rect(v, tile)) tiled = 1;
     else if (!strcmp(a, "--origin")) origin = v;
     else if (!strcmp(a, "--min-height-attr")) fo.min_height_attr = v;
     else if (!strcmp(a, "--flat-ground") && num) flat_z = d;
@@ -143,6 +148,14 @@ int main(int argc, char **argv) {
     fputs(usage, stderr);
     return CLI_BAD_INPUT;
   }
+  if (tiled && !dem) {
+    fputs("tbld-scene: --tile needs --dem (the seams lie on the grid's sample lines)\n", stderr);
+    return CLI_BAD_INPUT;
+  }
+  if (tiled) { /* the tile's window of the grid, every sample on its sides kept */
+    to.use_window = 1, to.keep_border = 1, qo.keep_border = 1;
+    memcpy(to.window, tile, sizeof tile);
+  }
   if (dsm && !dem) {
     fputs("tbld-scene: --dsm needs --dem (the DEM the surface model is measured from)\n", stderr);
     return CLI_BAD_INPUT;
@@ -189,11 +202,15 @@ int main(int argc, char **argv) {
   sco.crs = fo.target_crs;
   if (rc == TBLD_OK && dsm) rc = cli_dsm_heights(&c, fp, dsm, g, dsm_p, fallback);
   /* the buildings stand on the terrain mesh itself, so every base is below the surface U* cuts */
-  if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);
+  if (rc == TBLD_OK && tiled) rc = cli_tile_buildings(&c, fp, g, &eo, tile, &solids);
+  else if (rc == TBLD_OK) rc = tbld_buildings_extrude(c.ctx, fp, NULL, terrain, &eo, &solids);
   t[2] = cli_now();
   const char *stage = NULL; /* from here on the library works on what it made: a failure is its own */
   tbld_ustar_report ur = TBLD_USTAR_REPORT_INIT;
-  if (rc == TBLD_OK && !tbld_mesh_num_triangles(c.ctx, solids)) { /* every footprint skipped: the terrain alone */
+  if (rc == TBLD_OK && tiled) {
+    stage = "the tile's join";
+    rc = tbld_tile_join(c.ctx, terrain, solids, tile, &scene, &ur);
+  } else if (rc == TBLD_OK && !tbld_mesh_num_triangles(c.ctx, solids)) { /* every footprint skipped: the terrain alone */
     cli_info(&c, "warning: no building is left to join: the scene is the terrain alone");
     rc = tbld_mesh_append(c.ctx, terrain, NULL, 0, &scene);
   } else if (rc == TBLD_OK) {

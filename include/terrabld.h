@@ -15,5 +15,6 @@
 #include "terrabld/buildings.h"
 #include "terrabld/ustar.h"
 #include "terrabld/simplify.h"
+#include "terrabld/tiles.h"
 
 #endif /* TERRABLD_H */

@@ -17,6 +17,8 @@ set(TBLD_C_SOURCES
   contours/slice.c contours/clean.c contours/distance.c contours/regions.c contours/ctin.c contours/tin.c
   contours/insert.c contours/flat.c contours/kriging.c contours/to_grid.c
   buildings/ground.c buildings/extrude.c buildings/heights.c buildings/merge.c buildings/snap.c
+  buildings/clip.c buildings/cut.c
+  tiles/tiling.c tiles/join.c tiles/stitch.c
   buildings/solid_mesh.c
   ustar/ustar.c ustar/side.c ustar/skirt.c ustar/clusters.c ustar/union.c ustar/clean.c ustar/caps.c ustar/unpinch.c
   ustar/repair.c ustar/join_check.c

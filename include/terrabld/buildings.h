@@ -130,10 +130,15 @@ typedef struct tbld_extrude_options {
   double snap;          /**< neighbours' points closer than this (m) are snapped together (0.01; 0: off) */
   double roof_tol;      /**< cells of a block whose roofs differ by less than this (m) share the highest of them,
                              so no wall a few centimetres high stands between them (0.1; 0: off) \since 0.1 */
+  int use_clip;         /**< 1: only the parts inside clip are built (a tile): the blocks are overlaid, roofed and
+                             based whole, then cut by the rectangle, closed by walls on its sides; the points on a
+                             side are the same bits for the tiles on both sides of it \since 0.1 */
+  double clip[4];       /**< xmin, ymin, xmax, ymax of the tile (use_clip) \since 0.1 */
   TBLD_ABI_TEST_FIELD
 } tbld_extrude_options;
 #define TBLD_EXTRUDE_OPTIONS_VERSION 1
-#define TBLD_EXTRUDE_OPTIONS_INIT {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0, 0.01, 0.1}
+#define TBLD_EXTRUDE_OPTIONS_INIT \
+  {TBLD_EXTRUDE_OPTIONS_VERSION, TBLD_GROUND_MEAN, 50.0, 1.0, 0, 0.0, 0.01, 0.1, 0, {0.0, 0.0, 0.0, 0.0}}
 /** Sets *opts to the defaults of the given version. \since 0.1 */
 TBLD_API int tbld_extrude_options_init(tbld_extrude_options *opts, unsigned int version);
 

@@ -88,6 +88,9 @@ TBLD_API const uint8_t *tbld_mesh_materials(tbld_context *ctx, const tbld_mesh *
  *  \since 0.1 */
 TBLD_API int tbld_mesh_with_materials(tbld_context *ctx, const tbld_mesh *mesh, const uint8_t *materials,
                                       tbld_mesh **out);
+/** A copy of mesh with the faces' object ids replaced by objects[0..ntris) (NULL: all -1); an id below -1 is
+ *  TBLD_EINVAL naming the face. The caller frees *out. \since 0.1 */
+TBLD_API int tbld_mesh_with_objects(tbld_context *ctx, const tbld_mesh *mesh, const int32_t *objects, tbld_mesh **out);
 
 /** Flags of tbld_mesh_append(). \since 0.1 */
 enum {

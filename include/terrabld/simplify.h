@@ -95,10 +95,13 @@ typedef struct tbld_triangulate_options {
                              in 3D (a steep slope) */
   double max_area;      /**< m^2: largest new face (terrain: in plan); 0: no limit */
   double max_edge;      /**< m: longest new edge (terrain: in plan); 0: no limit */
+  int keep_border;      /**< 1: no point is added on the mesh's open border, which stays as it is, vertex for vertex
+                             (a tile's seams, which its neighbour must match); 0 (default): a border edge may be split
+                             for the angles of the faces beside it \since 0.1 */
   TBLD_ABI_TEST_FIELD
 } tbld_triangulate_options;
 #define TBLD_TRIANGULATE_OPTIONS_VERSION 1
-#define TBLD_TRIANGULATE_OPTIONS_INIT {TBLD_TRIANGULATE_OPTIONS_VERSION, 1.0, 0, 0}
+#define TBLD_TRIANGULATE_OPTIONS_INIT {TBLD_TRIANGULATE_OPTIONS_VERSION, 1.0, 0, 0, 0}
 /** Sets *s to TBLD_TRIANGULATE_OPTIONS_INIT for version (1 <= version <= TBLD_TRIANGULATE_OPTIONS_VERSION; TBLD_EINVAL else).
  *  \since 0.1 */
 TBLD_API int tbld_triangulate_options_init(tbld_triangulate_options *s, unsigned int version);

@@ -23,10 +23,12 @@ typedef struct tbld_terrain_options {
   int voids;             /**< TBLD_VOIDS_HOLES or TBLD_VOIDS_FILL */
   int use_window;        /**< 1: keep only the samples inside window */
   double window[4];      /**< xmin, ymin, xmax, ymax in the grid's coordinates (inclusive) */
+  int keep_border;       /**< adaptive: 1 keeps every sample on the sides of the grid (or window) as a vertex, so a
+                              neighbouring tile's terrain has the very same vertices on the seam (0: default) \since 0.1 */
   TBLD_ABI_TEST_FIELD
 } tbld_terrain_options;
 #define TBLD_TERRAIN_OPTIONS_VERSION 1
-#define TBLD_TERRAIN_OPTIONS_INIT {TBLD_TERRAIN_OPTIONS_VERSION, 0.0, 0, TBLD_VOIDS_HOLES, 0, {0.0, 0.0, 0.0, 0.0}}
+#define TBLD_TERRAIN_OPTIONS_INIT {TBLD_TERRAIN_OPTIONS_VERSION, 0.0, 0, TBLD_VOIDS_HOLES, 0, {0.0, 0.0, 0.0, 0.0}, 0}
 /** Sets *opts to the defaults of the given version. \since 0.1 */
 TBLD_API int tbld_terrain_options_init(tbld_terrain_options *opts, unsigned int version);
 

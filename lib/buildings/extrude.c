@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "../shim/shim.h"
+#include "clip.h"
 #include "ground.h"
 #include "solids.h"
 #include "../core/versioned.h"
@@ -44,6 +45,23 @@ static int solid(tbld_context *ctx, tbld__lmesh *b, const tbld__footprint *f, do
   return TBLD_OK;
 }
 
+/* The parts of footprint f inside rect, each a solid. */
+static int clipped_solid(tbld_context *ctx, tbld__lmesh *b, const tbld__footprint *f, const double rect[4], double zb,
+                         double zr, int32_t object) {
+  tbld__polys parts;
+  memset(&parts, 0, sizeof parts);
+  int rc = tbld__clip_rect(f->xy, f->sizes, f->nrings, rect, &parts);
+  if (rc == TBLD_EDEGENERATE)
+    rc = tbld__error(ctx, rc, "footprint '%s': a corner lies on a side of the tile: move the tiling by a little", f->id);
+  for (size_t q = 0; rc == TBLD_OK && q < parts.n; q++) {
+    tbld__footprint g = *f;
+    g.xy = parts.p[q].xy, g.sizes = parts.p[q].sizes, g.nrings = parts.p[q].nrings;
+    rc = solid(ctx, b, &g, zb, zr, object);
+  }
+  tbld__polys_free(&parts);
+  return rc == TBLD_ENOMEM ? tbld__error(ctx, rc, "footprint '%s': out of memory cutting it", f->id) : rc;
+}
+
 static int check_options(tbld_context *ctx, const tbld_extrude_options *o) {
   if (o->ground < TBLD_GROUND_MIN || o->ground > TBLD_GROUND_ABSOLUTE)
     return tbld__error(ctx, TBLD_EINVAL, "unknown ground reference %d", o->ground);
@@ -52,6 +70,10 @@ static int check_options(tbld_context *ctx, const tbld_extrude_options *o) {
   if (!(o->snap >= 0 && o->snap < 1)) return tbld__error(ctx, TBLD_EINVAL, "snap tolerance %g m is not in [0, 1)", o->snap);
   if (!(o->roof_tol >= 0) || !isfinite(o->roof_tol))
     return tbld__error(ctx, TBLD_EINVAL, "roof tolerance %g m is not a distance", o->roof_tol);
+  if (o->use_clip && !(o->clip[0] < o->clip[2] && o->clip[1] < o->clip[3] && isfinite(o->clip[0]) &&
+                       isfinite(o->clip[1]) && isfinite(o->clip[2]) && isfinite(o->clip[3])))
+    return tbld__error(ctx, TBLD_EINVAL, "clip rectangle (%g, %g, %g, %g) is empty or not finite", o->clip[0], o->clip[1],
+                       o->clip[2], o->clip[3]);
   if (!isfinite(o->flat_ground)) return tbld__error(ctx, TBLD_EINVAL, "flat ground height is not finite");
   if (!(o->base_margin > 0) || !isfinite(o->base_margin))
     return tbld__error(ctx, TBLD_EINVAL, "base margin %g must be positive: a base on the terrain would be coplanar "
@@ -130,7 +152,7 @@ static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld
     }
     roof[i] = zr, zlow[i] = low;
     if (f->min_height > 0) { /* a raised part stands alone: it does not reach the ground */
-      rc = solid(ctx, &b, f, zb, zr, (int32_t)i);
+      rc = o.use_clip ? clipped_solid(ctx, &b, f, o.clip, zb, zr, (int32_t)i) : solid(ctx, &b, f, zb, zr, (int32_t)i);
       if (rc != TBLD_OK) {
         char why[512];
         snprintf(why, sizeof why, "%s", tbld_context_errmsg(ctx));
@@ -140,7 +162,8 @@ static int extrude_body(tbld_context *ctx, const tbld_footprints *fp, const tbld
       merge[nmerge++] = i;
     }
   }
-  if (rc == TBLD_OK) rc = tbld__extrude_blocks(ctx, fp, merge, nmerge, roof, zlow, o.base_margin, o.snap, o.roof_tol, &b);
+  if (rc == TBLD_OK) rc = tbld__extrude_blocks(ctx, fp, merge, nmerge, roof, zlow, o.base_margin, o.snap, o.roof_tol,
+                                             o.use_clip ? o.clip : NULL, &b);
   free(roof), free(zlow), free(merge);
   tbld__sampler_free(&s);
   if (rc == TBLD_OK && !(*out = tbld__lmesh_mesh(&b)))

@@ -104,7 +104,7 @@ static double *cell_roofs(const tbld_shim_overlay *o, const size_t *which, const
 
 int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const size_t *which, size_t n,
                          const double *roof, const double *zlow, double margin, double snap, double roof_tol,
-                         tbld__lmesh *b) {
+                         const double *clip, tbld__lmesh *b) {
   if (!n) return TBLD_OK;
   const double **xy = tbld__malloc(n, sizeof *xy);
   const size_t **sizes = tbld__malloc(n, sizeof *sizes);
@@ -147,15 +147,24 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
       (rc = tbld__progress(ctx, 0.85)) != TBLD_OK)
     goto done;
   rc = TBLD_ENOMEM;
-  B.o = &o, B.b = b;
-  B.head = tbld__malloc(o.nv + 1, sizeof(int32_t));
   base = tbld__malloc(o.nblocks + 1, sizeof(double));
   zc = cell_roofs(&o, which, roof, roof_tol);
-  if (!B.head || !base || !zc) goto done;
-  for (size_t v = 0; v < o.nv; v++) B.head[v] = -1;
+  if (!base || !zc) goto done;
   for (size_t k = 0; k < o.nblocks; k++) base[k] = INFINITY;
   for (size_t f = 0; f < o.nf; f++)
     if (o.face_fp[f] >= 0) base[o.face_block[f]] = fmin(base[o.face_block[f]], zlow[which[o.face_fp[f]]] - margin);
+  if (clip) { /* the whole blocks' roofs and bases, then their parts inside the tile */
+    tbld_shim_overlay cut;
+    double *zcut = NULL;
+    if ((rc = tbld__overlay_cut(ctx, &o, zc, clip, &cut, &zcut)) != TBLD_OK) goto done;
+    tbld_shim_overlay_free(&o), free(zc);
+    o = cut, zc = zcut;
+    rc = TBLD_ENOMEM;
+  }
+  B.o = &o, B.b = b;
+  B.head = tbld__malloc(o.nv + 1, sizeof(int32_t));
+  if (!B.head) goto done;
+  for (size_t v = 0; v < o.nv; v++) B.head[v] = -1;
   /* Copies at the base and at each roof around every vertex, then the roofs and bases of the cells. */
   size_t maxc = 2;
   for (size_t f = 0; f < o.nf; f++) {

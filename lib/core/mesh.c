@@ -189,6 +189,21 @@ int tbld_mesh_with_materials(tbld_context *ctx, const tbld_mesh *mesh, const uin
   return tbld__ok(ctx);
 }
 
+int tbld_mesh_with_objects(tbld_context *ctx, const tbld_mesh *mesh, const int32_t *objects, tbld_mesh **out) {
+  TBLD_CHECK_ARG(ctx, out, "out is NULL");
+  *out = NULL;
+  TBLD_CHECK_ARG(ctx, mesh, "mesh is NULL");
+  for (size_t f = 0; objects && f < mesh->nt; f++)
+    if (objects[f] < -1)
+      return tbld__error(ctx, TBLD_EINVAL, "face %zu has object id %d; ids are -1 (none) or more", f, (int)objects[f]);
+  tbld_mesh *m = NULL;
+  int rc = tbld_mesh_append(ctx, mesh, NULL, 0, &m);
+  if (rc != TBLD_OK) return rc;
+  for (size_t f = 0; f < mesh->nt; f++) m->object[f] = objects ? objects[f] : -1;
+  *out = m;
+  return tbld__ok(ctx);
+}
+
 /* Vertex remap that merges exactly equal coordinates: sort indices by (x, y, z), keep the first. */
 typedef struct { const double *p; uint32_t i; } vkey;
 static int vkey_cmp(const void *a, const void *b) {

@@ -37,7 +37,8 @@
   X(cluster_options, CLUSTER_OPTIONS, )                                         \
   X(triangulate_options, TRIANGULATE_OPTIONS, )                                 \
   X(simplify_report, SIMPLIFY_REPORT, )                                         \
-  X(simplify_options, SIMPLIFY_OPTIONS, )
+  X(simplify_options, SIMPLIFY_OPTIONS, )                                       \
+  X(tiling_options, TILING_OPTIONS, )
 
 /* The test build appends one field to every struct (TBLD_ABI_TEST_APPEND, see terrabld/common.h): its
  * previous version ends where that field starts. */

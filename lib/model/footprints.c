@@ -230,6 +230,20 @@ static int grow_items(tbld_footprints *fp) {
   return tbld__grow((void **)&fp->items, &fp->cap, fp->n + 1, sizeof *fp->items);
 }
 
+int tbld__footprints_append(tbld_footprints *fp, const tbld__footprint *f) {
+  size_t n = tbld__footprint_npoints(f);
+  tbld__footprint g = *f;
+  g.xy = tbld__malloc(2 * n, sizeof(double)), g.sizes = tbld__malloc(f->nrings, sizeof(size_t)), g.id = tbld__strdup(f->id);
+  if (!g.xy || !g.sizes || !g.id || !grow_items(fp)) {
+    free(g.xy), free(g.sizes), free(g.id);
+    return TBLD_ENOMEM;
+  }
+  memcpy(g.xy, f->xy, 2 * n * sizeof(double));
+  memcpy(g.sizes, f->sizes, f->nrings * sizeof(size_t));
+  fp->items[fp->n++] = g;
+  return TBLD_OK;
+}
+
 int tbld_footprints_add(tbld_context *ctx, tbld_footprints *fp, const char *id, const double *xy,
                         const size_t *ring_sizes, size_t nrings, double height, double min_height) {
   TBLD_CHECK_ARG(ctx, fp && xy && ring_sizes && nrings > 0, "footprints, xy or ring_sizes is NULL, or no ring");

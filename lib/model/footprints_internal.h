@@ -30,6 +30,8 @@ double tbld__ring_area(const double *p, size_t n);
 /* Ring p (n points) cut at the points where its segments cross into simple loops (lib/model/untangle.c):
  * *out (malloc'd) holds *nloops loops of (*sizes)[k] points each (loops of fewer than 3 points dropped). */
 int tbld__ring_loops(const double *p, size_t n, double **out, size_t **sizes, size_t *nloops);
+/* Appends a copy of f to fp: TBLD_OK or TBLD_ENOMEM. */
+int tbld__footprints_append(tbld_footprints *fp, const tbld__footprint *f);
 /* Inside the outer ring and outside every hole of f. */
 int tbld__point_in_footprint(const tbld__footprint *f, double x, double y);
 

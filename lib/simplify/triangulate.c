@@ -144,6 +144,7 @@ static uint32_t add_vertex(tri_state *s, const double *p) {
 
 /* Whether segment g borders a polygon that keeps its own faces: splitting it would leave a T-junction there. */
 static int frozen(const tri_state *s, size_t g) {
+  if (s->o.keep_border && s->seg_poly[2 * g + 1] == UINT32_MAX) return 1; /* the mesh's border, kept as it is */
   for (int k = 0; k < 2; k++) {
     uint32_t q = s->seg_poly[2 * g + k];
     if (q != UINT32_MAX && s->force[q]) return 1;

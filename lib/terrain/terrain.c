@@ -203,7 +203,7 @@ static int grid_terrain_body(tbld_context *ctx, const tbld_grid *g, const tbld_t
   int adaptive = o.max_error > 0 || o.max_triangles > 0;
   if (rc == TBLD_OK && !adaptive && !L.nvoid) rc = full_dense(ctx, g, &L, out);
   else if (rc == TBLD_OK) {
-    rc = adaptive ? tbld__greedy_tin(ctx, &L, o.max_error, o.max_triangles, &T) : full_sparse(ctx, &L, &T);
+    rc = adaptive ? tbld__greedy_tin(ctx, &L, o.max_error, o.max_triangles, o.keep_border, &T) : full_sparse(ctx, &L, &T);
     if (rc == TBLD_OK) rc = tbld__lattice_mesh(ctx, g, &L, &T, out);
   }
   free(T.pt), free(T.tri);

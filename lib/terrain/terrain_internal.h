@@ -25,10 +25,10 @@ typedef struct tbld__lattice_tin {
 int tbld__fill_voids(tbld_context *ctx, double *z, size_t nx, size_t ny);
 
 /* Greedy insertion over the lattice: stops when every sample of a kept cell is within max_error of its
- * triangle, or at max_triangles (0: none); the borders of the valid cells are always present. Triangles
- * outside the valid cells are dropped. */
+ * triangle, or at max_triangles (0: none); the borders of the valid cells are always present, and with
+ * keep_border every sample on the lattice's sides. Triangles outside the valid cells are dropped. */
 int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error, size_t max_triangles,
-                     tbld__lattice_tin *out);
+                     int keep_border, tbld__lattice_tin *out);
 
 /* Builds the output mesh from lattice points/triangles of grid g (label TERRAIN, object -1). */
 int tbld__lattice_mesh(tbld_context *ctx, const tbld_grid *g, const tbld__lattice *L, const tbld__lattice_tin *t,

@@ -705,7 +705,7 @@ static int collect(const tbld__lattice *L, const tile *P, size_t npiece, tbld__l
 }
 
 int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error, size_t max_triangles,
-                     tbld__lattice_tin *out) {
+                     int keep_border, tbld__lattice_tin *out) {
   memset(out, 0, sizeof *out);
   size_t nx = L->nx, ny = L->ny, n = nx * ny, npiece = 1, cut[MAX_PIECES + 1];
   tile P[MAX_PIECES];
@@ -724,6 +724,10 @@ int tbld__greedy_tin(tbld_context *ctx, const tbld__lattice *L, double max_error
   if (L->nvoid && (rc = tbld__fill_voids(ctx, zf, nx, ny)) != TBLD_OK) goto done;
   size_t nforced;
   prepare_errors(L, ze, &nforced);
+  for (size_t i = 0; keep_border && i < n; i++) { /* the sides whole: a tile's seams, the same in its neighbour */
+    size_t c = i % nx, r = i / nx;
+    if ((c == 0 || c == nx - 1 || r == 0 || r == ny - 1) && !isnan(ze[i]) && !isinf(ze[i])) ze[i] = INFINITY, nforced++;
+  }
   for (size_t k = 0; k < ZPAD; k++) ze[n + k] = NAN;
   /* A sample exactly at max_error is within the bound; the floor keeps rounding noise from being refined. */
   double floor_err = 1e-9 * (zhi - zlo > 1.0 ? zhi - zlo : 1.0), thr = fmax(max_error, floor_err);

@@ -191,6 +191,8 @@ static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
   double t0 = tbld__now(), tc, tk, ts;
   inputs in = {{a, b}}; /* both at once, on two threads (one alone when the other is known valid) */
   tbld__progress_jobs(ctx, 0, 0.25);
+  int skirt = !(checked & TBLD__NO_SKIRT);
+  checked &= TBLD__CHECKED_A | TBLD__CHECKED_B;
   int rc = checked == (TBLD__CHECKED_A | TBLD__CHECKED_B) ? TBLD_OK
            : checked == TBLD__CHECKED_A                   ? check_input(ctx, b, "B")
            : checked == TBLD__CHECKED_B                   ? check_input(ctx, a, "A")
@@ -198,7 +200,7 @@ static int ustar_body(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b,
   tc = tbld__now();
   tbld__progress_jobs(ctx, 0.25, 0.85);
   /* B beyond an open A's border: a skirt up (down) from the border cuts it off on the side B is kept on */
-  if (rc == TBLD_OK) rc = tbld__ustar_skirt(ctx, a, b, keep_b, &skirted);
+  if (rc == TBLD_OK && skirt) rc = tbld__ustar_skirt(ctx, a, b, keep_b, &skirted);
   const tbld_mesh *aa = skirted ? skirted : a;
   if (rc == TBLD_OK) rc = tbld__ustar_corefine(ctx, aa, b, c);
   tk = tbld__now();

@@ -34,7 +34,7 @@ int tbld__ustar_corefine(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh 
 
 /* tbld_ustar, with the input checks left out for the shells known valid: checked holds TBLD__CHECKED_A and
  * TBLD__CHECKED_B (0: both checked). */
-enum { TBLD__CHECKED_A = 1, TBLD__CHECKED_B = 2 };
+enum { TBLD__CHECKED_A = 1, TBLD__CHECKED_B = 2, TBLD__NO_SKIRT = 4 /* B is not cut at A's border (tiles) */ };
 int tbld__ustar_run(tbld_context *ctx, const tbld_mesh *a, const tbld_mesh *b, int keep_a, int keep_b, int checked,
                     tbld_mesh **out, tbld_ustar_report *report);
 

@@ -13,7 +13,8 @@
   X(extrude_options, EXTRUDE_OPTIONS) X(solid_options, SOLID_OPTIONS) X(solid_report, SOLID_REPORT)          \
   X(ustar_report, USTAR_REPORT) X(union_options, UNION_OPTIONS) X(union_report, UNION_REPORT)                \
   X(cluster_options, CLUSTER_OPTIONS) X(triangulate_options, TRIANGULATE_OPTIONS)                            \
-  X(simplify_report, SIMPLIFY_REPORT) X(simplify_options, SIMPLIFY_OPTIONS)
+  X(simplify_report, SIMPLIFY_REPORT) X(simplify_options, SIMPLIFY_OPTIONS)\
+  X(tiling_options, TILING_OPTIONS)
 
 #define TBLD_CHECK_STRUCT(name, NAME)                                                                  \
   {                                                                                                    \

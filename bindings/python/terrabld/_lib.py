@@ -60,7 +60,8 @@ class GridReadOptions(ctypes.Structure):
 
 class TerrainOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("max_error", ctypes.c_double), ("max_triangles", ctypes.c_size_t),
-                ("voids", ctypes.c_int), ("use_window", ctypes.c_int), ("window", ctypes.c_double * 4)]
+                ("voids", ctypes.c_int), ("use_window", ctypes.c_int), ("window", ctypes.c_double * 4),
+                ("keep_border", ctypes.c_int)]
 
 
 class GridDeviation(ctypes.Structure):
@@ -111,7 +112,8 @@ class FootprintsReadOptions(ctypes.Structure):
 class ExtrudeOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("ground", ctypes.c_int), ("percentile", ctypes.c_double),
                 ("base_margin", ctypes.c_double), ("skip_outside", ctypes.c_int), ("flat_ground", ctypes.c_double),
-                ("snap", ctypes.c_double), ("roof_tol", ctypes.c_double)]
+                ("snap", ctypes.c_double), ("roof_tol", ctypes.c_double), ("use_clip", ctypes.c_int),
+                ("clip", ctypes.c_double * 4)]
 
 
 class UstarReport(ctypes.Structure):
@@ -151,7 +153,7 @@ class ClusterOptions(ctypes.Structure):
 
 class TriangulateOptions(ctypes.Structure):
     _fields_ = [("version", ctypes.c_uint), ("min_angle", ctypes.c_double), ("max_area", ctypes.c_double),
-                ("max_edge", ctypes.c_double)]
+                ("max_edge", ctypes.c_double), ("keep_border", ctypes.c_int)]
 
 
 class SimplifyOptions(ctypes.Structure):
@@ -165,6 +167,11 @@ class SimplifyReport(ctypes.Structure):
         ("min_angle", ctypes.c_double), ("below_min_angle", ctypes.c_size_t), ("capped", ctypes.c_size_t),
         ("tin_max_err", ctypes.c_double), ("seconds_cluster", ctypes.c_double), ("seconds_triangulate", ctypes.c_double),
         ("slivers", ctypes.c_size_t), ("slivers_forced", ctypes.c_size_t)]
+
+
+class TilingOptions(ctypes.Structure):
+    _fields_ = [("version", ctypes.c_uint), ("region", ctypes.c_double * 4), ("tile_size", ctypes.c_double),
+                ("origin", ctypes.c_double * 2), ("clearance", ctypes.c_double)]
 
 
 P = ctypes.c_void_p
@@ -261,6 +268,14 @@ PROTOTYPES = {
     "tbld_ustar": ([P, P, P, I, I, PP, ctypes.POINTER(UstarReport)], I),
     "tbld_solids_union": ([P, P, ctypes.POINTER(UnionOptions), PP, ctypes.POINTER(UnionReport)], I),
     "tbld_mesh_simplify": ([P, P, ctypes.POINTER(SimplifyOptions), PP, ctypes.POINTER(SimplifyReport)], I),
+    "tbld_mesh_with_objects": ([P, P, P, PP], I),
+    "tbld_tiling_new": ([P, ctypes.POINTER(TilingOptions), P, P, PP], I),
+    "tbld_tiling_free": ([P], None),
+    "tbld_tiling_count": ([P, P, ctypes.POINTER(SZ), ctypes.POINTER(SZ)], I),
+    "tbld_tiling_rect": ([P, P, SZ, SZ, ctypes.POINTER(D)], I),
+    "tbld_footprints_select": ([P, P, ctypes.POINTER(D), D, PP, P], I),
+    "tbld_tile_join": ([P, P, P, ctypes.POINTER(D), PP, ctypes.POINTER(UstarReport)], I),
+    "tbld_tiles_stitch": ([P, P, SZ, PP, ctypes.POINTER(CheckReport)], I),
 }
 
 

@@ -209,9 +209,9 @@ class TestStructMirrors(unittest.TestCase):
         from terrabld import _lib
         _lib.check_struct_sizes(_lib.lib)  # the real mirrors: what import terrabld ran
 
-        class TerrainOptions(ctypes.Structure):  # a mirror out of step: its window missing
-            _fields_ = _lib.TerrainOptions._fields_[:-1]
-        with self.assertRaisesRegex(ImportError, "tbld_terrain_options has 32 bytes, the loaded libterrabld's 64"):
+        class TerrainOptions(ctypes.Structure):  # a mirror out of step: its window and keep_border missing
+            _fields_ = _lib.TerrainOptions._fields_[:-2]
+        with self.assertRaisesRegex(ImportError, "tbld_terrain_options has 32 bytes, the loaded libterrabld's 72"):
             _lib.check_struct_sizes(_lib.lib, [TerrainOptions])
 
 

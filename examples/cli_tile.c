@@ -1,0 +1,44 @@
+/* tbld-scene --tile: one tile of a region, its seams the same as its neighbours' (see docs/tiles.md): the
+ * footprints whose blocks meet the tile, extruded whole on the grid, cut by the tile, object ids kept global. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+int cli_parse_rect(const char *s, double r[4]) {
+  char *end;
+  for (int k = 0; k < 4; k++) {
+    r[k] = strtod(s, &end);
+    if (end == s || (k < 3 && *end != ',') || (k == 3 && *end)) return 0;
+    s = end + 1;
+  }
+  return r[0] < r[2] && r[1] < r[3];
+}
+
+int cli_tile_buildings(const cli *c, const tbld_footprints *fp, const tbld_grid *g, tbld_extrude_options *eo,
+                       const double rect[4], tbld_mesh **out) {
+  *out = NULL;
+  size_t n = tbld_footprints_count(c->ctx, fp);
+  size_t *index = malloc((n + 1) * sizeof *index);
+  if (!index) return TBLD_ENOMEM;
+  tbld_footprints *sel = NULL;
+  tbld_mesh *solids = NULL;
+  /* footprints nearer than the snap tolerance are one block: their boxes, each widened by half of it, meet */
+  int rc = tbld_footprints_select(c->ctx, fp, rect, 0.5 * eo->snap + 1e-6, &sel, index);
+  eo->use_clip = 1;
+  memcpy(eo->clip, rect, sizeof eo->clip);
+  /* on the grid itself, as in every tile, so a block crossing a seam gets the same heights on both sides */
+  if (rc == TBLD_OK) rc = tbld_buildings_extrude(c->ctx, sel, g, NULL, eo, &solids);
+  size_t nt = rc == TBLD_OK ? tbld_mesh_num_triangles(c->ctx, solids) : 0;
+  int32_t *obj = rc == TBLD_OK ? malloc((nt + 1) * sizeof *obj) : NULL;
+  if (rc == TBLD_OK && !obj) rc = TBLD_ENOMEM;
+  if (rc == TBLD_OK) {
+    const int32_t *o = tbld_mesh_objects(c->ctx, solids);
+    for (size_t f = 0; f < nt; f++) obj[f] = o[f] >= 0 ? (int32_t)index[o[f]] : -1;
+    rc = tbld_mesh_with_objects(c->ctx, solids, obj, out);
+  }
+  free(obj), free(index);
+  tbld_mesh_free(solids), tbld_footprints_free(sel);
+  return rc;
+}
