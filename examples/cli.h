@@ -153,6 +153,10 @@ int cli_parse_rect(const char *s, double r[4]);
  * their object ids the footprints' indices in fp. */
 int cli_tile_buildings(const cli *c, const tbld_footprints *fp, const tbld_grid *g, tbld_extrude_options *eo,
                        const double rect[4], tbld_mesh **out);
+/* 1 when no cell of g inside r has four samples (a tile all void). */
+int cli_window_void(const cli *c, const tbld_grid *g, const double r[4]);
+/* This process's peak resident memory in MB (Linux VmHWM; -1 when unknown). */
+double cli_peak_mb(void);
 
 /* --ground min|mean|max|median|pNN|absolute into o; returns 1 on success. */
 int cli_parse_ground(const char *v, tbld_extrude_options *o);

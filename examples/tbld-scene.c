@@ -184,7 +184,9 @@ int main(int argc, char **argv) {
     if (rc == TBLD_OK && tbld_contours_crs(c.ctx, ct)) fo.target_crs = tbld_contours_crs(c.ctx, ct);
   } else if (dem) {
     rc = tbld_grid_read(c.ctx, dem, &ga.opts, &g);
-    if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
+    if (rc == TBLD_OK && tiled && cli_window_void(&c, g, tile)) /* a tile all void: an empty shell */
+      rc = tbld_mesh_new(c.ctx, NULL, 0, NULL, 0, NULL, NULL, &terrain);
+    else if (rc == TBLD_OK) rc = tbld_terrain_from_grid(c.ctx, g, &to, &terrain);
     if (rc == TBLD_OK && *tbld_grid_crs(c.ctx, g)) fo.target_crs = tbld_grid_crs(c.ctx, g);
   } else {
     rc = TBLD_OK;
@@ -223,7 +225,7 @@ int main(int argc, char **argv) {
   co.label_tol[TBLD_LABEL_TERRAIN] = tol_terrain > 0 ? tol_terrain : to.max_error > 0 ? to.max_error : 0.5;
   co.label_tol[TBLD_LABEL_WALL] = co.label_tol[TBLD_LABEL_ROOF] = tol_buildings;
   co.label_tol[TBLD_LABEL_BASE] = co.dist_tol = tol_buildings;
-  if (rc == TBLD_OK && simplify) {
+  if (rc == TBLD_OK && simplify && tbld_mesh_num_triangles(c.ctx, scene)) {
     tbld_mesh *s = NULL;
     stage = "simplification";
     rc = tbld_mesh_simplify(c.ctx, scene, &so, &s, &sr);
@@ -270,6 +272,8 @@ int main(int argc, char **argv) {
              "%.2f s: %.2f s in all", t[1] - t[0], t[2] - t[1], t[3] - t[2], t[4] - t[3], t[5] - t[4], t[6] - t[5],
              t[6] - t[0]);
     if (edges) cli_info(&c, "edges     %zu diffraction edges written to %s", nedges, edges);
+    if (tiled) cli_info(&c, "tile      %.17g,%.17g,%.17g,%.17g: peak memory %.1f MB", tile[0], tile[1], tile[2], tile[3],
+                        cli_peak_mb());
     if (!r.valid) status = CLI_FAILED_CHECK, cli_fail(&c, "the joined shell is not valid (run tbld-check)");
   }
   tbld_mesh_free(scene), tbld_mesh_free(solids), tbld_mesh_free(terrain), tbld_footprints_free(fp), tbld_grid_free(g);

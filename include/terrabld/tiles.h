@@ -16,7 +16,8 @@ TBLD_BEGIN_DECLS
 /** Options of tbld_tiling_new(). \since 0.1 */
 typedef struct tbld_tiling_options {
   unsigned int version; /**< TBLD_TILING_OPTIONS_VERSION */
-  double region[4];     /**< xmin, ymin, xmax, ymax in the working CRS; all 0: the grid's samples' extent */
+  double region[4];     /**< xmin, ymin, xmax, ymax in the working CRS, its sides moved inwards onto sample lines;
+                             all 0: the grid's samples' extent */
   double tile_size;     /**< metres (> 0): seams at origin + k * tile_size, then moved onto the grid's sample lines */
   double origin[2];     /**< where the seams' lattice starts (default 0, 0) */
   double clearance;     /**< a seam is moved to the next sample line while a footprint point lies nearer than this to

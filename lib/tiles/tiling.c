@@ -29,9 +29,28 @@ static int near_any(const double *v, size_t n, double x, double clear) {
   return lo < n && v[lo] <= x + clear;
 }
 
-/* The seams of one axis: *out gets lo, the seams, hi. */
+/* The sample line nearest x that no footprint point is within clear of, searched both ways (dir 0) or only
+ * towards dir; -1 when none is within 1000 lines. */
+static long clear_line(double x, int dir, double g0, double gd, size_t gn, const double *pts, size_t npts,
+                       double clear) {
+  long i = dir > 0 ? (long)ceil((x - g0) / gd - 1e-9) : dir < 0 ? (long)floor((x - g0) / gd + 1e-9) : lround((x - g0) / gd);
+  for (long step = 0; step < 1000; step++)
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      if ((dir > 0 && sgn < 0 && step) || (dir < 0 && sgn > 0 && step)) continue;
+      long c = i + sgn * step;
+      if (c >= 0 && (size_t)c < gn && !near_any(pts, npts, g0 + (double)c * gd, clear)) return c;
+    }
+  return -1;
+}
+
+/* The seams of one axis: *out gets the region's sides (on sample lines, moved inwards) and the seams between. */
 static int axis_seams(tbld_context *ctx, double lo, double hi, double size, double origin, double g0, double gd,
                       size_t gn, const double *pts, size_t npts, double clear, char name, double **out, size_t *n) {
+  long a = clear_line(lo, 1, g0, gd, gn, pts, npts, clear), b = clear_line(hi, -1, g0, gd, gn, pts, npts, clear);
+  if (a < 0 || b < 0 || b <= a)
+    return tbld__error(ctx, TBLD_EINVAL, "the region's %c range %.3f to %.3f holds no two sample lines clear of the "
+                       "footprints' corners (by %g m)", name, lo, hi, clear);
+  lo = g0 + (double)a * gd, hi = g0 + (double)b * gd;
   double k0 = ceil((lo - origin) / size), k1 = floor((hi - origin) / size);
   size_t cap = (k1 >= k0 ? (size_t)(k1 - k0) + 1 : 0) + 2, m = 0;
   double *s = tbld__malloc(cap, sizeof(double));
@@ -40,22 +59,15 @@ static int axis_seams(tbld_context *ctx, double lo, double hi, double size, doub
   for (double k = k0; k <= k1; k++) {
     double x = origin + k * size;
     if (!(x > lo + 0.5 * gd && x < hi - 0.5 * gd)) continue; /* on a side of the region: not a seam */
-    long i = lround((x - g0) / gd), best = -1;
-    for (long step = 0; step < 1000 && best < 0; step++)
-      for (int sgn = -1; sgn <= 1 && best < 0; sgn += 2) {
-        long c = i + sgn * step;
-        double cx = g0 + (double)c * gd;
-        if (c >= 1 && (size_t)c + 1 < gn && cx > lo && cx < hi && !near_any(pts, npts, cx, clear)) best = c;
-      }
-    if (best < 0) {
+    long c = clear_line(x, 0, g0, gd, gn, pts, npts, clear);
+    if (c < 0) {
       free(s);
       return tbld__error(ctx, TBLD_EINVAL, "no sample line near %c = %.3f is clear of the footprints' corners (by %g m)",
                          name, x, clear);
     }
-    double cx = g0 + (double)best * gd;
-    if (cx > s[m - 1]) s[m++] = cx;
+    double cx = g0 + (double)c * gd;
+    if (cx > s[m - 1] && cx < hi) s[m++] = cx;
   }
-  if (!(hi > s[m - 1])) m--;
   s[m++] = hi;
   *out = s, *n = m - 1;
   return TBLD_OK;

@@ -107,8 +107,9 @@ class TileTask:
         err = proc.stderr.read().decode(errors="replace")
         _, status, usage = os.wait4(proc.pid, 0)
         proc.returncode = os.waitstatus_to_exitcode(status)
-        rec.update(seconds=round(time.time() - t0, 3), peak_rss_mb=round(usage.ru_maxrss / 1024.0, 1),
-                   exit=proc.returncode)
+        peak = [ln.split("peak memory")[1].split()[0] for ln in err.splitlines() if "peak memory" in ln]
+        rec.update(seconds=round(time.time() - t0, 3), exit=proc.returncode,
+                   peak_rss_mb=float(peak[-1]) if peak else round(usage.ru_maxrss / 1024.0, 1))
         if proc.returncode != 0:
             lines = [ln for ln in err.splitlines() if ln.strip()]
             rec.update(status="failed", error=lines[-1] if lines else "exit %d" % proc.returncode)
