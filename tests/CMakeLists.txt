@@ -8,7 +8,7 @@ if(NOT TBLD_PYTHON)
 endif()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
 
-foreach(module version context mesh check io scene grid terrain contours buildings ustar simplify)
+foreach(module version context mesh check io scene grid terrain contours buildings ustar simplify tiles)
   tbld_add_unit_test(${module})
 endforeach()
 
