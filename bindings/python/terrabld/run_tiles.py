@@ -34,6 +34,7 @@ def _parse(argv):
     p.add_argument("--footprints-crs", help="CRS of a footprint file that names none (also passed to tbld-scene)")
     p.add_argument("--demo", action="store_true", help="the bundled Cape Town sample")
     p.add_argument("--tile-size", type=float, required=True, help="metres; the seams move onto sample lines")
+    p.add_argument("--region", default=None, help="X0,Y0,X1,Y1: tile only this rectangle (default the grid's extent)")
     p.add_argument("--tile-origin", default=None, help="X,Y where the seams' lattice starts (default the grid's "
                    "south-west sample)")
     p.add_argument("-o", dest="out", required=True, help="output folder")
@@ -67,7 +68,10 @@ def _plan(args, scene):
     origin = (x0, y0)
     if args.tile_origin:
         origin = tuple(float(v) for v in args.tile_origin.split(","))
-    return _tiles.plan(grid, args.tile_size, fp, origin=origin)
+    region = tuple(float(v) for v in args.region.split(",")) if args.region else None
+    if region:
+        origin = region[:2] if not args.tile_origin else origin
+    return _tiles.plan(grid, args.tile_size, fp, origin=origin, region=region)
 
 
 class _Bar:
@@ -118,7 +122,7 @@ def main(argv=None):
     try:
         os.makedirs(args.out, exist_ok=True)
         ni, nj, plan = _plan(args, scene)
-    except (Error, OSError) as e:
+    except (Error, OSError, ValueError) as e:
         sys.stderr.write("run_tiles: %s\n" % e)
         return 2
     tasks = [_tiles.TileTask(t, os.path.abspath(args.dem), os.path.abspath(args.footprints), os.path.abspath(args.out),
