@@ -264,3 +264,26 @@ class BadParts(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class TileFlag(unittest.TestCase):
+    """tbld-scene --tile: one tile of the demo, its summary's tile line; bad usage refused with exit 2."""
+
+    def test_one_tile_and_refusals(self):
+        dem, fp = os.path.join(BUNDLED, "..", "capetown", "3318CD_clip_utm34s.tif"), os.path.join(
+            BUNDLED, "..", "capetown", "fp_proj_z-ue.geojson")
+        out = os.path.join(TMP, "tb_tile.ply")
+        rect = "262926.0224431222,6241111.722476826,264519.97319438844,6242712.519012927"  # 64 x 64 cells
+        rc, _, err = run("tbld-scene", "--dem", dem, "--footprints", fp, "--footprints-crs", "EPSG:32734", "--tile",
+                         rect, "-o", out)
+        self.assertEqual(rc, 0, err)
+        self.assertRegex(err, r"tile      262926\.02244312\d*,6241111\.7224768\d*,[0-9.,]+: peak memory [0-9.]+ MB")
+        self.assertIn("1 border loop(s): valid", err)
+        verts, _ = plyfile.read(out)
+        self.assertEqual(max(v[0] for v in verts), 264519.97319438844)  # its east side exactly
+        rc, _, err = run("tbld-scene", "--flat-ground", "0", "--footprints", fp, "--tile", rect, "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("--tile needs --dem", err)
+        rc, _, err = run("tbld-scene", "--dem", dem, "--footprints", fp, "--tile", "5,5,1,1", "-o", out)
+        self.assertEqual(rc, 2)
+        self.assertIn("--tile", err)

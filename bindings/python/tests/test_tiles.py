@@ -195,6 +195,17 @@ class Seams(unittest.TestCase):
                         mesh.vertices[v][axis] in seams for v in tri))
                     self.assertGreater(on_seam, 0, "buildings cross the seams of axis %d" % axis)
 
+    def test_whole_demo_3x3(self):
+        g = terrabld.read_grid(DEMO_DEM)
+        nx, ny, x0, y0, dx, dy = g.geometry
+        tasks, recs = build(DEMO_DEM, DEMO_FP, 1100, (x0, y0), os.path.join(TMP, "tbld_tiles_demo_whole"),
+                            fp_crs="EPSG:32734")
+        self.assertEqual(len(tasks), 9)
+        self.assertEqual([r["status"] for r in recs], ["done"] * 9, [r.get("error") for r in recs])
+        self.assertEqual(self.assert_seams_match(tasks), 12)
+        mesh, rep = self.stitched(tasks)
+        self.assertEqual(rep["boundary_loops"], 1)
+
     def test_failed_tile_is_reported(self):
         t = tiles.TileTask(tiles.Tile(0, 0, (0, 0, 10, 10)), os.path.join(TMP, "no-such-dem.tif"), DEMO_FP,
                            os.path.join(TMP, "tbld_tiles_fail"))
