@@ -30,5 +30,5 @@
 int main(void) {
   int bad = 0, structs = 0;
   TBLD_EACH_STRUCT(TBLD_CHECK_STRUCT)
-  return bad == 0 && structs == 27 && TBLD_AT_LEAST_VERSION(0, 1, 0) ? 0 : 1;
+  return bad == 0 && structs == 28 && TBLD_AT_LEAST_VERSION(0, 1, 0) ? 0 : 1;
 }
