@@ -117,8 +117,8 @@ int tbld__overlay_cut(tbld_context *ctx, const tbld_shim_overlay *o, const doubl
   uint32_t *id = NULL;
   int rc = cut_cells(o, rect, &parts, &cell);
   if (rc == TBLD_EDEGENERATE)
-    return tbld__error(ctx, rc, "a building corner lies on a side of the tile (%.17g, %.17g, %.17g, %.17g): move the "
-                       "tiling by a little", rect[0], rect[1], rect[2], rect[3]);
+    tbld__error(ctx, rc, "a building corner lies on a side of the tile (%.17g, %.17g, %.17g, %.17g): move the tiling "
+                "by a little", rect[0], rect[1], rect[2], rect[3]);
   for (size_t q = 0; q < parts.n; q++) npts += parts.p[q].npts, nrings += parts.p[q].nrings;
   size_t nf = parts.n;
   if (rc == TBLD_OK) {

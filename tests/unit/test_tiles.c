@@ -221,6 +221,10 @@ static void cut_block(void **state) {
     tbld_mesh_free(m);
   }
   assert_true(fabs(sum - vol) < 1e-6 * vol);
+  const double on_corner[4] = {512.3, 700, 560, 740}; /* a side through the corner (512.3, 711.1) */
+  memcpy(o.clip, on_corner, sizeof o.clip);
+  assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, &o, &whole), TBLD_EDEGENERATE);
+  assert_non_null(strstr(tbld_context_errmsg(ctx), "corner lies on a side of the tile"));
   o.clip[2] = o.clip[0]; /* an empty rectangle */
   assert_int_equal(tbld_buildings_extrude(ctx, fp, g, NULL, &o, &whole), TBLD_EINVAL);
   assert_null(whole);
