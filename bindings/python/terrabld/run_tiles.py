@@ -31,6 +31,9 @@ def _parse(argv):
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--dem", help="elevation grid (the seams lie on its sample lines)")
     p.add_argument("--footprints", help="building footprints (any OGR vector file)")
+    p.add_argument("--contours", help="contour lines instead of a DEM: made into a grid of --cell metres first (by "
+                   "tbld-grid, in this process), which is then tiled")
+    p.add_argument("--cell", type=float, default=0, help="the grid's cell for --contours (metres)")
     p.add_argument("--footprints-crs", help="CRS of a footprint file that names none (also passed to tbld-scene)")
     p.add_argument("--demo", action="store_true", help="the bundled Cape Town sample")
     p.add_argument("--tile-size", type=float, required=True, help="metres; the seams move onto sample lines")
@@ -49,8 +52,10 @@ def _parse(argv):
         d = _demo_dir()
         args.dem, args.footprints = os.path.join(d, DEMO[0]), os.path.join(d, DEMO[1])
         args.footprints_crs = args.footprints_crs or DEMO[2]
-    if not args.dem or not args.footprints:
-        p.error("give --dem and --footprints (or --demo)")
+    if args.contours and (args.dem or not args.cell > 0):
+        p.error("--contours takes --cell M (the grid the tiles are cut from) and no --dem")
+    if not (args.dem or args.contours) or not args.footprints:
+        p.error("give --dem (or --contours and --cell) and --footprints, or --demo")
     if args.tile_size <= 0 or args.workers < 1:
         p.error("--tile-size must be positive and --workers at least 1")
     if any(a in ("-o", "--tile", "--sionna", "--dem", "--grid", "--contours", "--flat-ground") for a in scene):
@@ -72,6 +77,19 @@ def _plan(args, scene):
     if region:
         origin = region[:2] if not args.tile_origin else origin
     return _tiles.plan(grid, args.tile_size, fp, origin=origin, region=region)
+
+
+def _contours_grid(args):
+    """The contours' grid (tbld-grid --method tin), made once into OUT_DIR/contours_grid.tif."""
+    import subprocess
+    path = os.path.join(os.path.abspath(args.out), "contours_grid.tif")
+    if not os.path.exists(path):
+        prog = os.path.join(os.path.dirname(_tiles.scene_program()), "tbld-grid")
+        p = subprocess.run([prog, "-q", "--contours", args.contours, "--cell", repr(args.cell), "--method", "tin",
+                            "-o", path], capture_output=True, text=True)
+        if p.returncode != 0:
+            raise OSError(p.stderr.strip() or "tbld-grid failed (%d)" % p.returncode)
+    return path
 
 
 class _Bar:
@@ -121,6 +139,8 @@ def main(argv=None):
     args, scene = _parse(sys.argv[1:] if argv is None else argv)
     try:
         os.makedirs(args.out, exist_ok=True)
+        if args.contours:
+            args.dem = _contours_grid(args)
         ni, nj, plan = _plan(args, scene)
     except (Error, OSError, ValueError) as e:
         sys.stderr.write("run_tiles: %s\n" % e)

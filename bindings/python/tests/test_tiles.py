@@ -260,6 +260,20 @@ class Runner(unittest.TestCase):
         with open(os.path.join(out, "stitched.ply"), "rb") as f:
             self.assertEqual(f.read(), two, "the same shell with 1 worker as with 2")
 
+    def test_contours_made_into_a_grid_then_tiled(self):
+        out = os.path.join(TMP, "tbld_run_tiles_contours")
+        shutil.rmtree(out, ignore_errors=True)
+        sk00 = os.path.join(DEMO, "..", "sk00", "sk00_clip.dxf")
+        p = self.run_tiles("--contours", sk00, "--cell", "25", "--footprints", DEMO_FP, "--footprints-crs",
+                           "EPSG:32734", "--skip-outside", "--tile-size", "1000", "--workers", "2", "--stitch", "-o", out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(os.path.exists(os.path.join(out, "contours_grid.tif")))
+        with open(os.path.join(out, "index.json")) as f:
+            index = json.load(f)
+        self.assertEqual(len(index["tiles"]), 4)
+        self.assertEqual(index["stitched"]["check"]["border_loops"], 1)
+        self.assertTrue(index["stitched"]["check"]["valid"])
+
     def test_bad_usage(self):
         p = self.run_tiles("--tile-size", "100", "-o", os.path.join(TMP, "x"))
         self.assertEqual(p.returncode, 2)
