@@ -46,7 +46,7 @@ static tbld_footprints *random_footprints(tbld_context *ctx, unsigned seed, size
       double u = xy[2 * q] - cx, v = xy[2 * q + 1] - cy;
       xy[2 * q] = cx + cos(th) * u - sin(th) * v, xy[2 * q + 1] = cy + sin(th) * u + cos(th) * v;
     }
-    char id[16];
+    char id[32];
     snprintf(id, sizeof id, "f%zu", k);
     assert_int_equal(tbld_footprints_add(ctx, fp, id, xy, sizes, nr, urand(3, 20), 0.0), TBLD_OK);
   }
