@@ -208,6 +208,7 @@ static void cut_block(void **state) {
   tbld_check_report r = TBLD_CHECK_REPORT_INIT;
   assert_int_equal(tbld_mesh_check(ctx, whole, NULL, &r), TBLD_OK);
   double vol = r.signed_volume, sum = 0;
+  tbld_mesh_free(whole);
   const double rects[4][4] = {{500, 700, 520, 720}, {520, 700, 560, 720}, {500, 720, 520, 740}, {520, 720, 560, 740}};
   for (int k = 0; k < 4; k++) {
     o.use_clip = 1;
