@@ -121,8 +121,10 @@ def _run(tasks, args, bar):
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
     try:
+        # the tiles with the most footprints first (their blocks are most of the work), so that the last tiles
+        # to start are short ones and the workers finish together
         futures = [client.submit(t.run, key="tile-%d-%d-%s" % (t.tile.i, t.tile.j, os.path.abspath(args.out)),
-                                 pure=False) for t in tasks]
+                                 pure=False, priority=t.tile.footprints) for t in tasks]
         out = []
         for f in as_completed(futures):
             rec = f.result()

@@ -17,8 +17,9 @@ class Tile:
     """Tile (i, j) of a plan: i along x from the west, j along y from the south; rect = (xmin, ymin, xmax, ymax),
     whose sides are the very doubles its neighbours' are."""
 
-    def __init__(self, i, j, rect):
+    def __init__(self, i, j, rect, footprints=0):
         self.i, self.j, self.rect = i, j, tuple(rect)
+        self.footprints = footprints  # how many footprints it needs (its blocks'): a measure of its work
 
     @property
     def name(self):
@@ -47,10 +48,22 @@ def plan(grid, tile_size, footprints=None, region=None, origin=(0.0, 0.0), clear
             for i in range(ni.value):
                 r = (ctypes.c_double * 4)()
                 _call(lib.tbld_tiling_rect(_ctx(), out, i, j, r))
-                tiles.append(Tile(i, j, tuple(r)))
+                tiles.append(Tile(i, j, tuple(r), _needed(footprints, r)))
         return ni.value, nj.value, tiles
     finally:
         lib.tbld_tiling_free(out)
+
+
+def _needed(footprints, rect):
+    """The number of footprints tile rect needs (tbld_footprints_select, as tbld-scene --tile selects them)."""
+    if footprints is None:
+        return 0
+    sel = ctypes.c_void_p()
+    _call(lib.tbld_footprints_select(_ctx(), footprints._h.ptr, rect, 0.005 + 1e-6, ctypes.byref(sel), None))
+    try:
+        return lib.tbld_footprints_count(_ctx(), sel)
+    finally:
+        lib.tbld_footprints_free(sel)
 
 
 def scene_program():
@@ -102,7 +115,7 @@ class TileTask:
         t0 = time.time()
         cmd = self.command()
         rec = {"tile": [self.tile.i, self.tile.j], "bbox": list(self.tile.rect), "origin": list(self.tile.rect[:2]),
-               "file": os.path.basename(self.mesh_path), "command": cmd}
+               "footprints": self.tile.footprints, "file": os.path.basename(self.mesh_path), "command": cmd}
         proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         err = proc.stderr.read().decode(errors="replace")
         _, status, usage = os.wait4(proc.pid, 0)

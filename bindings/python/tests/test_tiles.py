@@ -126,6 +126,8 @@ class Seams(unittest.TestCase):
             self.assertTrue(r["check"]["valid"])
             self.assertEqual(r["check"]["border_loops"], 1)
         self.assertEqual(self.assert_seams_match(tasks), 4)
+        self.assertTrue(all(t.tile.footprints >= 1 for t in tasks), "the corner building is needed by all four")
+        self.assertEqual(sorted(r["footprints"] for r in recs), sorted(t.tile.footprints for t in tasks))
         mesh, rep = self.stitched(tasks)
         self.assertEqual(rep["boundary_loops"], 1)
         # the corner building (footprint 0) is in all four tiles; its roof is one height in all of them
