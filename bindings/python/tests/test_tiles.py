@@ -262,6 +262,18 @@ class Runner(unittest.TestCase):
         with open(os.path.join(out, "stitched.ply"), "rb") as f:
             self.assertEqual(f.read(), two, "the same shell with 1 worker as with 2")
 
+    def test_submitted_to_a_running_scheduler(self):
+        from distributed import LocalCluster
+        out = os.path.join(TMP, "tbld_run_tiles_scheduler")
+        shutil.rmtree(out, ignore_errors=True)
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+            p = self.run_tiles("--demo", "--tile-size", "1600", "--scheduler", cluster.scheduler_address, "--stitch",
+                               "-o", out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("on " + cluster.scheduler_address, p.stderr)
+        with open(os.path.join(out, "index.json")) as f:
+            self.assertTrue(json.load(f)["stitched"]["check"]["valid"])
+
     def test_contours_made_into_a_grid_then_tiled(self):
         out = os.path.join(TMP, "tbld_run_tiles_contours")
         shutil.rmtree(out, ignore_errors=True)
