@@ -124,6 +124,8 @@ int cli_same_output(const char *prog, const char *a, const char *flag_a, const c
 /* The ITU material names, comma separated, for messages (static). */
 const char *cli_material_names(void);
 
+/* X0,Y0,X1,Y1 into r (cli_stages.c; --window, --tile): 0 unless four numbers so separated. */
+int cli_parse_rect(const char *s, double r[4]);
 /* The terrain flags shared by tbld-terrain and tbld-scene (cli_stages.c): --max-error M, --max-triangles N,
  * --voids holes|fill, --window X0,Y0,X1,Y1. 1 consumed, 0 not one, -1 bad value (said). */
 #define CLI_TERRAIN_HELP                                                                                   \
@@ -147,8 +149,6 @@ int cli_write_objects(const char *path, tbld_context *ctx, const tbld_footprints
 /* --flat-ground Z without a DEM: a flat grid at z under the footprints' box and a margin, in their CRS. */
 int cli_flat_ground(const cli *c, const tbld_footprints *fp, double z, tbld_grid **out);
 
-/* tbld-scene --tile (cli_tile.c): X0,Y0,X1,Y1 into r (0 unless a non-empty rectangle). */
-int cli_parse_rect(const char *s, double r[4]);
 /* The solids of tile rect: the footprints whose blocks meet it, extruded on g with eo (its clip set to rect),
  * their object ids the footprints' indices in fp. */
 int cli_tile_buildings(const cli *c, const tbld_footprints *fp, const tbld_grid *g, tbld_extrude_options *eo,

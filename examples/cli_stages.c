@@ -7,7 +7,7 @@
 
 #include "cli.h"
 
-static int parse_window(const char *s, double w[4]) {
+int cli_parse_rect(const char *s, double w[4]) {
   char *end;
   for (int k = 0; k < 4; k++) {
     w[k] = strtod(s, &end);
@@ -32,7 +32,7 @@ int cli_terrain_option(int argc, char **argv, int *i, tbld_terrain_options *to, 
   else if (!strcmp(a, "--max-triangles") && num && d >= 2 && d <= 4e9 && d == floor(d)) to->max_triangles = (size_t)d;
   else if (!strcmp(a, "--voids") && (!strcmp(v, "holes") || !strcmp(v, "fill")))
     to->voids = v[0] == 'h' ? TBLD_VOIDS_HOLES : TBLD_VOIDS_FILL;
-  else if (!strcmp(a, "--window") && parse_window(v, to->window)) to->use_window = 1;
+  else if (!strcmp(a, "--window") && cli_parse_rect(v, to->window)) to->use_window = 1;
   else {
     const char *want = a[2] == 'v' ? "holes or fill" : a[2] == 'w' ? "X0,Y0,X1,Y1" :
                        a[6] == 'e' ? "a positive number" : "a whole number >= 2";

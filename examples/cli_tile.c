@@ -7,16 +7,6 @@
 
 #include "cli.h"
 
-int cli_parse_rect(const char *s, double r[4]) {
-  char *end;
-  for (int k = 0; k < 4; k++) {
-    r[k] = strtod(s, &end);
-    if (end == s || (k < 3 && *end != ',') || (k == 3 && *end)) return 0;
-    s = end + 1;
-  }
-  return r[0] < r[2] && r[1] < r[3];
-}
-
 int cli_tile_buildings(const cli *c, const tbld_footprints *fp, const tbld_grid *g, tbld_extrude_options *eo,
                        const double rect[4], tbld_mesh **out) {
   *out = NULL;

@@ -97,7 +97,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--dem")) ga.path = v;
     else if (!strcmp(a, "--dsm")) dsm = v;
     else if (!strcmp(a, "--objects")) objects = v;
-    else if (!strcmp(a, "--tile") && cli_parse_rect(v, tile)) tiled = 1;
+    else if (!strcmp(a, "--tile") && cli_parse_rect(v, tile) && tile[0] < tile[2] && tile[1] < tile[3]) tiled = 1;
     else if (!strcmp(a, "--origin")) origin = v;
     else if (!strcmp(a, "--min-height-attr")) fo.min_height_attr = v;
     else if (!strcmp(a, "--flat-ground") && num) flat_z = d;

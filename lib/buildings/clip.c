@@ -77,15 +77,6 @@ static int cmp_crossing(const void *x, const void *y) {
   return a->along < b->along ? -1 : a->along > b->along;
 }
 
-static int point_in_ring(const double *r, size_t n, double x, double y) {
-  int in = 0;
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const double *p = r + 2 * i, *q = r + 2 * j;
-    if ((p[1] > y) != (q[1] > y) && x < (q[0] - p[0]) * (y - p[1]) / (q[1] - p[1]) + p[0]) in = !in;
-  }
-  return in;
-}
-
 /* Appends a polygon with one ring of n points to out. */
 static int add_piece(tbld__polys *out, const double *xy, size_t n) {
   if (!tbld__grow((void **)&out->p, &out->cap, out->n + 1, sizeof *out->p)) return 0;
@@ -175,7 +166,7 @@ static int clip_half(const tbld__poly *P, int a, double c, int s, tbld__polys *o
     for (size_t r = 0; r < holes[h]; r++) o += P->sizes[r];
     const double *p = P->xy + 2 * o;
     for (size_t q = first; q < out->n; q++)
-      if (point_in_ring(out->p[q].xy, out->p[q].sizes[0], p[0], p[1])) {
+      if (tbld__point_in_ring(out->p[q].xy, out->p[q].sizes[0], p[0], p[1])) {
         if (!add_hole(out->p + q, p, P->sizes[holes[h]])) rc = TBLD_ENOMEM;
         break;
       }

@@ -4,22 +4,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/geom.h"
 #include "../core/topo.h"
 #include "../shim/shim.h"
 #include "clip.h"
 #include "solids.h"
-
-typedef struct {
-  double x, y;
-  size_t at; /* index into the points gathered */
-} pt;
-
-static int cmp_pt(const void *a, const void *b) {
-  const pt *p = a, *q = b;
-  if (p->x != q->x) return p->x < q->x ? -1 : 1;
-  if (p->y != q->y) return p->y < q->y ? -1 : 1;
-  return p->at < q->at ? -1 : p->at > q->at;
-}
 
 /* The parts of every covered cell, with the cell each came from. */
 static int cut_cells(const tbld_shim_overlay *o, const double rect[4], tbld__polys *parts, size_t **cell) {
@@ -47,27 +36,22 @@ static int cut_cells(const tbld_shim_overlay *o, const double rect[4], tbld__pol
   return rc;
 }
 
-/* Vertex ids of the parts' points (one per position), into id (in gathering order); the positions into out. */
+/* Vertex ids of the parts' points (one per position, tbld__weld_map), into id (in gathering order); the
+ * positions into out. */
 static int share_points(const tbld__polys *parts, uint32_t *id, tbld_shim_overlay *out) {
-  size_t n = 0;
+  size_t n = 0, nv = 0;
   for (size_t q = 0; q < parts->n; q++) n += parts->p[q].npts;
-  pt *P = tbld__malloc(n + 1, sizeof *P);
+  double *xyz = tbld__malloc(3 * n + 3, sizeof(double));
   out->xy = tbld__malloc(2 * n + 2, sizeof(double));
-  if (!P || !out->xy) {
-    free(P);
-    return TBLD_ENOMEM;
-  }
-  for (size_t q = 0, k = 0; q < parts->n; q++)
-    for (size_t i = 0; i < parts->p[q].npts; i++, k++) P[k] = (pt){parts->p[q].xy[2 * i], parts->p[q].xy[2 * i + 1], k};
-  qsort(P, n, sizeof *P, cmp_pt);
-  size_t nv = 0;
-  for (size_t k = 0; k < n; k++) {
-    if (!k || P[k].x != P[k - 1].x || P[k].y != P[k - 1].y) out->xy[2 * nv] = P[k].x, out->xy[2 * nv + 1] = P[k].y, nv++;
-    id[P[k].at] = (uint32_t)(nv - 1);
-  }
+  int rc = xyz && out->xy ? TBLD_OK : TBLD_ENOMEM;
+  for (size_t q = 0, k = 0; rc == TBLD_OK && q < parts->n; q++)
+    for (size_t i = 0; i < parts->p[q].npts; i++, k++)
+      xyz[3 * k] = parts->p[q].xy[2 * i], xyz[3 * k + 1] = parts->p[q].xy[2 * i + 1], xyz[3 * k + 2] = 0;
+  if (rc == TBLD_OK && n) rc = tbld__weld_map(xyz, n, id, &nv);
+  for (size_t k = 0; rc == TBLD_OK && k < n; k++) out->xy[2 * id[k]] = xyz[3 * k], out->xy[2 * id[k] + 1] = xyz[3 * k + 1];
   out->nv = nv;
-  free(P);
-  return TBLD_OK;
+  free(xyz);
+  return rc;
 }
 
 /* The edges of the parts' rings: each directed edge with the part on its left, paired with its reverse. */

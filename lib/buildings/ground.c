@@ -183,11 +183,6 @@ int tbld__sampler_polygon(tbld__sampler *s, const tbld__footprint *f, double *zl
   return TBLD_OK;
 }
 
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
 /* The ground reference of a sample set (sorted in place when a rank is needed). */
 double tbld__ground_ref(double *z, size_t n, int ground, double percentile) {
   if (ground == TBLD_GROUND_MEAN) {
@@ -195,7 +190,7 @@ double tbld__ground_ref(double *z, size_t n, int ground, double percentile) {
     for (size_t i = 0; i < n; i++) s += z[i];
     return s / (double)n;
   }
-  qsort(z, n, sizeof *z, cmp_double);
+  qsort(z, n, sizeof *z, tbld__cmp_double);
   double p = ground == TBLD_GROUND_MIN ? 0 : ground == TBLD_GROUND_MAX ? 100 : ground == TBLD_GROUND_MEDIAN ? 50 : percentile;
   double r = p / 100.0 * (double)(n - 1);
   size_t i = (size_t)floor(r);

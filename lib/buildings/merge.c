@@ -39,17 +39,12 @@ static uint32_t copy_of(blocks *B, uint32_t v, int32_t block, double z) {
   return e->index;
 }
 
-static int cmp_z(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
 /* The heights of block's copies of v within [z0, z1], ascending, into out; returns how many. */
 static size_t chain(blocks *B, uint32_t v, int32_t block, double z0, double z1, double *out) {
   size_t n = 0;
   for (int32_t k = B->head[v]; k >= 0; k = B->c[k].next)
     if (B->c[k].block == block && B->c[k].z >= z0 && B->c[k].z <= z1) out[n++] = B->c[k].z;
-  qsort(out, n, sizeof *out, cmp_z);
+  qsort(out, n, sizeof *out, tbld__cmp_double);
   return n;
 }
 

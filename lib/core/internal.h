@@ -165,6 +165,12 @@ int tbld__crs_is_geographic(const char *wkt);
 /* EPSG code of the WGS 84 UTM zone holding (lon, lat), zones clamped to 1..60. */
 int tbld__utm_epsg(double lon, double lat);
 
+/* qsort comparator of doubles, ascending. */
+static inline int tbld__cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
 /* Argument guard used by public entry points. */
 #define TBLD_CHECK_ARG(ctx, cond, what)                                                 \
   do {                                                                                   \

@@ -13,11 +13,6 @@ struct tbld_tiling {
   double *xs, *ys; /* ni + 1 and nj + 1 seam coordinates, the region's sides first and last */
 };
 
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
 /* Whether a value of sorted v[0..n) lies within clear of x. */
 static int near_any(const double *v, size_t n, double x, double clear) {
   size_t lo = 0, hi = n;
@@ -101,7 +96,7 @@ static int tiling_body(tbld_context *ctx, const tbld_tiling_options *opts, const
   for (size_t i = 0, k = 0; rc == TBLD_OK && fp && i < fp->n; i++)
     for (size_t q = 0; q < tbld__footprint_npoints(fp->items + i); q++, k++)
       px[k] = fp->items[i].xy[2 * q], py[k] = fp->items[i].xy[2 * q + 1];
-  if (rc == TBLD_OK) qsort(px, np, sizeof *px, cmp_double), qsort(py, np, sizeof *py, cmp_double);
+  if (rc == TBLD_OK) qsort(px, np, sizeof *px, tbld__cmp_double), qsort(py, np, sizeof *py, tbld__cmp_double);
   if (rc == TBLD_OK)
     rc = axis_seams(ctx, r[0], r[2], o.tile_size, o.origin[0], g->x0, g->dx, g->nx, px, np, o.clearance, 'x', &t->xs, &t->ni);
   if (rc == TBLD_OK)
