@@ -199,7 +199,10 @@ class TbldConvert(unittest.TestCase):
         rc, _, err = run("tbld-convert", data("cube_closed.off"), "-o", os.path.join(TMP, "x.unknown"))
         self.assertEqual(rc, 2)
         self.assertIn("unknown output format", err)
-        self.assertFalse(any(".tmp." in n for n in os.listdir(TMP)))
+        # Only this test's own temporaries: other tests running beside it (ctest -j)
+        # write their outputs through temporaries in the same folder.
+        mine = ("cli_never.ply.tmp.", "x.unknown.tmp.")
+        self.assertFalse(any(n.startswith(mine) for n in os.listdir(TMP)))
 
 
 def random_soup(seed, path):

@@ -386,12 +386,18 @@ static void truncated_and_corrupted_files_never_crash(void **state) {
   tbld_mesh_free(m);
 }
 
-static int count_tmp_files(const char *dir) {
+/* The temporaries left beside `path` (its name followed by ".tmp."); other tests
+   running at the same time write their own into the same folder. */
+static int count_tmp_files(const char *path) {
+  char dir[512], prefix[512];
+  snprintf(dir, sizeof dir, "%s", path);
+  *strrchr(dir, '/') = '\0';
+  snprintf(prefix, sizeof prefix, "%s.tmp.", strrchr(path, '/') + 1);
   DIR *d = opendir(dir);
   int n = 0;
   struct dirent *e;
   while ((e = readdir(d)))
-    if (strstr(e->d_name, ".tmp.")) n++;
+    if (strncmp(e->d_name, prefix, strlen(prefix)) == 0) n++;
   closedir(d);
   return n;
 }
@@ -425,11 +431,9 @@ static void output_is_atomic(void **state) {
   fclose(f);
   assert_string_equal(buf, "old");
   /* and no temporaries are left behind, after failures or success */
-  char dir[512];
-  snprintf(dir, sizeof dir, "%s", p);
-  *strrchr(dir, '/') = '\0';
   assert_int_equal(tbld_mesh_write(ctx, m, stl, NULL), TBLD_OK);
-  assert_int_equal(count_tmp_files(dir), 0);
+  assert_int_equal(count_tmp_files(stl), 0);
+  assert_int_equal(count_tmp_files(p), 0);
   unlink(stl);
   unlink(p);
   free(stl);
@@ -473,10 +477,7 @@ static void progress_reading_and_writing(void **state) {
     assert_int_equal(tbld_mesh_write(ctx, m, path, NULL), TBLD_ECANCELED);
     assert_non_null(strstr(tbld_context_errmsg(ctx), "canceled"));
     assert_false(tt_exists(path));
-    char dir[512];
-    snprintf(dir, sizeof dir, "%s", path);
-    *strrchr(dir, '/') = '\0';
-    assert_int_equal(count_tmp_files(dir), 0);
+    assert_int_equal(count_tmp_files(path), 0);
     tbld_context_set_progress(ctx, NULL, NULL);
     free(path);
   }
