@@ -17,14 +17,14 @@ set(TBLD_C_SOURCES
   contours/slice.c contours/clean.c contours/distance.c contours/regions.c contours/ctin.c contours/tin.c
   contours/insert.c contours/flat.c contours/kriging.c contours/to_grid.c
   buildings/ground.c buildings/extrude.c buildings/heights.c buildings/merge.c buildings/snap.c
-  buildings/clip.c buildings/cut.c
+  buildings/clip.c buildings/cut.c buildings/overlay.c buildings/corners.c
   tiles/tiling.c tiles/join.c tiles/stitch.c
   buildings/solid_mesh.c
   ustar/ustar.c ustar/side.c ustar/skirt.c ustar/clusters.c ustar/union.c ustar/clean.c ustar/caps.c ustar/unpinch.c
   ustar/repair.c ustar/join_check.c
   simplify/pca.c simplify/cluster.c simplify/polyset.c simplify/triangulate.c simplify/chains.c simplify/simplify.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
-set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/overlay.cpp
+set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/arrangement.cpp
   shim/corefine.cpp shim/pmesh.cpp shim/contour_cdt.cpp shim/wrap.cpp shim/predicates.cpp)
 
 # The C sources and the CGAL shim as two object libraries: the ABI test builds the C part again (below).

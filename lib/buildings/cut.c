@@ -11,7 +11,7 @@
 #include "solids.h"
 
 /* The parts of every covered cell, with the cell each came from. */
-static int cut_cells(const tbld_shim_overlay *o, const double rect[4], tbld__polys *parts, size_t **cell) {
+static int cut_cells(const tbld__overlay *o, const double rect[4], tbld__polys *parts, size_t **cell) {
   size_t cap = 0;
   double *xy = NULL;
   size_t *sizes = NULL, capr = 0, capc = 0;
@@ -38,7 +38,7 @@ static int cut_cells(const tbld_shim_overlay *o, const double rect[4], tbld__pol
 
 /* Vertex ids of the parts' points (one per position, tbld__weld_map), into id (in gathering order); the
  * positions into out. */
-static int share_points(const tbld__polys *parts, uint32_t *id, tbld_shim_overlay *out) {
+static int share_points(const tbld__polys *parts, uint32_t *id, tbld__overlay *out) {
   size_t n = 0, nv = 0;
   for (size_t q = 0; q < parts->n; q++) n += parts->p[q].npts;
   double *xyz = tbld__malloc(3 * n + 3, sizeof(double));
@@ -55,7 +55,7 @@ static int share_points(const tbld__polys *parts, uint32_t *id, tbld_shim_overla
 }
 
 /* The edges of the parts' rings: each directed edge with the part on its left, paired with its reverse. */
-static int pair_edges(tbld_shim_overlay *out) {
+static int pair_edges(tbld__overlay *out) {
   size_t n = out->ring_off[out->face_rings[out->nf]];
   tbld__hekey *k = tbld__malloc(n + 1, sizeof *k), *tmp = tbld__malloc(n + 1, sizeof *tmp);
   out->edge_uv = tbld__malloc(2 * n + 2, sizeof(uint32_t));
@@ -91,8 +91,8 @@ static int pair_edges(tbld_shim_overlay *out) {
   return rc;
 }
 
-int tbld__overlay_cut(tbld_context *ctx, const tbld_shim_overlay *o, const double *zc, const double rect[4],
-                      tbld_shim_overlay *out, double **zc_out) {
+int tbld__overlay_cut(tbld_context *ctx, const tbld__overlay *o, const double *zc, const double rect[4],
+                      tbld__overlay *out, double **zc_out) {
   memset(out, 0, sizeof *out);
   *zc_out = NULL;
   tbld__polys parts;
@@ -140,7 +140,7 @@ int tbld__overlay_cut(tbld_context *ctx, const tbld_shim_overlay *o, const doubl
     rc = pair_edges(out);
   }
   if (rc == TBLD_ENOMEM) tbld__error(ctx, rc, "out of memory cutting the blocks at the tile's sides");
-  if (rc != TBLD_OK) tbld_shim_overlay_free(out), free(*zc_out), *zc_out = NULL;
+  if (rc != TBLD_OK) tbld__overlay_free(out), free(*zc_out), *zc_out = NULL;
   tbld__polys_free(&parts);
   free(cell), free(id);
   return rc;

@@ -17,7 +17,7 @@ typedef struct {
 } vcopy;
 
 typedef struct {
-  const tbld_shim_overlay *o;
+  const tbld__overlay *o;
   tbld__lmesh *b;
   int32_t *head;
   vcopy *c;
@@ -71,7 +71,7 @@ static int wall(blocks *B, uint32_t a, uint32_t b, int32_t block, double z0, dou
 
 /* The roof of every overlay cell (NaN where uncovered): its footprint's, then across edges between cells whose
  * roofs differ by less than tol, the highest of each group so joined. NULL on out of memory. */
-static double *cell_roofs(const tbld_shim_overlay *o, const size_t *which, const double *roof, double tol) {
+static double *cell_roofs(const tbld__overlay *o, const size_t *which, const double *roof, double tol) {
   double *zc = tbld__malloc(o->nf + 1, sizeof(double));
   size_t *up = tbld__malloc(o->nf + 1, sizeof(size_t));
   if (!zc || !up) {
@@ -106,7 +106,7 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   size_t *nrings = tbld__malloc(n, sizeof *nrings);
   double *rz = tbld__malloc(n, sizeof *rz);
   tbld__footprint *work = tbld__calloc(n, sizeof *work); /* snapped copies of the rings */
-  tbld_shim_overlay o;
+  tbld__overlay o;
   memset(&o, 0, sizeof o);
   blocks B;
   memset(&B, 0, sizeof B);
@@ -138,7 +138,7 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
     xy[i] = work[i].xy, sizes[i] = work[i].sizes, nrings[i] = keep, rz[i] = roof[which[i]];
   }
   /* the sampling before: 20 %; the snapping: 5 %; the overlay: most of the rest */
-  if ((rc = tbld__progress(ctx, 0.25)) != TBLD_OK || (rc = tbld_shim_overlay_build(ctx, n, xy, sizes, nrings, rz, &o)) != TBLD_OK ||
+  if ((rc = tbld__progress(ctx, 0.25)) != TBLD_OK || (rc = tbld__overlay_build(ctx, n, xy, sizes, nrings, rz, &o)) != TBLD_OK ||
       (rc = tbld__progress(ctx, 0.85)) != TBLD_OK)
     goto done;
   rc = TBLD_ENOMEM;
@@ -149,10 +149,10 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
   for (size_t f = 0; f < o.nf; f++)
     if (o.face_fp[f] >= 0) base[o.face_block[f]] = fmin(base[o.face_block[f]], zlow[which[o.face_fp[f]]] - margin);
   if (clip) { /* the whole blocks' roofs and bases, then their parts inside the tile */
-    tbld_shim_overlay cut;
+    tbld__overlay cut;
     double *zcut = NULL;
     if ((rc = tbld__overlay_cut(ctx, &o, zc, clip, &cut, &zcut)) != TBLD_OK) goto done;
-    tbld_shim_overlay_free(&o), free(zc);
+    tbld__overlay_free(&o), free(zc);
     o = cut, zc = zcut;
     rc = TBLD_ENOMEM;
   }
@@ -215,6 +215,6 @@ done:
   free(work);
   free(xy), free(sizes), free(nrings), free(rz), free(base), free(zc);
   free(B.head), free(B.c), free(B.zs);
-  tbld_shim_overlay_free(&o);
+  tbld__overlay_free(&o);
   return rc;
 }

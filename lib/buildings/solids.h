@@ -5,6 +5,7 @@
 #include "../core/builder.h"
 #include "../model/footprints_internal.h"
 #include "../shim/shim.h"
+#include "overlay.h"
 
 
 /* Snaps n footprint copies (their xy and sizes arrays are replaced): points within tol of another
@@ -22,8 +23,8 @@ int tbld__extrude_blocks(tbld_context *ctx, const tbld_footprints *fp, const siz
                          const double *clip, tbld__lmesh *b);
 
 /* The overlay o cut by rect (xmin, ymin, xmax, ymax), with the roofs zc of its faces: *out the parts (new
- * vertices, rings, triangles and edges; free with tbld_shim_overlay_free), *zc_out their roofs. */
-int tbld__overlay_cut(tbld_context *ctx, const tbld_shim_overlay *o, const double *zc, const double rect[4],
-                      tbld_shim_overlay *out, double **zc_out);
+ * vertices, rings, triangles and edges; free with tbld__overlay_free), *zc_out their roofs. */
+int tbld__overlay_cut(tbld_context *ctx, const tbld__overlay *o, const double *zc, const double rect[4],
+                      tbld__overlay *out, double **zc_out);
 
 #endif

@@ -86,26 +86,40 @@ typedef struct {
 int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_in *in, tbld_shim_pmesh_out *out);
 void tbld_shim_pmesh_free(tbld_shim_pmesh_out *out);
 
-/* The overlay of footprints: vertices, bounded faces (the footprint giving each covered face its roof, -1
- * when uncovered; its block), the rings of covered faces (outer CCW, then holes CW, as vertex ids), and the
- * edges with a covered side (u, v; the face on the left of u->v and on the right, -1 when not covered). */
+/* An exact planar arrangement of tagged segments (CGAL Arrangement_2): rings are added, then the arrangement
+ * of all of them is built and read back as a DCEL, numbered in CGAL's own orders. Edge e is halfedges 2e and
+ * 2e + 1 (twins: h ^ 1; the source of h is the target of its twin); a halfedge has its face on its left. */
+typedef struct tbld_shim_arr tbld_shim_arr;
 typedef struct {
-  size_t nv, nf, ne, nblocks;
-  double *xy;
-  int32_t *face_fp, *face_block;
-  size_t *face_rings; /* nf+1 offsets into the rings */
-  size_t *ring_off;   /* ring r: ring_v[ring_off[r] .. ring_off[r+1]) */
-  uint32_t *ring_v;
-  uint32_t *edge_uv;
-  int32_t *edge_lr;
-  size_t *face_tris;  /* nf+1 offsets into tri: the exact CDT of each covered face, in triangles */
-  uint32_t *tri;      /* 3 vertex ids per triangle, counter-clockwise */
-} tbld_shim_overlay;
-/* Footprint f has nrings[f] rings of sizes[f][r] points in xy[f]; roof[f] ranks overlapping footprints.
- * On failure the partial result is freed by tbld_shim_overlay_free too. */
-int tbld_shim_overlay_build(tbld_context *ctx, size_t nfp, const double *const *xy, const size_t *const *sizes,
-                            const size_t *nrings, const double *roof, tbld_shim_overlay *out);
-void tbld_shim_overlay_free(tbld_shim_overlay *o);
+  size_t nv, ne, nf, unbounded; /* unbounded: the index of the unbounded face */
+  double *xy;                   /* per vertex: its point, rounded to doubles */
+  size_t *vhalf_off;            /* vertex v: the halfedges ending at it, vhalf[vhalf_off[v] .. vhalf_off[v+1]), */
+  uint32_t *vhalf;              /* clockwise around it (CGAL's incident_halfedges) */
+  uint32_t *htarget, *hnext, *hface; /* per halfedge: where it ends, the next one around its face, its face */
+  size_t *tag_off;              /* edge e: the tags of the rings it lies on, tags[tag_off[e] .. tag_off[e+1]) */
+  int32_t *tags;
+  uint32_t *fouter;             /* per face: a halfedge of its outer boundary (UINT32_MAX: the unbounded face) */
+  size_t *finner_off;           /* face f: one halfedge per hole, finner[finner_off[f] .. finner_off[f+1]) */
+  uint32_t *finner;
+} tbld_shim_dcel;
+/* A ring point: (x, y) when from < 0; else the point at t along vertex from -> vertex to of the arrangement
+ * last built (exact; rounded to doubles when that stays on the segment). */
+typedef struct {
+  double x, y;
+  int32_t from, to;
+  double t;
+} tbld_shim_arr_point;
+tbld_shim_arr *tbld_shim_arr_new(void); /* NULL: out of memory */
+void tbld_shim_arr_free(tbld_shim_arr *a);
+/* Adds the n segments p[i] -> p[(i + 1) % n], tagged with tag, for the next build. */
+int tbld_shim_arr_add_ring(tbld_context *ctx, tbld_shim_arr *a, size_t n, const tbld_shim_arr_point *p, int32_t tag);
+/* (Re)builds the arrangement of every segment added so far; out's arrays are malloc'd (tbld_shim_dcel_free,
+ * also after a failure). */
+int tbld_shim_arr_build(tbld_context *ctx, tbld_shim_arr *a, tbld_shim_dcel *out);
+void tbld_shim_dcel_free(tbld_shim_dcel *d);
+/* The exact constrained Delaunay triangulation of a bounded face of the last build (its outer boundary and
+ * holes): *ntri CCW triangles as vertex indices in *tri (malloc'd). */
+int tbld_shim_arr_face_cdt(tbld_context *ctx, const tbld_shim_arr *a, uint32_t face, uint32_t **tri, size_t *ntri);
 
 /* One corefined mesh: vertices, faces with the index of the input face each came from, and the
  * intersection edges (vertex pairs). */
