@@ -13,7 +13,7 @@ import textwrap
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 DOC = os.path.join(ROOT, "docs", "cli.md")
-OUT = "build/examples"  # relative to the repository, as the commands show it
+OUT = "build/doc-examples"  # relative to the repository, as the commands show it (not a CMake folder: it is emptied)
 CT = "examples/data/capetown/"
 
 # name -> the commands, one shell line each, run from the repository's root (BIN stands for the tools)

@@ -1,6 +1,7 @@
 // Corefinement of two triangle meshes (CGAL PMP::corefine, exact predicates): both are cut along their
 // intersection curves, which become edges of both with the very same vertices; each output face keeps the
 // index of the input face it came from, and the intersection edges are listed.
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Surface_mesh.h>
@@ -20,6 +21,18 @@ typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
 typedef CGAL::Surface_mesh<K::Point_3> Mesh;
 typedef boost::graph_traits<Mesh>::face_descriptor face_d;
 namespace PMP = CGAL::Polygon_mesh_processing;
+
+// The new points' coordinates rounded from their exact values, on this thread while it lives. CGAL rounds a
+// lazy exact number from its interval when that is narrow enough, and the interval is narrower once some
+// predicate needed the exact value: which depends on the order CGAL visits the faces in, which follows
+// memory addresses, and so the thread and the run. Rounded from the exact value, a point is the same bits
+// every time.
+struct exact_rounding {
+  typedef CGAL::Exact_predicates_exact_constructions_kernel::FT FT;
+  double was = FT::get_relative_precision_of_to_double();
+  exact_rounding() { FT::set_relative_precision_of_to_double(1e-300); }
+  ~exact_rounding() { FT::set_relative_precision_of_to_double(was); }
+};
 
 // Sub-faces inherit their parent's input index.
 struct origin_visitor : PMP::Corefinement::Default_visitor<Mesh> {
@@ -109,6 +122,7 @@ extern "C" int tbld_shim_corefine(tbld_context *ctx, const tbld_mesh *a, const t
       for (auto f : m[k].faces()) vis.id[k][f] = i++;
       cut[k] = m[k].add_property_map<Mesh::Edge_index, bool>("e:cut", false).first;
     }
+    exact_rounding rounding;
     try {
       PMP::corefine(m[0], m[1],
                     CGAL::parameters::visitor(vis).edge_is_constrained_map(cut[0]).throw_on_self_intersection(true),
