@@ -101,13 +101,19 @@ static size_t pinch_ring(const tbld_shim_dcel *d, uint32_t v, const spoke *sp, s
   return n;
 }
 
+/* The most edges any vertex of d has. */
+static size_t max_degree(const tbld_shim_dcel *d) {
+  size_t m = 0;
+  for (size_t v = 0; v < d->nv; v++)
+    if (d->vhalf_off[v + 1] - d->vhalf_off[v] > m) m = d->vhalf_off[v + 1] - d->vhalf_off[v];
+  return m;
+}
+
 int tbld__overlay_pinch_cells(tbld_context *ctx, tbld_shim_arr *arr, const tbld__arr_cover *A, double **roof,
                               int32_t **alias, size_t *nroof, size_t *added) {
   const tbld_shim_dcel *d = &A->d;
-  size_t maxk = 0;
+  size_t maxk = max_degree(d);
   *added = 0;
-  for (size_t v = 0; v < d->nv; v++)
-    if (d->vhalf_off[v + 1] - d->vhalf_off[v] > maxk) maxk = d->vhalf_off[v + 1] - d->vhalf_off[v];
   spoke *sp = tbld__malloc(maxk + 1, sizeof *sp);
   double *hs = tbld__malloc(maxk + 1, sizeof *hs);
   tbld_shim_arr_point *ring = tbld__malloc(4 * maxk + 4, sizeof *ring);
@@ -187,9 +193,7 @@ static int vertex_copies(const tbld__arr_cover *A, tbld__vcopies *V, uint32_t v,
 
 int tbld__overlay_corner_copies(const tbld__arr_cover *A, tbld__vcopies *V) {
   const tbld_shim_dcel *d = &A->d;
-  size_t maxk = 0;
-  for (size_t v = 0; v < d->nv; v++)
-    if (d->vhalf_off[v + 1] - d->vhalf_off[v] > maxk) maxk = d->vhalf_off[v + 1] - d->vhalf_off[v];
+  size_t maxk = max_degree(d);
   uint32_t *faces = tbld__malloc(maxk + 1, sizeof *faces);
   double *ang = tbld__malloc(maxk + 1, sizeof *ang);
   V->head = tbld__malloc(d->nv + 1, sizeof *V->head);
