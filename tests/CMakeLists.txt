@@ -103,6 +103,11 @@ add_test(NAME random_scenes COMMAND ${TBLD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/s
          --bin ${PROJECT_BINARY_DIR}/bin --tmp ${PROJECT_BINARY_DIR}/tmp --jobs 2)
 set_tests_properties(random_scenes PROPERTIES TIMEOUT 900 LABELS "scenes")
 
+# The same bytes on every run and thread count (the union's constructed points); release build only: label scenes.
+add_test(NAME cli_same_bytes COMMAND ${TBLD_PYTHON} -m unittest -v test_same_bytes_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_same_bytes PROPERTIES TIMEOUT 900 LABELS "scenes" ENVIRONMENT
+  "TBLD_BIN=${PROJECT_BINARY_DIR}/bin;TBLD_TMPDIR=${PROJECT_BINARY_DIR}/tmp")
+
 # The reproductions of failures found on random scenes (tests/data/repro, from ../shared/data/repro).
 add_test(NAME cli_repro COMMAND ${TBLD_PYTHON} -m unittest -v test_repro_cli WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_repro PROPERTIES TIMEOUT 900 ENVIRONMENT

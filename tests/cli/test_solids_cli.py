@@ -12,7 +12,7 @@ import tempfile
 import unittest
 
 import plyfile
-from test_buildings_cli import BIN, REAL, meshcheck, run
+from test_buildings_cli import REAL, meshcheck, run
 
 TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
 MUNICH = os.path.join(REAL, "sionna-munich", "meshes")
@@ -116,27 +116,6 @@ class BundledMunich(unittest.TestCase):
                 f.write(" ".join("%.3f" % (-0.5 + 0.35 * math.sin(0.1 * i + 0.07 * j)) for i in range(60)) + "\n")
         ours = on_terrain(self, asc, solids, "ts_bundled")
         self.assertEqual(ours["boundary_loops"], 1)  # (St Peter's parts above its roof stay pieces of their own)
-
-    def test_same_bytes_every_run_and_thread_count(self):
-        """The Frauenkirche's two parts intersect: their union's new points used to be rounded from whatever
-        interval CGAL had left them, which follows memory order: runs and thread counts wrote other bytes."""
-        src = os.path.join(TMP, "ts_threads")
-        shutil.rmtree(src, ignore_errors=True)
-        os.makedirs(src)
-        for name in os.listdir(BUNDLED):
-            if name.startswith("Frauenkirche"):
-                shutil.copy(os.path.join(BUNDLED, name), src)
-        outs = []
-        for threads in ("1", "2", "2"):
-            out = os.path.join(TMP, "ts_threads_%s.ply" % threads)
-            p = subprocess.run([os.path.join(BIN, "tbld-solids"), src, "--parts-sep", "-itu_", "--bottom", "-1",
-                                "-q", "-o", out], capture_output=True, text=True,
-                               env=dict(os.environ, TBLD_THREADS=threads))
-            self.assertEqual(p.returncode, 0, p.stderr)
-            with open(out, "rb") as f:
-                outs.append(f.read())
-        self.assertEqual(outs[0], outs[1])
-        self.assertEqual(outs[1], outs[2])
 
 
 @unittest.skipUnless(os.path.isdir(MUNICH), "shared data absent: " + MUNICH)
