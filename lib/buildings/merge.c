@@ -83,16 +83,10 @@ static double *cell_roofs(const tbld__overlay *o, const size_t *which, const dou
     int32_t L = o->edge_lr[2 * e], R = o->edge_lr[2 * e + 1];
     if (L < 0 || R < 0 || o->face_fp[L] < 0 || o->face_fp[R] < 0) continue;
     if (!(fabs(roof[which[o->face_fp[L]]] - roof[which[o->face_fp[R]]]) < tol)) continue; /* their own roofs */
-    size_t a = (size_t)L, c = (size_t)R;
-    while (up[a] != a) a = up[a] = up[up[a]];
-    while (up[c] != c) c = up[c] = up[up[c]];
+    size_t a = tbld__uf_find(up, (size_t)L), c = tbld__uf_find(up, (size_t)R);
     if (a != c) up[a] = c, zc[c] = fmax(zc[c], zc[a]);
   }
-  for (size_t f = 0; f < o->nf; f++) {
-    size_t a = f;
-    while (up[a] != a) a = up[a];
-    zc[f] = zc[a];
-  }
+  for (size_t f = 0; f < o->nf; f++) zc[f] = zc[tbld__uf_find(up, f)];
   free(up);
   return zc;
 }

@@ -201,13 +201,8 @@ static int covered_faces(tbld_context *ctx, const tbld_shim_arr *arr, const tbld
   return TBLD_OK;
 }
 
-static int32_t find_root(int32_t *up, int32_t a) {
-  while (up[a] != a) a = up[a] = up[up[a]];
-  return a;
-}
-
 /* The edges with a covered side, and the blocks: covered faces joined through edges (union-find in up). */
-static int covered_edges(const tbld__arr_cover *A, const tbld__vcopies *V, int32_t *up, tbld__overlay *out) {
+static int covered_edges(const tbld__arr_cover *A, const tbld__vcopies *V, size_t *up, tbld__overlay *out) {
   const tbld_shim_dcel *d = &A->d;
   size_t cap = 0;
   for (size_t e = 0; e < d->ne; e++) {
@@ -215,7 +210,7 @@ static int covered_edges(const tbld__arr_cover *A, const tbld__vcopies *V, int32
     int32_t l = A->bid[lf] == UINT32_MAX ? -1 : (int32_t)A->bid[lf], r = A->bid[rf] == UINT32_MAX ? -1 : (int32_t)A->bid[rf];
     int cl = l >= 0 && A->fp[l] >= 0, cr = r >= 0 && A->fp[r] >= 0;
     if (cl && cr) {
-      int32_t a = find_root(up, l), b = find_root(up, r);
+      size_t a = tbld__uf_find(up, (size_t)l), b = tbld__uf_find(up, (size_t)r);
       if (a != b) up[a] = b;
     }
     if (!cl && !cr) continue;
@@ -234,7 +229,7 @@ static int covered_edges(const tbld__arr_cover *A, const tbld__vcopies *V, int32
 }
 
 /* Per bounded face its footprint (through its alias) and its block, numbered in face order. */
-static int name_blocks(const tbld__arr_cover *A, const int32_t *alias, int32_t *up, tbld__overlay *out) {
+static int name_blocks(const tbld__arr_cover *A, const int32_t *alias, size_t *up, tbld__overlay *out) {
   int32_t *block = tbld__malloc(A->nb + 1, sizeof *block);
   if (!block) return 0;
   for (size_t i = 0; i < A->nb; i++) block[i] = -1;
@@ -243,7 +238,7 @@ static int name_blocks(const tbld__arr_cover *A, const int32_t *alias, int32_t *
     out->face_fp[i] = A->fp[i] >= 0 ? alias[A->fp[i]] : -1;
     out->face_block[i] = -1;
     if (A->fp[i] < 0) continue;
-    int32_t root = find_root(up, (int32_t)i);
+    size_t root = tbld__uf_find(up, i);
     if (block[root] < 0) block[root] = (int32_t)out->nblocks++;
     out->face_block[i] = block[root];
   }
@@ -255,9 +250,9 @@ static int name_blocks(const tbld__arr_cover *A, const int32_t *alias, int32_t *
  * moved out of V. */
 static int emit(tbld_context *ctx, const tbld_shim_arr *arr, const tbld__arr_cover *A, tbld__vcopies *V,
                 const int32_t *alias, tbld__overlay *out) {
-  int32_t *up = tbld__malloc(A->nb + 1, sizeof *up);
+  size_t *up = tbld__malloc(A->nb + 1, sizeof *up);
   int rc = up && alloc_faces(A, out) ? TBLD_OK : TBLD_ENOMEM;
-  for (size_t i = 0; up && i < A->nb; i++) up[i] = (int32_t)i;
+  for (size_t i = 0; up && i < A->nb; i++) up[i] = i;
   out->nf = A->nb;
   if (rc == TBLD_OK) rc = covered_faces(ctx, arr, A, V, out);
   if (rc == TBLD_OK && (!covered_edges(A, V, up, out) || !name_blocks(A, alias, up, out))) rc = TBLD_ENOMEM;

@@ -171,6 +171,12 @@ static inline int tbld__cmp_double(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+/* The root of a in the union-find forest up (path halving). */
+static inline size_t tbld__uf_find(size_t *up, size_t a) {
+  while (up[a] != a) a = up[a] = up[up[a]];
+  return a;
+}
+
 /* Argument guard used by public entry points. */
 #define TBLD_CHECK_ARG(ctx, cond, what)                                                 \
   do {                                                                                   \

@@ -15,6 +15,7 @@
 
 #include "copy_out.hpp"
 #include "firewall.hpp"
+#include "nesting.hpp"
 #include "shim.h"
 
 namespace {
@@ -40,25 +41,6 @@ K::Point_2 on_segment(const K::Point_2 &v, const K::Point_2 &w, double t) {
   K::Point_2 exact = v + (w - v) * K::FT(t), rounded(CGAL::to_double(exact.x()), CGAL::to_double(exact.y()));
   return CGAL::collinear(v, rounded, w) && CGAL::collinear_are_strictly_ordered_along_line(v, rounded, w) ? rounded
                                                                                                       : exact;
-}
-
-// Nesting depth of the CDT's faces by flood fill from the infinite face, one level per constraint crossed.
-void mark_levels(CDT &cdt) {
-  std::vector<CDT::Face_handle> queue{cdt.infinite_face()}, next;
-  cdt.infinite_face()->info().nesting = 0;
-  for (int level = 0; !queue.empty(); ++level) {
-    for (size_t q = 0; q < queue.size(); ++q)
-      for (int i = 0; i < 3; ++i) {
-        CDT::Face_handle n = queue[q]->neighbor(i);
-        if (n->info().nesting != -1) continue;
-        if (cdt.is_constrained(CDT::Edge(queue[q], i))) next.push_back(n);
-        else n->info().nesting = level, queue.push_back(n);
-      }
-    queue.clear();
-    for (CDT::Face_handle n : next)
-      if (n->info().nesting == -1) n->info().nesting = level + 1, queue.push_back(n);
-    next.clear();
-  }
 }
 
 // The halfedge indices: 2e for the edge iterator's own halfedge, 2e + 1 for its twin.
@@ -187,7 +169,7 @@ extern "C" int tbld_shim_arr_face_cdt(tbld_context *ctx, const tbld_shim_arr *a,
     };
     ring(f->outer_ccb());
     for (auto i = f->inner_ccbs_begin(); i != f->inner_ccbs_end(); ++i) ring(*i);
-    mark_levels(cdt);
+    tbld_shim::mark_nesting(cdt);
     std::vector<uint32_t> out;
     for (auto t = cdt.finite_faces_begin(); t != cdt.finite_faces_end(); ++t)
       if (t->info().nesting % 2 == 1)

@@ -8,11 +8,6 @@
 #include "../core/geom.h"
 #include "ustar_internal.h"
 
-static size_t find(size_t *up, size_t a) {
-  while (up[a] != a) a = up[a] = up[up[a]];
-  return a;
-}
-
 typedef struct {
   uint32_t v[3]; /* sorted corners */
   size_t f;
@@ -49,7 +44,7 @@ int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed) {
       double d[3];
       tbld__sub(in->xyz + 3 * (size_t)a, in->xyz + 3 * (size_t)b, d);
       if (a == b || tbld__dot(d, d) > eps2) continue;
-      size_t x = find(up, a), y = find(up, b);
+      size_t x = tbld__uf_find(up, a), y = tbld__uf_find(up, b);
       if (x == y) continue;
       if (x < y) up[y] = x; /* the lower index (its position) stays */
       else up[x] = y;
@@ -74,7 +69,7 @@ int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed) {
   }
   size_t nall = 0, keep = 0, nv = 0;
   for (size_t f = 0; f < in->nt; f++) { /* faces flattened by a collapse go */
-    size_t a = find(up, in->tri[3 * f]), b = find(up, in->tri[3 * f + 1]), c = find(up, in->tri[3 * f + 2]);
+    size_t a = tbld__uf_find(up, in->tri[3 * f]), b = tbld__uf_find(up, in->tri[3 * f + 1]), c = tbld__uf_find(up, in->tri[3 * f + 2]);
     if (a == b || b == c || a == c) drop[f] = 1;
     else nall++;
   }
@@ -88,7 +83,7 @@ int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed) {
   for (size_t f = 0; f < in->nt; f++) {
     if (drop[f]) continue;
     uint32_t *t = all[nall].v;
-    for (int k = 0; k < 3; k++) t[k] = (uint32_t)find(up, in->tri[3 * f + k]);
+    for (int k = 0; k < 3; k++) t[k] = (uint32_t)tbld__uf_find(up, in->tri[3 * f + k]);
     all[nall++].f = f;
   }
   /* sort each key's corners, remembering the orientation */
@@ -130,7 +125,7 @@ int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed) {
     if (drop[f]) continue;
     keep++;
     for (int k = 0; k < 3; k++) {
-      size_t r = find(up, in->tri[3 * f + k]);
+      size_t r = tbld__uf_find(up, in->tri[3 * f + k]);
       if (map[r] == UINT32_MAX) map[r] = (uint32_t)nv++;
     }
   }
@@ -143,7 +138,7 @@ int tbld__ustar_clean(const tbld_mesh *in, tbld_mesh **out, size_t *collapsed) {
   keep = 0;
   for (size_t f = 0; f < in->nt; f++) {
     if (drop[f]) continue;
-    for (int k = 0; k < 3; k++) m->tri[3 * keep + k] = map[find(up, in->tri[3 * f + k])];
+    for (int k = 0; k < 3; k++) m->tri[3 * keep + k] = map[tbld__uf_find(up, in->tri[3 * f + k])];
     tbld__face_copy(m, keep++, in, f);
   }
   *out = m;

@@ -17,11 +17,6 @@ typedef struct {
   size_t *nvin[2];
 } plan;
 
-static size_t find(size_t *up, size_t a) {
-  while (up[a] != a) a = up[a] = up[up[a]];
-  return a;
-}
-
 static int corefine_batch(tbld_context *ctx, size_t k, void *user) {
   plan *p = user;
   tbld_mesh *sub[2] = {NULL, NULL};
@@ -130,11 +125,11 @@ static int clusters(const tbld_mesh *a, const tbld_mesh *b, size_t *sel) {
           size_t h = cell[q];
           if (!boxes_meet(fb, box + 6 * h)) continue;
           met[f] = met[na + h] = 1;
-          size_t x = find(up, f), y = find(up, na + h);
+          size_t x = tbld__uf_find(up, f), y = tbld__uf_find(up, na + h);
           if (x != y) up[x] = y;
         }
   }
-  for (size_t i = 0; i < na + nb; i++) sel[i] = met[i] ? find(up, i) : SIZE_MAX;
+  for (size_t i = 0; i < na + nb; i++) sel[i] = met[i] ? tbld__uf_find(up, i) : SIZE_MAX;
   rc = TBLD_OK;
 done:
   free(up), free(box), free(met), free(cell_off), free(cell), free(cur);

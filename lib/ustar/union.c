@@ -90,11 +90,6 @@ static void memo_free(groups *G, size_t g) {
     tbld_mesh_free(G->memo[k]), G->memo[k] = NULL, G->memo_moved[k] = SIZE_MAX;
 }
 
-static size_t find(size_t *up, size_t a) {
-  while (up[a] != a) a = up[a] = up[up[a]];
-  return a;
-}
-
 /* The object id most faces of m carry (-1 if none): names a solid in messages. */
 static int32_t object_of(const tbld_mesh *m) {
   for (size_t f = 0; f < m->nt; f++)
@@ -512,7 +507,7 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
       for (size_t j = i + 1; j < nkept && byx[j].x <= p[3]; j++) {
         const double *q = box + 6 * byx[j].s;
         if (p[1] <= q[4] && q[1] <= p[4] && p[2] <= q[5] && q[2] <= p[5]) {
-          size_t x = find(up, byx[i].s), y = find(up, byx[j].s);
+          size_t x = tbld__uf_find(up, byx[i].s), y = tbld__uf_find(up, byx[j].s);
           if (x != y) up[x] = y;
         }
       }
@@ -520,7 +515,7 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     /* groups numbered as they come along x, their solids together in x order */
     for (size_t s = 0; s < ns; s++) order[s] = SIZE_MAX;
     for (size_t i = 0; i < nkept; i++) {
-      size_t r = find(up, byx[i].s);
+      size_t r = tbld__uf_find(up, byx[i].s);
       if (order[r] == SIZE_MAX) order[r] = ngroups++;
     }
     G.goff = tbld__calloc(ngroups + 2, sizeof(size_t));
@@ -540,14 +535,14 @@ static int union_body(tbld_context *ctx, const tbld_mesh *solids, const tbld_uni
     for (size_t k = 0; rc == TBLD_OK && k < 4 * (nkept + ngroups); k++) G.memo_moved[k] = SIZE_MAX;
   }
   if (rc == TBLD_OK) {
-    for (size_t i = 0; i < nkept; i++) G.goff[order[find(up, byx[i].s)] + 2]++;
+    for (size_t i = 0; i < nkept; i++) G.goff[order[tbld__uf_find(up, byx[i].s)] + 2]++;
     for (size_t g = 0; g < ngroups; g++) {
       size_t n = G.goff[g + 2];
       if (n > 1) rep.groups++, rep.joined += n;
       G.goff[g + 2] += G.goff[g + 1];
     }
     for (size_t i = 0; i < nkept; i++) {
-      size_t at = G.goff[order[find(up, byx[i].s)] + 1]++;
+      size_t at = G.goff[order[tbld__uf_find(up, byx[i].s)] + 1]++;
       G.gsol[at] = byx[i].s, G.solid[at] = piece[byx[i].s], piece[byx[i].s] = NULL;
     }
     rc = union_groups(ctx, &G, ngroups, 0.4, 0.98);

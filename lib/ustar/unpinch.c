@@ -8,11 +8,6 @@
 #include "../core/topo.h"
 #include "ustar_internal.h"
 
-static size_t find(size_t *up, size_t a) {
-  while (up[a] != a) a = up[a] = up[up[a]];
-  return a;
-}
-
 #define RADIAL_MAX 8
 
 /* The half-edges of one edge, paired: two opposite ones; around an edge four or more faces meet (solids
@@ -78,7 +73,7 @@ int tbld__unpinch(const tbld_mesh *m, double gap, tbld_mesh **out, size_t *moved
       uint32_t hn = h - h % 3 + (h % 3 + 1) % 3, gn = g - g % 3 + (g % 3 + 1) % 3; /* corners at the far ends */
       size_t ends[2][2] = {{h, gn}, {hn, g}};
       for (int k = 0; k < 2; k++) {
-        size_t x = find(up, ends[k][0]), y = find(up, ends[k][1]);
+        size_t x = tbld__uf_find(up, ends[k][0]), y = tbld__uf_find(up, ends[k][1]);
         if (x != y) up[x] = y;
       }
     }
@@ -86,7 +81,7 @@ int tbld__unpinch(const tbld_mesh *m, double gap, tbld_mesh **out, size_t *moved
   tbld__edges_free(&e);
   for (size_t v = 0; v < m->nv; v++) first[v] = SIZE_MAX;
   for (size_t c = 0; c < nc; c++) { /* count the fans of each vertex; sum each fan's normal at its root */
-    size_t r = find(up, c), v = m->tri[c];
+    size_t r = tbld__uf_find(up, c), v = m->tri[c];
     if (r == c) nfans[v]++;
     double ang[3], n[3];
     tbld__tri_angles(m, c / 3, ang);
@@ -95,7 +90,7 @@ int tbld__unpinch(const tbld_mesh *m, double gap, tbld_mesh **out, size_t *moved
   }
   size_t nv = m->nv;
   for (size_t c = 0; c < nc; c++) /* the first fan of a vertex keeps its index, the others get new ones */
-    if (find(up, c) == c && nfans[m->tri[c]] > 1) {
+    if (tbld__uf_find(up, c) == c && nfans[m->tri[c]] > 1) {
       if (first[m->tri[c]] == SIZE_MAX) first[m->tri[c]] = c, copy[c] = m->tri[c];
       else copy[c] = (uint32_t)nv++;
     }
@@ -107,7 +102,7 @@ int tbld__unpinch(const tbld_mesh *m, double gap, tbld_mesh **out, size_t *moved
   memcpy(o->xyz, m->xyz, 3 * m->nv * sizeof(double));
   tbld__faces_copy(o, 0, m, 0, m->nt);
   for (size_t c = 0; c < nc; c++) {
-    size_t r = find(up, c);
+    size_t r = tbld__uf_find(up, c);
     uint32_t v = m->tri[c];
     if (nfans[v] < 2) {
       o->tri[c] = v;

@@ -15,11 +15,6 @@ static int cmp_u64(const void *a, const void *b) {
 
 static uint64_t ekey(uint32_t a, uint32_t b) { return a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a; }
 
-static size_t find(size_t *up, size_t a) {
-  while (up[a] != a) a = up[a] = up[up[a]];
-  return a;
-}
-
 /* Marks in keep[] the faces of the corefined piece c to keep: patches between cut edges, each judged by
  * the centroid of its largest face against the other shell. A patch lying on the other shell is kept when
  * its normal agrees with the other's (same) or not (opposite) as on_same / on_opp say. Faces cut from input
@@ -51,12 +46,12 @@ static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, size_t 
       uint64_t key = ekey(c->tri[3 * f + k], c->tri[3 * f + (k + 1) % 3]);
       if (bsearch(&key, cut, c->ncut, sizeof *cut, cmp_u64)) continue; /* an intersection curve */
       if ((c->origin[f] >= nreal) != (c->origin[g] >= nreal)) continue; /* where the skirt meets A */
-      size_t a = find(up, f), b = find(up, (size_t)g);
+      size_t a = tbld__uf_find(up, f), b = tbld__uf_find(up, (size_t)g);
       if (a != b) up[a] = b;
     }
   for (size_t f = 0; f < c->nt; f++) best[f] = SIZE_MAX;
   for (size_t f = 0; f < c->nt; f++) {
-    size_t r = find(up, f);
+    size_t r = tbld__uf_find(up, f);
     if (c->origin[f] < nreal && (best[r] == SIZE_MAX || area[f] > area[best[r]])) best[r] = f;
   }
   for (size_t r = 0; r < c->nt; r++) { /* the side of each patch, kept in keepf[root] meanwhile */
@@ -78,7 +73,7 @@ static int select_faces(tbld_context *ctx, const tbld_shim_corefined *c, size_t 
     }
     *nkept += keepf[r];
   }
-  for (size_t f = 0; f < c->nt; f++) keepf[f] = keepf[find(up, f)];
+  for (size_t f = 0; f < c->nt; f++) keepf[f] = keepf[tbld__uf_find(up, f)];
   rc = TBLD_OK;
 done:
   if (rc == TBLD_ENOMEM) tbld__error(ctx, rc, "out of memory classifying %zu faces", c->nt);
@@ -145,18 +140,18 @@ static int untouched(tbld_context *ctx, const tbld_shim_corefined *c, const uint
   for (size_t v = 0; v < c->nv; v++) up[v] = v;
   for (size_t f = 0; f < c->nt; f++)
     for (int k = 1; k < 3; k++) {
-      size_t a = find(up, c->tri[3 * f]), b = find(up, c->tri[3 * f + k]);
+      size_t a = tbld__uf_find(up, c->tri[3 * f]), b = tbld__uf_find(up, c->tri[3 * f + k]);
       if (a != b) up[a] = b;
     }
   for (size_t v = 0; v < c->nv; v++)
-    if (oncut[v]) oncut[find(up, v)] = 1;
+    if (oncut[v]) oncut[tbld__uf_find(up, v)] = 1;
   uint8_t *seen = tbld__calloc(c->nv + 1, 1);
   if (!seen) {
     free(oncut), free(up);
     return tbld__error(ctx, TBLD_ENOMEM, "out of memory");
   }
   for (size_t f = 0; f < c->nt; f++) {
-    size_t r = find(up, c->tri[3 * f]);
+    size_t r = tbld__uf_find(up, c->tri[3 * f]);
     if (oncut[r] || seen[r]) continue;
     seen[r] = 1;
     if (keep[f]) rep->b_untouched_kept++;
