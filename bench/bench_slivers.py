@@ -2,7 +2,8 @@
 """bench_slivers: the simplified output of two or more tbld-scene builds on the same seeded random scenes
 (tests/scenes/random_scenes.py): per build, the triangles, the slivers below 1 degree the input does not force
 and those it forces (from the simplify summary line), and how many runs have unforced ones; then the seeds where
-the first and the last build differ in unforced slivers. Only scenes every build simplified count. No
+the first and the last build differ in unforced slivers. Only scenes every build simplified count (the others
+are named). No
 assertion: for comparing refinement variants, not for CI.
 
 Usage: bench/bench_slivers.py FIRST COUNT BIN_DIR BIN_DIR... [--jobs N] [--tmp DIR]
@@ -50,11 +51,13 @@ def main():
     root = os.path.join(a.tmp, "tbld_bench_slivers")
     os.makedirs(root, exist_ok=True)
     totals = [[0, 0, 0, 0] for _ in a.bins]
-    differ = []
+    differ, skipped = [], []
     seeds = range(a.first, a.first + a.count)
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
         for seed, res in ex.map(lambda s: run_one(s, a.bins, root), seeds):
             if any(r is None for r in res):
+                if any(r is not None for r in res):  # some builds simplified it, others not
+                    skipped.append((seed, [r is not None for r in res]))
                 continue
             for t, r in zip(totals, res):
                 t[0] += r[0]
@@ -67,6 +70,8 @@ def main():
     print("|---|---|---|---|---|")
     for b, t in zip(a.bins, totals):
         print("| %s | %d | %d | %d | %d |" % (b, t[0], t[1], t[2], t[3]))
+    for seed, ok in skipped:
+        print("seed %d: simplified by %s only" % (seed, ", ".join(b for b, o in zip(a.bins, ok) if o)))
     for seed, x, y in differ:
         print("seed %d: %s -> %s (triangles, not forced, forced)" % (seed, x, y))
 
