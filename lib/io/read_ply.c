@@ -155,6 +155,10 @@ static int header(ply *P, const tbld__blob *b, tbld__soup *s) {
     return tbld__error(P->ctx, TBLD_EFORMAT, "%s: line %zu: unknown PLY header keyword '%.*s'", P->path, line, (int)n, t);
   }
   if (P->format < 0) return tbld__error(P->ctx, TBLD_EFORMAT, "%s: the PLY header has no format line", P->path);
+  for (int i = 0; i < P->nel; i++) /* rows of nothing: a count no data can bound, read for ever */
+    if (P->el[i].count && !P->el[i].nprops)
+      return tbld__error(P->ctx, TBLD_EFORMAT, "%s: the PLY header's element '%s' has %llu rows but no property",
+                         P->path, P->el[i].name, P->el[i].count);
   return TBLD_OK;
 }
 

@@ -303,6 +303,12 @@ static void malformed_files_give_clear_errors(void **state) {
        "truncated", TBLD_EFORMAT, 0},
       {".ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 nan 0\n",
        "non-finite", TBLD_EFORMAT, 0},
+      /* an element without properties: nothing bounds its count (a fuzzer's input ran for ever) */
+      {".ply", "ply\nformat binary_big_endian 1.0\nelement vert 3333333333133\nend_header\n",
+       "element 'vert' has 3333333333133 rows but no property", TBLD_EFORMAT, 0},
+      {".ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
+               "element empty 2\nend_header\n\n\n",
+       "element 'empty' has 2 rows but no property", TBLD_EFORMAT, 0},
       {".off", "OFF\n4 1 0\n0 0 0\n1 0 0\n", "ends after 2 of 4 vertices", TBLD_EFORMAT, 0},
       {".off", "OFF\n-5 99999999999 0\n", "bad OFF counts", TBLD_EFORMAT, 0},
       {".off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "out of range", TBLD_EFORMAT, 0},
