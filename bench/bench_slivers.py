@@ -3,8 +3,7 @@
 (tests/scenes/random_scenes.py): per build, the triangles, the slivers below 1 degree the input does not force
 and those it forces (from the simplify summary line), and how many runs have unforced ones; then the seeds where
 the first and the last build differ in unforced slivers. Only scenes every build simplified count (the others
-are named). No
-assertion: for comparing refinement variants, not for CI.
+are named). No assertion: for comparing refinement variants, not for CI.
 
 Usage: bench/bench_slivers.py FIRST COUNT BIN_DIR BIN_DIR... [--jobs N] [--tmp DIR]
 BIN_DIR: a folder with a tbld-scene (a build's bin/, or a script that sets options and runs one).
@@ -12,15 +11,11 @@ BIN_DIR: a folder with a tbld-scene (a build's bin/, or a script that sets optio
 import argparse
 import concurrent.futures
 import os
-import re
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "scenes"))
 import random_scenes  # noqa: E402
-
-SUMMARY = re.compile(r"simplify +\d+ -> (\d+) triangles .*?(\d+) slivers below 1 degree, (\d+) more forced")
-
 
 def run_one(seed, bins, root):
     """Per build: (triangles, unforced, forced), or None when it did not simplify this scene."""
@@ -35,8 +30,7 @@ def run_one(seed, bins, root):
         except subprocess.TimeoutExpired:
             out.append(None)
             continue
-        m = SUMMARY.search(p.stderr) if p.returncode == 0 else None
-        out.append(tuple(int(x) for x in m.groups()) if m else None)
+        out.append(random_scenes.simplify_counts(p.stderr) if p.returncode == 0 else None)
     return seed, out
 
 

@@ -237,10 +237,17 @@ def clean_error(msg):
     return msg and "tbld__" not in msg and "internal" not in msg and "(a bug)" not in msg
 
 
+def simplify_counts(err):
+    """The simplify summary's triangles out, slivers the input does not force and those it forces (None: not
+    simplified)."""
+    m = re.search(r"simplify +\d+ -> (\d+) triangles .*; (\d+) slivers below 1 degree, (\d+) more forced", err)
+    return tuple(int(x) for x in m.groups()) if m else None
+
+
 def slivers(err):
     """The simplify summary's count of slivers the input does not force (None: not simplified)."""
-    m = re.search(r"simplify .*; (\d+) slivers below 1 degree", err)
-    return int(m.group(1)) if m else None
+    c = simplify_counts(err)
+    return c[1] if c else None
 
 
 def check(binary, path):
