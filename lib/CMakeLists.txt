@@ -25,7 +25,7 @@ set(TBLD_C_SOURCES
   simplify/pca.c simplify/cluster.c simplify/polyset.c simplify/triangulate.c simplify/chains.c simplify/simplify.c)
 # One shim file per feature, so editing one recompiles one CGAL translation unit.
 set(TBLD_SHIM_SOURCES shim/selfintersect.cpp shim/polygon.cpp shim/cdt.cpp shim/arrangement.cpp
-  shim/corefine.cpp shim/pmesh.cpp shim/contour_cdt.cpp shim/wrap.cpp shim/predicates.cpp)
+  shim/corefine.cpp shim/pmesh.cpp shim/tin_slivers.cpp shim/contour_cdt.cpp shim/wrap.cpp shim/predicates.cpp)
 
 # The C sources and the CGAL shim as two object libraries: the ABI test builds the C part again (below).
 function(tbld_library_objects target)

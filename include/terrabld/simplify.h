@@ -123,8 +123,8 @@ typedef struct tbld_simplify_report {
                                   the input's vertices and where its edges cross the TIN's) */
   double seconds_cluster, seconds_triangulate;
   size_t slivers;            /**< new faces with an angle below TBLD_SLIVER_DEG (1 degree, in 3D) that the input
-                                  does not force (none with the default quality, but on a cliff steeper than
-                                  about 87 degrees or where a refinement stopped at its budget) \since 0.1 */
+                                  does not force: what the refinement and a TIN's sliver passes left (a few on
+                                  cliffs and terraces, beside a wall's foot) \since 0.1 */
   size_t slivers_forced;     /**< faces below TBLD_SLIVER_DEG that the input forces: that corner lies between two
                                   of the polygon's contour edges, or the face spans a part of its polygon narrower
                                   than the polygon's tolerance (a footprint or a gap a few millimetres wide), or

@@ -1,14 +1,9 @@
 // One polygon of a polyset meshed by CGAL: constrained Delaunay of its rings, greedy insertion of candidates
 // for a height field (a vertical bound checked at the points and where input edges cross the TIN's edges),
-// then optional Delaunay refinement (Mesh_2) for a minimum angle, a longest edge and a largest area.
-#include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Delaunay_mesh_face_base_2.h>
+// then optional Delaunay refinement (Mesh_2) for a minimum angle, a longest edge and a largest area, and on a
+// height field the sliver passes of tin_slivers.cpp.
 #include <CGAL/Delaunay_mesher_no_edge_refinement_2.h>
 #include <CGAL/Delaunay_mesh_criteria_2.h>
-#include <CGAL/Polygon_2_algorithms.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_face_base_with_info_2.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/spatial_sort.h>
 
@@ -20,82 +15,11 @@
 #include "firewall.hpp"
 #include "nesting.hpp"
 #include "shim.h"
+#include "tin_cdt.hpp"
+
+using namespace tbld_tin;
 
 namespace {
-
-typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
-struct vinfo {
-  uint32_t id = UINT32_MAX; // the point's index; UINT32_MAX for a point the refinement added
-  double z = 0;
-};
-struct finfo {
-  int nesting = -1;
-  double err = 0;                // greedy pass: the worst candidate in the face and its error
-  uint32_t cand = UINT32_MAX;
-  uint32_t head = UINT32_MAX;    // greedy pass: the candidates inside the face (a list through greedy::next)
-};
-typedef CGAL::Triangulation_vertex_base_with_info_2<vinfo, K> Vb;
-typedef CGAL::Triangulation_face_base_with_info_2<finfo, K> Fbi;
-typedef CGAL::Constrained_triangulation_face_base_2<K, Fbi> Fbc;
-typedef CGAL::Delaunay_mesh_face_base_2<K, Fbc> Fb;
-typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
-typedef CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag> CDT;
-typedef CDT::Face_handle Face;
-typedef CDT::Vertex_handle Vertex;
-typedef K::Point_2 P2;
-
-// A ray tracer's float tests miss needles: below this many degrees a face is a sliver (TBLD_SLIVER_DEG).
-const double SLIVER_DEG = 1.0;
-// Plan faces at least this good are never refined for their angle in 3D: the Delaunay refinement then still
-// terminates (its bound is 20.7 degrees); only a cliff steeper than about 87 degrees leaves slivers above it.
-const double PLAN_FLOOR_DEG = 20.0;
-
-// Height of the plane through face f's corners at (x, y).
-double plane_z(const Face &f, double x, double y) {
-  const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
-  double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
-  double d = bx * cy - cx * by, px = x - a.x(), py = y - a.y();
-  if (d == 0) return f->vertex(0)->info().z;
-  double l1 = (px * cy - cx * py) / d, l2 = (bx * py - px * by) / d;
-  double za = f->vertex(0)->info().z;
-  return za + l1 * (f->vertex(1)->info().z - za) + l2 * (f->vertex(2)->info().z - za);
-}
-
-// The angle at a of triangle a b c, in degrees.
-double corner_angle(const P2 &a, const P2 &b, const P2 &c) {
-  double ux = b.x() - a.x(), uy = b.y() - a.y(), wx = c.x() - a.x(), wy = c.y() - a.y();
-  return std::atan2(std::fabs(ux * wy - uy * wx), ux * wx + uy * wy) * 180.0 / M_PI;
-}
-
-double min_angle_deg(const P2 &a, const P2 &b, const P2 &c) {
-  return std::min({corner_angle(a, b, c), corner_angle(b, c, a), corner_angle(c, a, b)});
-}
-
-// A point of a face with its height (0 in a plane's own frame).
-struct P3 {
-  double x, y, z;
-};
-P3 lift(const Vertex &v) { return {v->point().x(), v->point().y(), v->info().z}; }
-
-// |(b - a) x (c - a)|, twice the area of triangle a b c; *dot: (b - a) . (c - a).
-double twice_area3(const P3 &a, const P3 &b, const P3 &c, double *dot = nullptr) {
-  double u[3] = {b.x - a.x, b.y - a.y, b.z - a.z}, w[3] = {c.x - a.x, c.y - a.y, c.z - a.z};
-  double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-  if (dot) *dot = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
-  return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-}
-
-// The angle at a of triangle a b c in 3D, in degrees.
-double corner_angle3(const P3 &a, const P3 &b, const P3 &c) {
-  double dot, cross = twice_area3(a, b, c, &dot);
-  return std::atan2(cross, dot) * 180.0 / M_PI;
-}
-
-// Face f's three corner angles in 3D (k: at vertex k).
-void angles3(const Face &f, double ang[3]) {
-  P3 p[3] = {lift(f->vertex(0)), lift(f->vertex(1)), lift(f->vertex(2))};
-  for (int k = 0; k < 3; ++k) ang[k] = corner_angle3(p[k], p[CDT::ccw(k)], p[CDT::cw(k)]);
-}
 
 // A height field's point the refinement added takes its height on the TIN as it was before (tin), located from
 // *hint when given (and left there); UINT32_MAX - 1 then marks it new with its height known.
@@ -173,25 +97,7 @@ size_t drop_caps(CDT &cdt) {
     } while (!near && ++fc != done);
     if (near) bad.push_back(v);
   }
-  for (Vertex v : bad) { // its star was inside the polygon: so are the faces that fill it again
-    std::vector<Vertex> star;
-    CDT::Vertex_circulator vc = cdt.incident_vertices(v), vd = vc;
-    do star.push_back(vc);
-    while (++vc != vd);
-    std::vector<P2> poly;
-    for (Vertex u : star) poly.push_back(u->point());
-    cdt.remove(v);
-    for (Vertex u : star) {
-      CDT::Face_circulator fc = cdt.incident_faces(u), fd = fc;
-      do {
-        if (cdt.is_infinite(fc) || fc->is_in_domain()) continue;
-        bool mine = true;
-        for (int k = 0; k < 3 && mine; ++k) mine = std::find(star.begin(), star.end(), fc->vertex(k)) != star.end();
-        P2 c = CGAL::centroid(fc->vertex(0)->point(), fc->vertex(1)->point(), fc->vertex(2)->point());
-        if (mine && CGAL::bounded_side_2(poly.begin(), poly.end(), c, K()) == CGAL::ON_BOUNDED_SIDE) fc->set_in_domain(true);
-      } while (++fc != fd);
-    }
-  }
+  for (Vertex v : bad) remove_inner(cdt, v, nullptr);
   return bad.size();
 }
 
@@ -519,35 +425,6 @@ struct greedy {
   }
 };
 
-// The corner of the smallest of three angles.
-int smallest(const double a[3]) { return a[0] <= a[1] && a[0] <= a[2] ? 0 : a[1] <= a[2] ? 1 : 2; }
-
-// Whether all three corners of face f are ring points (the first nring vertices), none added inside.
-bool all_ring(const Face &f, size_t nring) {
-  return f->vertex(0)->info().id < nring && f->vertex(1)->info().id < nring && f->vertex(2)->info().id < nring;
-}
-
-// 0: face f has no angle below SLIVER_DEG in 3D; 2: it has, forced by the input (that corner lies between two
-// of the polygon's edges; or all three corners are ring points and the face is narrower than floor: the rings
-// pass that near each other; or, on a TIN, its plan angles are all PLAN_FLOOR_DEG or more: a cliff steeper than
-// about 87 degrees, where the DEM's own faces are needles); 1: it has, though the input does not force it.
-int sliver(const Face &f, size_t nring, double floor, bool tin) {
-  double a3[3];
-  angles3(f, a3);
-  int k = smallest(a3);
-  if (a3[k] >= SLIVER_DEG) return 0;
-  if (f->is_constrained(CDT::ccw(k)) && f->is_constrained(CDT::cw(k))) return 2;
-  if (tin && min_angle_deg(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()) >= PLAN_FLOOR_DEG)
-    return 2;
-  P3 p[3] = {lift(f->vertex(0)), lift(f->vertex(1)), lift(f->vertex(2))};
-  double l2max = 0;
-  for (int e = 0; e < 3; ++e) {
-    const P3 &a = p[e], &b = p[(e + 1) % 3];
-    l2max = std::max(l2max, (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
-  }
-  return all_ring(f, nring) && twice_area3(p[0], p[1], p[2]) < floor * std::sqrt(l2max) ? 2 : 1;
-}
-
 // The ring edges (by their first point) that cross or touch another ring edge other than at a shared point,
 // found on a grid of about one edge per cell.
 std::vector<uint32_t> crossing_edges(const tbld_shim_pmesh_in *in) {
@@ -757,12 +634,13 @@ extern "C" int tbld_shim_polygon_mesh(tbld_context *ctx, const tbld_shim_pmesh_i
     if (in->z) g.run();
     if (in->min_angle > 0 || in->max_edge > 0 || in->max_area > 0) {
       refine_all(cdt, g, in, out);
-      new_points(cdt, in, out);
       std::vector<uint32_t> req;
       for (Face f : cdt.finite_face_handles())
         if (in->split_requests && f->is_in_domain()) split_request(cdt, f, in, nring, req);
       out->nsplit = req.size() / 2;
       out->split = tbld_shim::copy_out(req);
+      if (in->z) finish_slivers(cdt, in, nring);
+      new_points(cdt, in, out);
     }
     out->inserted = g.inserted, out->max_err = g.max_err, out->nkeep = g.keep_req.size();
     out->keep = tbld_shim::copy_out(g.keep_req);

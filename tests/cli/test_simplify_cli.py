@@ -4,10 +4,14 @@ import json
 import os
 import re
 import subprocess
+import sys
 import tempfile
 import unittest
 
-from test_buildings_cli import REAL, meshcheck, run
+from test_buildings_cli import BIN, REAL, meshcheck, run
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes"))
+import random_scenes  # noqa: E402
 
 TMP = os.environ.get("TBLD_TMPDIR") or tempfile.gettempdir()
 
@@ -122,6 +126,32 @@ class Simplify(unittest.TestCase):
         self.assertEqual(rc, 2)
         self.assertIn("positive", err)
         self.assertFalse(os.path.exists(out), "no partial output")
+
+
+class TinSlivers(unittest.TestCase):
+    """Random scenes (tests/scenes/random_scenes.py) whose terrain TINs kept needles below 1 degree that the
+    input does not force, 28, 9 and 7 of them before the TIN's sliver passes (tin_slivers.cpp): none now, and the
+    simplified scene within the terrain's tolerance of the one not simplified (meshcheck's Hausdorff distance)."""
+
+    def test_no_unforced_slivers(self):
+        root = os.path.join(TMP, "tsi_slivers")
+        for seed in (324, 128, 115):
+            d, args, _ = random_scenes.make(seed, root)
+            out, raw = os.path.join(d, "out.ply"), os.path.join(d, "raw.ply")
+            p = subprocess.run([os.path.join(BIN, "tbld-scene")] + args + ["-o", out], capture_output=True, text=True)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            counts = random_scenes.simplify_counts(p.stderr)
+            self.assertIsNotNone(counts, p.stderr)
+            self.assertEqual(counts[1], 0, "seed %d: %s" % (seed, p.stderr))
+            self.assertTrue(report(out)["valid"])
+            tol = float(re.search(r"terrain within ([0-9.]+) m", p.stderr).group(1))
+            mc = meshcheck()
+            if mc:
+                p = subprocess.run([os.path.join(BIN, "tbld-scene")] + args + ["--no-simplify", "-q", "-o", raw],
+                                   capture_output=True, text=True)
+                self.assertEqual(p.returncode, 0, p.stderr)
+                p = subprocess.run([mc, "--hausdorff", raw, out, "20000"], capture_output=True, text=True)
+                self.assertLessEqual(json.loads(p.stdout)["hausdorff"], tol + 1e-9, "seed %d" % seed)
 
 
 if __name__ == "__main__":
