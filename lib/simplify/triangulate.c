@@ -531,7 +531,8 @@ static int run(tri_state *s) {
       memset(s->next_dirty, 0, ps->n);
       size_t any = 0;
       for (int big = 0; big < 2; big++) /* the height fields last: a polygon given up starts all again */
-        for (size_t i = 0; i < ps->n && rc == TBLD_OK && !s->restart; i++) {
+        for (size_t i = 0; i < ps->n && rc == TBLD_OK; i++) { /* on past a polygon given up: all of the round's are
+                                                                  found before the attempt starts again */
           if (!s->dirty[i] || ps->hf[i] != big) continue;
           if (big && any && round < 5) { /* a TIN waits for the planes' chain points to settle: meshed once */
             s->next_dirty[i] = 1;

@@ -631,6 +631,13 @@ static void steep_tin_refined_in_3d(void **state) {
   tbld_mesh_free(t), tbld_mesh_free(m);
 }
 
+/* The wall of the two tests below: 12 vertices, 20 faces. */
+static const double wall_xyz[] = {0, 0, 0, 10, 0, 0, 10, 0, 10, 0, 0, 10, 0, 0.15, 0, 10, 0.15, 0, 10, 0.15, 10, 0, 0.15,
+                                  10, 5, 0, 10, 4, 0, 8, 6, 0, 8, 5, -0.5, 8.7};
+static const uint32_t wall_tri[] = {0, 1, 10, 1, 2, 10, 2, 8, 10, 0, 10, 9, 0, 9, 3, 9, 8, 3, 8, 9, 11, 9, 10, 11, 10, 8,
+                                    11, 4, 6, 5, 4, 7, 6, 0, 7, 4, 0, 3, 7, 1, 6, 2, 1, 5, 6, 0, 5, 1, 0, 4, 5, 3, 8, 7,
+                                    8, 6, 7, 8, 2, 6};
+
 /* A wall 10 x 0.15 x 10 m whose front keeps its own faces: a bump on it touches its top edge at one point, so
  * that polygon is pinched there. Its 0.15 x 10 m ends and its bottom are two 0.86 degree needles each; they
  * share an edge with the kept front, which must not be split (a T-junction there), but their other edges are
@@ -638,12 +645,8 @@ static void steep_tin_refined_in_3d(void **state) {
  * 38,000 such needles.) */
 static void refined_beside_kept_faces(void **state) {
   tbld_context *ctx = *state;
-  const double xyz[] = {0, 0, 0, 10, 0, 0, 10, 0, 10, 0, 0, 10, 0, 0.15, 0, 10, 0.15, 0, 10, 0.15, 10, 0, 0.15, 10,
-                        5, 0, 10, 4, 0, 8, 6, 0, 8, 5, -0.5, 8.7};
-  const uint32_t tri[] = {0, 1, 10, 1, 2, 10, 2, 8, 10, 0, 10, 9, 0, 9, 3, 9, 8, 3, 8, 9, 11, 9, 10, 11, 10, 8, 11, 4, 6,
-                          5, 4, 7, 6, 0, 7, 4, 0, 3, 7, 1, 6, 2, 1, 5, 6, 0, 5, 1, 0, 4, 5, 3, 8, 7, 8, 6, 7, 8, 2, 6};
   tbld_mesh *m = NULL, *t = NULL;
-  assert_int_equal(tbld_mesh_new(ctx, xyz, 12, tri, 20, NULL, NULL, &m), TBLD_OK);
+  assert_int_equal(tbld_mesh_new(ctx, wall_xyz, 12, wall_tri, 20, NULL, NULL, &m), TBLD_OK);
   assert_true(count_slivers(ctx, m) == 6); /* the ends, and the bottom's two faces (0.86 degree) */
   tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
   tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, &q};
@@ -655,6 +658,35 @@ static void refined_beside_kept_faces(void **state) {
   assert_true(c.valid && c.closed && c.components == 1 && fabs(c.signed_volume - (15 + 1 / 3.0)) < 1e-9);
   assert_true(c.slivers == 0 && r.slivers == 0 && r.slivers_forced == 0);
   tbld_mesh_free(t), tbld_mesh_free(m);
+}
+
+/* Twenty copies of the wall above, side by side: each front is pinched and keeps its faces. All twenty are
+ * found in the first attempt (each give-up once started the whole retriangulation again, one per attempt, and
+ * after 16 attempts every polygon kept its faces: Sionna's Munich was not simplified at all). */
+static void many_pinched_polygons_found_at_once(void **state) {
+  tbld_context *ctx = *state;
+  enum { N = 20 };
+  double *x = malloc(N * sizeof wall_xyz);
+  uint32_t *t = malloc(N * sizeof wall_tri);
+  assert_true(x && t);
+  for (int k = 0; k < N; k++) {
+    for (int v = 0; v < 12; v++)
+      x[36 * k + 3 * v] = wall_xyz[3 * v] + 20.0 * k, x[36 * k + 3 * v + 1] = wall_xyz[3 * v + 1],
+      x[36 * k + 3 * v + 2] = wall_xyz[3 * v + 2];
+    for (int j = 0; j < 60; j++) t[60 * k + j] = wall_tri[j] + 12 * (uint32_t)k;
+  }
+  tbld_mesh *m = NULL, *out = NULL;
+  assert_int_equal(tbld_mesh_new(ctx, x, 12 * N, t, 20 * N, NULL, NULL, &m), TBLD_OK);
+  free(x), free(t);
+  tbld_triangulate_options q = TBLD_TRIANGULATE_OPTIONS_INIT;
+  tbld_simplify_options so = {TBLD_SIMPLIFY_OPTIONS_VERSION, NULL, &q};
+  tbld_simplify_report r = TBLD_SIMPLIFY_REPORT_INIT;
+  assert_int_equal(tbld_mesh_simplify(ctx, m, &so, &out, &r), TBLD_OK);
+  assert_true(r.kept == N && r.polygons > 5 * N);
+  tbld_check_report c = TBLD_CHECK_REPORT_INIT;
+  assert_int_equal(tbld_mesh_check(ctx, out, NULL, &c), TBLD_OK);
+  assert_true(c.valid && c.closed && c.components == N && c.slivers == 0 && r.slivers == 0);
+  tbld_mesh_free(out), tbld_mesh_free(m);
 }
 
 /* tbld_mesh_simplify is one stage, "simplification", from 0 to 1, its triangulation filling the part after
@@ -690,6 +722,6 @@ int main(void) {
                                      TT(triangulate_cube_grid_bumps), TT(label_tolerances),
                                      TT(terrain_tin), TT(seeded_random_terrain), TT(quality_refinement),
                                      TT(narrow_strips_are_reported), TT(default_quality_has_no_slivers), TT(steep_tin_refined_in_3d),
-                                     TT(refined_beside_kept_faces), TT(progress_one_stage_each)};
+                                     TT(refined_beside_kept_faces), TT(many_pinched_polygons_found_at_once), TT(progress_one_stage_each)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
