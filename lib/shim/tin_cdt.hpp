@@ -45,17 +45,6 @@ constexpr double SLIVER_DEG = 1.0;
 // terminates (its bound is 20.7 degrees); only a cliff steeper than about 87 degrees leaves slivers above it.
 constexpr double PLAN_FLOOR_DEG = 20.0;
 
-// Height of the plane through face f's corners at (x, y).
-inline double plane_z(const Face &f, double x, double y) {
-  const P2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
-  double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
-  double d = bx * cy - cx * by, px = x - a.x(), py = y - a.y();
-  if (d == 0) return f->vertex(0)->info().z;
-  double l1 = (px * cy - cx * py) / d, l2 = (bx * py - px * by) / d;
-  double za = f->vertex(0)->info().z;
-  return za + l1 * (f->vertex(1)->info().z - za) + l2 * (f->vertex(2)->info().z - za);
-}
-
 // The angle at a of triangle a b c, in degrees.
 inline double corner_angle(const P2 &a, const P2 &b, const P2 &c) {
   double ux = b.x() - a.x(), uy = b.y() - a.y(), wx = c.x() - a.x(), wy = c.y() - a.y();
@@ -71,6 +60,25 @@ struct P3 {
   double x, y, z;
 };
 inline P3 lift(const Vertex &v) { return {v->point().x(), v->point().y(), v->info().z}; }
+
+// Height at (x, y) of the plane through a, b, c; false when the triangle is degenerate in plan, or when (x, y)
+// lies outside it (in plan) by more than slack in its barycentric coordinates (HUGE_VAL: anywhere).
+inline bool plane_at(const P3 &a, const P3 &b, const P3 &c, double x, double y, double *z, double slack = 1e-12) {
+  double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y, d = bx * cy - cx * by;
+  if (d == 0) return false;
+  double px = x - a.x, py = y - a.y, l1 = (px * cy - cx * py) / d, l2 = (bx * py - px * by) / d;
+  if (l1 < -slack || l2 < -slack || l1 + l2 > 1 + slack) return false;
+  *z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
+  return true;
+}
+
+// Height of the plane through face f's corners at (x, y) (its first corner's when f is degenerate in plan).
+inline double plane_z(const Face &f, double x, double y) {
+  P3 a = lift(f->vertex(0));
+  double z = a.z;
+  plane_at(a, lift(f->vertex(1)), lift(f->vertex(2)), x, y, &z, HUGE_VAL);
+  return z;
+}
 
 // |(b - a) x (c - a)|, twice the area of triangle a b c; *dot: (b - a) . (c - a).
 inline double twice_area3(const P3 &a, const P3 &b, const P3 &c, double *dot = nullptr) {
@@ -118,7 +126,6 @@ inline int smallest(const double a[3]) { return a[0] <= a[1] && a[0] <= a[2] ? 0
 inline bool all_ring(const Face &f, size_t nring) {
   return f->vertex(0)->info().id < nring && f->vertex(1)->info().id < nring && f->vertex(2)->info().id < nring;
 }
-
 
 // 0: face f has no angle below SLIVER_DEG in 3D; 2: it has, forced by the input; 1: it has, though the input
 // does not force it (tin_slivers.cpp says which inputs force one). floor: the polygon's split floor.

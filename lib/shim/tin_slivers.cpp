@@ -59,17 +59,6 @@ struct input_grid {
   }
 };
 
-// Height at (x, y) of the plane through a, b, c; false when (x, y) is outside triangle a b c (in plan).
-bool plane_at(const P3 &a, const P3 &b, const P3 &c, double x, double y, double *z) {
-  double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y, d = bx * cy - cx * by;
-  if (d == 0) return false;
-  double px = x - a.x, py = y - a.y, l1 = (px * cy - cx * py) / d, l2 = (bx * py - px * by) / d;
-  const double e = 1e-12;
-  if (l1 < -e || l2 < -e || l1 + l2 > 1 + e) return false;
-  *z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
-  return true;
-}
-
 // A triangle in 3D (a face of a TIN, tried or made).
 struct T3 {
   P3 p[3];
@@ -254,12 +243,11 @@ size_t drop_steiner(CDT &cdt, const tbld_shim_pmesh_in *in, size_t nring, input_
       double old_m, m;
       std::vector<T3> told, tnew;
       int old_u = tally(old, &old_m, told);
-      double e_old = faces_error(G, told);
       P2 at = v->point();
       double z = v->info().z;
       remove_inner(cdt, v, &made);
       int u = tally(made, &m, tnew);
-      if ((u < old_u || (u == old_u && m > old_m)) && faces_error(G, tnew) <= std::max(in->tol, e_old)) {
+      if ((u < old_u || (u == old_u && m > old_m)) && faces_error(G, tnew) <= std::max(in->tol, faces_error(G, told))) {
         ++gone;
         continue;
       }
